@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.18)
+project(swarmc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(DEFINED SKBUILD)
+  set(_swarmc_python_default ON)
+else()
+  set(_swarmc_python_default OFF)
+endif()
+option(SWARMC_BUILD_PYTHON "Build the pybind11 module" ${_swarmc_python_default})
+option(SWARMC_BUILD_TESTS "Build the C++ unit tests" ON)
+option(SWARMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(SWARMC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Debian: libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev catch2
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+
+# The engine, linked into the CLI, the Python module and the tests.
+add_library(swarmc STATIC
+  cpp/src/model.cpp
+  cpp/src/scenario.cpp
+  cpp/src/simulate.cpp
+  cpp/src/report.cpp)
+target_include_directories(swarmc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+target_link_libraries(swarmc
+  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+          SUNDIALS::sunlinsoldense_shared SUNDIALS::sunlinsolspgmr_shared
+          SUNDIALS::sunnonlinsolfixedpoint_shared)
+set_target_properties(swarmc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(swarmc PRIVATE -Wall -Wextra)
+
+add_executable(swarmc_cli cpp/cli/main.cpp)
+target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
+
+if(SWARMC_BUILD_PYTHON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_core cpp/python/bindings.cpp)
+  target_link_libraries(_core PRIVATE swarmc)
+  install(TARGETS _core LIBRARY DESTINATION swarmc)
+  install(TARGETS swarmc_cli RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
+else()
+  install(TARGETS swarmc_cli RUNTIME DESTINATION bin)
+endif()
+
+if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  add_executable(swarmc_tests
+    tests/cpp/main.cpp
+    tests/cpp/test_model.cpp
+    tests/cpp/test_scenario.cpp
+    tests/cpp/test_simulate.cpp)
+  target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2)
+  target_compile_definitions(swarmc_tests PRIVATE
+    SWARMC_PAPER_TOML="${CMAKE_CURRENT_SOURCE_DIR}/python/swarmc/scenarios/paper.toml")
+  catch_discover_tests(swarmc_tests)
+  add_test(NAME cli_bad_input
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:swarmc_cli> -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/cli_bad_input.cmake)
+endif()

@@ -1,0 +1,142 @@
+// The velocity field of the swarm (MODEL.md section 1) and its exact derivatives.
+//
+// velocity_field<S>() is the model written once, templated on the scalar: on
+// double it is the field, on Dual<double> it gives exact directional
+// derivatives (the acceleration along the flow, Jacobian-vector products).
+// FieldKernel is the hand-derived fast form used by the integrator; the tests
+// hold it against the dual-number form.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "swarmc/dual.hpp"
+
+namespace swarmc {
+
+using Vec3 = Eigen::Vector3d;
+
+// Potential parameters, the paper's TABLE 1 (defaults: the paper's initial set).
+struct Potential {
+  double a = 1.0, b = 0.0, c = 0.0;  // formation axis k = (a, b, c)
+  double C_h = 1.0;                  // hyperbolic term
+  double C_e = 1.5, L_e = 1.5;       // exponential (bifurcating) term
+  double r = 10.0;                   // formation radius
+  double mu = 0.1;                   // bifurcation parameter
+  double C_r = 2.0, L_r = 1.0;       // inter-craft repulsion
+};
+
+// An obstacle moving as p(t) = position + velocity * t.
+struct Obstacle {
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  double C = 10.0, L = 2.0;  // repulsion strength and length scale
+  double radius = 1.5;       // used only by the clearance observable
+  Vec3 position_at(double t) const { return position + velocity * t; }
+};
+
+// Everything the velocity field depends on besides the craft positions.
+struct Field {
+  Potential potential;
+  Vec3 center = Vec3::Zero();            // c_0, the virtual leader at t = 0
+  Vec3 velocity = Vec3(1.0, 0.0, 0.0);   // u_c, the swarm's travel velocity
+  std::vector<Obstacle> obstacles;
+  Vec3 center_at(double t) const { return center + velocity * t; }
+};
+
+namespace detail {
+template <class S>
+using V3 = Eigen::Matrix<S, 3, 1>;
+
+template <class S>
+V3<S> lift(const Vec3& v) {
+  return V3<S>(S(v.x()), S(v.y()), S(v.z()));
+}
+
+// phi(|w|) * w/|w| for a radial profile phi; zero where w = 0 (MODEL: unit vector of 0 is 0).
+template <class S, class Profile>
+V3<S> radial(const V3<S>& w, Profile phi) {
+  using std::sqrt;
+  const S rho = sqrt(w.dot(w));
+  if (value_of(rho) == 0.0) return V3<S>::Zero();
+  return w * (phi(rho) / rho);
+}
+}  // namespace detail
+
+// v = dx/dt for n craft at positions x (3n, craft-major) and time t.
+template <class S>
+void velocity_field(const Field& field, std::size_t n, const S* x, const S& t, S* v) {
+  using std::exp;
+  using std::sqrt;
+  using detail::V3;
+  const Potential& p = field.potential;
+  const V3<S> k(S(p.a), S(p.b), S(p.c));
+  const double k_norm = std::sqrt(p.a * p.a + p.b * p.b + p.c * p.c);
+  const V3<S> k_hat = k_norm > 0.0 ? V3<S>(k / S(k_norm)) : V3<S>(V3<S>::Zero());
+  const V3<S> u_c = detail::lift<S>(field.velocity);
+  const V3<S> c = detail::lift<S>(field.center) + u_c * t;
+  const S exp_scale(2.0 * p.mu * p.C_e / p.L_e);
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const V3<S> xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+    const V3<S> y = xi - c;
+    V3<S> vi = u_c;
+    vi += detail::radial(y, [&](const S& rho) {
+      const S s = rho - S(p.r);
+      return exp_scale * s * exp(-s * s / S(p.L_e));
+    });
+    const S sigma = k.dot(y);
+    vi -= k * (S(p.C_h) * sigma / sqrt(sigma * sigma + S(1.0)));
+    const V3<S> yn = y - k_hat * k_hat.dot(y);
+    vi -= detail::radial(yn, [&](const S& rho) {
+      const S s = rho - S(p.r);
+      return S(p.C_h) * s / sqrt(s * s + S(1.0));
+    });
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const V3<S> xij = xi - V3<S>(x[3 * j], x[3 * j + 1], x[3 * j + 2]);
+      vi += detail::radial(xij, [&](const S& d) { return S(p.C_r / p.L_r) * exp(-d / S(p.L_r)); });
+    }
+    for (const Obstacle& o : field.obstacles) {
+      const V3<S> xim = xi - (detail::lift<S>(o.position) + detail::lift<S>(o.velocity) * t);
+      vi += detail::radial(xim, [&](const S& d) { return S(o.C / o.L) * exp(-d / S(o.L)); });
+    }
+    for (int a = 0; a < 3; ++a) v[3 * i + a] = vi[a];
+  }
+}
+
+// The hand-derived field: one value sweep that keeps per-pair quantities, from
+// which directional derivatives and the dense Jacobian follow without another
+// exp or sqrt. Not thread-safe: one kernel per integrator.
+class FieldKernel {
+ public:
+  FieldKernel(const Field& field, std::size_t n);
+
+  std::size_t craft() const { return n_; }
+  const Field& field() const { return field_; }
+
+  // v = f(x, t); remembers the point for the calls below.
+  void velocity(double t, const double* x, double* v);
+  // out = sum_j (dv_i/dx_j) dx_j + (dv_i/dt) dt at the last point.
+  // (dx = v, dt = 1) is the acceleration along the flow; dt = 0 a Jacobian-vector product.
+  void derivative(const double* dx, double dt, double* out) const;
+  // Dense dv/dx at the last point: 3n x 3n, column-major, leading dimension ld.
+  void jacobian(double* J, std::size_t ld) const;
+
+ private:
+  // A radial term phi(|w|) w/|w|; its derivative along d is
+  // phi_r d + (dphi - phi_r) (u.d) u with u = w/|w|, phi_r = phi/|w|, dphi = phi'.
+  struct Radial {
+    double u[3];
+    double dphi;
+    double phi_r;
+  };
+  Field field_;
+  std::size_t n_;
+  Vec3 k_, k_hat_;
+  std::vector<Radial> exp_, hyp_, pair_, obstacle_;  // per craft, per craft, i<j, craft x obstacle
+  std::vector<double> axial_;                        // -C_h (sigma^2 + 1)^(-3/2) per craft
+};
+
+}  // namespace swarmc

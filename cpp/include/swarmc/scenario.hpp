@@ -1,0 +1,103 @@
+// A scenario (MODEL.md sections 4 and 6): the swarm, the field, the horizon,
+// the constraints and the optimiser's settings. Defaults are the paper's.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "swarmc/model.hpp"
+
+namespace swarmc {
+
+// An invalid scenario value; the message names the key and the value.
+class ScenarioError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+// A value of the wrong type (a string where a number belongs, ...).
+class ScenarioTypeError : public ScenarioError {
+ public:
+  using ScenarioError::ScenarioError;
+};
+
+enum class FuelMetric { Work, DeltaV };
+
+struct Launch {
+  Vec3 center = Vec3::Zero();
+  double radius = 4.0;
+  Vec3 normal = Vec3(1.0, 0.0, 0.0);
+};
+
+struct SimulationSettings {
+  double t_final = 60.0;
+  double rtol = 1e-8;
+  double atol = 1e-10;
+  std::int64_t output_count = 601;   // evenly spaced samples on [0, t_final] ...
+  std::vector<double> output_times;  // ... unless this explicit sorted list is given
+  FuelMetric fuel_metric = FuelMetric::Work;
+  bool launch_from_rest = false;
+};
+
+struct Constraints {
+  double min_separation = 1.0;  // defaults to twice the craft radius
+  double min_clearance = 0.0;
+  double formation_tolerance = 0.5;
+};
+
+struct Bound {
+  std::string name;
+  double lower, upper;
+};
+
+// The [optimizer] table; unset method options take the method's own defaults.
+struct OptimizerSettings {
+  std::string method = "ga";
+  std::int64_t seed = 1;
+  std::int64_t max_evaluations = 2000;
+  std::optional<std::int64_t> population, bits, elitism, max_generations;
+  std::optional<double> mutation_rate, tolerance;
+  std::vector<Bound> bounds;  // the free parameters, in parameter_names() order
+};
+
+struct Scenario {
+  double mass = 1.0;
+  double craft_radius = 0.5;
+  bool explicit_positions = false;  // true: positions given; false: count + launch circle
+  Launch launch;
+  std::vector<Vec3> positions;  // initial positions, always filled
+  Field field;
+  SimulationSettings simulation;
+  Constraints constraints;
+  OptimizerSettings optimizer;
+
+  std::size_t count() const { return positions.size(); }
+  // The output times: the explicit list, or output_count even samples.
+  std::vector<double> output_times() const;
+  // Throws ScenarioError naming the first invalid key and its value.
+  void validate() const;
+
+  static Scenario paper();
+};
+
+// Craft i of n on the launch circle (MODEL.md section 4).
+std::vector<Vec3> launch_positions(const Launch& launch, std::size_t n);
+
+// Parses scenario TOML text; `source` names it in error messages.
+Scenario parse_scenario(std::string_view text, std::string_view source = "<string>");
+Scenario load_scenario(const std::string& path);
+// Full TOML text of a scenario; parse_scenario(to_toml(s)) gives s back.
+std::string to_toml(const Scenario& s);
+
+// Parameters that can be overridden by name and optimised.
+const std::vector<std::string>& parameter_names();
+double get_parameter(const Scenario& s, const std::string& name);
+// Throws ScenarioError for an unknown name or an invalid value.
+void set_parameter(Scenario& s, const std::string& name, double value);
+// The paper's seven free parameters with their bounds (MODEL.md section 5).
+std::vector<Bound> default_bounds();
+
+}  // namespace swarmc

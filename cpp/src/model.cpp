@@ -1,0 +1,208 @@
+#include "swarmc/model.hpp"
+
+#include <cmath>
+
+namespace swarmc {
+namespace {
+
+// Fills a Radial for the profile value phi and slope dphi at w; returns phi/|w|
+// (the factor that turns w into the term). Zero for w = 0.
+double set_radial(double w0, double w1, double w2, double rho, double phi, double dphi,
+                  double* u, double& dphi_out, double& phi_r_out) {
+  if (rho == 0.0) {
+    u[0] = u[1] = u[2] = 0.0;
+    dphi_out = phi_r_out = 0.0;
+    return 0.0;
+  }
+  const double inv = 1.0 / rho;
+  u[0] = w0 * inv;
+  u[1] = w1 * inv;
+  u[2] = w2 * inv;
+  dphi_out = dphi;
+  phi_r_out = phi * inv;
+  return phi_r_out;
+}
+
+// out += phi_r * d + (dphi - phi_r) (u.d) u
+inline void add_radial_derivative(const double* u, double dphi, double phi_r, const double* d,
+                                  double* out, double sign = 1.0) {
+  const double ud = (u[0] * d[0] + u[1] * d[1] + u[2] * d[2]) * (dphi - phi_r);
+  for (int a = 0; a < 3; ++a) out[a] += sign * (phi_r * d[a] + ud * u[a]);
+}
+
+}  // namespace
+
+FieldKernel::FieldKernel(const Field& field, std::size_t n)
+    : field_(field),
+      n_(n),
+      exp_(n),
+      hyp_(n),
+      pair_(n > 1 ? n * (n - 1) / 2 : 0),
+      obstacle_(n * field.obstacles.size()),
+      axial_(n) {
+  const Potential& p = field_.potential;
+  k_ = Vec3(p.a, p.b, p.c);
+  const double kn = k_.norm();
+  k_hat_ = kn > 0.0 ? Vec3(k_ / kn) : Vec3::Zero();
+}
+
+void FieldKernel::velocity(double t, const double* x, double* v) {
+  const Potential& p = field_.potential;
+  const Vec3 c = field_.center_at(t);
+  const Vec3& u_c = field_.velocity;
+  const double exp_scale = 2.0 * p.mu * p.C_e / p.L_e;
+
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double* xi = x + 3 * i;
+    double* vi = v + 3 * i;
+    const double y[3] = {xi[0] - c[0], xi[1] - c[1], xi[2] - c[2]};
+    for (int a = 0; a < 3; ++a) vi[a] = u_c[a];
+
+    // Exponential term on |y|.
+    {
+      const double rho = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+      const double s = rho - p.r;
+      const double g = exp_scale * std::exp(-s * s / p.L_e);
+      Radial& R = exp_[i];
+      const double f = set_radial(y[0], y[1], y[2], rho, g * s, g * (1.0 - 2.0 * s * s / p.L_e),
+                                  R.u, R.dphi, R.phi_r);
+      for (int a = 0; a < 3; ++a) vi[a] += f * y[a];
+    }
+    // Hyperbolic term: axial part along k, normal part towards the ring.
+    {
+      const double sigma = k_[0] * y[0] + k_[1] * y[1] + k_[2] * y[2];
+      const double q = sigma * sigma + 1.0;
+      const double sq = std::sqrt(q);
+      axial_[i] = -p.C_h / (q * sq);
+      for (int a = 0; a < 3; ++a) vi[a] -= p.C_h * sigma / sq * k_[a];
+
+      const double kh = k_hat_[0] * y[0] + k_hat_[1] * y[1] + k_hat_[2] * y[2];
+      const double yn[3] = {y[0] - kh * k_hat_[0], y[1] - kh * k_hat_[1], y[2] - kh * k_hat_[2]};
+      const double rho = std::sqrt(yn[0] * yn[0] + yn[1] * yn[1] + yn[2] * yn[2]);
+      const double s = rho - p.r;
+      const double qs = s * s + 1.0;
+      const double sqs = std::sqrt(qs);
+      Radial& R = hyp_[i];
+      const double f = set_radial(yn[0], yn[1], yn[2], rho, -p.C_h * s / sqs, -p.C_h / (qs * sqs),
+                                  R.u, R.dphi, R.phi_r);
+      for (int a = 0; a < 3; ++a) vi[a] += f * yn[a];
+    }
+  }
+
+  // Inter-craft repulsion, each pair once (antisymmetric).
+  const double cr = p.C_r / p.L_r;
+  const double inv_lr = 1.0 / p.L_r;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double* xi = x + 3 * i;
+    for (std::size_t j = i + 1; j < n_; ++j, ++k) {
+      const double* xj = x + 3 * j;
+      const double w[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+      const double d = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      const double e = cr * std::exp(-d * inv_lr);
+      Radial& R = pair_[k];
+      const double f = set_radial(w[0], w[1], w[2], d, e, -e * inv_lr, R.u, R.dphi, R.phi_r);
+      for (int a = 0; a < 3; ++a) {
+        v[3 * i + a] += f * w[a];
+        v[3 * j + a] -= f * w[a];
+      }
+    }
+  }
+
+  // Obstacle repulsion.
+  const std::size_t m = field_.obstacles.size();
+  for (std::size_t o = 0; o < m; ++o) {
+    const Obstacle& ob = field_.obstacles[o];
+    const Vec3 po = ob.position_at(t);
+    const double co = ob.C / ob.L;
+    const double inv_l = 1.0 / ob.L;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double* xi = x + 3 * i;
+      const double w[3] = {xi[0] - po[0], xi[1] - po[1], xi[2] - po[2]};
+      const double d = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      const double e = co * std::exp(-d * inv_l);
+      Radial& R = obstacle_[o * n_ + i];
+      const double f = set_radial(w[0], w[1], w[2], d, e, -e * inv_l, R.u, R.dphi, R.phi_r);
+      for (int a = 0; a < 3; ++a) v[3 * i + a] += f * w[a];
+    }
+  }
+}
+
+void FieldKernel::derivative(const double* dx, double dt, double* out) const {
+  const Vec3& u_c = field_.velocity;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double* di = dx + 3 * i;
+    double* oi = out + 3 * i;
+    // The formation terms see y = x - c(t): their direction is dx - u_c dt.
+    const double d[3] = {di[0] - u_c[0] * dt, di[1] - u_c[1] * dt, di[2] - u_c[2] * dt};
+    oi[0] = oi[1] = oi[2] = 0.0;
+    const Radial& E = exp_[i];
+    add_radial_derivative(E.u, E.dphi, E.phi_r, d, oi);
+    const double kd = (k_[0] * d[0] + k_[1] * d[1] + k_[2] * d[2]) * axial_[i];
+    for (int a = 0; a < 3; ++a) oi[a] += kd * k_[a];
+    // The normal part acts on P d, P = I - k_hat k_hat^T.
+    const double khd = k_hat_[0] * d[0] + k_hat_[1] * d[1] + k_hat_[2] * d[2];
+    const double pd[3] = {d[0] - khd * k_hat_[0], d[1] - khd * k_hat_[1], d[2] - khd * k_hat_[2]};
+    const Radial& H = hyp_[i];
+    add_radial_derivative(H.u, H.dphi, H.phi_r, pd, oi);
+  }
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t j = i + 1; j < n_; ++j, ++k) {
+      const double w[3] = {dx[3 * i] - dx[3 * j], dx[3 * i + 1] - dx[3 * j + 1],
+                           dx[3 * i + 2] - dx[3 * j + 2]};
+      const Radial& R = pair_[k];
+      const double ud = (R.u[0] * w[0] + R.u[1] * w[1] + R.u[2] * w[2]) * (R.dphi - R.phi_r);
+      for (int a = 0; a < 3; ++a) {
+        const double g = R.phi_r * w[a] + ud * R.u[a];
+        out[3 * i + a] += g;
+        out[3 * j + a] -= g;
+      }
+    }
+  }
+  const std::size_t m = field_.obstacles.size();
+  for (std::size_t o = 0; o < m; ++o) {
+    const Vec3& wo = field_.obstacles[o].velocity;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double d[3] = {dx[3 * i] - wo[0] * dt, dx[3 * i + 1] - wo[1] * dt,
+                           dx[3 * i + 2] - wo[2] * dt};
+      const Radial& R = obstacle_[o * n_ + i];
+      add_radial_derivative(R.u, R.dphi, R.phi_r, d, out + 3 * i);
+    }
+  }
+}
+
+void FieldKernel::jacobian(double* J, std::size_t ld) const {
+  const std::size_t dim = 3 * n_;
+  for (std::size_t col = 0; col < dim; ++col)
+    for (std::size_t row = 0; row < dim; ++row) J[col * ld + row] = 0.0;
+  // Adds s * (phi_r B + (dphi - phi_r) u u^T) to the 3x3 block (bi, bj), B = I or P.
+  auto add_block = [&](std::size_t bi, std::size_t bj, const Radial& R, const Eigen::Matrix3d& B,
+                       double s) {
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        J[(3 * bj + b) * ld + 3 * bi + a] +=
+            s * (R.phi_r * B(a, b) + (R.dphi - R.phi_r) * R.u[a] * R.u[b]);
+  };
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d P = I - k_hat_ * k_hat_.transpose();
+  for (std::size_t i = 0; i < n_; ++i) {
+    add_block(i, i, exp_[i], I, 1.0);
+    add_block(i, i, hyp_[i], P, 1.0);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) J[(3 * i + b) * ld + 3 * i + a] += axial_[i] * k_[a] * k_[b];
+  }
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t j = i + 1; j < n_; ++j, ++k) {
+      add_block(i, i, pair_[k], I, 1.0);
+      add_block(j, j, pair_[k], I, 1.0);
+      add_block(i, j, pair_[k], I, -1.0);
+      add_block(j, i, pair_[k], I, -1.0);
+    }
+  }
+  for (std::size_t o = 0; o < field_.obstacles.size(); ++o)
+    for (std::size_t i = 0; i < n_; ++i) add_block(i, i, obstacle_[o * n_ + i], I, 1.0);
+}
+
+}  // namespace swarmc

@@ -1,0 +1,16 @@
+"""swarmc: spacecraft swarms steered by bifurcating potential fields.
+
+Simulate a swarm with SUNDIALS CVODES (exact fuel integrals as quadratures)
+and read the fuel, the closest approaches and the final formation::
+
+    import swarmc
+    sc = swarmc.Scenario.paper()
+    res = swarmc.simulate(sc, params={"C_h": 0.5})
+    res.total_fuel, res.min_separation, res.feasible
+"""
+
+from .scenario import Scenario, parameter_names
+from .simulation import SimulationResult, simulate
+
+__version__ = "0.1.0"
+__all__ = ["Scenario", "SimulationResult", "simulate", "parameter_names", "__version__"]

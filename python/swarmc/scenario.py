@@ -1,0 +1,211 @@
+"""Scenarios: the swarm, its field, the horizon, constraints and optimiser settings.
+
+The C++ engine parses and validates every scenario (files, TOML text and dicts
+alike), so Python and ``swarmc_cli`` accept and reject exactly the same input.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+import tomllib
+from importlib import resources
+from typing import Any, Mapping
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["Scenario", "parameter_names"]
+
+
+def parameter_names() -> list[str]:
+    """Names accepted by ``simulate(params=...)`` and optimiser bounds."""
+    return list(_core.parameter_names())
+
+
+def _merge(base: dict, update: Mapping) -> dict:
+    out = copy.deepcopy(base)
+    for key, value in update.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+class Scenario:
+    """A validated scenario (MODEL.md sections 4 and 6).
+
+    Build one with :meth:`paper`, :meth:`load`, :meth:`from_toml`,
+    :meth:`from_dict` or keywords (``Scenario(swarm={"count": 5})``; every
+    missing key takes the paper's value, and no ``obstacles`` means none).
+    Scenarios are immutable: :meth:`replace` and :meth:`with_parameters`
+    return changed copies. Invalid values raise ``ValueError`` (or
+    ``TypeError`` for a wrong type) naming the key and the value.
+    """
+
+    __slots__ = ("_core", "_dict")
+
+    def __init__(self, **sections: Any):
+        self._core = _core.Scenario.from_dict(sections)
+        self._dict = None
+
+    @classmethod
+    def _wrap(cls, core: "_core.Scenario") -> "Scenario":
+        obj = cls.__new__(cls)
+        obj._core = core
+        obj._dict = None
+        return obj
+
+    # --- construction -------------------------------------------------------
+    @classmethod
+    def paper(cls) -> "Scenario":
+        """The paper scenario (MODEL.md section 4), from the packaged ``scenarios/paper.toml``."""
+        text = resources.files("swarmc").joinpath("scenarios/paper.toml").read_text()
+        return cls.from_toml(text, source="paper.toml")
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "Scenario":
+        """Read a scenario TOML file."""
+        return cls._wrap(_core.Scenario.load(os.fspath(path)))
+
+    @classmethod
+    def from_toml(cls, text: str, source: str = "<string>") -> "Scenario":
+        """Parse scenario TOML text; ``source`` names it in error messages."""
+        if not isinstance(text, str):
+            raise TypeError(f"text = {text!r}: expected a str of TOML")
+        return cls._wrap(_core.Scenario.parse(text, source))
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "Scenario":
+        """Build from a dict shaped like the TOML file (``to_dict`` gives one)."""
+        if not isinstance(d, Mapping):
+            raise TypeError(f"scenario = {d!r}: expected a dict of sections")
+        return cls._wrap(_core.Scenario.from_dict(dict(d)))
+
+    def to_toml(self) -> str:
+        """Full TOML text; ``Scenario.from_toml(s.to_toml()) == s``."""
+        return self._core.to_toml()
+
+    def to_dict(self) -> dict:
+        """The scenario as nested dicts and lists, every key explicit."""
+        if self._dict is None:
+            self._dict = tomllib.loads(self.to_toml())
+        return copy.deepcopy(self._dict)
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write the scenario as TOML."""
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self.to_toml())
+
+    def replace(self, **sections: Any) -> "Scenario":
+        """A copy with sections merged in, e.g. ``replace(potential={"C_h": 0.5})``.
+
+        Lists (positions, obstacles, outputs) are replaced whole. Giving
+        ``swarm.positions`` drops ``count``/``launch`` and vice versa.
+        """
+        base = self.to_dict()
+        swarm_update = sections.get("swarm") or {}
+        if isinstance(swarm_update, Mapping):
+            if "positions" in swarm_update:
+                base["swarm"].pop("count", None)
+                base["swarm"].pop("launch", None)
+            if "count" in swarm_update or "launch" in swarm_update:
+                base["swarm"].pop("positions", None)
+        return Scenario.from_dict(_merge(base, sections))
+
+    def with_parameters(self, params: Mapping[str, float]) -> "Scenario":
+        """A copy with potential parameters (or u_x, u_y, u_z) set by name."""
+        return Scenario._wrap(self._core.with_parameters(_check_params(params)))
+
+    def parameter(self, name: str) -> float:
+        """The value of a parameter by name (see :func:`parameter_names`)."""
+        return self._core.get_parameter(name)
+
+    # --- attributes -----------------------------------------------------------
+    @property
+    def count(self) -> int:
+        """Number of craft N."""
+        return self._core.count
+
+    @property
+    def positions(self) -> np.ndarray:
+        """Initial positions, (N, 3)."""
+        return self._core.positions
+
+    @property
+    def mass(self) -> float:
+        return self.to_dict()["swarm"]["mass"]
+
+    @property
+    def craft_radius(self) -> float:
+        return self.to_dict()["swarm"]["radius"]
+
+    @property
+    def potential(self) -> dict:
+        """The potential parameters a, b, c, C_h, C_e, L_e, r, mu, C_r, L_r."""
+        return self.to_dict()["potential"]
+
+    @property
+    def motion(self) -> dict:
+        """The virtual leader: ``center`` c_0 and ``velocity`` u_c."""
+        return self.to_dict()["motion"]
+
+    @property
+    def obstacles(self) -> list[dict]:
+        return self.to_dict().get("obstacles", [])
+
+    @property
+    def simulation(self) -> dict:
+        return self.to_dict()["simulation"]
+
+    @property
+    def t_final(self) -> float:
+        return self.simulation["t_final"]
+
+    @property
+    def output_times(self) -> np.ndarray:
+        return self._core.output_times
+
+    @property
+    def constraints(self) -> dict:
+        return self.to_dict()["constraints"]
+
+    @property
+    def optimizer(self) -> dict:
+        return self.to_dict()["optimizer"]
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scenario) and self.to_toml() == other.to_toml()
+
+    def __hash__(self) -> int:
+        return hash(self.to_toml())
+
+    def __repr__(self) -> str:
+        p = self.potential
+        sim = self.simulation
+        return (
+            f"Scenario({self.count} craft, {len(self.obstacles)} obstacles, "
+            f"t_final={sim['t_final']:g} s, k=({p['a']:g}, {p['b']:g}, {p['c']:g}), "
+            f"C_h={p['C_h']:g}, C_e={p['C_e']:g}, L_e={p['L_e']:g}, r={p['r']:g}, "
+            f"fuel_metric={sim['fuel_metric']!r}, rtol={sim['rtol']:g})"
+        )
+
+
+def _check_params(params: Mapping[str, float] | None) -> dict:
+    if params is None:
+        return {}
+    if not isinstance(params, Mapping):
+        raise TypeError(f"params = {params!r}: expected a dict of name -> value")
+    out = {}
+    names = set(parameter_names())
+    for name, value in params.items():
+        if not isinstance(name, str):
+            raise TypeError(f"params key {name!r}: expected a parameter name (str)")
+        if name not in names:
+            raise ValueError(f"params.{name} = {value!r}: unknown parameter (expected one of {', '.join(sorted(names))})")
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise TypeError(f"params.{name} = {value!r}: expected a number")
+        out[name] = float(value)
+    return out

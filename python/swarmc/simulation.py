@@ -1,0 +1,159 @@
+"""Simulation: the CVODES integration and its observables (MODEL.md sections 2-3)."""
+
+from __future__ import annotations
+
+import json
+import math
+import numbers
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from . import _core
+from .scenario import Scenario, _check_params
+
+__all__ = ["simulate", "SimulationResult"]
+
+
+class SimulationResult:
+    """What one simulation measured; arrays are numpy.
+
+    Series at the output times: ``t`` (T,), ``positions`` and ``velocities``
+    (T, N, 3), ``fuel`` (by the scenario's metric), ``work`` and ``delta_v``
+    (T, N, cumulative per craft). Totals and observables are at t_final:
+    ``total_fuel``, ``total_work``, ``total_delta_v``, ``min_separation``
+    (with ``min_separation_time`` and ``min_separation_pair``),
+    ``min_clearance`` (inf without obstacles; ``min_clearance_time``,
+    ``min_clearance_craft_obstacle``), ``formation_error``, ``feasible``,
+    ``violation``, and the solver's ``stats``.
+    """
+
+    def __init__(self, core: "_core.SimulationResult", scenario: Scenario):
+        self._core = core
+        self.scenario = scenario
+        self.t = core.t
+        self.positions = core.positions
+        self.velocities = core.velocities
+        self.work = core.work
+        self.delta_v = core.delta_v
+        self.fuel = self.work if core.fuel_metric == "work" else core.mass * self.delta_v
+        self.final_positions = core.final_positions
+        self.final_velocities = core.final_velocities
+        self.fuel_metric = core.fuel_metric
+        self.total_fuel = core.total_fuel
+        self.total_work = core.total_work
+        self.total_delta_v = core.total_delta_v
+        self.fuel_per_craft = core.final_work if self.fuel_metric == "work" else core.mass * core.final_delta_v
+        self.delta_v_per_craft = core.final_delta_v
+        sep, clr = core.min_separation, core.min_clearance
+        self.min_separation = sep["value"]
+        self.min_separation_time = sep["time"]
+        self.min_separation_pair = (sep["i"], sep["j"]) if sep["i"] >= 0 else None
+        self.min_clearance = clr["value"]
+        self.min_clearance_time = clr["time"]
+        self.min_clearance_craft_obstacle = (clr["i"], clr["j"]) if clr["i"] >= 0 else None
+        self.formation_error = core.formation_error
+        self.violation = core.violation
+        self.feasible = core.feasible
+        self.stats = core.stats
+
+    @property
+    def hungriest_craft(self) -> int:
+        """Index of the craft that used the most fuel."""
+        return int(np.argmax(self.fuel_per_craft))
+
+    def summary(self) -> dict:
+        """The JSON summary that ``swarmc_cli simulate --summary-json`` prints (None for inf)."""
+        return json.loads(self._core.summary_json())
+
+    def write_csv(self, path) -> None:
+        """One row per sample and craft: t, craft, x, y, z, vx, vy, vz, fuel, delta_v."""
+        self._core.write_csv(str(path))
+
+    def __repr__(self) -> str:
+        sep = "inf" if math.isinf(self.min_separation) else f"{self.min_separation:.4g} m"
+        clr = "inf" if math.isinf(self.min_clearance) else f"{self.min_clearance:.4g} m"
+        return (
+            f"SimulationResult(N={self.positions.shape[1]}, T={self.t.size}, "
+            f"total_fuel={self.total_fuel:.8g} ({self.fuel_metric}), min_separation={sep}, "
+            f"min_clearance={clr}, formation_error={self.formation_error:.3g} m, "
+            f"feasible={self.feasible}, steps={self.stats['steps']}, method={self.stats['method']!r})"
+        )
+
+
+def _positive_real(name: str, value) -> float | None:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} = {value!r}: expected a number")
+    value = float(value)
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} = {value!r}: must be a positive finite number")
+    return value
+
+
+def _output_times(outputs, t_final: float) -> list[float] | None:
+    if outputs is None:
+        return None
+    if isinstance(outputs, bool):
+        raise TypeError(f"outputs = {outputs!r}: expected a sample count or a sorted list of times")
+    if isinstance(outputs, numbers.Integral):
+        if outputs < 2:
+            raise ValueError(f"outputs = {outputs!r}: needs at least 2 samples")
+        times = np.linspace(0.0, t_final, int(outputs))
+        times[-1] = t_final
+        return times.tolist()
+    try:
+        times = np.asarray(outputs, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"outputs = {outputs!r}: expected a sample count or a sorted list of times") from None
+    if times.ndim != 1 or times.size == 0:
+        raise ValueError(f"outputs = {outputs!r}: expected a non-empty 1-D list of times")
+    return times.tolist()
+
+
+def simulate(
+    scenario: Scenario,
+    *,
+    rtol: float | None = None,
+    atol: float | None = None,
+    outputs: int | Sequence[float] | None = None,
+    params: Mapping[str, float] | None = None,
+    method: str = "auto",
+    linear_solver: str = "auto",
+    max_steps: int = 1_000_000,
+) -> SimulationResult:
+    """Integrate a scenario and measure its fuel and observables.
+
+    rtol, atol: tolerances (default: the scenario's ``[simulation]``).
+    outputs: a sample count on [0, t_final] or a sorted list of times.
+    params: potential parameters overridden by name, e.g. ``{"C_h": 0.5}``.
+    method: ``"adams"`` (non-stiff; the default, ``"auto"``) or ``"bdf"``
+    (Newton iterations with an exact Jacobian; stiff-safe).
+    linear_solver: BDF's ``"dense"`` (exact dense Jacobian; the default up to
+    100 craft) or ``"spgmr"`` (matrix-free exact Jacobian-vector products).
+
+    Raises ValueError/TypeError for bad input and RuntimeError
+    (``swarmc._core.SimulationError``) when the integration fails.
+    """
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
+    if params:
+        scenario = scenario.with_parameters(_check_params(params))
+    elif params is not None:
+        _check_params(params)
+    for name, value in (("method", method), ("linear_solver", linear_solver)):
+        if not isinstance(value, str):
+            raise TypeError(f"{name} = {value!r}: expected a str")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral):
+        raise TypeError(f"max_steps = {max_steps!r}: expected an int")
+    core = _core.simulate(
+        scenario._core,
+        _positive_real("rtol", rtol),
+        _positive_real("atol", atol),
+        _output_times(outputs, scenario.t_final),
+        method,
+        linear_solver,
+        int(max_steps),
+    )
+    return SimulationResult(core, scenario)
