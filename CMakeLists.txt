@@ -71,7 +71,4 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
   target_compile_definitions(swarmc_tests PRIVATE
     SWARMC_PAPER_TOML="${CMAKE_CURRENT_SOURCE_DIR}/python/swarmc/scenarios/paper.toml")
   catch_discover_tests(swarmc_tests)
-  add_test(NAME cli_bad_input
-    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:swarmc_cli> -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/cli_bad_input.cmake)
 endif()

@@ -20,22 +20,49 @@ namespace {
   throw ScenarioError(key + " = " + value + ": " + why);
 }
 
-std::string show(const toml::node& node) {
-  std::ostringstream os;
-  node.visit([&](auto&& v) { os << v; });
-  std::string s = os.str();
-  if (s.size() > 80) s = s.substr(0, 77) + "...";
-  return s;
-}
-
+// A number as TOML writes it: shortest round-trip digits, and a ".0" on integral values.
 std::string show(double x) {
   char buf[64];
   auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
+  std::string s(buf, res.ptr);
+  if (s.find_first_of(".eEna") == std::string::npos) s += ".0";
+  return s;
 }
 
 std::string show(const Vec3& v) {
   return "[" + show(v.x()) + ", " + show(v.y()) + ", " + show(v.z()) + "]";
+}
+
+// A TOML value, compactly, for error messages.
+std::string show(const toml::node& node) {
+  std::string s;
+  if (const auto* a = node.as_array()) {
+    s = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) s += (i ? ", " : "") + show(*a->get(i));
+    s += "]";
+  } else if (const auto* t = node.as_table()) {
+    s = "{";
+    bool first = true;
+    for (auto&& [k, v] : *t) {
+      s += (first ? "" : ", ") + std::string(k.str()) + " = " + show(v);
+      first = false;
+    }
+    s += "}";
+  } else if (const auto* str = node.as_string()) {
+    s = "\"" + str->get() + "\"";
+  } else if (const auto* f = node.as_floating_point()) {
+    s = show(f->get());
+  } else if (const auto* i = node.as_integer()) {
+    s = std::to_string(i->get());
+  } else if (const auto* b = node.as_boolean()) {
+    s = b->get() ? "true" : "false";
+  } else {
+    std::ostringstream os;
+    node.visit([&](auto&& v) { os << v; });
+    s = os.str();
+  }
+  if (s.size() > 80) s = s.substr(0, 77) + "...";
+  return s;
 }
 
 // Reads the keys of one table, remembering which were read so that the rest
@@ -316,18 +343,10 @@ void require_non_negative(const std::string& key, double x) {
 }
 
 void emit(std::ostringstream& os, const std::string& key, double x) {
-  std::string v = show(x);
-  if (v.find_first_of(".eE") == std::string::npos) v += ".0";
-  os << key << " = " << v << "\n";
+  os << key << " = " << show(x) << "\n";
 }
 void emit(std::ostringstream& os, const std::string& key, const Vec3& x) {
-  os << key << " = [";
-  for (int i = 0; i < 3; ++i) {
-    std::string v = show(x[i]);
-    if (v.find_first_of(".eE") == std::string::npos) v += ".0";
-    os << (i ? ", " : "") << v;
-  }
-  os << "]\n";
+  os << key << " = " << show(x) << "\n";
 }
 
 }  // namespace
@@ -534,11 +553,7 @@ std::string to_toml(const Scenario& s) {
   emit(os, "radius", s.craft_radius);
   if (s.explicit_positions) {
     os << "positions = [\n";
-    for (const Vec3& p : s.positions) {
-      std::ostringstream line;
-      emit(line, "", p);
-      os << "  " << line.str().substr(3, line.str().size() - 4) << ",\n";
-    }
+    for (const Vec3& p : s.positions) os << "  " << show(p) << ",\n";
     os << "]\n";
   } else {
     os << "count = " << s.positions.size() << "\n[swarm.launch]\n";
@@ -571,11 +586,8 @@ std::string to_toml(const Scenario& s) {
     os << "outputs = " << sim.output_count << "\n";
   } else {
     os << "outputs = [";
-    for (std::size_t i = 0; i < sim.output_times.size(); ++i) {
-      std::string v = show(sim.output_times[i]);
-      if (v.find_first_of(".eE") == std::string::npos) v += ".0";
-      os << (i ? ", " : "") << v;
-    }
+    for (std::size_t i = 0; i < sim.output_times.size(); ++i)
+      os << (i ? ", " : "") << show(sim.output_times[i]);
     os << "]\n";
   }
   os << "fuel_metric = \"" << (sim.fuel_metric == FuelMetric::Work ? "work" : "delta_v") << "\"\n";
@@ -594,12 +606,7 @@ std::string to_toml(const Scenario& s) {
   if (o.max_generations) os << "max_generations = " << *o.max_generations << "\n";
   if (o.tolerance) emit(os, "tolerance", *o.tolerance);
   os << "[optimizer.bounds]\n";
-  for (const Bound& b : o.bounds) {
-    std::string lo = show(b.lower), hi = show(b.upper);
-    if (lo.find_first_of(".eE") == std::string::npos) lo += ".0";
-    if (hi.find_first_of(".eE") == std::string::npos) hi += ".0";
-    os << b.name << " = [" << lo << ", " << hi << "]\n";
-  }
+  for (const Bound& b : o.bounds) os << b.name << " = [" << show(b.lower) << ", " << show(b.upper) << "]\n";
   return os.str();
 }
 

@@ -1,0 +1,140 @@
+// The hand-derived kernel against the templated field, and the dual-number
+// derivatives against finite differences (the only place FD is used).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "helpers.hpp"
+#include "swarmc/dual.hpp"
+#include "swarmc/model.hpp"
+
+using namespace swarmc;
+using D = Dual<double>;
+
+namespace {
+
+std::vector<double> field_at(const Field& f, const std::vector<double>& x, double t) {
+  std::vector<double> v(x.size());
+  velocity_field<double>(f, x.size() / 3, x.data(), t, v.data());
+  return v;
+}
+
+// Exact directional derivative along (dx, dt) by dual numbers.
+std::vector<double> dual_derivative(const Field& f, const std::vector<double>& x, double t,
+                                    const std::vector<double>& dx, double dt) {
+  std::vector<D> xd(x.size()), vd(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) xd[k] = D(x[k], dx[k]);
+  velocity_field<D>(f, x.size() / 3, xd.data(), D(t, dt), vd.data());
+  std::vector<double> out(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) out[k] = vd[k].deriv;
+  return out;
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::fabs(x));
+  return m;
+}
+
+double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double m = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) m = std::max(m, std::fabs(a[k] - b[k]));
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("dual-number acceleration equals a central finite difference", "[model]") {
+  const Field f = busy_field();
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const std::size_t n = 7;
+    const auto x = random_positions(n, seed);
+    const double t = 0.37 * seed;
+    const auto v = field_at(f, x, t);
+    const auto a = dual_derivative(f, x, t, v, 1.0);
+    // Central difference along the flow direction (v, 1) in (x, t).
+    const double h = 1e-5;
+    std::vector<double> xp(x), xm(x);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      xp[k] += h * v[k];
+      xm[k] -= h * v[k];
+    }
+    const auto vp = field_at(f, xp, t + h), vm = field_at(f, xm, t - h);
+    std::vector<double> fd(x.size());
+    for (std::size_t k = 0; k < x.size(); ++k) fd[k] = (vp[k] - vm[k]) / (2 * h);
+    INFO("seed " << seed);
+    CHECK(max_diff(a, fd) <= 1e-7 * max_abs(a));
+  }
+}
+
+TEST_CASE("hand-derived kernel equals the templated field and its dual derivatives", "[model]") {
+  Field f = busy_field();
+  SECTION("ring formation") {}
+  SECTION("sphere formation (k = 0)") { f.potential.a = f.potential.b = f.potential.c = 0.0; }
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const std::size_t n = 9;
+    const auto x = random_positions(n, seed);
+    const double t = 1.7 * seed;
+    FieldKernel kernel(f, n);
+    std::vector<double> v(3 * n), a(3 * n), jw(3 * n);
+    kernel.velocity(t, x.data(), v.data());
+    const auto v_ref = field_at(f, x, t);
+    CHECK(max_diff(v, v_ref) <= 1e-13 * max_abs(v_ref));
+
+    kernel.derivative(v.data(), 1.0, a.data());
+    const auto a_ref = dual_derivative(f, x, t, v, 1.0);
+    CHECK(max_diff(a, a_ref) <= 1e-12 * max_abs(a_ref));
+
+    const auto w = random_positions(n, seed + 100, 1.0);
+    kernel.derivative(w.data(), 0.0, jw.data());
+    const auto jw_ref = dual_derivative(f, x, t, w, 0.0);
+    CHECK(max_diff(jw, jw_ref) <= 1e-12 * max_abs(jw_ref));
+
+    // Dense Jacobian: column c is the derivative along the unit vector e_c.
+    std::vector<double> J(9 * n * n);
+    kernel.jacobian(J.data(), 3 * n);
+    double worst = 0, scale = 0;
+    for (std::size_t c = 0; c < 3 * n; ++c) {
+      std::vector<double> e(3 * n, 0.0);
+      e[c] = 1.0;
+      const auto col = dual_derivative(f, x, t, e, 0.0);
+      for (std::size_t r = 0; r < 3 * n; ++r) {
+        worst = std::max(worst, std::fabs(J[c * 3 * n + r] - col[r]));
+        scale = std::max(scale, std::fabs(col[r]));
+      }
+    }
+    CHECK(worst <= 1e-12 * scale);
+  }
+}
+
+TEST_CASE("a craft at the frame centre or on the axis gives finite values", "[model]") {
+  const Field f = busy_field();
+  // Craft 0 at c(t): y = 0, so both unit vectors are 0 by convention.
+  const double t = 2.0;
+  const Vec3 c = f.center_at(t);
+  std::vector<double> x = {c.x(), c.y(), c.z(), 1.0, 2.0, 3.0};
+  FieldKernel kernel(f, 2);
+  std::vector<double> v(6), a(6);
+  kernel.velocity(t, x.data(), v.data());
+  kernel.derivative(v.data(), 1.0, a.data());
+  for (int k = 0; k < 6; ++k) {
+    CHECK(std::isfinite(v[k]));
+    CHECK(std::isfinite(a[k]));
+  }
+  const auto v_ref = field_at(f, x, t);
+  CHECK(max_diff(v, v_ref) <= 1e-14 * max_abs(v_ref));
+}
+
+TEST_CASE("an isolated craft on its ring moves with the leader", "[model]") {
+  // On the ring (sigma = 0, |yn| = r, |y| = r) the formation terms vanish and,
+  // with no neighbours or obstacles, v = u_c exactly.
+  Field f;
+  f.potential.r = 10.0;
+  const double t = 3.0;
+  const Vec3 c = f.center_at(t);
+  std::vector<double> x = {c.x(), c.y() + 10.0, c.z()}, v(3);
+  FieldKernel kernel(f, 1);
+  kernel.velocity(t, x.data(), v.data());
+  CHECK(v[0] == Approx(1.0).margin(1e-15));
+  CHECK(v[1] == Approx(0.0).margin(1e-15));
+  CHECK(v[2] == Approx(0.0).margin(1e-15));
+}

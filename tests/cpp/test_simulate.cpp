@@ -1,0 +1,166 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "swarmc/scenario.hpp"
+#include "swarmc/simulate.hpp"
+
+using namespace swarmc;
+
+namespace {
+
+Scenario small_paper(double t_final = 20.0) {
+  Scenario s = Scenario::paper();
+  s.simulation.t_final = t_final;
+  s.simulation.output_count = 201;
+  return s;
+}
+
+SolverOptions tolerances(double rtol, double atol, Method m = Method::Auto) {
+  SolverOptions o;
+  o.rtol = rtol;
+  o.atol = atol;
+  o.method = m;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("work equals m times the total variation of |v|^2/2", "[simulate]") {
+  Scenario s = small_paper(30.0);
+  s.simulation.output_count = 30001;  // dense samples: |v|^2 is piecewise monotone between them
+  s.mass = 1.7;
+  const SimulationResult r = simulate(s, tolerances(1e-10, 1e-12));
+  const std::size_t n = r.craft, T = r.t.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    double tv = 0.0, previous = 0.0;
+    for (std::size_t k = 0; k < T; ++k) {
+      const double* v = &r.velocities[(k * n + i) * 3];
+      const double e = 0.5 * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      if (k > 0) tv += std::fabs(e - previous);
+      previous = e;
+    }
+    INFO("craft " << i);
+    CHECK(r.final_work[i] == Approx(s.mass * tv).epsilon(1e-6));
+    CHECK(r.work[(T - 1) * n + i] == Approx(r.final_work[i]).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("total fuel converges as rtol tightens, and BDF agrees with Adams", "[simulate]") {
+  const Scenario s = small_paper();
+  const double reference = simulate(s, tolerances(1e-12, 1e-14)).total_fuel;
+  double previous_error = INFINITY;
+  for (double rtol : {1e-6, 1e-8, 1e-10}) {
+    const double err = std::fabs(simulate(s, tolerances(rtol, rtol * 1e-2)).total_fuel - reference);
+    INFO("rtol " << rtol << " error " << err);
+    CHECK(err < previous_error);
+    CHECK(err <= 1e3 * rtol * reference);
+    previous_error = err;
+  }
+  const SimulationResult bdf = simulate(s, tolerances(1e-10, 1e-12, Method::BDF));
+  CHECK(bdf.total_fuel == Approx(reference).epsilon(1e-7));
+  CHECK(bdf.stats.jac_evals > 0);
+  SolverOptions spgmr = tolerances(1e-10, 1e-12, Method::BDF);
+  spgmr.linear_solver = LinearSolver::SPGMR;
+  const SimulationResult krylov = simulate(s, spgmr);
+  CHECK(krylov.total_fuel == Approx(reference).epsilon(1e-7));
+  CHECK(krylov.stats.jtimes_evals > 0);
+}
+
+TEST_CASE("a symmetric ring launch gives every craft the same fuel", "[simulate]") {
+  // Launch circle centred on c_0 with k and u_c along its normal, no obstacles:
+  // the craft are images of each other under rotation about the axis.
+  Scenario s = Scenario::paper();
+  s.field.obstacles.clear();
+  s.launch.normal = Vec3(1, 1, 0).normalized();
+  s.launch.center = Vec3(1, 2, 3);
+  s.field.center = s.launch.center;
+  s.field.velocity = 0.8 * s.launch.normal;
+  s.field.potential.a = 1.3 * s.launch.normal.x();
+  s.field.potential.b = 1.3 * s.launch.normal.y();
+  s.field.potential.c = 0.0;
+  s.positions = launch_positions(s.launch, 12);
+  s.simulation.t_final = 30.0;
+  const SimulationResult r = simulate(s, tolerances(1e-11, 1e-13));
+  for (std::size_t i = 1; i < r.craft; ++i) {
+    CHECK(r.final_work[i] == Approx(r.final_work[0]).epsilon(1e-8));
+    CHECK(r.final_delta_v[i] == Approx(r.final_delta_v[0]).epsilon(1e-8));
+  }
+}
+
+TEST_CASE("closest approaches between output samples are found", "[simulate]") {
+  // A moving obstacle sweeps through two craft on the ring, pushes them
+  // together and passes: both minima fall strictly inside (0, t_final), and
+  // with only two outputs, between the samples.
+  Scenario s = Scenario::paper();
+  s.explicit_positions = true;
+  s.positions = {Vec3(0, 10, 0), Vec3(0, 9.6, 2.9)};
+  s.field.obstacles = {{Vec3(0, 10, -8), Vec3(1, 0, 0.5), 10, 2, 1.5}};
+  s.simulation.t_final = 30.0;
+  s.simulation.output_count = 2;
+  const SimulationResult coarse = simulate(s, tolerances(1e-10, 1e-12));
+  s.simulation.output_count = 60001;
+  const SimulationResult dense = simulate(s, tolerances(1e-10, 1e-12));
+  double sampled = INFINITY, sampled_clear = INFINITY;
+  for (std::size_t k = 0; k < dense.t.size(); ++k) {
+    const double* x = &dense.positions[k * 6];
+    sampled = std::min(sampled, std::hypot(x[0] - x[3], x[1] - x[4], x[2] - x[5]));
+    const Vec3 p = s.field.obstacles[0].position_at(dense.t[k]);
+    for (int i = 0; i < 2; ++i)
+      sampled_clear = std::min(sampled_clear,
+                               (Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - p).norm() - 1.5 - 0.5);
+  }
+  const double at_start = (s.positions[0] - s.positions[1]).norm();
+  const double at_end = std::hypot(coarse.positions[6] - coarse.positions[9], coarse.positions[7] - coarse.positions[10],
+                                   coarse.positions[8] - coarse.positions[11]);
+  CHECK(coarse.min_separation.value < std::min(at_start, at_end) - 0.1);  // not at a sample
+  // The located minimum is at most the densely sampled one, and close to it.
+  CHECK(coarse.min_separation.value <= sampled + 1e-9);
+  CHECK(coarse.min_separation.value == Approx(sampled).epsilon(1e-6));
+  CHECK(coarse.min_separation.value == Approx(dense.min_separation.value).epsilon(1e-8));
+  CHECK(coarse.min_clearance.value <= sampled_clear + 1e-9);
+  CHECK(coarse.min_clearance.value == Approx(sampled_clear).margin(1e-6));
+  CHECK(coarse.min_separation.time > 0.0);
+  CHECK(coarse.min_separation.time < 30.0);
+}
+
+TEST_CASE("one craft without obstacles has nothing to measure", "[simulate]") {
+  Scenario s = Scenario::paper();
+  s.field.obstacles.clear();
+  s.explicit_positions = true;
+  s.positions = {Vec3(0, 4, 0)};
+  s.simulation.t_final = 10.0;
+  const SimulationResult r = simulate(s);
+  CHECK(std::isinf(r.min_separation.value));
+  CHECK(std::isinf(r.min_clearance.value));
+  CHECK(r.violation == std::max(0.0, r.formation_error - 0.5));
+}
+
+TEST_CASE("launch from rest charges m |v(0)|^2 / 2", "[simulate]") {
+  Scenario s = small_paper(5.0);
+  const SimulationResult a = simulate(s);
+  s.simulation.launch_from_rest = true;
+  const SimulationResult b = simulate(s);
+  for (std::size_t i = 0; i < a.craft; ++i) {
+    const double* v = &a.velocities[i * 3];  // the sample at t = 0
+    const double speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    CHECK(b.final_work[i] - a.final_work[i] == Approx(0.5 * s.mass * speed2).epsilon(1e-12));
+    CHECK(b.final_delta_v[i] - a.final_delta_v[i] == Approx(std::sqrt(speed2)).epsilon(1e-12));
+    CHECK(b.work[i] == Approx(0.5 * s.mass * speed2).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("the delta_v metric is m times the total delta-v", "[simulate]") {
+  Scenario s = small_paper(5.0);
+  s.simulation.fuel_metric = FuelMetric::DeltaV;
+  s.mass = 3.0;
+  const SimulationResult r = simulate(s);
+  CHECK(r.total_fuel == Approx(3.0 * r.total_delta_v).epsilon(1e-15));
+}
+
+TEST_CASE("a run past its step budget is a SimulationError", "[simulate]") {
+  SolverOptions o;
+  o.max_steps = 10;
+  CHECK_THROWS_AS(simulate(small_paper(), o), SimulationError);
+  o.max_steps = 0;
+  CHECK_THROWS_AS(simulate(small_paper(), o), std::invalid_argument);
+}
