@@ -125,8 +125,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("positions", [](const SimulationResult& r) {
         return array<double>(r.positions, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft), 3});
       })
-      .def_property_readonly("velocities", [](const SimulationResult& r) {
-        return array<double>(r.velocities, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft), 3});
+      .def("velocities", [](const SimulationResult& r) {
+        return array<double>(r.velocities(), {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft), 3});
       })
       .def_property_readonly("work", [](const SimulationResult& r) {
         return array<double>(r.work, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft)});

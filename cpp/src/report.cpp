@@ -73,6 +73,7 @@ void write_csv(const SimulationResult& r, const std::string& path) {
     if (!out) throw std::runtime_error(path + ": cannot write the CSV file");
     out << "t,craft,x,y,z,vx,vy,vz,fuel,delta_v\n";
     const std::size_t n = r.craft;
+    const std::vector<double> velocities = r.velocities();
     std::string line;
     for (std::size_t k = 0; k < r.t.size(); ++k) {
       for (std::size_t i = 0; i < n; ++i) {
@@ -81,7 +82,7 @@ void write_csv(const SimulationResult& r, const std::string& path) {
         line += ',';
         line += std::to_string(i);
         for (int a = 0; a < 3; ++a) { line += ','; put(line, r.positions[(k * n + i) * 3 + a]); }
-        for (int a = 0; a < 3; ++a) { line += ','; put(line, r.velocities[(k * n + i) * 3 + a]); }
+        for (int a = 0; a < 3; ++a) { line += ','; put(line, velocities[(k * n + i) * 3 + a]); }
         line += ',';
         put(line, r.fuel(r.work[k * n + i], r.delta_v[k * n + i]));
         line += ',';

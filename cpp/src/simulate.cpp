@@ -281,6 +281,14 @@ LinearSolver parse_linear_solver(const std::string& s) {
                               "\": expected \"auto\", \"dense\" or \"spgmr\"");
 }
 
+std::vector<double> SimulationResult::velocities() const {
+  FieldKernel kernel(field, craft);
+  const std::size_t dim = 3 * craft;
+  std::vector<double> v(positions.size());
+  for (std::size_t k = 0; k < t.size(); ++k) kernel.velocity(t[k], &positions[k * dim], &v[k * dim]);
+  return v;
+}
+
 double formation_distance(const Potential& p, const Vec3& y) {
   const Vec3 k(p.a, p.b, p.c);
   const double kn = k.norm();
@@ -331,6 +339,7 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
   res.craft = n;
   res.mass = scenario.mass;
   res.fuel_metric = scenario.simulation.fuel_metric;
+  res.field = scenario.field;
   SolverStats& st = res.stats;
   st.method = to_string(method);
   st.linear_solver = method == Method::BDF ? to_string(linsol) : "none (fixed-point)";
@@ -344,6 +353,9 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
   sun.dky = N_VNew_Serial(len, sun.ctx);
   sun.dky1 = N_VNew_Serial(len, sun.ctx);
   sun.q = N_VNew_Serial(static_cast<sunindextype>(2 * n), sun.ctx);
+  // Fused vector operations: fewer passes over the state in CVODES's updates.
+  N_VEnableFusedOps_Serial(sun.y, SUNTRUE);
+  N_VEnableFusedOps_Serial(sun.q, SUNTRUE);
   double* y = N_VGetArrayPointer(sun.y);
   for (std::size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) y[3 * i + a] = scenario.positions[i][a];
@@ -390,13 +402,11 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
   const std::size_t T = times.size();
   res.t = times;
   res.positions.assign(T * dim, 0.0);
-  res.velocities.assign(T * dim, 0.0);
   res.work.assign(T * n, 0.0);
   res.delta_v.assign(T * n, 0.0);
   std::vector<double> qs(2 * n);
   auto record_sample = [&](std::size_t k, const double* xk, const double* qk) {
     std::copy(xk, xk + dim, res.positions.begin() + static_cast<std::ptrdiff_t>(k * dim));
-    prob.rhs.velocity(times[k], xk, &res.velocities[k * dim]);
     for (std::size_t i = 0; i < n; ++i) {
       res.work[k * n + i] = qk[i] + launch_work[i];
       res.delta_v[k * n + i] = qk[n + i] + launch_dv[i];

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import numbers
@@ -33,7 +34,6 @@ class SimulationResult:
         self.scenario = scenario
         self.t = core.t
         self.positions = core.positions
-        self.velocities = core.velocities
         self.work = core.work
         self.delta_v = core.delta_v
         self.fuel = self.work if core.fuel_metric == "work" else core.mass * self.delta_v
@@ -56,6 +56,11 @@ class SimulationResult:
         self.violation = core.violation
         self.feasible = core.feasible
         self.stats = core.stats
+
+    @functools.cached_property
+    def velocities(self) -> np.ndarray:
+        """Commanded velocities f(x, t) at the output samples, (T, N, 3) (computed on first use)."""
+        return self._core.velocities()
 
     @property
     def hungriest_craft(self) -> int:

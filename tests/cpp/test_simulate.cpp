@@ -31,10 +31,11 @@ TEST_CASE("work equals m times the total variation of |v|^2/2", "[simulate]") {
   s.mass = 1.7;
   const SimulationResult r = simulate(s, tolerances(1e-10, 1e-12));
   const std::size_t n = r.craft, T = r.t.size();
+  const std::vector<double> velocities = r.velocities();
   for (std::size_t i = 0; i < n; ++i) {
     double tv = 0.0, previous = 0.0;
     for (std::size_t k = 0; k < T; ++k) {
-      const double* v = &r.velocities[(k * n + i) * 3];
+      const double* v = &velocities[(k * n + i) * 3];
       const double e = 0.5 * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
       if (k > 0) tv += std::fabs(e - previous);
       previous = e;
@@ -141,7 +142,7 @@ TEST_CASE("launch from rest charges m |v(0)|^2 / 2", "[simulate]") {
   s.simulation.launch_from_rest = true;
   const SimulationResult b = simulate(s);
   for (std::size_t i = 0; i < a.craft; ++i) {
-    const double* v = &a.velocities[i * 3];  // the sample at t = 0
+    const double* v = &a.velocities()[i * 3];  // the sample at t = 0
     const double speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     CHECK(b.final_work[i] - a.final_work[i] == Approx(0.5 * s.mass * speed2).epsilon(1e-12));
     CHECK(b.final_delta_v[i] - a.final_delta_v[i] == Approx(std::sqrt(speed2)).epsilon(1e-12));

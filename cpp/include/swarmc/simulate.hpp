@@ -55,7 +55,7 @@ struct SimulationResult {
   double mass = 1.0;
   FuelMetric fuel_metric = FuelMetric::Work;
   std::vector<double> t;                      // output times, T
-  std::vector<double> positions, velocities;  // T x N x 3
+  std::vector<double> positions;               // T x N x 3
   std::vector<double> work, delta_v;          // T x N, cumulative per craft
   std::vector<double> final_positions, final_velocities;  // N x 3, at t_final
   std::vector<double> final_work, final_delta_v;          // N, at t_final
@@ -70,6 +70,11 @@ struct SimulationResult {
   double violation = 0;  // MODEL.md section 5; 0 when feasible
   bool feasible = false;
   SolverStats stats;
+  Field field;  // the field that was integrated
+
+  // The commanded velocities f(x, t) at the output samples, T x N x 3.
+  // Computed on demand: the integration itself never needs them.
+  std::vector<double> velocities() const;
 };
 
 SimulationResult simulate(const Scenario& scenario, const SolverOptions& options = {});
