@@ -196,7 +196,7 @@ void read_swarm(TableReader& top, Scenario& s) {
   const bool has_count = r.has("count");
   r.integer("count", count);
   if (count < 1) fail("swarm.count", std::to_string(count), "must be at least 1");
-  if (count > 10'000'000) fail("swarm.count", std::to_string(count), "too many craft (at most 10000000)");
+  if (count > 1'000'000) fail("swarm.count", std::to_string(count), "too many craft (at most 1000000)");
   const bool has_launch = r.has("launch");
   if (const toml::table* lt = r.table("launch")) {
     TableReader lr(*lt, "swarm.launch");

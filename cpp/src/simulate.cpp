@@ -326,6 +326,10 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
       throw std::invalid_argument(key + " = " + std::to_string(times[k]) +
                                   ": output times must be strictly increasing");
   }
+  // Positions at the outputs are T x N x 3 doubles: refuse what cannot be held.
+  if (static_cast<double>(times.size()) * static_cast<double>(dim) > 1e9)
+    throw std::invalid_argument("outputs = " + std::to_string(times.size()) + " samples x " +
+                                std::to_string(n) + " craft: too many (at most 1e9 / (3 N) samples)");
   if (options.max_steps < 1)
     throw std::invalid_argument("max_steps = " + std::to_string(options.max_steps) + ": must be at least 1");
 

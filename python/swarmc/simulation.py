@@ -105,6 +105,8 @@ def _output_times(outputs, t_final: float) -> list[float] | None:
     if isinstance(outputs, numbers.Integral):
         if outputs < 2:
             raise ValueError(f"outputs = {outputs!r}: needs at least 2 samples")
+        if outputs > 100_000_000:
+            raise ValueError(f"outputs = {outputs!r}: too many samples (at most 100000000)")
         times = np.linspace(0.0, t_final, int(outputs))
         times[-1] = t_final
         return times.tolist()

@@ -141,8 +141,9 @@ TEST_CASE("launch from rest charges m |v(0)|^2 / 2", "[simulate]") {
   const SimulationResult a = simulate(s);
   s.simulation.launch_from_rest = true;
   const SimulationResult b = simulate(s);
+  const std::vector<double> velocities = a.velocities();
   for (std::size_t i = 0; i < a.craft; ++i) {
-    const double* v = &a.velocities()[i * 3];  // the sample at t = 0
+    const double* v = &velocities[i * 3];  // the sample at t = 0
     const double speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     CHECK(b.final_work[i] - a.final_work[i] == Approx(0.5 * s.mass * speed2).epsilon(1e-12));
     CHECK(b.final_delta_v[i] - a.final_delta_v[i] == Approx(std::sqrt(speed2)).epsilon(1e-12));

@@ -127,6 +127,8 @@ def test_simulate_rejects_bad_arguments():
         swarmc.simulate(sc, outputs=[0.0, 100.0])
     with pytest.raises(ValueError, match="outputs"):
         swarmc.simulate(sc, outputs=[3.0, 1.0])
+    with pytest.raises(ValueError, match="outputs = 1000000000"):
+        swarmc.simulate(sc, outputs=10**9)
     with pytest.raises(ValueError, match="method"):
         swarmc.simulate(sc, method="rk4")
     with pytest.raises(ValueError, match="params.zeta"):
