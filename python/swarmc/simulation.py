@@ -107,7 +107,8 @@ def _output_times(outputs, t_final: float) -> list[float] | None:
             raise ValueError(f"outputs = {outputs!r}: needs at least 2 samples")
         if outputs > 100_000_000:
             raise ValueError(f"outputs = {outputs!r}: too many samples (at most 100000000)")
-        times = np.linspace(0.0, t_final, int(outputs))
+        n = int(outputs)
+        times = t_final * np.arange(n, dtype=float) / (n - 1)  # the same times as the C++ engine's
         times[-1] = t_final
         return times.tolist()
     try:

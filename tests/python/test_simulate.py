@@ -141,6 +141,13 @@ def test_simulate_rejects_bad_arguments():
         swarmc.simulate(sc, max_steps=5)
 
 
+def test_outputs_count_matches_scenario_outputs():
+    sc = swarmc.Scenario.paper().replace(simulation={"t_final": 7.0, "outputs": 37})
+    a, b = swarmc.simulate(sc), swarmc.simulate(sc, outputs=37)
+    np.testing.assert_array_equal(a.t, b.t)
+    np.testing.assert_array_equal(a.positions, b.positions)
+
+
 def test_no_obstacles_one_craft_gives_inf():
     sc = swarmc.Scenario(swarm={"positions": [[0.0, 3.0, 0.0]]}, simulation={"t_final": 5.0})
     r = swarmc.simulate(sc)
