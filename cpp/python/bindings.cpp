@@ -62,7 +62,6 @@ std::unique_ptr<toml::node> to_node(const py::handle& obj, const std::string& ke
                           py::str(obj.get_type().attr("__name__")).cast<std::string>());
 }
 
-template <class T>
 py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t> shape) {
   py::array_t<double> a(shape);
   std::copy(v.begin(), v.end(), a.mutable_data());
@@ -106,7 +105,7 @@ PYBIND11_MODULE(_core, m) {
       })
       .def_property_readonly("output_times", [](const Scenario& s) {
         std::vector<double> t = s.output_times();
-        return array<double>(t, {static_cast<py::ssize_t>(t.size())});
+        return array(t, {static_cast<py::ssize_t>(t.size())});
       })
       .def("get_parameter", &get_parameter)
       .def("with_parameters", [](const Scenario& s, const std::map<std::string, double>& params) {
@@ -120,31 +119,31 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<SimulationResult>(m, "SimulationResult")
       .def_property_readonly("t", [](const SimulationResult& r) {
-        return array<double>(r.t, {static_cast<py::ssize_t>(r.t.size())});
+        return array(r.t, {static_cast<py::ssize_t>(r.t.size())});
       })
       .def_property_readonly("positions", [](const SimulationResult& r) {
-        return array<double>(r.positions, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft), 3});
+        return array(r.positions, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft), 3});
       })
       .def("velocities", [](const SimulationResult& r) {
-        return array<double>(r.velocities(), {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft), 3});
+        return array(r.velocities(), {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft), 3});
       })
       .def_property_readonly("work", [](const SimulationResult& r) {
-        return array<double>(r.work, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft)});
+        return array(r.work, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft)});
       })
       .def_property_readonly("delta_v", [](const SimulationResult& r) {
-        return array<double>(r.delta_v, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft)});
+        return array(r.delta_v, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft)});
       })
       .def_property_readonly("final_positions", [](const SimulationResult& r) {
-        return array<double>(r.final_positions, {static_cast<py::ssize_t>(r.craft), 3});
+        return array(r.final_positions, {static_cast<py::ssize_t>(r.craft), 3});
       })
       .def_property_readonly("final_velocities", [](const SimulationResult& r) {
-        return array<double>(r.final_velocities, {static_cast<py::ssize_t>(r.craft), 3});
+        return array(r.final_velocities, {static_cast<py::ssize_t>(r.craft), 3});
       })
       .def_property_readonly("final_work", [](const SimulationResult& r) {
-        return array<double>(r.final_work, {static_cast<py::ssize_t>(r.craft)});
+        return array(r.final_work, {static_cast<py::ssize_t>(r.craft)});
       })
       .def_property_readonly("final_delta_v", [](const SimulationResult& r) {
-        return array<double>(r.final_delta_v, {static_cast<py::ssize_t>(r.craft)});
+        return array(r.final_delta_v, {static_cast<py::ssize_t>(r.craft)});
       })
       .def_readonly("mass", &SimulationResult::mass)
       .def_property_readonly("fuel_metric", [](const SimulationResult& r) {

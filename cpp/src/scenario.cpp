@@ -180,6 +180,18 @@ const std::vector<ParameterRef>& parameter_refs() {
   return refs;
 }
 
+// The first entries of parameter_refs() are the [potential] table's keys.
+constexpr std::size_t kPotentialParameters = 10;
+
+// Reading through a ParameterRef from a const scenario: the reference is only read.
+double read_parameter(const ParameterRef& p, const Scenario& s) { return p.ref(const_cast<Scenario&>(s)); }
+
+std::string unknown_parameter(const std::string& key, const std::string& value) {
+  std::string names;
+  for (const ParameterRef& p : parameter_refs()) names += (names.empty() ? "" : ", ") + std::string(p.name);
+  return key + " = " + value + ": unknown parameter (expected one of " + names + ")";
+}
+
 const ParameterRef* find_parameter(const std::string& name) {
   for (const ParameterRef& p : parameter_refs())
     if (name == p.name) return &p;
@@ -227,7 +239,7 @@ void read_potential(TableReader& top, Scenario& s) {
   const toml::table* t = top.table("potential");
   if (!t) return;
   TableReader r(*t, "potential");
-  for (std::size_t i = 0; i < 10; ++i) {  // the potential's parameters come first in the list
+  for (std::size_t i = 0; i < kPotentialParameters; ++i) {
     const ParameterRef& p = parameter_refs()[i];
     r.number(p.name, p.ref(s));
   }
@@ -320,7 +332,7 @@ void read_optimizer(TableReader& top, Scenario& s) {
     for (auto&& [k, v] : *bt) {
       const std::string name(k.str());
       const std::string key = "optimizer.bounds." + name;
-      if (!find_parameter(name)) fail(key, show(v), "unknown parameter");
+      if (!find_parameter(name)) throw ScenarioError(unknown_parameter(key, show(v)));
       const toml::array* a = v.as_array();
       if (!a) TableReader::type_fail(key, v, "expected [lower, upper]");
       if (a->size() != 2) fail(key, show(v), "expected [lower, upper]");
@@ -408,7 +420,7 @@ void Scenario::validate() const {
   }
   const Potential& p = field.potential;
   for (const ParameterRef& ref : parameter_refs()) {
-    const double x = ref.ref(const_cast<Scenario&>(*this));
+    const double x = read_parameter(ref, *this);
     const std::string name = ref.name;
     const std::string key = name.rfind("u_", 0) == 0 ? "motion.velocity" : "potential." + name;
     if (!std::isfinite(x)) fail(key, show(x), "must be finite");
@@ -440,16 +452,7 @@ void Scenario::validate() const {
     if (sim.output_count > 100'000'000)
       fail("simulation.outputs", std::to_string(sim.output_count), "too many samples (at most 100000000)");
   }
-  for (std::size_t i = 0; i < sim.output_times.size(); ++i) {
-    const double ti = sim.output_times[i];
-    const std::string key = "simulation.outputs[" + std::to_string(i) + "]";
-    if (!std::isfinite(ti)) fail(key, show(ti), "must be finite");
-    if (ti < 0.0 || ti > sim.t_final)
-      fail(key, show(ti), "outside [0, t_final = " + show(sim.t_final) + "]");
-    if (i > 0 && !(ti > sim.output_times[i - 1]))
-      fail(key, show(ti), "output times must be strictly increasing (previous " +
-                              show(sim.output_times[i - 1]) + ")");
-  }
+  validate_output_times(sim.output_times, sim.t_final, "simulation.outputs");
   require_non_negative("constraints.min_separation", constraints.min_separation);
   if (!std::isfinite(constraints.min_clearance))
     fail("constraints.min_clearance", show(constraints.min_clearance), "must be finite");
@@ -478,9 +481,20 @@ void Scenario::validate() const {
   for (const Bound& b : o.bounds) {
     const std::string key = "optimizer.bounds." + b.name;
     const std::string val = "[" + show(b.lower) + ", " + show(b.upper) + "]";
-    if (!find_parameter(b.name)) fail(key, val, "unknown parameter");
+    if (!find_parameter(b.name)) throw ScenarioError(unknown_parameter(key, val));
     if (!std::isfinite(b.lower) || !std::isfinite(b.upper)) fail(key, val, "must be finite");
     if (b.lower > b.upper) fail(key, val, "empty bounds (lower > upper)");
+  }
+}
+
+void validate_output_times(const std::vector<double>& times, double t_final, const std::string& key) {
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double ti = times[i];
+    const std::string key_i = key + "[" + std::to_string(i) + "]";
+    if (!std::isfinite(ti)) fail(key_i, show(ti), "must be finite");
+    if (ti < 0.0 || ti > t_final) fail(key_i, show(ti), "outside [0, t_final = " + show(t_final) + "]");
+    if (i > 0 && !(ti > times[i - 1]))
+      fail(key_i, show(ti), "output times must be strictly increasing (previous " + show(times[i - 1]) + ")");
   }
 }
 
@@ -562,9 +576,9 @@ std::string to_toml(const Scenario& s) {
     emit(os, "normal", s.launch.normal);
   }
   os << "\n[potential]\n";
-  for (std::size_t i = 0; i < 10; ++i) {
+  for (std::size_t i = 0; i < kPotentialParameters; ++i) {
     const ParameterRef& p = parameter_refs()[i];
-    emit(os, p.name, p.ref(const_cast<Scenario&>(s)));
+    emit(os, p.name, read_parameter(p, s));
   }
   os << "\n[motion]\n";
   emit(os, "center", s.field.center);
@@ -621,13 +635,13 @@ const std::vector<std::string>& parameter_names() {
 
 double get_parameter(const Scenario& s, const std::string& name) {
   const ParameterRef* p = find_parameter(name);
-  if (!p) throw ScenarioError("parameter " + name + ": unknown (expected one of a, b, c, C_h, C_e, L_e, r, mu, C_r, L_r, u_x, u_y, u_z)");
-  return p->ref(const_cast<Scenario&>(s));
+  if (!p) throw ScenarioError(unknown_parameter("parameter " + name, "?"));
+  return read_parameter(*p, s);
 }
 
 void set_parameter(Scenario& s, const std::string& name, double value) {
   const ParameterRef* p = find_parameter(name);
-  if (!p) throw ScenarioError("parameter " + name + " = " + show(value) + ": unknown parameter (expected one of a, b, c, C_h, C_e, L_e, r, mu, C_r, L_r, u_x, u_y, u_z)");
+  if (!p) throw ScenarioError(unknown_parameter("parameter " + name, show(value)));
   if (!std::isfinite(value)) fail("parameter " + name, show(value), "must be finite");
   if ((name == "L_e" || name == "L_r") && !(value > 0.0)) fail("parameter " + name, show(value), "must be positive");
   p->ref(s) = value;

@@ -317,15 +317,8 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
     throw std::invalid_argument("rtol = " + std::to_string(rtol) + ": must be in (0, 1)");
   if (!(atol > 0.0) || !std::isfinite(atol))
     throw std::invalid_argument("atol = " + std::to_string(atol) + ": must be positive");
+  if (options.outputs) validate_output_times(*options.outputs, t_final, "outputs");
   const std::vector<double> times = options.outputs ? *options.outputs : scenario.output_times();
-  for (std::size_t k = 0; k < times.size(); ++k) {
-    const std::string key = "outputs[" + std::to_string(k) + "]";
-    if (!(times[k] >= 0.0 && times[k] <= t_final))
-      throw std::invalid_argument(key + " = " + std::to_string(times[k]) + ": outside [0, t_final]");
-    if (k > 0 && !(times[k] > times[k - 1]))
-      throw std::invalid_argument(key + " = " + std::to_string(times[k]) +
-                                  ": output times must be strictly increasing");
-  }
   // Positions at the outputs are T x N x 3 doubles: refuse what cannot be held.
   if (static_cast<double>(times.size()) * static_cast<double>(dim) > 1e9)
     throw std::invalid_argument("outputs = " + std::to_string(times.size()) + " samples x " +

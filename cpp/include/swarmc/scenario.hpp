@@ -86,6 +86,10 @@ struct Scenario {
 // Craft i of n on the launch circle (MODEL.md section 4).
 std::vector<Vec3> launch_positions(const Launch& launch, std::size_t n);
 
+// Throws ScenarioError unless the times are finite, strictly increasing and in
+// [0, t_final]; `key` names them in the message (key[i] = value: why).
+void validate_output_times(const std::vector<double>& times, double t_final, const std::string& key);
+
 // Parses scenario TOML text; `source` names it in error messages.
 Scenario parse_scenario(std::string_view text, std::string_view source = "<string>");
 Scenario load_scenario(const std::string& path);
