@@ -28,21 +28,28 @@ find_package(SUNDIALS 6 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # The engine, linked into the CLI, the Python module and the tests.
 add_library(swarmc STATIC
   cpp/src/model.cpp
   cpp/src/scenario.cpp
   cpp/src/simulate.cpp
+  cpp/src/evaluate.cpp
+  cpp/src/optimize/optimizer.cpp
+  cpp/src/optimize/paper_ga.cpp
+  cpp/src/optimize/ga.cpp
   cpp/src/report.cpp)
 target_include_directories(swarmc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
 target_link_libraries(swarmc
-  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunlinsolspgmr_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 set_target_properties(swarmc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(swarmc PRIVATE -Wall -Wextra)
+# Parallelism is ours (over candidates); Eigen's own would make results depend on threads.
+target_compile_definitions(swarmc PUBLIC EIGEN_DONT_PARALLELIZE)
 
 add_executable(swarmc_cli cpp/cli/main.cpp)
 target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
@@ -66,7 +73,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/main.cpp
     tests/cpp/test_model.cpp
     tests/cpp/test_scenario.cpp
-    tests/cpp/test_simulate.cpp)
+    tests/cpp/test_simulate.cpp
+    tests/cpp/test_optimize.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2)
   target_compile_definitions(swarmc_tests PRIVATE
     SWARMC_PAPER_TOML="${CMAKE_CURRENT_SOURCE_DIR}/python/swarmc/scenarios/paper.toml")

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "swarmc/evaluate.hpp"
+#include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/report.hpp"
 #include "swarmc/scenario.hpp"
 #include "swarmc/scenario_toml.hpp"
@@ -66,6 +68,36 @@ py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t>
   py::array_t<double> a(shape);
   std::copy(v.begin(), v.end(), a.mutable_data());
   return a;
+}
+
+py::dict record_dict(const GenerationRecord& r) {
+  py::dict d;
+  d["generation"] = r.generation;
+  d["evaluations"] = r.evaluations;
+  d["best"] = r.best;
+  d["best_violation"] = r.best_violation;
+  d["best_x"] = r.best_x;
+  d["mean"] = r.mean;
+  d["worst"] = r.worst;
+  d["feasible"] = r.feasible;
+  d["failed"] = r.failed;
+  d["seconds"] = r.seconds;
+  return d;
+}
+
+py::array_t<double> matrix(const std::vector<std::vector<double>>& rows, std::size_t cols) {
+  py::array_t<double> a({static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(cols)});
+  for (std::size_t i = 0; i < rows.size(); ++i) std::copy(rows[i].begin(), rows[i].end(), a.mutable_data(i, 0));
+  return a;
+}
+
+std::vector<std::vector<double>> rows_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                                         std::size_t cols) {
+  if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != cols)
+    throw py::value_error("candidates: expected an array of shape (k, " + std::to_string(cols) + ")");
+  std::vector<std::vector<double>> rows(static_cast<std::size_t>(a.shape(0)));
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i].assign(a.data(i, 0), a.data(i, 0) + cols);
+  return rows;
 }
 
 py::dict approach_dict(const Approach& a) {
@@ -181,4 +213,76 @@ PYBIND11_MODULE(_core, m) {
       py::arg("scenario"), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("outputs") = py::none(), py::arg("method") = "auto", py::arg("linear_solver") = "auto",
       py::arg("max_steps") = 1'000'000);
+
+  py::class_<Problem>(m, "Problem")
+      .def(py::init([](const Scenario& s, long max_steps) {
+        SolverOptions o;
+        o.max_steps = max_steps;
+        return Problem(s, o);
+      }), py::arg("scenario"), py::arg("max_steps") = 1'000'000)
+      .def_property_readonly("names", [](const Problem& p) { return p.space().names; })
+      .def_property_readonly("lower", [](const Problem& p) { return p.space().lower; })
+      .def_property_readonly("upper", [](const Problem& p) { return p.space().upper; })
+      .def_property_readonly("initial", [](const Problem& p) { return p.space().initial; })
+      .def("scenario_at", &Problem::scenario_at)
+      .def("evaluate_batch", [](const Problem& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& xs,
+                                int threads) {
+        const std::vector<std::vector<double>> rows = rows_of(xs, p.space().dimension());
+        std::vector<Evaluation> evals;
+        {
+          py::gil_scoped_release release;
+          evals = evaluate_batch(p, rows, threads);
+        }
+        std::vector<double> fitness, violation;
+        std::vector<std::string> errors;
+        for (const Evaluation& e : evals) {
+          fitness.push_back(e.fitness);
+          violation.push_back(e.violation);
+          errors.push_back(e.error);
+        }
+        return py::make_tuple(array(fitness, {static_cast<py::ssize_t>(fitness.size())}),
+                              array(violation, {static_cast<py::ssize_t>(violation.size())}), errors);
+      }, py::arg("candidates"), py::arg("threads") = 0);
+
+  py::class_<Optimizer>(m, "Optimizer")
+      .def_property_readonly("name", &Optimizer::name)
+      .def("ask", [](Optimizer& o) { return matrix(o.ask(), o.space().dimension()); })
+      .def("tell", &Optimizer::tell, py::arg("fitness"), py::arg("violation"))
+      .def("stop", &Optimizer::stop, py::arg("why"))
+      .def_property_readonly("done", &Optimizer::done)
+      .def_property_readonly("converged", &Optimizer::converged)
+      .def_property_readonly("message", &Optimizer::message)
+      .def_property_readonly("best_x", [](const Optimizer& o) { return o.best().x; })
+      .def_property_readonly("best_fitness", [](const Optimizer& o) { return o.best().fitness; })
+      .def_property_readonly("best_violation", [](const Optimizer& o) { return o.best().violation; })
+      .def_property_readonly("evaluations", &Optimizer::evaluations)
+      .def_property_readonly("generations", &Optimizer::generations)
+      .def_property_readonly("failures", &Optimizer::failures)
+      .def_property_readonly("names", [](const Optimizer& o) { return o.space().names; })
+      .def_property_readonly("history", [](const Optimizer& o) {
+        py::list l;
+        for (const GenerationRecord& r : o.history()) l.append(record_dict(r));
+        return l;
+      });
+
+  m.def("make_optimizer", [](const Problem& p, const Scenario& s) { return make_optimizer(p.space(), s.optimizer); },
+        py::arg("problem"), py::arg("scenario"));
+
+  // The OpenMP driver. The GIL is released while a generation is evaluated and
+  // taken back for the callback, which is also where Ctrl-C is noticed.
+  m.def("run", [](Optimizer& opt, const Problem& problem, py::object callback, int threads) {
+    GenerationCallback on_generation = [&](const Optimizer&, const GenerationRecord& rec) {
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {
+        if (!PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) throw py::error_already_set();
+        PyErr_Clear();
+        opt.stop("interrupted (Ctrl-C) after generation " + std::to_string(rec.generation));
+        return false;
+      }
+      if (callback.is_none()) return true;
+      return !callback(record_dict(rec)).is(py::bool_(false));
+    };
+    py::gil_scoped_release release;
+    return run(opt, problem, on_generation, threads);
+  }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = 0);
 }

@@ -14,20 +14,22 @@
 #include "swarmc/scenario_toml.hpp"
 
 namespace swarmc {
-namespace {
 
-[[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& why) {
-  throw ScenarioError(key + " = " + value + ": " + why);
-}
-
-// A number as TOML writes it: shortest round-trip digits, and a ".0" on integral values.
-std::string show(double x) {
+std::string show_number(double x) {
   char buf[64];
   auto res = std::to_chars(buf, buf + sizeof buf, x);
   std::string s(buf, res.ptr);
   if (s.find_first_of(".eEna") == std::string::npos) s += ".0";
   return s;
 }
+
+namespace {
+
+[[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& why) {
+  throw ScenarioError(key + " = " + value + ": " + why);
+}
+
+std::string show(double x) { return show_number(x); }
 
 std::string show(const Vec3& v) {
   return "[" + show(v.x()) + ", " + show(v.y()) + ", " + show(v.z()) + "]";
@@ -190,6 +192,12 @@ std::string unknown_parameter(const std::string& key, const std::string& value) 
   std::string names;
   for (const ParameterRef& p : parameter_refs()) names += (names.empty() ? "" : ", ") + std::string(p.name);
   return key + " = " + value + ": unknown parameter (expected one of " + names + ")";
+}
+
+// The domain of a parameter's values (finite; length scales positive).
+void check_parameter_value(const std::string& name, double value, const std::string& key, const std::string& shown) {
+  if (!std::isfinite(value)) fail(key, shown, "must be finite");
+  if ((name == "L_e" || name == "L_r") && !(value > 0.0)) fail(key, shown, name + " must be positive");
 }
 
 const ParameterRef* find_parameter(const std::string& name) {
@@ -466,8 +474,8 @@ void Scenario::validate() const {
     fail("optimizer.max_evaluations", std::to_string(o.max_evaluations), "must be at least 1");
   if (o.population && *o.population < 2)
     fail("optimizer.population", std::to_string(*o.population), "must be at least 2");
-  if (o.bits && (*o.bits < 1 || *o.bits > 52))
-    fail("optimizer.bits", std::to_string(*o.bits), "must be between 1 and 52");
+  if (o.bits && (*o.bits < 1 || *o.bits > 32))
+    fail("optimizer.bits", std::to_string(*o.bits), "must be between 1 and 32");
   if (o.mutation_rate && !(*o.mutation_rate >= 0.0 && *o.mutation_rate <= 1.0))
     fail("optimizer.mutation_rate", show(*o.mutation_rate), "must be in [0, 1]");
   if (o.elitism && *o.elitism < 0)
@@ -482,7 +490,8 @@ void Scenario::validate() const {
     const std::string key = "optimizer.bounds." + b.name;
     const std::string val = "[" + show(b.lower) + ", " + show(b.upper) + "]";
     if (!find_parameter(b.name)) throw ScenarioError(unknown_parameter(key, val));
-    if (!std::isfinite(b.lower) || !std::isfinite(b.upper)) fail(key, val, "must be finite");
+    check_parameter_value(b.name, b.lower, key, val);
+    check_parameter_value(b.name, b.upper, key, val);
     if (b.lower > b.upper) fail(key, val, "empty bounds (lower > upper)");
   }
 }
@@ -642,8 +651,7 @@ double get_parameter(const Scenario& s, const std::string& name) {
 void set_parameter(Scenario& s, const std::string& name, double value) {
   const ParameterRef* p = find_parameter(name);
   if (!p) throw ScenarioError(unknown_parameter("parameter " + name, show(value)));
-  if (!std::isfinite(value)) fail("parameter " + name, show(value), "must be finite");
-  if ((name == "L_e" || name == "L_r") && !(value > 0.0)) fail("parameter " + name, show(value), "must be positive");
+  check_parameter_value(name, value, "parameter " + name, show(value));
   p->ref(s) = value;
 }
 

@@ -7,10 +7,17 @@ and read the fuel, the closest approaches and the final formation::
     sc = swarmc.Scenario.paper()
     res = swarmc.simulate(sc, params={"C_h": 0.5})
     res.total_fuel, res.min_separation, res.feasible
+
+and optimise the guidance parameters for fuel::
+
+    opt = swarmc.optimize(sc, "ga", seed=1)
+    opt.x, opt.fun, opt.cut, opt.feasible
 """
 
 from .scenario import Scenario, parameter_names
 from .simulation import SimulationResult, simulate
+from .optimize import METHODS, OptimizeResult, Optimizer, optimize
 
 __version__ = "0.1.0"
-__all__ = ["Scenario", "SimulationResult", "simulate", "parameter_names", "__version__"]
+__all__ = ["Scenario", "SimulationResult", "simulate", "parameter_names", "optimize", "OptimizeResult",
+           "Optimizer", "METHODS", "__version__"]

@@ -96,6 +96,9 @@ Scenario load_scenario(const std::string& path);
 // Full TOML text of a scenario; parse_scenario(to_toml(s)) gives s back.
 std::string to_toml(const Scenario& s);
 
+// A number as TOML writes it: shortest round-trip digits, and a ".0" on integral values.
+std::string show_number(double x);
+
 // Parameters that can be overridden by name and optimised.
 const std::vector<std::string>& parameter_names();
 double get_parameter(const Scenario& s, const std::string& name);

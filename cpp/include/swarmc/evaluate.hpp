@@ -1,0 +1,59 @@
+// Candidate evaluation for the optimisers (MODEL.md section 5): a parameter
+// vector becomes the scenario's total fuel and constraint violation; a batch
+// is evaluated in parallel with OpenMP, one CVODES instance per simulation.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "swarmc/scenario.hpp"
+#include "swarmc/simulate.hpp"
+
+namespace swarmc {
+
+// The free parameters: names, bounds and the scenario's own values (the initial set).
+struct SearchSpace {
+  std::vector<std::string> names;
+  std::vector<double> lower, upper, initial;
+  std::size_t dimension() const { return names.size(); }
+};
+
+// One candidate's outcome. A failed simulation is infeasible with infinite
+// violation (and infinite fitness); `error` says why it failed.
+struct Evaluation {
+  double fitness = std::numeric_limits<double>::infinity();
+  double violation = std::numeric_limits<double>::infinity();
+  bool failed = true;
+  std::string error;
+};
+
+// The optimisation problem of a scenario: its [optimizer] bounds are the free
+// parameters. Evaluation integrates at the scenario's tolerances without
+// output samples (the observables are tracked step by step, so the fuel and
+// the margins are those a full simulate() of the same parameters reports).
+class Problem {
+ public:
+  // Throws ScenarioError if the scenario's initial set lies outside the bounds.
+  explicit Problem(Scenario scenario, SolverOptions options = {});
+
+  const Scenario& scenario() const { return scenario_; }
+  const SearchSpace& space() const { return space_; }
+  // The scenario with the free parameters set to x (throws on a bad x).
+  Scenario scenario_at(const std::vector<double>& x) const;
+  // Never throws: a failure is reported in the Evaluation.
+  Evaluation evaluate(const std::vector<double>& x) const;
+
+ private:
+  Scenario scenario_;
+  SolverOptions options_;
+  SearchSpace space_;
+};
+
+// Evaluates every candidate, in parallel over `threads` OpenMP threads
+// (0: OpenMP's default, OMP_NUM_THREADS). Results are in the candidates'
+// order and do not depend on the thread count.
+std::vector<Evaluation> evaluate_batch(const Problem& problem, const std::vector<std::vector<double>>& candidates,
+                                       int threads = 0);
+
+}  // namespace swarmc

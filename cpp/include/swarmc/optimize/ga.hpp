@@ -1,0 +1,49 @@
+// The default optimiser (method "ga"): a real-coded genetic algorithm for
+// this problem. Binary tournaments by the feasibility rules, simulated binary
+// crossover (SBX), polynomial mutation, (mu + lambda) survival, and a restart
+// around the incumbent when the population stagnates.
+#pragma once
+
+#include <vector>
+
+#include "swarmc/optimize/optimizer.hpp"
+
+namespace swarmc {
+
+// Simulated binary crossover (Deb & Agrawal 1995) of two parents in the unit
+// box, each coordinate crossed with probability 1/2; children stay in [0, 1].
+void sbx_crossover(const std::vector<double>& p1, const std::vector<double>& p2, double eta, Random& rng,
+                   std::vector<double>& c1, std::vector<double>& c2);
+// Polynomial mutation (Deb & Goyal 1996) in the unit box, each coordinate with probability rate.
+void polynomial_mutation(std::vector<double>& u, double rate, double eta, Random& rng);
+
+class RealGA : public Optimizer {
+ public:
+  // Options: population, mutation_rate (1/n), elitism (members kept across a
+  // restart), max_generations (none: the budget decides), tolerance (relative
+  // improvement below which a generation counts as stagnant), max_evaluations, seed.
+  RealGA(const SearchSpace& space, const OptimizerSettings& settings);
+  const char* name() const override { return "ga"; }
+  long restarts() const { return restarts_; }
+
+ protected:
+  std::vector<std::vector<double>> propose() override;
+  void update(const std::vector<Candidate>& batch) override;
+
+ private:
+  std::vector<double> to_unit(const std::vector<double>& x) const;
+  std::vector<double> from_unit(const std::vector<double>& u) const;
+  std::size_t tournament();
+  void restart();
+
+  long population_size_, elitism_, max_generations_;
+  double mutation_rate_, tolerance_;
+  std::vector<Candidate> population_;  // best first
+  std::vector<std::vector<double>> offspring_;  // the pending batch, unit coordinates
+  std::vector<double> centre_;  // restart: sample around this (unit), empty at start
+  double radius_ = 0.5;         // restart sampling radius (unit box)
+  double stalled_best_ = INFINITY;
+  long stalled_ = 0, restarts_ = 0;
+};
+
+}  // namespace swarmc

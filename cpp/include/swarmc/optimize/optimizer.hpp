@@ -1,0 +1,105 @@
+// The ask/tell interface every optimiser implements (MODEL.md section 5).
+//
+//   while (!opt.done()) { auto xs = opt.ask(); ...evaluate xs...; opt.tell(fitness, violation); }
+//
+// The base class keeps what all methods share: the budget, the incumbent by
+// the feasibility rules, the per-generation history and the stop reason.
+// Every random number is drawn inside ask() and tell(), on the caller's
+// thread, so a seed gives the same history however the batch is evaluated.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swarmc/evaluate.hpp"
+#include "swarmc/optimize/random.hpp"
+#include "swarmc/scenario.hpp"
+
+namespace swarmc {
+
+struct Candidate {
+  std::vector<double> x;
+  double fitness = std::numeric_limits<double>::infinity();
+  double violation = std::numeric_limits<double>::infinity();
+  bool feasible() const { return violation == 0.0; }
+};
+
+// The feasibility rules: a feasible candidate beats an infeasible one, two
+// feasible ones compare by fitness, two infeasible ones by violation.
+bool better(const Candidate& a, const Candidate& b);
+
+// One generation: the told batch and the incumbent after it.
+struct GenerationRecord {
+  long generation = 0;      // 0 is the initial population
+  long evaluations = 0;     // cumulative simulations
+  double best = 0;          // incumbent's fitness (best so far by the feasibility rules)
+  double best_violation = 0;
+  std::vector<double> best_x;
+  double mean = 0, worst = 0;  // over the batch's finite fitnesses (NaN if none)
+  long feasible = 0, failed = 0;  // in the batch
+  double seconds = 0;       // wall time from ask() to tell()
+};
+
+class Optimizer {
+ public:
+  virtual ~Optimizer() = default;
+  virtual const char* name() const = 0;
+
+  // The next batch of parameter vectors (in space().names order); empty once done().
+  std::vector<std::vector<double>> ask();
+  // The batch's fitness and violation, in ask()'s order. A NaN in either, or an
+  // infinite violation, marks a failed candidate (counted, infeasible).
+  void tell(const std::vector<double>& fitness, const std::vector<double>& violation);
+  // Ends the run (for example on Ctrl-C); the incumbent stays.
+  void stop(const std::string& why);
+
+  bool done() const { return done_; }
+  bool converged() const { return converged_; }
+  const std::string& message() const { return message_; }
+  const Candidate& best() const { return best_; }
+  long evaluations() const { return evaluations_; }
+  long generations() const { return static_cast<long>(history_.size()); }
+  long failures() const { return failures_; }
+  const std::vector<GenerationRecord>& history() const { return history_; }
+  const SearchSpace& space() const { return space_; }
+
+ protected:
+  Optimizer(SearchSpace space, long max_evaluations, std::uint64_t seed);
+  // The next batch (never empty); called only when not done.
+  virtual std::vector<std::vector<double>> propose() = 0;
+  // The evaluated batch, in propose()'s order; may call finish().
+  virtual void update(const std::vector<Candidate>& batch) = 0;
+  void finish(bool converged, const std::string& message);
+
+  SearchSpace space_;
+  Random rng_;
+
+ private:
+  long max_evaluations_;
+  long evaluations_ = 0, failures_ = 0;
+  bool done_ = false, converged_ = false;
+  std::string message_ = "running";
+  Candidate best_;
+  std::vector<std::vector<double>> pending_;
+  std::chrono::steady_clock::time_point asked_at_;
+  std::vector<GenerationRecord> history_;
+};
+
+// The scenario's [optimizer] method with its options (MODEL.md section 5).
+std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const OptimizerSettings& settings);
+
+// Called after each generation; return false to stop the run.
+using GenerationCallback = std::function<bool(const Optimizer&, const GenerationRecord&)>;
+
+// Drives an optimiser with the OpenMP evaluator until it is done. Failed
+// simulations are infeasible, never fatal; the first failure's message is
+// returned (empty if none failed).
+std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCallback& on_generation = {},
+                int threads = 0);
+
+}  // namespace swarmc

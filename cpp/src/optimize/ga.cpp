@@ -1,0 +1,178 @@
+#include "swarmc/optimize/ga.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "swarmc/optimize/paper_ga.hpp"
+
+namespace swarmc {
+
+namespace {
+
+// Distribution indices of the operators: children near their parents, as is
+// usual for SBX and polynomial mutation.
+constexpr double kCrossoverEta = 15.0, kMutationEta = 20.0;
+constexpr double kCrossoverRate = 0.9;
+// Generations without improvement before a restart.
+constexpr long kStallGenerations = 8;
+
+long option(const std::optional<std::int64_t>& v, long fallback) { return v ? static_cast<long>(*v) : fallback; }
+
+double sbx_spread(double beta, double eta, double u) {
+  const double alpha = 2.0 - std::pow(beta, -(eta + 1.0));
+  return u <= 1.0 / alpha ? std::pow(u * alpha, 1.0 / (eta + 1.0))
+                          : std::pow(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0));
+}
+
+}  // namespace
+
+void sbx_crossover(const std::vector<double>& p1, const std::vector<double>& p2, double eta, Random& rng,
+                   std::vector<double>& c1, std::vector<double>& c2) {
+  c1 = p1;
+  c2 = p2;
+  for (std::size_t i = 0; i < p1.size(); ++i) {
+    if (!rng.bernoulli(0.5)) continue;
+    const double y1 = std::min(p1[i], p2[i]), y2 = std::max(p1[i], p2[i]);
+    if (y2 - y1 < 1e-14) continue;
+    const double u = rng.uniform();
+    const double b1 = sbx_spread(1.0 + 2.0 * y1 / (y2 - y1), eta, u);
+    const double b2 = sbx_spread(1.0 + 2.0 * (1.0 - y2) / (y2 - y1), eta, u);
+    double a = std::clamp(0.5 * ((y1 + y2) - b1 * (y2 - y1)), 0.0, 1.0);
+    double b = std::clamp(0.5 * ((y1 + y2) + b2 * (y2 - y1)), 0.0, 1.0);
+    if (rng.bernoulli(0.5)) std::swap(a, b);
+    c1[i] = a;
+    c2[i] = b;
+  }
+}
+
+void polynomial_mutation(std::vector<double>& u, double rate, double eta, Random& rng) {
+  const double power = 1.0 / (eta + 1.0);
+  for (double& y : u) {
+    if (!rng.bernoulli(rate)) continue;
+    const double r = rng.uniform();
+    double dq;
+    if (r < 0.5) {
+      const double val = 2.0 * r + (1.0 - 2.0 * r) * std::pow(y, eta + 1.0);
+      dq = std::pow(val, power) - 1.0;
+    } else {
+      const double val = 2.0 * (1.0 - r) + 2.0 * (r - 0.5) * std::pow(1.0 - y, eta + 1.0);
+      dq = 1.0 - std::pow(val, power);
+    }
+    y = std::clamp(y + dq, 0.0, 1.0);
+  }
+}
+
+RealGA::RealGA(const SearchSpace& space, const OptimizerSettings& s)
+    : Optimizer(space, static_cast<long>(s.max_evaluations), static_cast<std::uint64_t>(s.seed)),
+      population_size_(option(s.population, 16)),
+      elitism_(option(s.elitism, 1)),
+      max_generations_(option(s.max_generations, 0)),
+      mutation_rate_(s.mutation_rate.value_or(1.0 / static_cast<double>(space.dimension()))),
+      tolerance_(s.tolerance.value_or(1e-3)) {
+  if (population_size_ < 2)
+    throw ScenarioError("optimizer.population = " + std::to_string(population_size_) + ": must be at least 2");
+  if (elitism_ < 0 || elitism_ > population_size_)
+    throw ScenarioError("optimizer.elitism = " + std::to_string(elitism_) + ": must be in [0, population = " +
+                        std::to_string(population_size_) + "]");
+  if (s.max_evaluations < population_size_)
+    throw ScenarioError("optimizer.max_evaluations = " + std::to_string(s.max_evaluations) +
+                        ": smaller than one generation (population = " + std::to_string(population_size_) + ")");
+}
+
+std::vector<double> RealGA::to_unit(const std::vector<double>& x) const {
+  std::vector<double> u(x.size());
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    const double w = space_.upper[j] - space_.lower[j];
+    u[j] = w > 0 ? std::clamp((x[j] - space_.lower[j]) / w, 0.0, 1.0) : 0.0;
+  }
+  return u;
+}
+
+std::vector<double> RealGA::from_unit(const std::vector<double>& u) const {
+  std::vector<double> x(u.size());
+  for (std::size_t j = 0; j < u.size(); ++j)
+    x[j] = u[j] <= 0.0 ? space_.lower[j]
+           : u[j] >= 1.0 ? space_.upper[j]
+                         : space_.lower[j] + u[j] * (space_.upper[j] - space_.lower[j]);
+  return x;
+}
+
+std::size_t RealGA::tournament() {
+  const std::size_t n = population_.size();
+  const auto a = static_cast<std::size_t>(rng_.below(n));
+  auto b = static_cast<std::size_t>(rng_.below(n - 1));
+  if (b >= a) ++b;
+  return better(population_[b], population_[a]) ? b : a;
+}
+
+std::vector<std::vector<double>> RealGA::propose() {
+  const auto P = static_cast<std::size_t>(population_size_);
+  const std::size_t n = space_.dimension();
+  offspring_.clear();
+  if (population_.size() < P) {
+    // A fresh population: at the start the initial set and uniform members;
+    // after a restart, members drawn around the incumbent (the elites are kept).
+    if (centre_.empty()) offspring_.push_back(to_unit(space_.initial));
+    while (population_.size() + offspring_.size() < P) {
+      std::vector<double> u(n);
+      for (std::size_t j = 0; j < n; ++j) {
+        const double r = rng_.uniform();
+        u[j] = centre_.empty() ? r : std::clamp(centre_[j] + radius_ * (2.0 * r - 1.0), 0.0, 1.0);
+      }
+      offspring_.push_back(std::move(u));
+    }
+  } else {
+    std::vector<double> c1, c2;
+    while (offspring_.size() < P) {
+      const std::vector<double> p1 = to_unit(population_[tournament()].x);
+      const std::vector<double> p2 = to_unit(population_[tournament()].x);
+      if (rng_.bernoulli(kCrossoverRate)) {
+        sbx_crossover(p1, p2, kCrossoverEta, rng_, c1, c2);
+      } else {
+        c1 = p1;
+        c2 = p2;
+      }
+      polynomial_mutation(c1, mutation_rate_, kMutationEta, rng_);
+      polynomial_mutation(c2, mutation_rate_, kMutationEta, rng_);
+      offspring_.push_back(c1);
+      if (offspring_.size() < P) offspring_.push_back(c2);
+    }
+  }
+  std::vector<std::vector<double>> xs;
+  for (const std::vector<double>& u : offspring_) xs.push_back(from_unit(u));
+  return xs;
+}
+
+void RealGA::update(const std::vector<Candidate>& batch) {
+  // (mu + lambda): the best P of the current population and the children.
+  std::vector<Candidate> pool = population_;
+  pool.insert(pool.end(), batch.begin(), batch.end());
+  std::stable_sort(pool.begin(), pool.end(), better);
+  pool.resize(std::min(pool.size(), static_cast<std::size_t>(population_size_)));
+  population_ = std::move(pool);
+
+  const Candidate& lead = population_.front();
+  const double incumbent = lead.feasible() ? lead.fitness : INFINITY;
+  if (incumbent < stalled_best_ - tolerance_ * std::fabs(stalled_best_) || !std::isfinite(stalled_best_)) {
+    if (std::isfinite(incumbent)) stalled_best_ = incumbent;
+    stalled_ = 0;
+  } else {
+    ++stalled_;
+  }
+  if (max_generations_ > 0 && generations() >= max_generations_) {
+    finish(false, "max_generations = " + std::to_string(max_generations_) + " reached");
+    return;
+  }
+  if (stalled_ >= kStallGenerations || equally_fit(population_, tolerance_)) restart();
+}
+
+void RealGA::restart() {
+  centre_ = to_unit(population_.front().x);
+  radius_ = restarts_ == 0 ? 0.25 : std::max(0.02, 0.5 * radius_);
+  population_.resize(static_cast<std::size_t>(elitism_));
+  stalled_ = 0;
+  ++restarts_;
+}
+
+}  // namespace swarmc

@@ -1,0 +1,124 @@
+#include "swarmc/optimize/optimizer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "swarmc/optimize/ga.hpp"
+#include "swarmc/optimize/paper_ga.hpp"
+
+namespace swarmc {
+
+bool better(const Candidate& a, const Candidate& b) {
+  const bool fa = a.feasible(), fb = b.feasible();
+  if (fa != fb) return fa;
+  if (fa) return a.fitness < b.fitness;
+  return a.violation < b.violation;
+}
+
+Optimizer::Optimizer(SearchSpace space, long max_evaluations, std::uint64_t seed)
+    : space_(std::move(space)), rng_(seed), max_evaluations_(max_evaluations) {
+  if (space_.dimension() == 0) throw ScenarioError("optimizer.bounds = {}: needs at least one free parameter");
+  if (max_evaluations_ < 1)
+    throw ScenarioError("optimizer.max_evaluations = " + std::to_string(max_evaluations_) + ": must be at least 1");
+}
+
+std::vector<std::vector<double>> Optimizer::ask() {
+  if (done_) return {};
+  if (!pending_.empty()) throw std::logic_error("ask() called twice: tell() the pending batch first");
+  std::vector<std::vector<double>> batch = propose();
+  if (evaluations_ + static_cast<long>(batch.size()) > max_evaluations_) {
+    finish(false, "simulation budget used (" + std::to_string(evaluations_) + " of max_evaluations = " +
+                      std::to_string(max_evaluations_) + "; the next generation needs " +
+                      std::to_string(batch.size()) + ")");
+    return {};
+  }
+  pending_ = batch;
+  asked_at_ = std::chrono::steady_clock::now();
+  return batch;
+}
+
+void Optimizer::tell(const std::vector<double>& fitness, const std::vector<double>& violation) {
+  if (pending_.empty()) throw std::logic_error("tell() without a pending batch: call ask() first");
+  if (fitness.size() != pending_.size() || violation.size() != pending_.size())
+    throw std::invalid_argument("tell() got " + std::to_string(fitness.size()) + " fitness and " +
+                                std::to_string(violation.size()) + " violation values for a batch of " +
+                                std::to_string(pending_.size()));
+  for (std::size_t k = 0; k < violation.size(); ++k)
+    if (violation[k] < 0.0)
+      throw std::invalid_argument("violation[" + std::to_string(k) + "] = " + show_number(violation[k]) +
+                                  ": must not be negative");
+
+  GenerationRecord rec;
+  rec.generation = generations();
+  std::vector<Candidate> batch(pending_.size());
+  double sum = 0.0;
+  long finite = 0;
+  rec.worst = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < batch.size(); ++k) {
+    Candidate& c = batch[k];
+    c.x = std::move(pending_[k]);
+    const bool failed = std::isnan(fitness[k]) || std::isnan(violation[k]) || std::isinf(violation[k]);
+    if (!failed) {
+      c.fitness = fitness[k];
+      c.violation = violation[k];
+    }
+    rec.failed += failed;
+    rec.feasible += c.feasible();
+    if (std::isfinite(c.fitness)) {
+      sum += c.fitness;
+      ++finite;
+      rec.worst = std::max(rec.worst, c.fitness);
+    }
+    if (best_.x.empty() || better(c, best_)) best_ = c;
+  }
+  pending_.clear();
+  evaluations_ += static_cast<long>(batch.size());
+  failures_ += rec.failed;
+  rec.evaluations = evaluations_;
+  rec.mean = finite ? sum / static_cast<double>(finite) : std::nan("");
+  if (!finite) rec.worst = std::nan("");
+  rec.best = best_.fitness;
+  rec.best_violation = best_.violation;
+  rec.best_x = best_.x;
+  rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked_at_).count();
+  history_.push_back(std::move(rec));
+  update(batch);
+}
+
+void Optimizer::stop(const std::string& why) { finish(false, why); }
+
+void Optimizer::finish(bool converged, const std::string& message) {
+  if (done_) return;
+  done_ = true;
+  converged_ = converged;
+  message_ = message;
+  pending_.clear();
+}
+
+std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const OptimizerSettings& settings) {
+  if (settings.method == "paper-ga") return std::make_unique<PaperGA>(space, settings);
+  if (settings.method == "ga") return std::make_unique<RealGA>(space, settings);
+  throw ScenarioError("optimizer.method = \"" + settings.method + "\": expected \"ga\" or \"paper-ga\"");
+}
+
+std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCallback& on_generation,
+                int threads) {
+  std::string first_failure;
+  while (!optimizer.done()) {
+    const std::vector<std::vector<double>> batch = optimizer.ask();
+    if (batch.empty()) break;
+    const std::vector<Evaluation> evals = evaluate_batch(problem, batch, threads);
+    std::vector<double> fitness(evals.size()), violation(evals.size());
+    for (std::size_t k = 0; k < evals.size(); ++k) {
+      fitness[k] = evals[k].fitness;
+      violation[k] = evals[k].violation;
+      if (evals[k].failed && first_failure.empty()) first_failure = evals[k].error;
+    }
+    optimizer.tell(fitness, violation);
+    if (on_generation && !on_generation(optimizer, optimizer.history().back()))
+      optimizer.stop("stopped by the caller after generation " + std::to_string(optimizer.generations() - 1));
+  }
+  return first_failure;
+}
+
+}  // namespace swarmc

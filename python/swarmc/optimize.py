@@ -1,0 +1,243 @@
+"""Optimisation of the guidance parameters for fuel (MODEL.md section 5).
+
+    res = swarmc.optimize(swarmc.Scenario.paper(), "paper-ga", seed=3)
+    res.x, res.fun, res.feasible, res.history
+
+The optimisers run in C++ with the candidates of a generation simulated in
+parallel (OpenMP). ``swarmc.Optimizer`` exposes their ask/tell interface for
+other evaluators.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import os
+import sys
+from typing import Any, Callable, Mapping, Sequence
+
+import numpy as np
+
+from . import _core
+from .scenario import Scenario
+from .simulation import SimulationResult, simulate
+
+__all__ = ["optimize", "OptimizeResult", "Optimizer", "METHODS"]
+
+METHODS = ("ga", "paper-ga")
+
+
+class OptimizeResult:
+    """The outcome of :func:`optimize`.
+
+    ``x`` (dict name -> value) and ``fun`` (its total fuel, by the scenario's
+    metric), ``feasible`` and ``violation`` (MODEL.md section 5), ``nfev``
+    (simulations), ``ngen`` (generations, the initial one included),
+    ``nfail`` (simulations that failed: infeasible, never fatal) and
+    ``failure`` (the first one's message), ``converged`` and ``message`` (why
+    it stopped), ``history`` (a dict a generation: ``best`` fitness of the
+    incumbent so far, its ``best_violation`` and ``best_x``, ``mean`` and
+    ``worst`` over the generation's evaluated candidates, ``feasible`` and
+    ``failed`` counts, ``evaluations`` so far, wall ``seconds``), ``result``
+    (the :class:`SimulationResult` of ``x``, with the scenario's output
+    samples), ``initial`` (the result of the scenario's own parameters) and
+    ``scenario`` (the scenario with ``x`` set).
+    """
+
+    def __init__(self, **fields: Any):
+        self.__dict__.update(fields)
+
+    @property
+    def cut(self) -> float:
+        """Fraction of the initial set's fuel saved: 1 - fun / initial fuel."""
+        return 1.0 - self.fun / self.initial.total_fuel
+
+    def history_array(self, key: str) -> np.ndarray:
+        """One history field over the generations, e.g. ``history_array("best")``."""
+        return np.array([h[key] for h in self.history])
+
+    def to_dict(self) -> dict:
+        """x, fun, feasible, violation, nfev, ngen, nfail, converged, message, method, history."""
+        keys = ("method", "x", "fun", "feasible", "violation", "nfev", "ngen", "nfail", "failure",
+                "converged", "message", "seconds")
+        d = {k: getattr(self, k) for k in keys}
+        d["history"] = [dict(h) for h in self.history]
+        return d
+
+    def __repr__(self) -> str:
+        xs = ", ".join(f"{k}={v:.6g}" for k, v in self.x.items())
+        return (f"OptimizeResult(method={self.method!r}, fun={self.fun:.6g}, cut={self.cut:.1%}, "
+                f"feasible={self.feasible}, nfev={self.nfev}, ngen={self.ngen}, converged={self.converged}, "
+                f"x={{{xs}}}, message={self.message!r})")
+
+
+class Optimizer:
+    """An optimiser's ask/tell interface, for any evaluator::
+
+        opt = swarmc.Optimizer(scenario, "ga", seed=2)
+        while not opt.done:
+            X = opt.ask()                        # (k, n) array, columns opt.names
+            f, v = my_evaluator(X)               # fuel and constraint violation
+            opt.tell(f, v)
+        opt.best_x, opt.best_fitness
+
+    ``evaluate(X)`` is swarmc's own (OpenMP) evaluator. A NaN fitness or
+    violation, or an infinite violation, marks a failed candidate.
+    """
+
+    def __init__(self, scenario: Scenario, method: str | None = None, *, seed: int | None = None,
+                 bounds: Mapping[str, Sequence[float]] | None = None, max_steps: int = 1_000_000,
+                 **options: Any):
+        self.scenario = _configured(scenario, method, seed, bounds, options)
+        self._problem = _core.Problem(self.scenario._core, _int("max_steps", max_steps))
+        self._core = _core.make_optimizer(self._problem, self.scenario._core)
+
+    names = property(lambda self: list(self._core.names), doc="The free parameters, in column order.")
+    lower = property(lambda self: np.array(self._problem.lower), doc="Lower bounds.")
+    upper = property(lambda self: np.array(self._problem.upper), doc="Upper bounds.")
+    method = property(lambda self: self._core.name)
+    done = property(lambda self: self._core.done)
+    converged = property(lambda self: self._core.converged)
+    message = property(lambda self: self._core.message)
+    evaluations = property(lambda self: self._core.evaluations)
+    generations = property(lambda self: self._core.generations)
+    failures = property(lambda self: self._core.failures)
+    history = property(lambda self: self._core.history)
+    best_fitness = property(lambda self: self._core.best_fitness)
+    best_violation = property(lambda self: self._core.best_violation)
+
+    @property
+    def best_x(self) -> dict:
+        """The incumbent by the feasibility rules, name -> value."""
+        return dict(zip(self.names, self._core.best_x))
+
+    def ask(self) -> np.ndarray:
+        """The next batch, shape (k, n); empty (0, n) once done."""
+        return self._core.ask()
+
+    def tell(self, fitness: Sequence[float], violation: Sequence[float]) -> None:
+        """The batch's fitness and violation, in ask()'s order."""
+        f = np.asarray(fitness, dtype=float).ravel()
+        v = np.asarray(violation, dtype=float).ravel()
+        self._core.tell(f.tolist(), v.tolist())
+
+    def stop(self, why: str = "stopped by the caller") -> None:
+        self._core.stop(why)
+
+    def evaluate(self, candidates: np.ndarray, threads: int | None = None) -> tuple[np.ndarray, np.ndarray, list]:
+        """Simulate candidates in parallel: (fitness, violation, error messages)."""
+        return self._problem.evaluate_batch(np.atleast_2d(np.asarray(candidates, dtype=float)), _threads(threads))
+
+    def __repr__(self) -> str:
+        return (f"swarmc.Optimizer({self.method!r}, free={self.names}, generations={self.generations}, "
+                f"evaluations={self.evaluations}, done={self.done})")
+
+
+def optimize(
+    scenario: Scenario,
+    method: str | None = None,
+    *,
+    seed: int | None = None,
+    bounds: Mapping[str, Sequence[float]] | None = None,
+    callback: Callable[[dict], Any] | None = None,
+    progress: bool | None = None,
+    threads: int | None = None,
+    max_steps: int = 1_000_000,
+    **options: Any,
+) -> OptimizeResult:
+    """Minimise the swarm's total fuel over the free potential parameters.
+
+    method: ``"ga"`` (real-coded GA, the default) or ``"paper-ga"`` (the
+    paper's binary GA); default: the scenario's ``[optimizer] method``.
+    seed: the random seed (default: the scenario's). bounds: the free
+    parameters, ``{name: (lower, upper)}`` (replaces the scenario's
+    ``[optimizer.bounds]``; the initial set, the scenario's own values, must
+    lie inside). options: the method's options (``population``, ``bits``,
+    ``mutation_rate``, ``elitism``, ``max_generations``, ``tolerance``,
+    ``max_evaluations``), overriding the scenario's ``[optimizer]`` table.
+    callback(record) is called after every generation with its history
+    record; returning False stops the run. progress: a tqdm bar (default:
+    when stderr is a terminal). threads: OpenMP threads (default:
+    OMP_NUM_THREADS). Ctrl-C stops between generations and returns the best
+    so far (``message`` says so).
+    """
+    import time
+
+    opt = Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, **options)
+    if callback is not None and not callable(callback):
+        raise TypeError(f"callback = {callback!r}: expected a callable or None")
+    if progress is not None and not isinstance(progress, bool):
+        raise TypeError(f"progress = {progress!r}: expected True, False or None")
+    nthreads = _threads(threads)
+    sc = opt.scenario
+    budget = sc.optimizer["max_evaluations"]
+    initial = simulate(sc)
+    show = sys.stderr.isatty() if progress is None else progress
+    bar = None
+    if show:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=budget, unit="sim", desc=opt.method, file=sys.stderr, leave=True)
+
+    def on_generation(record: dict):
+        if bar is not None:
+            bar.update(record["evaluations"] - bar.n)
+            best = record["best"]
+            bar.set_postfix(gen=record["generation"], best=f"{best:.5g}",
+                            cut=f"{1 - best / initial.total_fuel:.1%}" if record["best_violation"] == 0 else "infeasible")
+        if callback is not None:
+            return callback(record)
+        return True
+
+    t0 = time.perf_counter()
+    try:
+        failure = _core.run(opt._core, opt._problem, on_generation, nthreads)
+    finally:
+        if bar is not None:
+            bar.close()
+    seconds = time.perf_counter() - t0
+
+    x = opt.best_x
+    best_scenario = sc.with_parameters(x) if x else sc
+    result = simulate(best_scenario, max_steps=max_steps) if opt.best_violation != math.inf else None
+    return OptimizeResult(
+        method=opt.method, x=x, fun=opt.best_fitness, feasible=opt.best_violation == 0.0,
+        violation=opt.best_violation, nfev=opt.evaluations, ngen=opt.generations, nfail=opt.failures,
+        failure=failure or None, converged=opt.converged, message=opt.message, history=opt.history,
+        seconds=seconds, result=result, initial=initial, scenario=best_scenario)
+
+
+def _configured(scenario, method, seed, bounds, options) -> Scenario:
+    """The scenario with the keyword overrides merged into its [optimizer] table."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
+    d = scenario.to_dict()
+    table = d["optimizer"]
+    if method is not None:
+        if not isinstance(method, str):
+            raise TypeError(f"method = {method!r}: expected a str ({', '.join(METHODS)})")
+        table["method"] = method
+    if seed is not None:
+        table["seed"] = seed
+    if bounds is not None:
+        if not isinstance(bounds, Mapping):
+            raise TypeError(f"bounds = {bounds!r}: expected a dict name -> (lower, upper)")
+        table["bounds"] = {k: list(v) if isinstance(v, (tuple, list, np.ndarray)) else v for k, v in bounds.items()}
+    for key, value in options.items():
+        table[key] = value  # unknown keys and bad values are rejected by the scenario parser
+    return Scenario.from_dict(d)
+
+
+def _int(name: str, value) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} = {value!r}: expected an int")
+    return int(value)
+
+
+def _threads(threads) -> int:
+    if threads is None:
+        return 0
+    n = _int("threads", threads)
+    if n < 1:
+        raise ValueError(f"threads = {threads!r}: must be at least 1")
+    return n
