@@ -1,5 +1,6 @@
 // swarmc_cli: the engine from the shell.
 //   swarmc_cli simulate FILE [--summary-json] [--csv PATH] [--method M] [--rtol X] [--atol X]
+//   swarmc_cli optimize FILE [--method M] [--seed N] [--generations N] [--json PATH] [method options]
 // Bad input: exit code 2 and one line on stderr; a failed integration: exit code 1.
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -7,6 +8,8 @@
 #include <iostream>
 #include <optional>
 
+#include "swarmc/evaluate.hpp"
+#include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/report.hpp"
 #include "swarmc/scenario.hpp"
 #include "swarmc/simulate.hpp"
@@ -42,6 +45,88 @@ void print_summary(const swarmc::SimulationResult& r) {
               s.total_seconds);
 }
 
+// The [optimizer] options that the command line can override.
+struct OptimizeOverrides {
+  std::optional<std::string> method;
+  std::optional<std::int64_t> seed, generations, population, bits, elitism, max_evaluations;
+  std::optional<double> mutation_rate, tolerance;
+  void apply(swarmc::OptimizerSettings& o) const {
+    if (method) o.method = *method;
+    if (seed) o.seed = *seed;
+    if (generations) o.max_generations = *generations;
+    if (population) o.population = *population;
+    if (bits) o.bits = *bits;
+    if (elitism) o.elitism = *elitism;
+    if (max_evaluations) o.max_evaluations = *max_evaluations;
+    if (mutation_rate) o.mutation_rate = *mutation_rate;
+    if (tolerance) o.tolerance = *tolerance;
+  }
+};
+
+int optimize(const std::string& file, const OptimizeOverrides& overrides, int threads, const std::string& json,
+             bool quiet) {
+  swarmc::Scenario scenario;
+  std::unique_ptr<swarmc::Problem> problem;
+  std::unique_ptr<swarmc::Optimizer> opt;
+  try {
+    if (threads < 0) throw std::invalid_argument("--threads = " + std::to_string(threads) + ": must be at least 1");
+    scenario = swarmc::load_scenario(file);
+    overrides.apply(scenario.optimizer);
+    scenario.validate();
+    problem = std::make_unique<swarmc::Problem>(scenario);
+    opt = swarmc::make_optimizer(problem->space(), scenario.optimizer);
+  } catch (const std::exception& e) {
+    return fail(2, e.what());
+  }
+  try {
+    const swarmc::Evaluation initial = problem->evaluate(problem->space().initial);
+    if (initial.failed) throw swarmc::SimulationError("the initial set: " + initial.error);
+    const double f0 = initial.fitness;
+    std::printf("%s on %s: %zu free parameters, budget %lld simulations; initial fuel %.10g (%s)\n", opt->name(),
+                file.c_str(), problem->space().dimension(), static_cast<long long>(scenario.optimizer.max_evaluations),
+                f0, initial.violation == 0.0 ? "feasible" : "infeasible");
+    long previous = 0;
+    auto line = [&](const swarmc::Optimizer&, const swarmc::GenerationRecord& g) {
+      const long batch = g.evaluations - previous;
+      previous = g.evaluations;
+      if (!quiet) {
+        std::printf("gen %4ld  sims %5ld  best %.8g", g.generation, g.evaluations, g.best);
+        if (g.best_violation == 0.0)
+          std::printf(" (cut %5.1f%%)", 100.0 * (1.0 - g.best / f0));
+        else
+          std::printf(" (infeasible, violation %.3g)", g.best_violation);
+        std::printf("  mean %.6g  feasible %ld/%ld  failed %ld  %.2f s\n", g.mean, g.feasible, batch, g.failed,
+                    g.seconds);
+        std::fflush(stdout);
+      }
+      return true;
+    };
+    const std::string first_failure = swarmc::run(*opt, *problem, line, threads);
+    const swarmc::Candidate& best = opt->best();
+    std::printf("%s: %s\n", opt->name(), opt->message().c_str());
+    std::printf("simulations %ld in %ld generations, %ld failed%s%s\n", opt->evaluations(), opt->generations(),
+                opt->failures(), first_failure.empty() ? "" : " (first: ", first_failure.empty() ? "" : (first_failure + ")").c_str());
+    if (std::isfinite(best.violation)) {
+      const swarmc::SimulationResult r = swarmc::simulate(problem->scenario_at(best.x));
+      for (std::size_t j = 0; j < best.x.size(); ++j)
+        std::printf("  %-4s = %.10g\n", problem->space().names[j].c_str(), best.x[j]);
+      std::printf("fuel %.10g -> %.10g (cut %.1f%%), %s\n", f0, best.fitness, 100.0 * (1.0 - best.fitness / f0),
+                  best.feasible() ? "feasible" : "INFEASIBLE");
+      print_summary(r);
+    }
+    if (!json.empty()) {
+      nlohmann::ordered_json j = swarmc::optimize_json(*opt, first_failure);
+      j["initial_fuel"] = f0;
+      swarmc::write_json(j, json);
+    }
+  } catch (const std::invalid_argument& e) {
+    return fail(2, e.what());
+  } catch (const std::exception& e) {
+    return fail(1, e.what());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -58,12 +143,32 @@ int main(int argc, char** argv) {
   sim->add_option("--linear-solver", linear_solver, "BDF's linear solver: auto, dense or spgmr");
   sim->add_option("--rtol", rtol, "relative tolerance (default: the scenario's)");
   sim->add_option("--atol", atol, "absolute tolerance (default: the scenario's)");
+  OptimizeOverrides over;
+  std::string json;
+  int threads = 0;
+  bool quiet = false;
+  CLI::App* opt = app.add_subcommand("optimize", "optimise the scenario's free parameters for fuel");
+  opt->add_option("FILE", file, "scenario TOML file")->required();
+  opt->add_option("--method", over.method, "ga (default) or paper-ga");
+  opt->add_option("--seed", over.seed, "random seed");
+  opt->add_option("--generations", over.generations, "max_generations");
+  opt->add_option("--population", over.population, "population size");
+  opt->add_option("--bits", over.bits, "paper-ga: bits per parameter");
+  opt->add_option("--mutation-rate", over.mutation_rate, "mutation probability (per bit or per gene)");
+  opt->add_option("--elitism", over.elitism, "members kept from one generation (paper-ga) or restart (ga)");
+  opt->add_option("--tolerance", over.tolerance, "convergence / stagnation tolerance");
+  opt->add_option("--max-evaluations", over.max_evaluations, "simulation budget");
+  opt->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+  opt->add_option("--json", json, "write the result (x, fun, feasible, nfev, ngen, converged, history) here");
+  opt->add_flag("--quiet", quiet, "no line per generation");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     return fail(2, e.what());
   }
+
+  if (opt->parsed()) return optimize(file, over, threads, json, quiet);
 
   swarmc::SolverOptions options;
   swarmc::Scenario scenario;

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 
 namespace swarmc {
 namespace {
 
 nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+nlohmann::ordered_json nullable(double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(); }
 
 nlohmann::json approach_json(const Approach& a) {
   if (!std::isfinite(a.value)) return nullptr;
@@ -66,11 +68,39 @@ nlohmann::json summary_json(const SimulationResult& r) {
   return j;
 }
 
-void write_csv(const SimulationResult& r, const std::string& path) {
+namespace {
+
+// Writes to a temporary file beside `path` and renames it: a failure leaves no half-written file.
+void write_atomically(const std::string& path, const std::string& what,
+                      const std::function<void(std::ostream&)>& write) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write the CSV file");
+    if (!out) throw std::runtime_error(path + ": cannot write the " + what + " file");
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw;
+    }
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw std::runtime_error(path + ": writing the " + what + " file failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot write the " + what + " file");
+  }
+}
+
+}  // namespace
+
+void write_csv(const SimulationResult& r, const std::string& path) {
+  write_atomically(path, "CSV", [&](std::ostream& out) {
     out << "t,craft,x,y,z,vx,vy,vz,fuel,delta_v\n";
     const std::size_t n = r.craft;
     const std::vector<double> velocities = r.velocities();
@@ -91,17 +121,45 @@ void write_csv(const SimulationResult& r, const std::string& path) {
         out << line;
       }
     }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": writing the CSV file failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot write the CSV file");
-  }
+  });
+}
+
+nlohmann::ordered_json optimize_json(const Optimizer& opt, const std::string& first_failure) {
+  const SearchSpace& space = opt.space();
+  auto named = [&](const std::vector<double>& x) {
+    nlohmann::ordered_json d = nlohmann::ordered_json::object();
+    for (std::size_t j = 0; j < x.size(); ++j) d[space.names[j]] = x[j];
+    return d;
+  };
+  nlohmann::ordered_json history = nlohmann::ordered_json::array();
+  for (const GenerationRecord& g : opt.history())
+    history.push_back({{"generation", g.generation},
+                       {"evaluations", g.evaluations},
+                       {"best", nullable(g.best)},
+                       {"best_violation", nullable(g.best_violation)},
+                       {"best_x", named(g.best_x)},
+                       {"mean", nullable(g.mean)},
+                       {"worst", nullable(g.worst)},
+                       {"feasible", g.feasible},
+                       {"failed", g.failed},
+                       {"seconds", g.seconds}});
+  const Candidate& best = opt.best();
+  return {{"method", opt.name()},
+          {"x", named(best.x)},
+          {"fun", nullable(best.fitness)},
+          {"feasible", best.feasible()},
+          {"violation", nullable(best.violation)},
+          {"nfev", opt.evaluations()},
+          {"ngen", opt.generations()},
+          {"nfail", opt.failures()},
+          {"failure", first_failure.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(first_failure)},
+          {"converged", opt.converged()},
+          {"message", opt.message()},
+          {"history", history}};
+}
+
+void write_json(const nlohmann::ordered_json& j, const std::string& path) {
+  write_atomically(path, "JSON", [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 }  // namespace swarmc

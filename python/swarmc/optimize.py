@@ -57,12 +57,13 @@ class OptimizeResult:
         return np.array([h[key] for h in self.history])
 
     def to_dict(self) -> dict:
-        """x, fun, feasible, violation, nfev, ngen, nfail, converged, message, method, history."""
+        """x, fun, feasible, violation, nfev, ngen, nfail, converged, message, method, history
+        (JSON-ready: inf and NaN become None)."""
         keys = ("method", "x", "fun", "feasible", "violation", "nfev", "ngen", "nfail", "failure",
                 "converged", "message", "seconds")
         d = {k: getattr(self, k) for k in keys}
         d["history"] = [dict(h) for h in self.history]
-        return d
+        return _json_safe(d)
 
     def __repr__(self) -> str:
         xs = ", ".join(f"{k}={v:.6g}" for k, v in self.x.items())
@@ -192,6 +193,10 @@ def optimize(
     t0 = time.perf_counter()
     try:
         failure = _core.run(opt._core, opt._problem, on_generation, nthreads)
+    except KeyboardInterrupt:
+        # Ctrl-C landed in Python code (the bar, the callback): stop here all the same.
+        opt.stop(f"interrupted (Ctrl-C) after generation {opt.generations - 1}")
+        failure = ""
     finally:
         if bar is not None:
             bar.close()
@@ -205,6 +210,17 @@ def optimize(
         violation=opt.best_violation, nfev=opt.evaluations, ngen=opt.generations, nfail=opt.failures,
         failure=failure or None, converged=opt.converged, message=opt.message, history=opt.history,
         seconds=seconds, result=result, initial=initial, scenario=best_scenario)
+
+
+def _json_safe(v):
+    """inf and NaN as None, as JSON has no such numbers."""
+    if isinstance(v, float):
+        return v if math.isfinite(v) else None
+    if isinstance(v, dict):
+        return {k: _json_safe(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_json_safe(x) for x in v]
+    return v
 
 
 def _configured(scenario, method, seed, bounds, options) -> Scenario:

@@ -1,65 +1,99 @@
 """The main job: the paper scenario end to end.
 
-    python -m swarmc.paper [--out DIR]
+    python -m swarmc.paper [--out DIR] [--seed N] [--threads N]
 
-Simulates the paper's initial parameter set, prints its summary and writes
-the figures (trajectories, top and side views, fuel of the hungriest craft).
+Simulates the paper's initial parameter set, optimises it with the paper's
+GA (``paper-ga``) and with swarmc's real-coded GA (``ga``), re-simulates
+both optima, prints a table (fuel before and after, the cut, generations,
+simulations, constraint margins, wall time) and writes the figures.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import sys
 import time
 
 from . import plot
+from .optimize import optimize
 from .scenario import Scenario
 from .simulation import simulate
 
 
-def _fmt(x: float, unit: str) -> str:
-    return "inf (nothing to measure)" if math.isinf(x) else f"{x:.6g} {unit}"
+def _margin(value: float, bound: float, upper: bool = False) -> str:
+    if math.isinf(value):
+        return "inf"
+    return f"{(bound - value) if upper else (value - bound):+.3f}"
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m swarmc.paper", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out/paper", help="folder for the figures (default: out/paper)")
+    ap.add_argument("--out", default="out/paper", help="folder for the figures and results (default: out/paper)")
+    ap.add_argument("--seed", type=int, default=None, help="optimiser seed (default: the scenario's)")
+    ap.add_argument("--threads", type=int, default=None, help="OpenMP threads (default: OMP_NUM_THREADS)")
     args = ap.parse_args(argv)
 
     sc = Scenario.paper()
     print(sc)
-    t0 = time.perf_counter()
-    res = simulate(sc)
-    wall = time.perf_counter() - t0
     c = sc.constraints
-    rows = [
-        ("total fuel", f"{res.total_fuel:.10g} J ({res.fuel_metric})"),
-        ("total delta-v", f"{res.total_delta_v:.10g} m/s"),
-        ("hungriest craft", f"{res.hungriest_craft} ({res.fuel_per_craft[res.hungriest_craft]:.6g} J)"),
-        ("min separation", f"{_fmt(res.min_separation, 'm')} (bound {c['min_separation']:g} m, "
-                           f"craft {res.min_separation_pair} at t = {res.min_separation_time:.4g} s)"),
-        ("min clearance", f"{_fmt(res.min_clearance, 'm')} (bound {c['min_clearance']:g} m)"),
-        ("formation error", f"{res.formation_error:.4g} m (tolerance {c['formation_tolerance']:g} m)"),
-        ("feasible", str(res.feasible)),
-        ("solver", f"{res.stats['method']}: {res.stats['steps']} steps, {res.stats['rhs_evals']} rhs, "
-                   f"rtol {sc.simulation['rtol']:g}, {wall * 1e3:.1f} ms"),
-    ]
-    width = max(len(k) for k, _ in rows)
-    for k, v in rows:
-        print(f"  {k:<{width}}  {v}")
+    t0 = time.perf_counter()
+    initial = simulate(sc)
+    rows = [("initial set", initial, None, time.perf_counter() - t0)]
+    runs = {}
+    for method in ("paper-ga", "ga"):
+        t0 = time.perf_counter()
+        res = optimize(sc, method, seed=args.seed, threads=args.threads)
+        wall = time.perf_counter() - t0
+        # The optimum re-simulated with the scenario's outputs: its fuel is the one reported.
+        if res.result is None or res.result.total_fuel != res.fun:
+            print(f"error: {method}'s re-simulated fuel differs from the reported one", file=sys.stderr)
+            return 1
+        runs[method] = res
+        rows.append((method, res.result, res, wall))
+
+    header = ("", "fuel [J]", "cut", "gens", "sims", "sep margin", "clear margin", "form margin", "feasible", "wall")
+    table = [header]
+    for name, r, opt, wall in rows:
+        table.append((
+            name,
+            f"{r.total_fuel:.6g}",
+            "" if opt is None else f"{opt.cut:.1%}",
+            "" if opt is None else str(opt.ngen),
+            "1" if opt is None else str(opt.nfev),
+            _margin(r.min_separation, c["min_separation"]),
+            _margin(r.min_clearance, c["min_clearance"]),
+            _margin(r.formation_error, c["formation_tolerance"], upper=True),
+            str(r.feasible),
+            f"{wall:.2f} s",
+        ))
+    widths = [max(len(row[k]) for row in table) for k in range(len(header))]
+    print()
+    for row in table:
+        print("  ".join(cell.ljust(w) if k == 0 else cell.rjust(w) for k, (cell, w) in enumerate(zip(row, widths))))
+    print("\nmargins: min separation - bound, min clearance - bound, tolerance - formation error (metres; >= 0 holds)")
+    for method, res in runs.items():
+        print(f"{method}: {res.message}; x = " + ", ".join(f"{k}={v:.6g}" for k, v in res.x.items()))
 
     os.makedirs(args.out, exist_ok=True)
+    ga = runs["ga"]
     figures = {
-        "trajectories.png": plot.trajectories(res),
-        "top_view.png": plot.top_view(res),
-        "side_view.png": plot.side_view(res),
-        "fuel_hungriest.png": plot.fuel(res),
+        "trajectories_before.png": plot.trajectories(initial),
+        "trajectories_after.png": plot.trajectories(ga.result),
+        "top_view.png": plot.top_view(initial),
+        "side_view.png": plot.side_view(initial),
+        "fuel_hungriest.png": plot.fuel(initial),
+        "convergence.png": plot.convergence(runs["paper-ga"], ga),
+        "before_after_paper_ga.png": plot.comparison(runs["paper-ga"]),
+        "before_after_ga.png": plot.comparison(ga),
     }
     for name, fig in figures.items():
         fig.savefig(os.path.join(args.out, name), dpi=120)
-    print(f"figures written to {args.out}/: {', '.join(figures)}")
+    with open(os.path.join(args.out, "results.json"), "w", encoding="utf-8") as f:
+        json.dump({m: r.to_dict() for m, r in runs.items()} | {"initial_fuel": initial.total_fuel}, f, indent=1)
+    print(f"figures and results.json written to {args.out}/")
     return 0
 
 

@@ -1,4 +1,5 @@
-"""Figures of a simulation (the paper's FIGURES 5-7). Each function returns a
+"""Figures of a simulation (the paper's FIGURES 5-7) and of an optimisation
+(convergence; before and after, FIGURES 7 and 10). Each function returns a
 matplotlib Figure; pass ``ax`` to draw into an existing Axes instead."""
 
 from __future__ import annotations
@@ -7,7 +8,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-__all__ = ["trajectories", "top_view", "side_view", "fuel", "overview"]
+__all__ = ["trajectories", "top_view", "side_view", "fuel", "overview", "convergence", "comparison"]
 
 
 def _obstacles(result):
@@ -82,14 +83,14 @@ def side_view(result, ax=None) -> Figure:
     return _plane(result, ax, 0, 2, ("x [m]", "z [m]"), "Side view")
 
 
-def fuel(result, craft=None, ax=None) -> Figure:
+def fuel(result, craft=None, ax=None, label=None, color="tab:blue") -> Figure:
     """Cumulative fuel of one craft against time (default: the hungriest craft)."""
     fig, ax = _new_axes(ax)
     i = result.hungriest_craft if craft is None else int(craft)
     if not 0 <= i < result.positions.shape[1]:
         raise ValueError(f"craft = {craft!r}: no such craft (0..{result.positions.shape[1] - 1})")
     unit = "J" if result.fuel_metric == "work" else "kg m/s"
-    ax.plot(result.t, result.fuel[:, i], color="tab:blue")
+    ax.plot(result.t, result.fuel[:, i], color=color, label=label)
     ax.set_xlabel("t [s]")
     ax.set_ylabel(f"fuel [{unit}]")
     ax.set_title(f"Fuel of craft {i}: {result.fuel_per_craft[i]:.4g} {unit}")
@@ -104,4 +105,49 @@ def overview(result) -> Figure:
     top_view(result, ax=axes[0])
     side_view(result, ax=axes[1])
     fuel(result, ax=axes[2])
+    return fig
+
+
+def convergence(*results, ax=None) -> Figure:
+    """Best feasible fuel against simulations, one line per OptimizeResult
+    (the initial set's fuel dashed); the population mean faint behind it."""
+    fig, ax = _new_axes(ax)
+    if not results:
+        raise ValueError("convergence() needs at least one OptimizeResult")
+    for k, res in enumerate(results):
+        color = f"C{k}"
+        evals = res.history_array("evaluations")
+        best = np.where(res.history_array("best_violation") == 0, res.history_array("best"), np.nan)
+        mean = res.history_array("mean")
+        ax.plot(evals, mean, color=color, alpha=0.3, lw=0.8)
+        ax.step(evals, best, where="post", color=color,
+                label=f"{res.method}: {res.fun:.4g} ({res.cut:.0%} cut, {res.nfev} sims)")
+    ax.axhline(results[0].initial.total_fuel, color="k", ls="--", lw=0.8, label="initial set")
+    ax.set_xlabel("simulations")
+    ax.set_ylabel(f"total fuel ({results[0].initial.fuel_metric})")
+    top = results[0].initial.total_fuel
+    ax.set_ylim(0, 1.6 * top)
+    ax.set_title("Convergence (best feasible so far; faint: generation mean)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    return fig
+
+
+def comparison(optimized) -> Figure:
+    """Before and after an optimisation (the paper's FIGURES 7 and 10): the
+    top views of the initial set and of the optimum, and the fuel of the
+    initial set's hungriest craft under both."""
+    before, after = optimized.initial, optimized.result
+    if after is None:
+        raise ValueError("comparison(): the optimisation has no successful simulation to show")
+    fig = Figure(figsize=(14, 4.5), layout="constrained")
+    axes = fig.subplots(1, 3)
+    _plane(before, axes[0], 0, 1, ("x [m]", "y [m]"), f"Before: total fuel {before.total_fuel:.4g}")
+    _plane(after, axes[1], 0, 1, ("x [m]", "y [m]"), f"After ({optimized.method}): total fuel {after.total_fuel:.4g}")
+    i = before.hungriest_craft
+    fuel(before, craft=i, ax=axes[2], label="before", color="tab:red")
+    fuel(after, craft=i, ax=axes[2], label=f"after ({optimized.method})", color="tab:blue")
+    axes[2].set_title(f"Craft {i} (hungriest before): "
+                      f"{before.fuel_per_craft[i]:.4g} -> {after.fuel_per_craft[i]:.4g}")
+    axes[2].legend()
     return fig

@@ -1,10 +1,12 @@
-// What a simulation reports outside the process: the JSON summary and the CSV
-// series. The CLI prints them; Python exposes the same summary.
+// What the engine reports outside the process: a simulation's JSON summary and
+// CSV series, an optimisation's JSON result. The CLI prints them; Python
+// exposes the same summary.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/simulate.hpp"
 
 namespace swarmc {
@@ -18,5 +20,13 @@ nlohmann::json summary_json(const SimulationResult& r);
 // Written to a temporary file beside `path` and renamed, so that a failure
 // leaves no half-written file. Throws std::runtime_error when it cannot write.
 void write_csv(const SimulationResult& r, const std::string& path);
+
+// method, x (name -> value), fun, feasible, violation, nfev, ngen, nfail,
+// failure (the first failed simulation's message, or null), converged,
+// message, and the history (a record a generation).
+nlohmann::ordered_json optimize_json(const Optimizer& optimizer, const std::string& first_failure);
+
+// Pretty-printed JSON, written like the CSV (temporary file, then rename).
+void write_json(const nlohmann::ordered_json& j, const std::string& path);
 
 }  // namespace swarmc
