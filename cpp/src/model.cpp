@@ -1,5 +1,6 @@
 #include "swarmc/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace swarmc {
@@ -39,7 +40,9 @@ FieldKernel::FieldKernel(const Field& field, std::size_t n)
       hyp_(n),
       pair_(n > 1 ? n * (n - 1) / 2 : 0),
       obstacle_(n * field.obstacles.size()),
-      axial_(n) {
+      axial_(n),
+      distance_(std::max(pair_.size(), obstacle_.size())),
+      decay_(distance_.size()) {
   const Potential& p = field_.potential;
   k_ = Vec3(p.a, p.b, p.c);
   const double kn = k_.norm();
@@ -89,7 +92,8 @@ void FieldKernel::velocity(double t, const double* x, double* v) {
     }
   }
 
-  // Inter-craft repulsion, each pair once (antisymmetric).
+  // Inter-craft repulsion, each pair once (antisymmetric). Three passes so that
+  // the exponentials run as one vectorised array operation.
   const double cr = p.C_r / p.L_r;
   const double inv_lr = 1.0 / p.L_r;
   std::size_t k = 0;
@@ -97,11 +101,23 @@ void FieldKernel::velocity(double t, const double* x, double* v) {
     const double* xi = x + 3 * i;
     for (std::size_t j = i + 1; j < n_; ++j, ++k) {
       const double* xj = x + 3 * j;
+      const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
+      distance_[k] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+    }
+  }
+  const std::size_t pairs = k;
+  Eigen::Map<Eigen::ArrayXd> d_pairs(distance_.data(), static_cast<Eigen::Index>(pairs));
+  Eigen::Map<Eigen::ArrayXd> e_pairs(decay_.data(), static_cast<Eigen::Index>(pairs));
+  e_pairs = cr * (d_pairs * -inv_lr).exp();
+  k = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double* xi = x + 3 * i;
+    for (std::size_t j = i + 1; j < n_; ++j, ++k) {
+      const double* xj = x + 3 * j;
       const double w[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-      const double d = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-      const double e = cr * std::exp(-d * inv_lr);
+      const double e = decay_[k];
       Radial& R = pair_[k];
-      const double f = set_radial(w[0], w[1], w[2], d, e, -e * inv_lr, R.u, R.dphi, R.phi_r);
+      const double f = set_radial(w[0], w[1], w[2], distance_[k], e, -e * inv_lr, R.u, R.dphi, R.phi_r);
       for (int a = 0; a < 3; ++a) {
         v[3 * i + a] += f * w[a];
         v[3 * j + a] -= f * w[a];
@@ -109,8 +125,20 @@ void FieldKernel::velocity(double t, const double* x, double* v) {
     }
   }
 
-  // Obstacle repulsion.
+  // Obstacle repulsion, in the same three passes.
   const std::size_t m = field_.obstacles.size();
+  for (std::size_t o = 0; o < m; ++o) {
+    const Vec3 po = field_.obstacles[o].position_at(t);
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double* xi = x + 3 * i;
+      const double w0 = xi[0] - po[0], w1 = xi[1] - po[1], w2 = xi[2] - po[2];
+      const double d = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+      distance_[o * n_ + i] = d;
+      decay_[o * n_ + i] = -d / field_.obstacles[o].L;
+    }
+  }
+  Eigen::Map<Eigen::ArrayXd> e_obst(decay_.data(), static_cast<Eigen::Index>(m * n_));
+  e_obst = e_obst.exp();
   for (std::size_t o = 0; o < m; ++o) {
     const Obstacle& ob = field_.obstacles[o];
     const Vec3 po = ob.position_at(t);
@@ -119,10 +147,9 @@ void FieldKernel::velocity(double t, const double* x, double* v) {
     for (std::size_t i = 0; i < n_; ++i) {
       const double* xi = x + 3 * i;
       const double w[3] = {xi[0] - po[0], xi[1] - po[1], xi[2] - po[2]};
-      const double d = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-      const double e = co * std::exp(-d * inv_l);
+      const double e = co * decay_[o * n_ + i];
       Radial& R = obstacle_[o * n_ + i];
-      const double f = set_radial(w[0], w[1], w[2], d, e, -e * inv_l, R.u, R.dphi, R.phi_r);
+      const double f = set_radial(w[0], w[1], w[2], distance_[o * n_ + i], e, -e * inv_l, R.u, R.dphi, R.phi_r);
       for (int a = 0; a < 3; ++a) v[3 * i + a] += f * w[a];
     }
   }

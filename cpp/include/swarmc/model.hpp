@@ -137,6 +137,7 @@ class FieldKernel {
   Vec3 k_, k_hat_;
   std::vector<Radial> exp_, hyp_, pair_, obstacle_;  // per craft, per craft, i<j, craft x obstacle
   std::vector<double> axial_;                        // -C_h (sigma^2 + 1)^(-3/2) per craft
+  std::vector<double> distance_, decay_;             // scratch: distances and their exponentials
 };
 
 }  // namespace swarmc
