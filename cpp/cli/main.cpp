@@ -132,7 +132,8 @@ int optimize(const std::string& file, const OptimizeOverrides& overrides, int th
 int main(int argc, char** argv) {
   CLI::App app{"swarmc: spacecraft swarms in bifurcating potential fields"};
   app.require_subcommand(1);
-  std::string file, csv, method = "auto", linear_solver = "auto";
+  std::string file, csv, method = "auto", linear_solver = "auto", pair_search = "auto";
+  std::optional<double> pair_tolerance;
   bool summary_json = false;
   std::optional<double> rtol, atol;
   CLI::App* sim = app.add_subcommand("simulate", "simulate a scenario file and report its fuel");
@@ -143,6 +144,8 @@ int main(int argc, char** argv) {
   sim->add_option("--linear-solver", linear_solver, "BDF's linear solver: auto, dense or spgmr");
   sim->add_option("--rtol", rtol, "relative tolerance (default: the scenario's)");
   sim->add_option("--atol", atol, "absolute tolerance (default: the scenario's)");
+  sim->add_option("--pair-search", pair_search, "inter-craft pairs: auto, all-pairs or cells");
+  sim->add_option("--pair-tolerance", pair_tolerance, "velocity bound of the repulsion cutoff (default 1e-3 atol)");
   OptimizeOverrides over;
   std::string json;
   int threads = 0;
@@ -175,6 +178,8 @@ int main(int argc, char** argv) {
   try {
     options.method = swarmc::parse_method(method);
     options.linear_solver = swarmc::parse_linear_solver(linear_solver);
+    options.pair_search = swarmc::parse_pair_search(pair_search);
+    options.pair_tolerance = pair_tolerance;
     options.rtol = rtol;
     options.atol = atol;
     scenario = swarmc::load_scenario(file);

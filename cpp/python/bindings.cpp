@@ -199,7 +199,8 @@ PYBIND11_MODULE(_core, m) {
       "simulate",
       [](const Scenario& s, std::optional<double> rtol, std::optional<double> atol,
          std::optional<std::vector<double>> outputs, const std::string& method,
-         const std::string& linear_solver, long max_steps) {
+         const std::string& linear_solver, long max_steps, const std::string& pair_search,
+         std::optional<double> pair_tolerance) {
         SolverOptions o;
         o.rtol = rtol;
         o.atol = atol;
@@ -207,12 +208,14 @@ PYBIND11_MODULE(_core, m) {
         o.method = parse_method(method);
         o.linear_solver = parse_linear_solver(linear_solver);
         o.max_steps = max_steps;
+        o.pair_search = parse_pair_search(pair_search);
+        o.pair_tolerance = pair_tolerance;
         py::gil_scoped_release release;
         return simulate(s, o);
       },
       py::arg("scenario"), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("outputs") = py::none(), py::arg("method") = "auto", py::arg("linear_solver") = "auto",
-      py::arg("max_steps") = 1'000'000);
+      py::arg("max_steps") = 1'000'000, py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none());
 
   py::class_<Problem>(m, "Problem")
       .def(py::init([](const Scenario& s, long max_steps) {

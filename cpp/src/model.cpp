@@ -33,16 +33,31 @@ inline void add_radial_derivative(const double* u, double dphi, double phi_r, co
 
 }  // namespace
 
-FieldKernel::FieldKernel(const Field& field, std::size_t n)
+double repulsion_cutoff(const Potential& p, double force_bound) {
+  const double ratio = p.C_r / (p.L_r * force_bound);
+  return ratio > 1.0 ? p.L_r * std::log(ratio) : 0.0;
+}
+
+FieldKernel::FieldKernel(const Field& field, std::size_t n, double pair_cutoff)
     : field_(field),
       n_(n),
       exp_(n),
       hyp_(n),
-      pair_(n > 1 ? n * (n - 1) / 2 : 0),
       obstacle_(n * field.obstacles.size()),
       axial_(n),
-      distance_(std::max(pair_.size(), obstacle_.size())),
-      decay_(distance_.size()) {
+      pair_cutoff_(pair_cutoff),
+      obstacle_decay_(obstacle_.size()) {
+  if (std::isinf(pair_cutoff_)) {
+    // All pairs, in a fixed order (i < j, row by row).
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        pair_i_.push_back(static_cast<std::uint32_t>(i));
+        pair_j_.push_back(static_cast<std::uint32_t>(j));
+      }
+    pair_.resize(pair_i_.size());
+    distance_.resize(pair_i_.size());
+    decay_.resize(pair_i_.size());
+  }
   const Potential& p = field_.potential;
   k_ = Vec3(p.a, p.b, p.c);
   const double kn = k_.norm();
@@ -96,32 +111,40 @@ void FieldKernel::velocity(double t, const double* x, double* v) {
   // the exponentials run as one vectorised array operation.
   const double cr = p.C_r / p.L_r;
   const double inv_lr = 1.0 / p.L_r;
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < n_; ++i) {
-    const double* xi = x + 3 * i;
-    for (std::size_t j = i + 1; j < n_; ++j, ++k) {
-      const double* xj = x + 3 * j;
+  if (std::isinf(pair_cutoff_)) {
+    for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+      const double* xi = x + 3 * pair_i_[k];
+      const double* xj = x + 3 * pair_j_[k];
       const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
       distance_[k] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
     }
+  } else {
+    pair_i_.clear();
+    pair_j_.clear();
+    distance_.clear();
+    cells_.for_pairs_within(x, n_, pair_cutoff_, [&](std::uint32_t i, std::uint32_t j, double d) {
+      pair_i_.push_back(i);
+      pair_j_.push_back(j);
+      distance_.push_back(d);
+    });
+    pair_.resize(pair_i_.size());
+    decay_.resize(pair_i_.size());
   }
-  const std::size_t pairs = k;
+  const std::size_t pairs = pair_i_.size();
   Eigen::Map<Eigen::ArrayXd> d_pairs(distance_.data(), static_cast<Eigen::Index>(pairs));
   Eigen::Map<Eigen::ArrayXd> e_pairs(decay_.data(), static_cast<Eigen::Index>(pairs));
   e_pairs = cr * (d_pairs * -inv_lr).exp();
-  k = 0;
-  for (std::size_t i = 0; i < n_; ++i) {
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const std::size_t i = pair_i_[k], j = pair_j_[k];
     const double* xi = x + 3 * i;
-    for (std::size_t j = i + 1; j < n_; ++j, ++k) {
-      const double* xj = x + 3 * j;
-      const double w[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-      const double e = decay_[k];
-      Radial& R = pair_[k];
-      const double f = set_radial(w[0], w[1], w[2], distance_[k], e, -e * inv_lr, R.u, R.dphi, R.phi_r);
-      for (int a = 0; a < 3; ++a) {
-        v[3 * i + a] += f * w[a];
-        v[3 * j + a] -= f * w[a];
-      }
+    const double* xj = x + 3 * j;
+    const double w[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+    const double e = decay_[k];
+    Radial& R = pair_[k];
+    const double f = set_radial(w[0], w[1], w[2], distance_[k], e, -e * inv_lr, R.u, R.dphi, R.phi_r);
+    for (int a = 0; a < 3; ++a) {
+      v[3 * i + a] += f * w[a];
+      v[3 * j + a] -= f * w[a];
     }
   }
 
@@ -132,12 +155,10 @@ void FieldKernel::velocity(double t, const double* x, double* v) {
     for (std::size_t i = 0; i < n_; ++i) {
       const double* xi = x + 3 * i;
       const double w0 = xi[0] - po[0], w1 = xi[1] - po[1], w2 = xi[2] - po[2];
-      const double d = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
-      distance_[o * n_ + i] = d;
-      decay_[o * n_ + i] = -d / field_.obstacles[o].L;
+      obstacle_decay_[o * n_ + i] = -std::sqrt(w0 * w0 + w1 * w1 + w2 * w2) / field_.obstacles[o].L;
     }
   }
-  Eigen::Map<Eigen::ArrayXd> e_obst(decay_.data(), static_cast<Eigen::Index>(m * n_));
+  Eigen::Map<Eigen::ArrayXd> e_obst(obstacle_decay_.data(), static_cast<Eigen::Index>(m * n_));
   e_obst = e_obst.exp();
   for (std::size_t o = 0; o < m; ++o) {
     const Obstacle& ob = field_.obstacles[o];
@@ -147,9 +168,10 @@ void FieldKernel::velocity(double t, const double* x, double* v) {
     for (std::size_t i = 0; i < n_; ++i) {
       const double* xi = x + 3 * i;
       const double w[3] = {xi[0] - po[0], xi[1] - po[1], xi[2] - po[2]};
-      const double e = co * decay_[o * n_ + i];
+      const double d = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      const double e = co * obstacle_decay_[o * n_ + i];
       Radial& R = obstacle_[o * n_ + i];
-      const double f = set_radial(w[0], w[1], w[2], distance_[o * n_ + i], e, -e * inv_l, R.u, R.dphi, R.phi_r);
+      const double f = set_radial(w[0], w[1], w[2], d, e, -e * inv_l, R.u, R.dphi, R.phi_r);
       for (int a = 0; a < 3; ++a) v[3 * i + a] += f * w[a];
     }
   }
@@ -173,18 +195,15 @@ void FieldKernel::derivative(const double* dx, double dt, double* out) const {
     const Radial& H = hyp_[i];
     add_radial_derivative(H.u, H.dphi, H.phi_r, pd, oi);
   }
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < n_; ++i) {
-    for (std::size_t j = i + 1; j < n_; ++j, ++k) {
-      const double w[3] = {dx[3 * i] - dx[3 * j], dx[3 * i + 1] - dx[3 * j + 1],
-                           dx[3 * i + 2] - dx[3 * j + 2]};
-      const Radial& R = pair_[k];
-      const double ud = (R.u[0] * w[0] + R.u[1] * w[1] + R.u[2] * w[2]) * (R.dphi - R.phi_r);
-      for (int a = 0; a < 3; ++a) {
-        const double g = R.phi_r * w[a] + ud * R.u[a];
-        out[3 * i + a] += g;
-        out[3 * j + a] -= g;
-      }
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    const std::size_t i = pair_i_[k], j = pair_j_[k];
+    const double w[3] = {dx[3 * i] - dx[3 * j], dx[3 * i + 1] - dx[3 * j + 1], dx[3 * i + 2] - dx[3 * j + 2]};
+    const Radial& R = pair_[k];
+    const double ud = (R.u[0] * w[0] + R.u[1] * w[1] + R.u[2] * w[2]) * (R.dphi - R.phi_r);
+    for (int a = 0; a < 3; ++a) {
+      const double g = R.phi_r * w[a] + ud * R.u[a];
+      out[3 * i + a] += g;
+      out[3 * j + a] -= g;
     }
   }
   const std::size_t m = field_.obstacles.size();
@@ -219,14 +238,12 @@ void FieldKernel::jacobian(double* J, std::size_t ld) const {
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) J[(3 * i + b) * ld + 3 * i + a] += axial_[i] * k_[a] * k_[b];
   }
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < n_; ++i) {
-    for (std::size_t j = i + 1; j < n_; ++j, ++k) {
-      add_block(i, i, pair_[k], I, 1.0);
-      add_block(j, j, pair_[k], I, 1.0);
-      add_block(i, j, pair_[k], I, -1.0);
-      add_block(j, i, pair_[k], I, -1.0);
-    }
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    const std::size_t i = pair_i_[k], j = pair_j_[k];
+    add_block(i, i, pair_[k], I, 1.0);
+    add_block(j, j, pair_[k], I, 1.0);
+    add_block(i, j, pair_[k], I, -1.0);
+    add_block(j, i, pair_[k], I, -1.0);
   }
   for (std::size_t o = 0; o < field_.obstacles.size(); ++o)
     for (std::size_t i = 0; i < n_; ++i) add_block(i, i, obstacle_[o * n_ + i], I, 1.0);

@@ -51,6 +51,9 @@ nlohmann::json summary_json(const SimulationResult& r) {
   const SolverStats& s = r.stats;
   j["stats"] = {{"method", s.method},
                 {"linear_solver", s.linear_solver},
+                {"pair_search", s.pair_search},
+                {"pair_cutoff", finite_or_null(s.pair_cutoff)},
+                {"pairs", s.pairs},
                 {"steps", s.steps},
                 {"rhs_evals", s.rhs_evals},
                 {"quad_evals", s.quad_evals},

@@ -120,57 +120,149 @@ void check(int flag, const char* what, const Problem& p) {
                           (p.error.empty() ? "" : ": " + p.error));
 }
 
+// The last step's interpolating polynomial, craft by craft: its Taylor
+// coefficients at the step's end (CVODES's derivatives up to the order of the
+// step, so the expansion is the interpolant exactly), fetched once per step
+// and only when a refinement needs them: O(N q) a step, not O(N) a point.
+class StepPolynomial {
+ public:
+  StepPolynomial(void* cvode, N_Vector scratch, std::size_t dim, Problem& prob)
+      : cvode_(cvode), scratch_(scratch), dim_(dim), prob_(prob) {}
+
+  void begin_step(double t) {
+    t_ = t;
+    ready_ = false;
+  }
+
+  // Position and velocity of craft i at s.
+  void craft(std::size_t i, double s, double* x, double* v) {
+    if (!ready_) fetch();
+    const double dt = s - t_;
+    for (int a = 0; a < 3; ++a) {
+      const std::size_t c = 3 * i + static_cast<std::size_t>(a);
+      double xa = coef_[static_cast<std::size_t>(q_) * dim_ + c] / factorial_[q_];
+      double va = q_ >= 1 ? coef_[static_cast<std::size_t>(q_) * dim_ + c] / factorial_[q_ - 1] : 0.0;
+      for (int k = q_ - 1; k >= 0; --k) {
+        xa = xa * dt + coef_[static_cast<std::size_t>(k) * dim_ + c] / factorial_[k];
+        if (k >= 1) va = va * dt + coef_[static_cast<std::size_t>(k) * dim_ + c] / factorial_[k - 1];
+      }
+      x[a] = xa;
+      v[a] = va;
+    }
+  }
+
+ private:
+  void fetch() {
+    check(CVodeGetLastOrder(cvode_, &q_), "CVodeGetLastOrder", prob_);
+    coef_.resize(static_cast<std::size_t>(q_ + 1) * dim_);
+    factorial_.assign(static_cast<std::size_t>(q_ + 1), 1.0);
+    for (int k = 0; k <= q_; ++k) {
+      check(CVodeGetDky(cvode_, t_, k, scratch_), "CVodeGetDky", prob_);
+      const double* d = N_VGetArrayPointer(scratch_);
+      std::copy(d, d + dim_, coef_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * dim_));
+      if (k > 0) factorial_[static_cast<std::size_t>(k)] = factorial_[static_cast<std::size_t>(k - 1)] * k;
+    }
+    ready_ = true;
+  }
+
+  void* cvode_;
+  N_Vector scratch_;
+  std::size_t dim_;
+  Problem& prob_;
+  double t_ = 0.0;
+  int q_ = 0;
+  bool ready_ = false;
+  std::vector<double> coef_, factorial_;
+};
+
 // Tracks the closest approaches step by step. A minimum of |w(t)| inside a
 // step shows as a sign change of w.w' from - to +; it is then located by
-// bisection on CVODES's interpolating polynomial of that step.
+// regula falsi on CVODES's interpolating polynomial of that step. Only pairs
+// that can beat the best so far are looked at: within a step of length h the
+// distance of a pair falls at most h times its relative speed, itself bounded
+// by twice the larger speed at the step's two ends (with a factor 2 of safety),
+// so a cell list finds the candidates in O(N log N) a step.
 class ApproachTracker {
  public:
   ApproachTracker(const Scenario& s, std::size_t n)
-      : n_(n), obstacles_(s.field.obstacles), rho_(s.craft_radius),
-        pair_rate_(n > 1 ? n * (n - 1) / 2 : 0), pair_speed_(pair_rate_.size()),
+      : n_(n), obstacles_(s.field.obstacles), rho_(s.craft_radius), x_prev_(3 * n), v_prev_(3 * n),
         obstacle_rate_(n * obstacles_.size()), obstacle_speed_(obstacle_rate_.size()) {}
 
   Approach separation, clearance;
 
   // Positions x and velocities v at time t, the end of the step that began at
-  // t_begin (the first call: t = t_begin = 0). locate(s) gives the state at s
-  // inside the step.
-  template <class Locate>
-  void observe(double t_begin, double t, const double* x, const double* v, Locate&& locate) {
+  // t_begin (the first call: t = t_begin = 0); poly is the step's interpolant.
+  void observe(double t_begin, double t, const double* x, const double* v, StepPolynomial* poly) {
     const bool first = t == t_begin;
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < n_; ++i) {
-      for (std::size_t j = i + 1; j < n_; ++j, ++k) {
-        const double rate = pair_rate(x, v, i, j, t);
-        if (!first && pair_rate_[k] < 0.0 && rate >= 0.0 &&
-            may_beat(separation, pair_distance(x, i, j), pair_speed(v, i, j), pair_speed_[k], t - t_begin))
+    const double speed = max_speed(v);
+    if (first) {
+      initial_separation(x);
+    } else if (n_ > 1) {
+      const double h = t - t_begin;
+      const double reach = 4.0 * h * std::max(speed, speed_prev_);
+      cells_.for_pairs_within(x, n_, separation.value + reach, [&](std::uint32_t i, std::uint32_t j, double d) {
+        record(separation, d, t, i, j);
+        const double rate = pair_rate(x, v, i, j);
+        const double rate_begin = pair_rate(x_prev_.data(), v_prev_.data(), i, j);
+        if (rate_begin < 0.0 && rate >= 0.0 &&
+            may_beat(separation, d, pair_speed(v, i, j), pair_speed(v_prev_.data(), i, j), h))
           refine(t_begin, t, [&](double s) {
-            const auto [xs, vs] = locate(s);
-            return pair_rate(xs, vs, i, j, s);
+            double xi[3], vi[3], xj[3], vj[3];
+            poly->craft(i, s, xi, vi);
+            poly->craft(j, s, xj, vj);
+            double w[3], rate_s = 0.0;
+            for (int a = 0; a < 3; ++a) {
+              w[a] = xi[a] - xj[a];
+              rate_s += w[a] * (vi[a] - vj[a]);
+            }
+            record(separation, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), s, i, j);
+            return rate_s;
           });
-        pair_rate_[k] = rate;
-        pair_speed_[k] = pair_speed(v, i, j);
-      }
+      });
     }
+    std::copy(x, x + 3 * n_, x_prev_.begin());
+    std::copy(v, v + 3 * n_, v_prev_.begin());
+    speed_prev_ = speed;
     for (std::size_t m = 0; m < obstacles_.size(); ++m) {
       for (std::size_t i = 0; i < n_; ++i) {
         const double rate = obstacle_rate(x, v, i, m, t);
         double& previous = obstacle_rate_[m * n_ + i];
         double& previous_speed = obstacle_speed_[m * n_ + i];
-        const double speed = obstacle_speed(v, i, m);
+        const double speed_im = obstacle_speed(v, i, m);
         if (!first && previous < 0.0 && rate >= 0.0 &&
-            may_beat(clearance, obstacle_clearance(x, i, m, t), speed, previous_speed, t - t_begin))
+            may_beat(clearance, obstacle_clearance(x, i, m, t), speed_im, previous_speed, t - t_begin))
           refine(t_begin, t, [&](double s) {
-            const auto [xs, vs] = locate(s);
-            return obstacle_rate(xs, vs, i, m, s);
+            double xi[3], vi[3];
+            poly->craft(i, s, xi, vi);
+            return obstacle_rate(xi, vi, 0, m, s, i);
           });
         previous = rate;
-        previous_speed = speed;
+        previous_speed = speed_im;
       }
     }
   }
 
  private:
+  // The closest pair at launch: pairs within a radius that grows until one is found.
+  void initial_separation(const double* x) {
+    if (n_ < 2) return;
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::size_t k = 0; k < 3 * n_; ++k) lo = std::min(lo, x[k]), hi = std::max(hi, x[k]);
+    double radius = std::max(1e-300, (hi - lo) / std::cbrt(static_cast<double>(n_)));
+    for (bool found = false; !found; radius *= 2.0)
+      cells_.for_pairs_within(x, n_, radius, [&](std::uint32_t i, std::uint32_t j, double d) {
+        found = true;
+        record(separation, d, 0.0, i, j);
+      });
+  }
+
+  double max_speed(const double* v) const {
+    double s2 = 0.0;
+    for (std::size_t i = 0; i < n_; ++i)
+      s2 = std::max(s2, v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]);
+    return std::sqrt(s2);
+  }
+
   // Whether a minimum inside a step of length h can beat the best so far:
   // within the step the distance falls at most h times the relative speed,
   // bounded here by twice the larger of the speeds at the step's two ends.
@@ -192,19 +284,19 @@ class ApproachTracker {
     return (Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]) - obstacles_[m].velocity).norm();
   }
 
-  // Records |x_ij| at t and returns d/dt |x_ij|^2 / 2 = x_ij . v_ij.
-  double pair_rate(const double* x, const double* v, std::size_t i, std::size_t j, double t) {
-    double w[3], dw[3];
-    for (int a = 0; a < 3; ++a) {
-      w[a] = x[3 * i + a] - x[3 * j + a];
-      dw[a] = v[3 * i + a] - v[3 * j + a];
-    }
-    record(separation, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), t, i, j);
-    return w[0] * dw[0] + w[1] * dw[1] + w[2] * dw[2];
+  // d/dt |x_ij|^2 / 2 = x_ij . v_ij.
+  static double pair_rate(const double* x, const double* v, std::size_t i, std::size_t j) {
+    double r = 0.0;
+    for (int a = 0; a < 3; ++a) r += (x[3 * i + a] - x[3 * j + a]) * (v[3 * i + a] - v[3 * j + a]);
+    return r;
   }
 
   // Records the clearance of craft i from obstacle m at t and returns x_im . (v_i - w_m).
+  // The clearance rate of the craft at index i of x and v, recorded as craft `who`.
   double obstacle_rate(const double* x, const double* v, std::size_t i, std::size_t m, double t) {
+    return obstacle_rate(x, v, i, m, t, i);
+  }
+  double obstacle_rate(const double* x, const double* v, std::size_t i, std::size_t m, double t, std::size_t who) {
     const Obstacle& o = obstacles_[m];
     const Vec3 p = o.position_at(t);
     double w[3], dw[3];
@@ -213,7 +305,7 @@ class ApproachTracker {
       dw[a] = v[3 * i + a] - o.velocity[a];
     }
     const double d = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-    record(clearance, d - o.radius - rho_, t, i, m);
+    record(clearance, d - o.radius - rho_, t, who, m);
     return w[0] * dw[0] + w[1] * dw[1] + w[2] * dw[2];
   }
 
@@ -248,7 +340,10 @@ class ApproachTracker {
   std::size_t n_;
   const std::vector<Obstacle>& obstacles_;
   double rho_;
-  std::vector<double> pair_rate_, pair_speed_, obstacle_rate_, obstacle_speed_;
+  CellList cells_;
+  std::vector<double> x_prev_, v_prev_;  // the state at the end of the previous step
+  double speed_prev_ = 0.0;
+  std::vector<double> obstacle_rate_, obstacle_speed_;
 };
 
 }  // namespace
@@ -267,6 +362,24 @@ const char* to_string(LinearSolver s) {
     default: return "auto";
   }
 }
+const char* to_string(PairSearch s) {
+  switch (s) {
+    case PairSearch::AllPairs: return "all-pairs";
+    case PairSearch::Cells: return "cells";
+    default: return "auto";
+  }
+}
+PairSearch parse_pair_search(const std::string& s) {
+  if (s == "auto") return PairSearch::Auto;
+  if (s == "all-pairs") return PairSearch::AllPairs;
+  if (s == "cells") return PairSearch::Cells;
+  throw std::invalid_argument("pair_search = \"" + s + "\": expected \"auto\", \"all-pairs\" or \"cells\"");
+}
+
+double pair_cutoff(const Potential& p, std::size_t n, double velocity_bound) {
+  return n < 2 ? 0.0 : repulsion_cutoff(p, velocity_bound / static_cast<double>(n - 1));
+}
+
 Method parse_method(const std::string& s) {
   if (s == "auto") return Method::Auto;
   if (s == "bdf") return Method::BDF;
@@ -282,7 +395,7 @@ LinearSolver parse_linear_solver(const std::string& s) {
 }
 
 std::vector<double> SimulationResult::velocities() const {
-  FieldKernel kernel(field, craft);
+  FieldKernel kernel(field, craft, pair_cutoff);
   const std::size_t dim = 3 * craft;
   std::vector<double> v(positions.size());
   for (std::size_t k = 0; k < t.size(); ++k) kernel.velocity(t[k], &positions[k * dim], &v[k * dim]);
@@ -340,7 +453,16 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
   SolverStats& st = res.stats;
   st.method = to_string(method);
   st.linear_solver = method == Method::BDF ? to_string(linsol) : "none (fixed-point)";
-  Problem prob{FieldKernel(scenario.field, n), FieldKernel(scenario.field, n), n, scenario.mass,
+  const bool cells = options.pair_search == PairSearch::Cells ||
+                     (options.pair_search == PairSearch::Auto && n >= kCellListCraft);
+  const double velocity_bound = options.pair_tolerance.value_or(1e-3 * atol);
+  if (!(velocity_bound > 0.0) || !std::isfinite(velocity_bound))
+    throw std::invalid_argument("pair_tolerance = " + std::to_string(velocity_bound) + ": must be positive");
+  const double cutoff = cells ? pair_cutoff(scenario.field.potential, n, velocity_bound) : INFINITY;
+  st.pair_search = cells ? "cells" : "all-pairs";
+  st.pair_cutoff = cutoff;
+  res.pair_cutoff = cutoff;
+  Problem prob{FieldKernel(scenario.field, n, cutoff), FieldKernel(scenario.field, n, cutoff), n, scenario.mass,
                std::vector<double>(dim), std::vector<double>(dim), &st, {}};
 
   Sundials sun;
@@ -415,14 +537,10 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
   while (next < T && times[next] <= 0.0) record_sample(next++, y, qs.data());
 
   ApproachTracker tracker(scenario, n);
-  tracker.observe(0.0, 0.0, y, v0.data(), [](double) { return std::pair<double*, double*>{}; });
+  tracker.observe(0.0, 0.0, y, v0.data(), nullptr);
   double* yk = N_VGetArrayPointer(sun.dky);
   double* vk = N_VGetArrayPointer(sun.dky1);
-  auto locate = [&](double t) {
-    check(CVodeGetDky(sun.cvode, t, 0, sun.dky), "CVodeGetDky", prob);
-    check(CVodeGetDky(sun.cvode, t, 1, sun.dky1), "CVodeGetDky", prob);
-    return std::pair<const double*, const double*>{yk, vk};
-  };
+  StepPolynomial poly(sun.cvode, sun.dky, dim, prob);
 
   std::vector<double> v_end(dim);
   double t = 0.0;
@@ -445,7 +563,8 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
     }
     check(CVodeGetDky(sun.cvode, t, 1, sun.dky1), "CVodeGetDky", prob);
     std::copy(vk, vk + dim, v_end.begin());
-    tracker.observe(t - h, t, y, v_end.data(), locate);
+    poly.begin_step(t);
+    tracker.observe(t - h, t, y, v_end.data(), &poly);
     st.observe_seconds += seconds_since(t_obs);
   }
 
@@ -478,6 +597,7 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
                                        res.min_clearance.value, res.formation_error);
   res.feasible = res.violation == 0.0;
 
+  st.pairs = static_cast<long>(prob.rhs.pairs());
   long v = 0;
   CVodeGetNumRhsEvals(sun.cvode, &v); st.rhs_evals = v;
   CVodeGetQuadNumRhsEvals(sun.cvode, &v); st.quad_evals = v;

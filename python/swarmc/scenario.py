@@ -7,6 +7,8 @@ alike), so Python and ``swarmc_cli`` accept and reject exactly the same input.
 from __future__ import annotations
 
 import copy
+import numbers
+import math
 import os
 import tomllib
 from importlib import resources
@@ -64,6 +66,54 @@ class Scenario:
         """The paper scenario (MODEL.md section 4), from the packaged ``scenarios/paper.toml``."""
         text = resources.files("swarmc").joinpath("scenarios/paper.toml").read_text()
         return cls.from_toml(text, source="paper.toml")
+
+    @classmethod
+    def scaled(cls, n: int, formation: str = "ring") -> "Scenario":
+        """The paper's setting for n craft, so that everyone measures the same thing.
+
+        ``formation="ring"``: the paper scenario with its spacing kept. The
+        launch circle grows to radius 4 n / 20 m (neighbours 2 pi 4 / 20 =
+        1.26 m apart, as in the paper), the formation ring to the launch
+        radius plus the paper's 6 m, and the three obstacles keep their x and
+        their polar angle about the axis, at the paper's distance from the ring.
+        ``formation="sphere"``: the dense variant. The craft start on a sphere
+        (a Fibonacci lattice, about 1.26 m apart) and k = 0 makes the target
+        set a sphere 6 m further out; no obstacles. ``scaled(20)`` is the paper
+        scenario.
+        """
+        if isinstance(n, bool) or not isinstance(n, numbers.Integral):
+            raise TypeError(f"n = {n!r}: expected an int")
+        if not 1 <= n <= 1_000_000:
+            raise ValueError(f"n = {n!r}: must be in [1, 1000000]")
+        if not isinstance(formation, str) or formation not in ("ring", "sphere"):
+            raise ValueError(f"formation = {formation!r}: expected 'ring' or 'sphere'")
+        paper = cls.paper()
+        spacing = 2 * math.pi * 4.0 / 20  # the paper's neighbour distance at launch
+        if formation == "ring":
+            if n == 20:
+                return paper
+            launch_r = spacing * n / (2 * math.pi)
+            ring_r = launch_r + 6.0
+            obstacles = []
+            for o in paper.obstacles:
+                x, y, z = o["position"]
+                rho = math.hypot(y, z)
+                grow = (rho + ring_r - 10.0) / rho
+                obstacles.append({**o, "position": [x, y * grow, z * grow]})
+            return paper.replace(swarm={"count": n, "launch": {"radius": launch_r}},
+                                 potential={"r": ring_r}, obstacles=obstacles)
+        # Fibonacci lattice on a sphere whose area gives each craft spacing^2.
+        radius = spacing * math.sqrt(n / (4 * math.pi))
+        i = np.arange(n) + 0.5
+        polar = np.arccos(1 - 2 * i / n)
+        azimuth = math.pi * (1 + math.sqrt(5)) * i
+        pos = radius * np.stack([np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar),
+                                 np.cos(polar)], axis=1)
+        d = paper.to_dict()
+        d["swarm"] = {"positions": pos.tolist(), "mass": d["swarm"]["mass"], "radius": d["swarm"]["radius"]}
+        d["potential"].update(a=0.0, b=0.0, c=0.0, r=radius + 6.0)
+        d.pop("obstacles", None)
+        return cls.from_dict(d)
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "Scenario":

@@ -130,6 +130,8 @@ def simulate(
     method: str = "auto",
     linear_solver: str = "auto",
     max_steps: int = 1_000_000,
+    pair_search: str = "auto",
+    pair_tolerance: float | None = None,
 ) -> SimulationResult:
     """Integrate a scenario and measure its fuel and observables.
 
@@ -140,6 +142,11 @@ def simulate(
     (Newton iterations with an exact Jacobian; stiff-safe).
     linear_solver: BDF's ``"dense"`` (exact dense Jacobian; the default up to
     100 craft) or ``"spgmr"`` (matrix-free exact Jacobian-vector products).
+    pair_search: ``"all-pairs"`` (every inter-craft pair), ``"cells"`` (a cell
+    list: only pairs within the repulsion cutoff), or ``"auto"`` (cells from
+    256 craft on). pair_tolerance: the cutoff's bound on the velocity error of
+    any craft from the pairs it drops (default 1e-3 atol); the cutoff is
+    ``L_r ln((n - 1) C_r / (L_r pair_tolerance))``, in ``stats["pair_cutoff"]``.
 
     Raises ValueError/TypeError for bad input and RuntimeError
     (``swarmc._core.SimulationError``) when the integration fails.
@@ -150,7 +157,7 @@ def simulate(
         scenario = scenario.with_parameters(_check_params(params))
     elif params is not None:
         _check_params(params)
-    for name, value in (("method", method), ("linear_solver", linear_solver)):
+    for name, value in (("method", method), ("linear_solver", linear_solver), ("pair_search", pair_search)):
         if not isinstance(value, str):
             raise TypeError(f"{name} = {value!r}: expected a str")
     if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral):
@@ -163,5 +170,7 @@ def simulate(
         method,
         linear_solver,
         int(max_steps),
+        pair_search,
+        _positive_real("pair_tolerance", pair_tolerance),
     )
     return SimulationResult(core, scenario)

@@ -2,6 +2,7 @@
 // derivatives against finite differences (the only place FD is used).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <set>
 
 #include "helpers.hpp"
 #include "swarmc/dual.hpp"
@@ -137,4 +138,55 @@ TEST_CASE("an isolated craft on its ring moves with the leader", "[model]") {
   CHECK(v[0] == Approx(1.0).margin(1e-15));
   CHECK(v[1] == Approx(0.0).margin(1e-15));
   CHECK(v[2] == Approx(0.0).margin(1e-15));
+}
+
+TEST_CASE("the cell list finds exactly the pairs within the radius", "[model][neighbors]") {
+  for (std::size_t n : {5u, 60u, 700u}) {
+    const std::vector<double> x = random_positions(n, 17 + static_cast<unsigned>(n), 20.0);
+    for (double radius : {0.5, 3.0, 12.0}) {
+      std::set<std::pair<std::uint32_t, std::uint32_t>> expected, found;
+      for (std::uint32_t i = 0; i < n; ++i)
+        for (std::uint32_t j = i + 1; j < n; ++j) {
+          const double d = std::sqrt(std::pow(x[3 * i] - x[3 * j], 2) + std::pow(x[3 * i + 1] - x[3 * j + 1], 2) +
+                                     std::pow(x[3 * i + 2] - x[3 * j + 2], 2));
+          if (d < radius) expected.insert({i, j});
+        }
+      swarmc::CellList cells;
+      cells.for_pairs_within(x.data(), n, radius, [&](std::uint32_t i, std::uint32_t j, double) {
+        CHECK(i < j);
+        CHECK(found.insert({i, j}).second);  // each pair once
+      });
+      INFO("n " << n << " radius " << radius);
+      CHECK(found == expected);
+    }
+  }
+}
+
+TEST_CASE("the repulsion cutoff keeps every craft's velocity within the stated bound", "[model][neighbors]") {
+  // 400 craft spread over 60 m: most pairs are beyond the cutoff.
+  const std::size_t n = 400;
+  swarmc::Field f = busy_field();
+  const std::vector<double> x = random_positions(n, 5, 30.0);
+  swarmc::FieldKernel all(f, n);
+  std::vector<double> v_all(3 * n), v_cut(3 * n), a_all(3 * n), a_cut(3 * n);
+  all.velocity(0.7, x.data(), v_all.data());
+  all.derivative(v_all.data(), 1.0, a_all.data());
+  for (double bound : {1e-3, 1e-6, 1e-10}) {
+    const double cutoff = swarmc::repulsion_cutoff(f.potential, bound / static_cast<double>(n - 1));
+    // The dropped pair term at the cutoff is the per-pair share of the bound.
+    CHECK(f.potential.C_r / f.potential.L_r * std::exp(-cutoff / f.potential.L_r) ==
+          Approx(bound / static_cast<double>(n - 1)).epsilon(1e-12));
+    swarmc::FieldKernel cut(f, n, cutoff);
+    cut.velocity(0.7, x.data(), v_cut.data());
+    CHECK(cut.pairs() < all.pairs());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = std::sqrt(std::pow(v_cut[3 * i] - v_all[3 * i], 2) + std::pow(v_cut[3 * i + 1] - v_all[3 * i + 1], 2) +
+                                 std::pow(v_cut[3 * i + 2] - v_all[3 * i + 2], 2));
+      worst = std::max(worst, d);
+    }
+    INFO("bound " << bound << " worst " << worst);
+    CHECK(worst <= bound);
+    CHECK(worst > 0.0);  // something was dropped
+  }
 }

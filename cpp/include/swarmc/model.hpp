@@ -9,9 +9,12 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "swarmc/dual.hpp"
+#include "swarmc/neighbors.hpp"
 
 namespace swarmc {
 
@@ -106,14 +109,25 @@ void velocity_field(const Field& field, std::size_t n, const S* x, const S& t, S
   }
 }
 
+// The distance beyond which one pair's repulsion, (C_r / L_r) exp(-d / L_r),
+// is below force_bound (0 when it is below it everywhere).
+double repulsion_cutoff(const Potential& p, double force_bound);
+
 // The hand-derived field: one value sweep that keeps per-pair quantities, from
 // which directional derivatives and the dense Jacobian follow without another
 // exp or sqrt. Not thread-safe: one kernel per integrator.
+//
+// Inter-craft pairs: all of them (pair_cutoff = inf), or only those closer than
+// pair_cutoff, found by a cell list rebuilt at every evaluation. Either way the
+// derivatives are exact for the pairs that are computed.
 class FieldKernel {
  public:
-  FieldKernel(const Field& field, std::size_t n);
+  FieldKernel(const Field& field, std::size_t n, double pair_cutoff = std::numeric_limits<double>::infinity());
 
   std::size_t craft() const { return n_; }
+  double pair_cutoff() const { return pair_cutoff_; }
+  // Pairs computed at the last evaluation.
+  std::size_t pairs() const { return pair_i_.size(); }
   const Field& field() const { return field_; }
 
   // v = f(x, t); remembers the point for the calls below.
@@ -135,9 +149,13 @@ class FieldKernel {
   Field field_;
   std::size_t n_;
   Vec3 k_, k_hat_;
-  std::vector<Radial> exp_, hyp_, pair_, obstacle_;  // per craft, per craft, i<j, craft x obstacle
+  std::vector<Radial> exp_, hyp_, pair_, obstacle_;  // per craft, per craft, per pair, craft x obstacle
   std::vector<double> axial_;                        // -C_h (sigma^2 + 1)^(-3/2) per craft
-  std::vector<double> distance_, decay_;             // scratch: distances and their exponentials
+  double pair_cutoff_;
+  std::vector<std::uint32_t> pair_i_, pair_j_;       // the pairs (i < j) of the last evaluation
+  CellList cells_;
+  std::vector<double> distance_, decay_;             // scratch: pair distances and exponentials
+  std::vector<double> obstacle_decay_;               // scratch: craft x obstacle exponentials
 };
 
 }  // namespace swarmc

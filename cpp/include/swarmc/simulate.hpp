@@ -20,11 +20,23 @@ class SimulationError : public std::runtime_error {
 
 enum class Method { Auto, BDF, Adams };
 enum class LinearSolver { Auto, Dense, SPGMR };
+// Inter-craft pairs: all of them, or those within a cutoff found by a cell list.
+enum class PairSearch { Auto, AllPairs, Cells };
 
 const char* to_string(Method m);
 const char* to_string(LinearSolver s);
 Method parse_method(const std::string& s);               // "auto", "bdf", "adams"
 LinearSolver parse_linear_solver(const std::string& s);  // "auto", "dense", "spgmr"
+const char* to_string(PairSearch s);
+PairSearch parse_pair_search(const std::string& s);      // "auto", "all-pairs", "cells"
+
+// Below this many craft, PairSearch::Auto computes all pairs (measured faster; BENCHMARKS.md).
+constexpr std::size_t kCellListCraft = 256;
+
+// The repulsion cutoff for n craft: the pairs it drops change any craft's
+// velocity by at most velocity_bound (each dropped pair's term is below
+// velocity_bound / (n - 1)).
+double pair_cutoff(const Potential& p, std::size_t n, double velocity_bound);
 
 struct SolverOptions {
   std::optional<double> rtol, atol;            // default: the scenario's
@@ -32,10 +44,14 @@ struct SolverOptions {
   Method method = Method::Auto;                // Auto: Adams (see BENCHMARKS.md)
   LinearSolver linear_solver = LinearSolver::Auto;  // BDF only; Auto: dense up to 100 craft
   long max_steps = 1'000'000;                  // then "too much work"
+  PairSearch pair_search = PairSearch::Auto;   // Auto: cells from kCellListCraft craft on
+  std::optional<double> pair_tolerance;        // velocity bound of the cutoff; default 1e-3 atol
 };
 
 struct SolverStats {
-  std::string method, linear_solver;
+  std::string method, linear_solver, pair_search;
+  double pair_cutoff = std::numeric_limits<double>::infinity();
+  long pairs = 0;  // inter-craft pairs computed at the last evaluation
   long steps = 0, rhs_evals = 0, quad_evals = 0, jac_evals = 0, jtimes_evals = 0;
   long linear_iterations = 0, nonlinear_iterations = 0;
   long error_test_failures = 0, convergence_failures = 0;
@@ -71,6 +87,7 @@ struct SimulationResult {
   bool feasible = false;
   SolverStats stats;
   Field field;  // the field that was integrated
+  double pair_cutoff = std::numeric_limits<double>::infinity();  // and its repulsion cutoff
 
   // The commanded velocities f(x, t) at the output samples, T x N x 3.
   // Computed on demand: the integration itself never needs them.

@@ -1,0 +1,109 @@
+// Neighbour search for the inter-craft terms: a cell list (uniform grid with
+// cells the size of the search radius, hashed by sorting, so a swarm spread
+// over any extent costs O(N log N)). Used by the field kernel (pairs within
+// the repulsion cutoff) and by the closest-approach tracker.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace swarmc {
+
+class CellList {
+ public:
+  // Calls f(i, j, d) for every pair i < j with |x_i - x_j| = d < radius, in
+  // a deterministic order (by cell, then by craft). x holds n craft, 3n doubles.
+  template <class F>
+  void for_pairs_within(const double* x, std::size_t n, double radius, F&& f) {
+    if (n < 2 || !(radius > 0.0)) return;
+    const double r2 = radius * radius;
+    if (n <= kBruteForce) {  // a few craft: the plain double loop is cheaper than sorting
+      for (std::uint32_t i = 0; i < n; ++i)
+        for (std::uint32_t j = i + 1; j < n; ++j) {
+          const double w0 = x[3 * i] - x[3 * j], w1 = x[3 * i + 1] - x[3 * j + 1], w2 = x[3 * i + 2] - x[3 * j + 2];
+          const double d2 = w0 * w0 + w1 * w1 + w2 * w2;
+          if (d2 < r2) f(i, j, std::sqrt(d2));
+        }
+      return;
+    }
+    build(x, n, radius);
+    for (std::size_t a = 0; a < cell_key_.size(); ++a) {
+      const std::uint64_t ka = cell_key_[a];
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const std::uint64_t kb = shifted(ka, dx, dy, dz);
+            if (kb < ka) continue;  // each unordered pair of cells once
+            const auto it = std::lower_bound(cell_key_.begin(), cell_key_.end(), kb);
+            if (it == cell_key_.end() || *it != kb) continue;
+            const std::size_t b = static_cast<std::size_t>(it - cell_key_.begin());
+            for (std::size_t p = cell_begin_[a]; p < cell_begin_[a + 1]; ++p) {
+              const std::uint32_t i = order_[p];
+              const double* xi = x + 3 * i;
+              for (std::size_t q = (a == b ? p + 1 : cell_begin_[b]); q < cell_begin_[b + 1]; ++q) {
+                const std::uint32_t j = order_[q];
+                const double* xj = x + 3 * j;
+                const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
+                const double d2 = w0 * w0 + w1 * w1 + w2 * w2;
+                if (d2 < r2) f(std::min(i, j), std::max(i, j), std::sqrt(d2));
+              }
+            }
+          }
+    }
+  }
+
+ private:
+  static constexpr std::size_t kBruteForce = 48;
+  static constexpr int kBits = 21;
+  static constexpr std::int64_t kOffset = std::int64_t(1) << (kBits - 1);
+
+  static std::uint64_t pack(std::int64_t cx, std::int64_t cy, std::int64_t cz) {
+    auto part = [](std::int64_t c) {
+      return static_cast<std::uint64_t>(std::clamp<std::int64_t>(c + kOffset, 1, (kOffset << 1) - 2));
+    };
+    return (part(cz) << (2 * kBits)) | (part(cy) << kBits) | part(cx);
+  }
+  // The key of the cell (dx, dy, dz) away (components never wrap: they are kept off the edges).
+  static std::uint64_t shifted(std::uint64_t key, int dx, int dy, int dz) {
+    const std::uint64_t mask = (std::uint64_t(1) << kBits) - 1;
+    const auto cx = static_cast<std::int64_t>(key & mask) + dx;
+    const auto cy = static_cast<std::int64_t>((key >> kBits) & mask) + dy;
+    const auto cz = static_cast<std::int64_t>(key >> (2 * kBits)) + dz;
+    return (static_cast<std::uint64_t>(cz) << (2 * kBits)) | (static_cast<std::uint64_t>(cy) << kBits) |
+           static_cast<std::uint64_t>(cx);
+  }
+
+  void build(const double* x, std::size_t n, double radius) {
+    const double inv = 1.0 / radius;
+    key_.resize(n);
+    order_.resize(n);
+    auto cell = [&](double c) {
+      const double f = std::floor(c * inv);  // clamped in pack(); NaN-free positions assumed
+      return static_cast<std::int64_t>(std::clamp(f, -double(kOffset), double(kOffset)));
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      key_[i] = pack(cell(x[3 * i]), cell(x[3 * i + 1]), cell(x[3 * i + 2]));
+      order_[i] = static_cast<std::uint32_t>(i);
+    }
+    std::sort(order_.begin(), order_.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return key_[a] != key_[b] ? key_[a] < key_[b] : a < b; });
+    cell_key_.clear();
+    cell_begin_.clear();
+    for (std::size_t p = 0; p < n; ++p) {
+      const std::uint64_t k = key_[order_[p]];
+      if (cell_key_.empty() || cell_key_.back() != k) {
+        cell_key_.push_back(k);
+        cell_begin_.push_back(p);
+      }
+    }
+    cell_begin_.push_back(n);
+  }
+
+  std::vector<std::uint64_t> key_, cell_key_;
+  std::vector<std::uint32_t> order_;
+  std::vector<std::size_t> cell_begin_;
+};
+
+}  // namespace swarmc
