@@ -46,7 +46,8 @@ FieldKernel::FieldKernel(const Field& field, std::size_t n, double pair_cutoff)
       obstacle_(n * field.obstacles.size()),
       axial_(n),
       pair_cutoff_(pair_cutoff),
-      obstacle_decay_(obstacle_.size()) {
+      obstacle_decay_(obstacle_.size()),
+      parallel_(n >= kParallelCraft) {
   if (std::isinf(pair_cutoff_)) {
     // All pairs, in a fixed order (i < j, row by row).
     for (std::size_t i = 0; i < n; ++i)
@@ -64,13 +65,19 @@ FieldKernel::FieldKernel(const Field& field, std::size_t n, double pair_cutoff)
   k_hat_ = kn > 0.0 ? Vec3(k_ / kn) : Vec3::Zero();
 }
 
-void FieldKernel::velocity(double t, const double* x, double* v) {
+void FieldKernel::velocity(double t, const double* x, double* v) { evaluate<true>(t, x, v); }
+void FieldKernel::velocity_only(double t, const double* x, double* v) { evaluate<false>(t, x, v); }
+
+template <bool Keep>
+void FieldKernel::evaluate(double t, const double* x, double* v) {
   const Potential& p = field_.potential;
   const Vec3 c = field_.center_at(t);
   const Vec3& u_c = field_.velocity;
   const double exp_scale = 2.0 * p.mu * p.C_e / p.L_e;
 
-  for (std::size_t i = 0; i < n_; ++i) {
+#pragma omp parallel for schedule(static) if (parallel_)
+  for (long ii = 0; ii < static_cast<long>(n_); ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     const double* xi = x + 3 * i;
     double* vi = v + 3 * i;
     const double y[3] = {xi[0] - c[0], xi[1] - c[1], xi[2] - c[2]};
@@ -107,17 +114,15 @@ void FieldKernel::velocity(double t, const double* x, double* v) {
     }
   }
 
-  // Inter-craft repulsion, each pair once (antisymmetric). Three passes so that
-  // the exponentials run as one vectorised array operation.
+  // Inter-craft repulsion, each pair once (antisymmetric): the pairs are
+  // listed, then each pair's term is computed (in parallel for a large swarm,
+  // the exponentials as vectorised array operations) into its own slot, then
+  // added to both craft in list order, so the sums do not depend on the
+  // number of threads.
   const double cr = p.C_r / p.L_r;
   const double inv_lr = 1.0 / p.L_r;
   if (std::isinf(pair_cutoff_)) {
-    for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-      const double* xi = x + 3 * pair_i_[k];
-      const double* xj = x + 3 * pair_j_[k];
-      const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
-      distance_[k] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
-    }
+    distance_.resize(pair_i_.size());
   } else {
     pair_i_.clear();
     pair_j_.clear();
@@ -127,59 +132,95 @@ void FieldKernel::velocity(double t, const double* x, double* v) {
       pair_j_.push_back(j);
       distance_.push_back(d);
     });
-    pair_.resize(pair_i_.size());
-    decay_.resize(pair_i_.size());
   }
   const std::size_t pairs = pair_i_.size();
-  Eigen::Map<Eigen::ArrayXd> d_pairs(distance_.data(), static_cast<Eigen::Index>(pairs));
-  Eigen::Map<Eigen::ArrayXd> e_pairs(decay_.data(), static_cast<Eigen::Index>(pairs));
-  e_pairs = cr * (d_pairs * -inv_lr).exp();
-  for (std::size_t k = 0; k < pairs; ++k) {
-    const std::size_t i = pair_i_[k], j = pair_j_[k];
-    const double* xi = x + 3 * i;
-    const double* xj = x + 3 * j;
-    const double w[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-    const double e = decay_[k];
-    Radial& R = pair_[k];
-    const double f = set_radial(w[0], w[1], w[2], distance_[k], e, -e * inv_lr, R.u, R.dphi, R.phi_r);
-    for (int a = 0; a < 3; ++a) {
-      v[3 * i + a] += f * w[a];
-      v[3 * j + a] -= f * w[a];
+  const bool all_pairs = std::isinf(pair_cutoff_);
+  if (Keep) pair_.resize(pairs);
+  decay_.resize(pairs);
+  force_.resize(3 * pairs);
+  const auto blocks = static_cast<long>((pairs + kBlock - 1) / kBlock);
+#pragma omp parallel for schedule(static) if (parallel_)
+  for (long b = 0; b < blocks; ++b) {
+    const std::size_t lo = static_cast<std::size_t>(b) * kBlock, hi = std::min(pairs, lo + kBlock);
+    if (all_pairs)
+      for (std::size_t k = lo; k < hi; ++k) {
+        const double* xi = x + 3 * pair_i_[k];
+        const double* xj = x + 3 * pair_j_[k];
+        const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
+        distance_[k] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+      }
+    const auto len = static_cast<Eigen::Index>(hi - lo);
+    Eigen::Map<Eigen::ArrayXd>(decay_.data() + lo, len) =
+        cr * (Eigen::Map<const Eigen::ArrayXd>(distance_.data() + lo, len) * -inv_lr).exp();
+    for (std::size_t k = lo; k < hi; ++k) {
+      const double* xi = x + 3 * pair_i_[k];
+      const double* xj = x + 3 * pair_j_[k];
+      const double w[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+      const double e = decay_[k];
+      double f;
+      if constexpr (Keep) {
+        Radial& R = pair_[k];
+        f = set_radial(w[0], w[1], w[2], distance_[k], e, -e * inv_lr, R.u, R.dphi, R.phi_r);
+      } else {
+        f = distance_[k] > 0.0 ? e / distance_[k] : 0.0;
+      }
+      for (int a = 0; a < 3; ++a) force_[3 * k + static_cast<std::size_t>(a)] = f * w[a];
     }
   }
+  scatter_pairs(force_.data(), v);
 
-  // Obstacle repulsion, in the same three passes.
+  // Obstacle repulsion, craft by craft.
   const std::size_t m = field_.obstacles.size();
-  for (std::size_t o = 0; o < m; ++o) {
-    const Vec3 po = field_.obstacles[o].position_at(t);
-    for (std::size_t i = 0; i < n_; ++i) {
-      const double* xi = x + 3 * i;
-      const double w0 = xi[0] - po[0], w1 = xi[1] - po[1], w2 = xi[2] - po[2];
-      obstacle_decay_[o * n_ + i] = -std::sqrt(w0 * w0 + w1 * w1 + w2 * w2) / field_.obstacles[o].L;
-    }
-  }
-  Eigen::Map<Eigen::ArrayXd> e_obst(obstacle_decay_.data(), static_cast<Eigen::Index>(m * n_));
-  e_obst = e_obst.exp();
   for (std::size_t o = 0; o < m; ++o) {
     const Obstacle& ob = field_.obstacles[o];
     const Vec3 po = ob.position_at(t);
     const double co = ob.C / ob.L;
     const double inv_l = 1.0 / ob.L;
-    for (std::size_t i = 0; i < n_; ++i) {
-      const double* xi = x + 3 * i;
-      const double w[3] = {xi[0] - po[0], xi[1] - po[1], xi[2] - po[2]};
-      const double d = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-      const double e = co * obstacle_decay_[o * n_ + i];
-      Radial& R = obstacle_[o * n_ + i];
-      const double f = set_radial(w[0], w[1], w[2], d, e, -e * inv_l, R.u, R.dphi, R.phi_r);
-      for (int a = 0; a < 3; ++a) v[3 * i + a] += f * w[a];
+    double* decay = obstacle_decay_.data() + o * n_;
+#pragma omp parallel for schedule(static) if (parallel_)
+    for (long b = 0; b < static_cast<long>((n_ + kBlock - 1) / kBlock); ++b) {
+      const std::size_t lo = static_cast<std::size_t>(b) * kBlock, hi = std::min(n_, lo + kBlock);
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double* xi = x + 3 * i;
+        const double w0 = xi[0] - po[0], w1 = xi[1] - po[1], w2 = xi[2] - po[2];
+        decay[i] = -std::sqrt(w0 * w0 + w1 * w1 + w2 * w2) * inv_l;
+      }
+      Eigen::Map<Eigen::ArrayXd> e(decay + lo, static_cast<Eigen::Index>(hi - lo));
+      e = e.exp();
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double* xi = x + 3 * i;
+        const double w[3] = {xi[0] - po[0], xi[1] - po[1], xi[2] - po[2]};
+        const double d = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+        const double ei = co * decay[i];
+        double f;
+        if constexpr (Keep) {
+          Radial& R = obstacle_[o * n_ + i];
+          f = set_radial(w[0], w[1], w[2], d, ei, -ei * inv_l, R.u, R.dphi, R.phi_r);
+        } else {
+          f = d > 0.0 ? ei / d : 0.0;
+        }
+        for (int a = 0; a < 3; ++a) v[3 * i + a] += f * w[a];
+      }
+    }
+  }
+}
+
+void FieldKernel::scatter_pairs(const double* g, double* out) const {
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    double* oi = out + 3 * pair_i_[k];
+    double* oj = out + 3 * pair_j_[k];
+    for (int a = 0; a < 3; ++a) {
+      oi[a] += g[3 * k + static_cast<std::size_t>(a)];
+      oj[a] -= g[3 * k + static_cast<std::size_t>(a)];
     }
   }
 }
 
 void FieldKernel::derivative(const double* dx, double dt, double* out) const {
   const Vec3& u_c = field_.velocity;
-  for (std::size_t i = 0; i < n_; ++i) {
+#pragma omp parallel for schedule(static) if (parallel_)
+  for (long ii = 0; ii < static_cast<long>(n_); ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     const double* di = dx + 3 * i;
     double* oi = out + 3 * i;
     // The formation terms see y = x - c(t): their direction is dx - u_c dt.
@@ -195,21 +236,24 @@ void FieldKernel::derivative(const double* dx, double dt, double* out) const {
     const Radial& H = hyp_[i];
     add_radial_derivative(H.u, H.dphi, H.phi_r, pd, oi);
   }
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+  // Pair terms into their slots, then added in list order (as in evaluate()).
+  const auto pairs = static_cast<long>(pair_i_.size());
+#pragma omp parallel for schedule(static) if (parallel_)
+  for (long kk = 0; kk < pairs; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
     const std::size_t i = pair_i_[k], j = pair_j_[k];
     const double w[3] = {dx[3 * i] - dx[3 * j], dx[3 * i + 1] - dx[3 * j + 1], dx[3 * i + 2] - dx[3 * j + 2]};
     const Radial& R = pair_[k];
     const double ud = (R.u[0] * w[0] + R.u[1] * w[1] + R.u[2] * w[2]) * (R.dphi - R.phi_r);
-    for (int a = 0; a < 3; ++a) {
-      const double g = R.phi_r * w[a] + ud * R.u[a];
-      out[3 * i + a] += g;
-      out[3 * j + a] -= g;
-    }
+    for (int a = 0; a < 3; ++a) force_[3 * k + static_cast<std::size_t>(a)] = R.phi_r * w[a] + ud * R.u[a];
   }
+  scatter_pairs(force_.data(), out);
   const std::size_t m = field_.obstacles.size();
   for (std::size_t o = 0; o < m; ++o) {
     const Vec3& wo = field_.obstacles[o].velocity;
-    for (std::size_t i = 0; i < n_; ++i) {
+#pragma omp parallel for schedule(static) if (parallel_)
+    for (long ii = 0; ii < static_cast<long>(n_); ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
       const double d[3] = {dx[3 * i] - wo[0] * dt, dx[3 * i + 1] - wo[1] * dt,
                            dx[3 * i + 2] - wo[2] * dt};
       const Radial& R = obstacle_[o * n_ + i];

@@ -43,7 +43,7 @@ int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
   auto* p = static_cast<Problem*>(data);
   const auto t0 = Clock::now();
   double* out = N_VGetArrayPointer(ydot);
-  p->rhs.velocity(t, N_VGetArrayPointer(y), out);
+  p->rhs.velocity_only(t, N_VGetArrayPointer(y), out);
   p->stats->rhs_seconds += seconds_since(t0);
   return all_finite(out, 3 * p->n) ? 0 : 1;  // recoverable: CVODES retries a smaller step
 }

@@ -113,6 +113,10 @@ void velocity_field(const Field& field, std::size_t n, const S* x, const S& t, S
 // is below force_bound (0 when it is below it everywhere).
 double repulsion_cutoff(const Potential& p, double force_bound);
 
+// From this many craft on, the kernel spreads its passes over OpenMP threads
+// (inside an optimiser's parallel evaluation they run on the calling thread).
+constexpr std::size_t kParallelCraft = 2000;
+
 // The hand-derived field: one value sweep that keeps per-pair quantities, from
 // which directional derivatives and the dense Jacobian follow without another
 // exp or sqrt. Not thread-safe: one kernel per integrator.
@@ -132,6 +136,9 @@ class FieldKernel {
 
   // v = f(x, t); remembers the point for the calls below.
   void velocity(double t, const double* x, double* v);
+  // v = f(x, t) alone (the right-hand side): cheaper, and invalidates the calls below
+  // until the next velocity().
+  void velocity_only(double t, const double* x, double* v);
   // out = sum_j (dv_i/dx_j) dx_j + (dv_i/dt) dt at the last point.
   // (dx = v, dt = 1) is the acceleration along the flow; dt = 0 a Jacobian-vector product.
   void derivative(const double* dx, double dt, double* out) const;
@@ -146,6 +153,11 @@ class FieldKernel {
     double dphi;
     double phi_r;
   };
+  template <bool Keep>
+  void evaluate(double t, const double* x, double* v);
+  // out_i += g_k, out_j -= g_k for every pair k = (i, j), in list order.
+  void scatter_pairs(const double* g, double* out) const;
+  static constexpr std::size_t kBlock = 512;  // pairs (or craft) per vectorised block
   Field field_;
   std::size_t n_;
   Vec3 k_, k_hat_;
@@ -156,6 +168,8 @@ class FieldKernel {
   CellList cells_;
   std::vector<double> distance_, decay_;             // scratch: pair distances and exponentials
   std::vector<double> obstacle_decay_;               // scratch: craft x obstacle exponentials
+  mutable std::vector<double> force_;                // scratch: one 3-vector per pair
+  bool parallel_;                                    // OpenMP over craft and pairs
 };
 
 }  // namespace swarmc
