@@ -24,6 +24,19 @@ double set_radial(double w0, double w1, double w2, double rho, double phi, doubl
   return phi_r_out;
 }
 
+// body(k) for k in [0, count): over OpenMP threads when parallel, else a plain
+// loop (an OpenMP region costs microseconds even when it runs on one thread).
+template <class Body>
+void for_each(bool parallel, std::size_t count, Body&& body) {
+  const auto n = static_cast<long>(count);
+  if (parallel) {
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < n; ++k) body(static_cast<std::size_t>(k));
+  } else {
+    for (long k = 0; k < n; ++k) body(static_cast<std::size_t>(k));
+  }
+}
+
 // out += phi_r * d + (dphi - phi_r) (u.d) u
 inline void add_radial_derivative(const double* u, double dphi, double phi_r, const double* d,
                                   double* out, double sign = 1.0) {
@@ -75,9 +88,7 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
   const Vec3& u_c = field_.velocity;
   const double exp_scale = 2.0 * p.mu * p.C_e / p.L_e;
 
-#pragma omp parallel for schedule(static) if (parallel_)
-  for (long ii = 0; ii < static_cast<long>(n_); ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each(parallel_, n_, [&](std::size_t i) {
     const double* xi = x + 3 * i;
     double* vi = v + 3 * i;
     const double y[3] = {xi[0] - c[0], xi[1] - c[1], xi[2] - c[2]};
@@ -112,7 +123,7 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
                                   R.u, R.dphi, R.phi_r);
       for (int a = 0; a < 3; ++a) vi[a] += f * yn[a];
     }
-  }
+  });
 
   // Inter-craft repulsion, each pair once (antisymmetric): the pairs are
   // listed, then each pair's term is computed (in parallel for a large swarm,
@@ -138,10 +149,8 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
   if (Keep) pair_.resize(pairs);
   decay_.resize(pairs);
   force_.resize(3 * pairs);
-  const auto blocks = static_cast<long>((pairs + kBlock - 1) / kBlock);
-#pragma omp parallel for schedule(static) if (parallel_)
-  for (long b = 0; b < blocks; ++b) {
-    const std::size_t lo = static_cast<std::size_t>(b) * kBlock, hi = std::min(pairs, lo + kBlock);
+  for_each(parallel_, (pairs + kBlock - 1) / kBlock, [&](std::size_t b) {
+    const std::size_t lo = b * kBlock, hi = std::min(pairs, lo + kBlock);
     if (all_pairs)
       for (std::size_t k = lo; k < hi; ++k) {
         const double* xi = x + 3 * pair_i_[k];
@@ -166,7 +175,7 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
       }
       for (int a = 0; a < 3; ++a) force_[3 * k + static_cast<std::size_t>(a)] = f * w[a];
     }
-  }
+  });
   scatter_pairs(force_.data(), v);
 
   // Obstacle repulsion, craft by craft.
@@ -177,9 +186,8 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
     const double co = ob.C / ob.L;
     const double inv_l = 1.0 / ob.L;
     double* decay = obstacle_decay_.data() + o * n_;
-#pragma omp parallel for schedule(static) if (parallel_)
-    for (long b = 0; b < static_cast<long>((n_ + kBlock - 1) / kBlock); ++b) {
-      const std::size_t lo = static_cast<std::size_t>(b) * kBlock, hi = std::min(n_, lo + kBlock);
+    for_each(parallel_, (n_ + kBlock - 1) / kBlock, [&](std::size_t b) {
+      const std::size_t lo = b * kBlock, hi = std::min(n_, lo + kBlock);
       for (std::size_t i = lo; i < hi; ++i) {
         const double* xi = x + 3 * i;
         const double w0 = xi[0] - po[0], w1 = xi[1] - po[1], w2 = xi[2] - po[2];
@@ -201,7 +209,7 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
         }
         for (int a = 0; a < 3; ++a) v[3 * i + a] += f * w[a];
       }
-    }
+    });
   }
 }
 
@@ -218,9 +226,7 @@ void FieldKernel::scatter_pairs(const double* g, double* out) const {
 
 void FieldKernel::derivative(const double* dx, double dt, double* out) const {
   const Vec3& u_c = field_.velocity;
-#pragma omp parallel for schedule(static) if (parallel_)
-  for (long ii = 0; ii < static_cast<long>(n_); ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each(parallel_, n_, [&](std::size_t i) {
     const double* di = dx + 3 * i;
     double* oi = out + 3 * i;
     // The formation terms see y = x - c(t): their direction is dx - u_c dt.
@@ -235,30 +241,25 @@ void FieldKernel::derivative(const double* dx, double dt, double* out) const {
     const double pd[3] = {d[0] - khd * k_hat_[0], d[1] - khd * k_hat_[1], d[2] - khd * k_hat_[2]};
     const Radial& H = hyp_[i];
     add_radial_derivative(H.u, H.dphi, H.phi_r, pd, oi);
-  }
+  });
   // Pair terms into their slots, then added in list order (as in evaluate()).
-  const auto pairs = static_cast<long>(pair_i_.size());
-#pragma omp parallel for schedule(static) if (parallel_)
-  for (long kk = 0; kk < pairs; ++kk) {
-    const auto k = static_cast<std::size_t>(kk);
+  for_each(parallel_, pair_i_.size(), [&](std::size_t k) {
     const std::size_t i = pair_i_[k], j = pair_j_[k];
     const double w[3] = {dx[3 * i] - dx[3 * j], dx[3 * i + 1] - dx[3 * j + 1], dx[3 * i + 2] - dx[3 * j + 2]};
     const Radial& R = pair_[k];
     const double ud = (R.u[0] * w[0] + R.u[1] * w[1] + R.u[2] * w[2]) * (R.dphi - R.phi_r);
     for (int a = 0; a < 3; ++a) force_[3 * k + static_cast<std::size_t>(a)] = R.phi_r * w[a] + ud * R.u[a];
-  }
+  });
   scatter_pairs(force_.data(), out);
   const std::size_t m = field_.obstacles.size();
   for (std::size_t o = 0; o < m; ++o) {
     const Vec3& wo = field_.obstacles[o].velocity;
-#pragma omp parallel for schedule(static) if (parallel_)
-    for (long ii = 0; ii < static_cast<long>(n_); ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
+    for_each(parallel_, n_, [&](std::size_t i) {
       const double d[3] = {dx[3 * i] - wo[0] * dt, dx[3 * i + 1] - wo[1] * dt,
                            dx[3 * i + 2] - wo[2] * dt};
       const Radial& R = obstacle_[o * n_ + i];
       add_radial_derivative(R.u, R.dphi, R.phi_r, d, out + 3 * i);
-    }
+    });
   }
 }
 
