@@ -174,8 +174,8 @@ def optimiser_rows(seeds, budgets):
     f0 = swarmc.simulate(sc).total_fuel
     methods = ["paper-ga", "ga", "pygmo sga", "pygmo de", "pygmo cmaes", "scipy de"]
     print(f"\n3. optimisers on the paper scenario (initial fuel {f0:.4f} J), seeds {seeds}")
-    print(f"{'budget':>7} {'method':<12}{'best fuel':>10}{'cut':>7}{'vs ga':>7}{'sims':>6}{'to 50%':>8}"
-          f"{'wall s':>8}{'wall vs ga':>11}   (medians over seeds; to 50%: runs that got there)")
+    print(f"{'budget':>7} {'method':<12}{'best fuel':>10}{'cut':>7}{'vs ga':>7}{'sims':>7}{'to 50%':>14}"
+          f"{'wall s':>8}{'wall vs ga':>11}   (medians over seeds; to 50%: median sims, runs that got there)")
     for budget in budgets:
         stats = {}
         for m in methods:
@@ -189,8 +189,8 @@ def optimiser_rows(seeds, budgets):
         ga_best, _, _, ga_wall = stats["ga"]
         for m in methods:
             best, sims, to50, wall = stats[m]
-            print(f"{budget:>7} {m:<12}{best:>10.4f}{1 - best / f0:>7.1%}{best / ga_best:>6.2f}x{sims:>6.0f}"
-                  f"{to50:>8}{wall:>8.2f}{wall / ga_wall:>10.2f}x", flush=True)
+            print(f"{budget:>7} {m:<12}{best:>10.4f}{1 - best / f0:>7.1%}{best / ga_best:>6.2f}x{sims:>7.0f}"
+                  f"{to50:>14}{wall:>8.2f}{wall / ga_wall:>10.2f}x", flush=True)
 
 
 def main():
