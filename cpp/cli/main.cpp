@@ -85,18 +85,15 @@ int optimize(const std::string& file, const OptimizeOverrides& overrides, int th
     std::printf("%s on %s: %zu free parameters, budget %lld simulations; initial fuel %.10g (%s)\n", opt->name(),
                 file.c_str(), problem->space().dimension(), static_cast<long long>(scenario.optimizer.max_evaluations),
                 f0, initial.violation == 0.0 ? "feasible" : "infeasible");
-    long previous = 0;
     auto line = [&](const swarmc::Optimizer&, const swarmc::GenerationRecord& g) {
-      const long batch = g.evaluations - previous;
-      previous = g.evaluations;
       if (!quiet) {
         std::printf("gen %4ld  sims %5ld  best %.8g", g.generation, g.evaluations, g.best);
         if (g.best_violation == 0.0)
           std::printf(" (cut %5.1f%%)", 100.0 * (1.0 - g.best / f0));
         else
           std::printf(" (infeasible, violation %.3g)", g.best_violation);
-        std::printf("  mean %.6g  feasible %ld/%ld  failed %ld  %.2f s\n", g.mean, g.feasible, batch, g.failed,
-                    g.seconds);
+        std::printf("  mean %.6g  feasible %ld/%ld  failed %ld  %.2f s\n", g.mean, g.feasible, g.candidates,
+                    g.failed, g.seconds);
         std::fflush(stdout);
       }
       return true;

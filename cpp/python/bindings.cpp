@@ -73,6 +73,7 @@ py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t>
 py::dict record_dict(const GenerationRecord& r) {
   py::dict d;
   d["generation"] = r.generation;
+  d["candidates"] = r.candidates;
   d["evaluations"] = r.evaluations;
   d["best"] = r.best;
   d["best_violation"] = r.best_violation;

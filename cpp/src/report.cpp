@@ -137,6 +137,7 @@ nlohmann::ordered_json optimize_json(const Optimizer& opt, const std::string& fi
   nlohmann::ordered_json history = nlohmann::ordered_json::array();
   for (const GenerationRecord& g : opt.history())
     history.push_back({{"generation", g.generation},
+                       {"candidates", g.candidates},
                        {"evaluations", g.evaluations},
                        {"best", nullable(g.best)},
                        {"best_violation", nullable(g.best_violation)},

@@ -255,3 +255,30 @@ TEST_CASE("an initial set outside the bounds is rejected with the key", "[optimi
   o.max_evaluations = 3;
   CHECK_THROWS_WITH(make_optimizer(seven(), o), Catch::Contains("optimizer.max_evaluations = 3"));
 }
+
+TEST_CASE("a repeated candidate is looked up, not simulated again", "[optimize]") {
+  // No mutation: once the two parents agree, every child is a copy of them.
+  const SearchSpace space = seven();
+  OptimizerSettings s;
+  s.method = "paper-ga";
+  s.population = 4;
+  s.mutation_rate = 0.0;
+  s.max_generations = 30;
+  s.tolerance = 0.0;
+  auto opt = make_optimizer(space, s);
+  long simulated = 0;
+  drive(*opt, [&](const std::vector<double>& x) {
+    ++simulated;
+    return std::pair<double, double>{x[3] + x[6], 0.0};
+  });
+  CHECK(opt->evaluations() == simulated);
+  CHECK(opt->converged());  // the clones are equally fit
+  CHECK(simulated < 4 * opt->generations());
+  long candidates = 0;
+  for (const GenerationRecord& g : opt->history()) {
+    CHECK(g.candidates == 4);
+    CHECK(g.feasible == 4);
+    candidates += g.candidates;
+  }
+  CHECK(candidates == 4 * opt->generations());
+}

@@ -58,7 +58,9 @@ def test_optimum_agrees_with_an_independent_implementation(paper_ga):
 
 def test_history_records(paper_ga):
     h = paper_ga.history
-    assert len(h) == paper_ga.ngen and h[-1]["evaluations"] == paper_ga.nfev == 5 * paper_ga.ngen
+    assert len(h) == paper_ga.ngen and h[-1]["evaluations"] == paper_ga.nfev
+    # Five candidates a generation; repeated ones are looked up, not simulated again.
+    assert all(r["candidates"] == 5 for r in h) and paper_ga.nfev <= 5 * paper_ga.ngen
     best = paper_ga.history_array("best")
     assert np.all(np.diff(best) <= 0)  # the incumbent never gets worse
     assert best[-1] == paper_ga.fun and h[-1]["best_x"] == list(paper_ga.x.values())
@@ -104,7 +106,7 @@ def test_ask_tell_from_python_gives_the_same_run_as_optimize():
         X = opt.ask()
         if len(X) == 0:
             break
-        assert X.shape == (5, 7)
+        assert X.shape[1] == 7 and 1 <= len(X) <= 5  # repeats are not asked again
         assert np.all(X >= opt.lower) and np.all(X <= opt.upper)
         f, v, errors = opt.evaluate(X)
         opt.tell(f, v)
@@ -117,10 +119,11 @@ def test_ask_tell_from_python_gives_the_same_run_as_optimize():
 def test_options_from_the_table_and_keywords():
     sc = short_scenario(method="paper-ga", population=6, bits=8, max_generations=3)
     res = swarmc.optimize(sc, progress=False)
-    assert res.method == "paper-ga" and res.ngen <= 3 and res.nfev == 6 * res.ngen
+    assert res.method == "paper-ga" and res.ngen <= 3 and res.history[0]["candidates"] == 6
+    assert 6 < res.nfev <= 6 * res.ngen
     # Keywords override the table.
     res = swarmc.optimize(sc, population=4, max_generations=2, progress=False)
-    assert res.nfev == 8 and "max_generations = 2" in res.message
+    assert res.ngen == 2 and res.nfev <= 8 and "max_generations = 2" in res.message
     # The genes are 8-bit: every value is on the 255-step grid of its bounds.
     for name, (lo, hi) in sc.optimizer["bounds"].items():
         k = (res.x[name] - lo) / (hi - lo) * 255

@@ -51,8 +51,9 @@ def test_cutoff_matches_all_pairs_at_n200(n200):
     assert cut.stats["pair_search"] == "cells" and cut.stats["pairs"] < full.stats["pairs"]
     assert cut.total_fuel == pytest.approx(full.total_fuel, rel=1e3 * rtol)
     np.testing.assert_allclose(cut.positions, full.positions, atol=1e-6)
-    assert cut.min_separation == pytest.approx(full.min_separation, rel=1e-8)
-    assert cut.min_clearance == pytest.approx(full.min_clearance, rel=1e-8)
+    # Distances are as close as the positions (a minimum moves with them).
+    assert cut.min_separation == pytest.approx(full.min_separation, abs=1e-6)
+    assert cut.min_clearance == pytest.approx(full.min_clearance, abs=1e-6)
 
 
 def test_fuel_converges_as_the_cutoff_bound_tightens(n200):

@@ -1,5 +1,6 @@
 #include "swarmc/optimize/optimizer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -25,16 +26,23 @@ Optimizer::Optimizer(SearchSpace space, long max_evaluations, std::uint64_t seed
 std::vector<std::vector<double>> Optimizer::ask() {
   if (done_) return {};
   if (!pending_.empty()) throw std::logic_error("ask() called twice: tell() the pending batch first");
-  std::vector<std::vector<double>> batch = propose();
-  if (evaluations_ + static_cast<long>(batch.size()) > max_evaluations_) {
-    finish(false, "simulation budget used (" + std::to_string(evaluations_) + " of max_evaluations = " +
-                      std::to_string(max_evaluations_) + "; the next generation needs " +
-                      std::to_string(batch.size()) + ")");
-    return {};
+  for (long idle = 0; !done_; ++idle) {
+    generation_ = propose();
+    asked_at_ = std::chrono::steady_clock::now();
+    // Only candidates never simulated, each once: a repeated x is looked up.
+    for (const std::vector<double>& x : generation_)
+      if (!seen_.count(x) && std::find(pending_.begin(), pending_.end(), x) == pending_.end()) pending_.push_back(x);
+    if (evaluations_ + static_cast<long>(pending_.size()) > max_evaluations_) {
+      finish(false, "simulation budget used (" + std::to_string(evaluations_) + " of max_evaluations = " +
+                        std::to_string(max_evaluations_) + "; the next generation needs " +
+                        std::to_string(pending_.size()) + ")");
+      return {};
+    }
+    if (!pending_.empty()) return pending_;
+    if (idle >= 10000) finish(false, "10000 generations in a row proposed nothing new");
+    complete_generation(0);
   }
-  pending_ = batch;
-  asked_at_ = std::chrono::steady_clock::now();
-  return batch;
+  return {};
 }
 
 void Optimizer::tell(const std::vector<double>& fitness, const std::vector<double>& violation) {
@@ -47,22 +55,37 @@ void Optimizer::tell(const std::vector<double>& fitness, const std::vector<doubl
     if (violation[k] < 0.0)
       throw std::invalid_argument("violation[" + std::to_string(k) + "] = " + show_number(violation[k]) +
                                   ": must not be negative");
-
-  GenerationRecord rec;
-  rec.generation = generations();
-  std::vector<Candidate> batch(pending_.size());
-  double sum = 0.0;
-  long finite = 0;
-  rec.worst = -std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < batch.size(); ++k) {
-    Candidate& c = batch[k];
-    c.x = std::move(pending_[k]);
-    const bool failed = std::isnan(fitness[k]) || std::isnan(violation[k]) || std::isinf(violation[k]);
-    if (!failed) {
+  long failed = 0;
+  for (std::size_t k = 0; k < pending_.size(); ++k) {
+    Candidate c;
+    c.x = pending_[k];
+    if (std::isnan(fitness[k]) || std::isnan(violation[k]) || std::isinf(violation[k])) {
+      ++failed;  // stays infeasible with infinite fitness and violation
+    } else {
       c.fitness = fitness[k];
       c.violation = violation[k];
     }
-    rec.failed += failed;
+    seen_.emplace(pending_[k], std::move(c));
+  }
+  evaluations_ += static_cast<long>(pending_.size());
+  failures_ += failed;
+  pending_.clear();
+  complete_generation(failed);
+}
+
+void Optimizer::complete_generation(long failed) {
+  GenerationRecord rec;
+  rec.generation = generations();
+  rec.candidates = static_cast<long>(generation_.size());
+  rec.failed = failed;
+  std::vector<Candidate> batch;
+  batch.reserve(generation_.size());
+  double sum = 0.0;
+  long finite = 0;
+  rec.worst = -std::numeric_limits<double>::infinity();
+  for (const std::vector<double>& x : generation_) {
+    const Candidate& c = seen_.at(x);
+    batch.push_back(c);
     rec.feasible += c.feasible();
     if (std::isfinite(c.fitness)) {
       sum += c.fitness;
@@ -71,9 +94,6 @@ void Optimizer::tell(const std::vector<double>& fitness, const std::vector<doubl
     }
     if (best_.x.empty() || better(c, best_)) best_ = c;
   }
-  pending_.clear();
-  evaluations_ += static_cast<long>(batch.size());
-  failures_ += rec.failed;
   rec.evaluations = evaluations_;
   rec.mean = finite ? sum / static_cast<double>(finite) : std::nan("");
   if (!finite) rec.worst = std::nan("");

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,12 +37,14 @@ bool better(const Candidate& a, const Candidate& b);
 // One generation: the told batch and the incumbent after it.
 struct GenerationRecord {
   long generation = 0;      // 0 is the initial population
+  long candidates = 0;      // in this generation (repeats are looked up, not simulated)
   long evaluations = 0;     // cumulative simulations
   double best = 0;          // incumbent's fitness (best so far by the feasibility rules)
   double best_violation = 0;
   std::vector<double> best_x;
-  double mean = 0, worst = 0;  // over the batch's finite fitnesses (NaN if none)
-  long feasible = 0, failed = 0;  // in the batch
+  double mean = 0, worst = 0;  // over the generation's finite fitnesses (NaN if none)
+  long feasible = 0;        // candidates of this generation that are feasible
+  long failed = 0;          // this generation's simulations that failed
   double seconds = 0;       // wall time from ask() to tell()
 };
 
@@ -50,7 +53,9 @@ class Optimizer {
   virtual ~Optimizer() = default;
   virtual const char* name() const = 0;
 
-  // The next batch of parameter vectors (in space().names order); empty once done().
+  // The parameter vectors to simulate next (in space().names order): the
+  // generation's candidates that were never simulated, each once (a repeated
+  // candidate takes its recorded result). Empty once done().
   std::vector<std::vector<double>> ask();
   // The batch's fitness and violation, in ask()'s order. A NaN in either, or an
   // infinite violation, marks a failed candidate (counted, infeasible).
@@ -80,12 +85,16 @@ class Optimizer {
   Random rng_;
 
  private:
+  // Records the generation (its candidates all simulated by now) and updates the method.
+  void complete_generation(long failed);
+
   long max_evaluations_;
   long evaluations_ = 0, failures_ = 0;
   bool done_ = false, converged_ = false;
   std::string message_ = "running";
   Candidate best_;
-  std::vector<std::vector<double>> pending_;
+  std::vector<std::vector<double>> generation_, pending_;  // proposed; of those, to simulate
+  std::map<std::vector<double>, Candidate> seen_;         // every simulated candidate
   std::chrono::steady_clock::time_point asked_at_;
   std::vector<GenerationRecord> history_;
 };
