@@ -10,6 +10,7 @@ other evaluators.
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 import os
@@ -37,15 +38,32 @@ class OptimizeResult:
     ``failure`` (the first one's message), ``converged`` and ``message`` (why
     it stopped), ``history`` (a dict a generation: ``best`` fitness of the
     incumbent so far, its ``best_violation`` and ``best_x``, ``mean`` and
-    ``worst`` over the generation's evaluated candidates, ``feasible`` and
-    ``failed`` counts, ``evaluations`` so far, wall ``seconds``), ``result``
-    (the :class:`SimulationResult` of ``x``, with the scenario's output
-    samples), ``initial`` (the result of the scenario's own parameters) and
-    ``scenario`` (the scenario with ``x`` set).
+    ``worst`` over the generation's candidates, their number (``candidates``)
+    and how many are ``feasible``, ``failed`` simulations, ``evaluations``
+    (simulations so far: a repeated candidate is looked up, not simulated
+    again), wall ``seconds``), ``result`` (the :class:`SimulationResult` of
+    ``x``, with the scenario's output samples; None if no simulation
+    succeeded), ``initial`` (the result of the scenario's own parameters) and
+    ``scenario`` (the scenario with ``x`` set). ``result`` and ``initial`` are
+    simulated when first read.
     """
 
-    def __init__(self, **fields: Any):
+    def __init__(self, *, initial_scenario: Scenario, max_steps: int, initial=None, **fields: Any):
         self.__dict__.update(fields)
+        self._initial_scenario = initial_scenario
+        self._max_steps = max_steps
+        if initial is not None:
+            self.__dict__["initial"] = initial
+
+    @functools.cached_property
+    def initial(self) -> SimulationResult:
+        return simulate(self._initial_scenario, max_steps=self._max_steps)
+
+    @functools.cached_property
+    def result(self) -> SimulationResult | None:
+        if not math.isfinite(self.violation):
+            return None
+        return simulate(self.scenario, max_steps=self._max_steps)
 
     @property
     def cut(self) -> float:
@@ -172,10 +190,10 @@ def optimize(
     nthreads = _threads(threads)
     sc = opt.scenario
     budget = sc.optimizer["max_evaluations"]
-    initial = simulate(sc)
     show = sys.stderr.isatty() if progress is None else progress
-    bar = None
+    bar = initial = None
     if show:
+        initial = simulate(sc, max_steps=max_steps)  # the bar shows the cut
         from tqdm.auto import tqdm
 
         bar = tqdm(total=budget, unit="sim", desc=opt.method, file=sys.stderr, leave=True)
@@ -204,12 +222,11 @@ def optimize(
 
     x = opt.best_x
     best_scenario = sc.with_parameters(x) if x else sc
-    result = simulate(best_scenario, max_steps=max_steps) if opt.best_violation != math.inf else None
     return OptimizeResult(
         method=opt.method, x=x, fun=opt.best_fitness, feasible=opt.best_violation == 0.0,
         violation=opt.best_violation, nfev=opt.evaluations, ngen=opt.generations, nfail=opt.failures,
         failure=failure or None, converged=opt.converged, message=opt.message, history=opt.history,
-        seconds=seconds, result=result, initial=initial, scenario=best_scenario)
+        seconds=seconds, initial=initial, scenario=best_scenario, initial_scenario=sc, max_steps=max_steps)
 
 
 def _json_safe(v):
