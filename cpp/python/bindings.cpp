@@ -61,7 +61,7 @@ std::unique_ptr<toml::node> to_node(const py::handle& obj, const std::string& ke
     return arr;
   }
   throw ScenarioTypeError(key + " = " + py::repr(obj).cast<std::string>() + ": unsupported type " +
-                          py::str(obj.get_type().attr("__name__")).cast<std::string>());
+                          py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>());
 }
 
 py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t> shape) {

@@ -17,8 +17,6 @@ constexpr double kCrossoverRate = 0.9;
 // Generations without improvement before a restart.
 constexpr long kStallGenerations = 8;
 
-long option(const std::optional<std::int64_t>& v, long fallback) { return v ? static_cast<long>(*v) : fallback; }
-
 double sbx_spread(double beta, double eta, double u) {
   const double alpha = 2.0 - std::pow(beta, -(eta + 1.0));
   return u <= 1.0 / alpha ? std::pow(u * alpha, 1.0 / (eta + 1.0))
@@ -65,19 +63,12 @@ void polynomial_mutation(std::vector<double>& u, double rate, double eta, Random
 
 RealGA::RealGA(const SearchSpace& space, const OptimizerSettings& s)
     : Optimizer(space, static_cast<long>(s.max_evaluations), static_cast<std::uint64_t>(s.seed)),
-      population_size_(option(s.population, 16)),
-      elitism_(option(s.elitism, 1)),
-      max_generations_(option(s.max_generations, 0)),
+      population_size_(option_or(s.population, 16)),
+      elitism_(option_or(s.elitism, 1)),
+      max_generations_(option_or(s.max_generations, 0)),
       mutation_rate_(s.mutation_rate.value_or(1.0 / static_cast<double>(space.dimension()))),
       tolerance_(s.tolerance.value_or(1e-3)) {
-  if (population_size_ < 2)
-    throw ScenarioError("optimizer.population = " + std::to_string(population_size_) + ": must be at least 2");
-  if (elitism_ < 0 || elitism_ > population_size_)
-    throw ScenarioError("optimizer.elitism = " + std::to_string(elitism_) + ": must be in [0, population = " +
-                        std::to_string(population_size_) + "]");
-  if (s.max_evaluations < population_size_)
-    throw ScenarioError("optimizer.max_evaluations = " + std::to_string(s.max_evaluations) +
-                        ": smaller than one generation (population = " + std::to_string(population_size_) + ")");
+  check_population_options(population_size_, elitism_, s.max_evaluations);
 }
 
 std::vector<double> RealGA::to_unit(const std::vector<double>& x) const {

@@ -115,6 +115,21 @@ void Optimizer::finish(bool converged, const std::string& message) {
   pending_.clear();
 }
 
+long option_or(const std::optional<std::int64_t>& value, long fallback) {
+  return value ? static_cast<long>(*value) : fallback;
+}
+
+void check_population_options(long population, long elitism, std::int64_t max_evaluations) {
+  if (population < 2)
+    throw ScenarioError("optimizer.population = " + std::to_string(population) + ": must be at least 2");
+  if (elitism < 0 || elitism > population)
+    throw ScenarioError("optimizer.elitism = " + std::to_string(elitism) + ": must be in [0, population = " +
+                        std::to_string(population) + "]");
+  if (max_evaluations < population)
+    throw ScenarioError("optimizer.max_evaluations = " + std::to_string(max_evaluations) +
+                        ": smaller than one generation (population = " + std::to_string(population) + ")");
+}
+
 std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const OptimizerSettings& settings) {
   if (settings.method == "paper-ga") return std::make_unique<PaperGA>(space, settings);
   if (settings.method == "ga") return std::make_unique<RealGA>(space, settings);

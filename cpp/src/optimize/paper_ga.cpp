@@ -56,30 +56,17 @@ bool equally_fit(const std::vector<Candidate>& population, double tolerance) {
   return hi - lo <= tolerance * std::fabs(sum / static_cast<double>(population.size()));
 }
 
-namespace {
-
-long option(const std::optional<std::int64_t>& v, long fallback) { return v ? static_cast<long>(*v) : fallback; }
-
-}  // namespace
-
 PaperGA::PaperGA(const SearchSpace& space, const OptimizerSettings& s)
     : Optimizer(space, static_cast<long>(s.max_evaluations), static_cast<std::uint64_t>(s.seed)),
-      coding_{&space_, static_cast<int>(option(s.bits, 16))},
-      population_size_(option(s.population, 5)),
-      elitism_(option(s.elitism, 1)),
-      max_generations_(option(s.max_generations, 200)),
+      coding_{&space_, static_cast<int>(option_or(s.bits, 16))},
+      population_size_(option_or(s.population, 5)),
+      elitism_(option_or(s.elitism, 1)),
+      max_generations_(option_or(s.max_generations, 200)),
       mutation_rate_(s.mutation_rate.value_or(0.01)),
       tolerance_(s.tolerance.value_or(1e-3)) {
-  if (population_size_ < 2)
-    throw ScenarioError("optimizer.population = " + std::to_string(population_size_) + ": must be at least 2");
+  check_population_options(population_size_, elitism_, s.max_evaluations);
   if (coding_.bits < 1 || coding_.bits > 32)
     throw ScenarioError("optimizer.bits = " + std::to_string(coding_.bits) + ": must be between 1 and 32");
-  if (elitism_ < 0 || elitism_ > population_size_)
-    throw ScenarioError("optimizer.elitism = " + std::to_string(elitism_) + ": must be in [0, population = " +
-                        std::to_string(population_size_) + "]");
-  if (s.max_evaluations < population_size_)
-    throw ScenarioError("optimizer.max_evaluations = " + std::to_string(s.max_evaluations) +
-                        ": smaller than one generation (population = " + std::to_string(population_size_) + ")");
 }
 
 std::vector<std::vector<double>> PaperGA::propose() {
