@@ -135,14 +135,29 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
   if (std::isinf(pair_cutoff_)) {
     distance_.resize(pair_i_.size());
   } else {
+    near_.update(x, n_, pair_cutoff_, kSkin * pair_cutoff_);
+    // The pairs within the cutoff now, in the neighbour list's order.
+    const std::vector<std::uint32_t>& near_i = near_.first();
+    const std::vector<std::uint32_t>& near_j = near_.second();
+    const std::size_t candidates = near_.size();
+    near_distance_.resize(candidates);
+    for_each(parallel_, (candidates + kBlock - 1) / kBlock, [&](std::size_t b) {
+      for (std::size_t k = b * kBlock; k < std::min(candidates, (b + 1) * kBlock); ++k) {
+        const double* xi = x + 3 * near_i[k];
+        const double* xj = x + 3 * near_j[k];
+        const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
+        near_distance_[k] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+      }
+    });
     pair_i_.clear();
     pair_j_.clear();
     distance_.clear();
-    cells_.for_pairs_within(x, n_, pair_cutoff_, [&](std::uint32_t i, std::uint32_t j, double d) {
-      pair_i_.push_back(i);
-      pair_j_.push_back(j);
-      distance_.push_back(d);
-    });
+    for (std::size_t k = 0; k < candidates; ++k)
+      if (near_distance_[k] < pair_cutoff_) {
+        pair_i_.push_back(near_i[k]);
+        pair_j_.push_back(near_j[k]);
+        distance_.push_back(near_distance_[k]);
+      }
   }
   const std::size_t pairs = pair_i_.size();
   const bool all_pairs = std::isinf(pair_cutoff_);

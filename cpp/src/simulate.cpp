@@ -181,7 +181,8 @@ class StepPolynomial {
 // that can beat the best so far are looked at: within a step of length h the
 // distance of a pair falls at most h times its relative speed, itself bounded
 // by twice the larger speed at the step's two ends (with a factor 2 of safety),
-// so a cell list finds the candidates in O(N log N) a step.
+// so a neighbour list (rebuilt only when the craft have moved) gives the
+// candidates in O(N) a step.
 class ApproachTracker {
  public:
   ApproachTracker(const Scenario& s, std::size_t n)
@@ -199,8 +200,14 @@ class ApproachTracker {
       initial_separation(x);
     } else if (n_ > 1) {
       const double h = t - t_begin;
-      const double reach = 4.0 * h * std::max(speed, speed_prev_);
-      cells_.for_pairs_within(x, n_, separation.value + reach, [&](std::uint32_t i, std::uint32_t j, double d) {
+      const double radius = separation.value + 4.0 * h * std::max(speed, speed_prev_);
+      // A neighbour list with a skin as wide again: rebuilt only every so often.
+      near_.update(x, n_, radius, radius);
+      for (std::size_t k = 0; k < near_.size(); ++k) {
+        const std::uint32_t i = near_.first()[k], j = near_.second()[k];
+        const double w0 = x[3 * i] - x[3 * j], w1 = x[3 * i + 1] - x[3 * j + 1], w2 = x[3 * i + 2] - x[3 * j + 2];
+        const double d = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+        if (!(d < radius)) continue;
         record(separation, d, t, i, j);
         const double rate = pair_rate(x, v, i, j);
         const double rate_begin = pair_rate(x_prev_.data(), v_prev_.data(), i, j);
@@ -218,7 +225,7 @@ class ApproachTracker {
             record(separation, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), s, i, j);
             return rate_s;
           });
-      });
+      }
     }
     std::copy(x, x + 3 * n_, x_prev_.begin());
     std::copy(v, v + 3 * n_, v_prev_.begin());
@@ -340,7 +347,8 @@ class ApproachTracker {
   std::size_t n_;
   const std::vector<Obstacle>& obstacles_;
   double rho_;
-  CellList cells_;
+  CellList cells_;      // the launch's closest pair
+  NeighborList near_;   // candidate pairs step by step
   std::vector<double> x_prev_, v_prev_;  // the state at the end of the previous step
   double speed_prev_ = 0.0;
   std::vector<double> obstacle_rate_, obstacle_speed_;

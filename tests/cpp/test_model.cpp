@@ -190,3 +190,26 @@ TEST_CASE("the repulsion cutoff keeps every craft's velocity within the stated b
     CHECK(worst > 0.0);  // something was dropped
   }
 }
+
+TEST_CASE("the neighbour list gives the pairs a fresh search gives, as the craft move", "[model][neighbors]") {
+  const std::size_t n = 300;
+  swarmc::Field f = busy_field();
+  std::vector<double> x = random_positions(n, 9, 25.0);
+  const double cutoff = 6.0;
+  swarmc::FieldKernel moving(f, n, cutoff);
+  std::vector<double> v(3 * n), v_fresh(3 * n);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> step(0.0, 1.0);
+  // Small moves (inside the skin: the list is reused), then large ones (rebuilt),
+  // and a common drift, which never forces a rebuild.
+  for (double size : {0.01, 0.05, 0.2, 1.0, 3.0}) {
+    const double drift = 2.0 * size;
+    for (std::size_t k = 0; k < 3 * n; ++k) x[k] += size * step(rng) + (k % 3 == 0 ? drift : 0.0);
+    moving.velocity(0.3, x.data(), v.data());
+    swarmc::FieldKernel fresh(f, n, cutoff);
+    fresh.velocity(0.3, x.data(), v_fresh.data());
+    INFO("move " << size);
+    CHECK(moving.pairs() == fresh.pairs());
+    for (std::size_t k = 0; k < 3 * n; ++k) CHECK(v[k] == Approx(v_fresh[k]).margin(1e-13));
+  }
+}

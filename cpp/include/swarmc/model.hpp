@@ -155,6 +155,7 @@ class FieldKernel {
   };
   template <bool Keep>
   void evaluate(double t, const double* x, double* v);
+  static constexpr double kSkin = 0.1;  // the neighbour list's skin, as a fraction of the cutoff
   // out_i += g_k, out_j -= g_k for every pair k = (i, j), in list order.
   void scatter_pairs(const double* g, double* out) const;
   static constexpr std::size_t kBlock = 512;  // pairs (or craft) per vectorised block
@@ -165,7 +166,8 @@ class FieldKernel {
   std::vector<double> axial_;                        // -C_h (sigma^2 + 1)^(-3/2) per craft
   double pair_cutoff_;
   std::vector<std::uint32_t> pair_i_, pair_j_;       // the pairs (i < j) of the last evaluation
-  CellList cells_;
+  NeighborList near_;                                // pairs within cutoff + skin
+  std::vector<double> near_distance_;                // scratch: their distances now
   std::vector<double> distance_, decay_;             // scratch: pair distances and exponentials
   std::vector<double> obstacle_decay_;               // scratch: craft x obstacle exponentials
   mutable std::vector<double> force_;                // scratch: one 3-vector per pair

@@ -80,7 +80,8 @@ class CellList {
     key_.resize(n);
     order_.resize(n);
     auto cell = [&](double c) {
-      const double f = std::floor(c * inv);  // clamped in pack(); NaN-free positions assumed
+      const double f = std::floor(c * inv);
+      if (std::isnan(f)) return std::int64_t(0);  // a non-finite state: CVODES rejects it after the call
       return static_cast<std::int64_t>(std::clamp(f, -double(kOffset), double(kOffset)));
     };
     for (std::size_t i = 0; i < n; ++i) {
@@ -104,6 +105,56 @@ class CellList {
   std::vector<std::uint64_t> key_, cell_key_;
   std::vector<std::uint32_t> order_;
   std::vector<std::size_t> cell_begin_;
+};
+
+// A neighbour (Verlet) list over a CellList: the pairs within radius + skin,
+// rebuilt only when a query could miss a pair. Between rebuilds a pair's
+// distance changes by at most |dx_i - c| + |dx_j - c| for any common shift c
+// (the mean displacement, so the swarm's drift does not count), so the list
+// holds every pair within r as long as r + 2 max |dx_i - c| < radius + skin.
+class NeighborList {
+ public:
+  // Makes the list cover every pair within `radius` at x; `skin` is the extra
+  // reach a rebuild adds. Returns true if it rebuilt.
+  bool update(const double* x, std::size_t n, double radius, double skin) {
+    if (!listed_.empty() && radius + 2.0 * drift(x, n) < reach_) return false;
+    listed_.assign(x, x + 3 * n);
+    reach_ = radius + skin;
+    i_.clear();
+    j_.clear();
+    cells_.for_pairs_within(x, n, reach_, [&](std::uint32_t i, std::uint32_t j, double) {
+      i_.push_back(i);
+      j_.push_back(j);
+    });
+    return true;
+  }
+  std::size_t size() const { return i_.size(); }
+  const std::vector<std::uint32_t>& first() const { return i_; }
+  const std::vector<std::uint32_t>& second() const { return j_; }
+
+ private:
+  // max_i |x_i - listed_i - c| with c the mean displacement (NaN for a non-finite x).
+  double drift(const double* x, std::size_t n) const {
+    double c[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a) c[a] += x[3 * i + a] - listed_[3 * i + a];
+    for (double& ca : c) ca /= static_cast<double>(n);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double d = x[3 * i + a] - listed_[3 * i + a] - c[a];
+        d2 += d * d;
+      }
+      if (!(d2 <= worst)) worst = d2;  // NaN propagates
+    }
+    return std::sqrt(worst);
+  }
+
+  CellList cells_;
+  std::vector<double> listed_;  // positions at the last rebuild
+  double reach_ = 0.0;
+  std::vector<std::uint32_t> i_, j_;
 };
 
 }  // namespace swarmc
