@@ -37,6 +37,17 @@ void for_each(bool parallel, std::size_t count, Body&& body) {
   }
 }
 
+// d[k] = |x_i[k] - x_j[k]| for the pairs k in [lo, hi).
+void pair_distances(const double* x, const std::uint32_t* i, const std::uint32_t* j, std::size_t lo,
+                    std::size_t hi, double* d) {
+  for (std::size_t k = lo; k < hi; ++k) {
+    const double* xi = x + 3 * i[k];
+    const double* xj = x + 3 * j[k];
+    const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
+    d[k] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+  }
+}
+
 // out += phi_r * d + (dphi - phi_r) (u.d) u
 inline void add_radial_derivative(const double* u, double dphi, double phi_r, const double* d,
                                   double* out, double sign = 1.0) {
@@ -68,9 +79,7 @@ FieldKernel::FieldKernel(const Field& field, std::size_t n, double pair_cutoff)
         pair_i_.push_back(static_cast<std::uint32_t>(i));
         pair_j_.push_back(static_cast<std::uint32_t>(j));
       }
-    pair_.resize(pair_i_.size());
     distance_.resize(pair_i_.size());
-    decay_.resize(pair_i_.size());
   }
   const Potential& p = field_.potential;
   k_ = Vec3(p.a, p.b, p.c);
@@ -132,9 +141,7 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
   // number of threads.
   const double cr = p.C_r / p.L_r;
   const double inv_lr = 1.0 / p.L_r;
-  if (std::isinf(pair_cutoff_)) {
-    distance_.resize(pair_i_.size());
-  } else {
+  if (!std::isinf(pair_cutoff_)) {
     near_.update(x, n_, pair_cutoff_, kSkin * pair_cutoff_);
     // The pairs within the cutoff now, in the neighbour list's order.
     const std::vector<std::uint32_t>& near_i = near_.first();
@@ -142,12 +149,8 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
     const std::size_t candidates = near_.size();
     near_distance_.resize(candidates);
     for_each(parallel_, (candidates + kBlock - 1) / kBlock, [&](std::size_t b) {
-      for (std::size_t k = b * kBlock; k < std::min(candidates, (b + 1) * kBlock); ++k) {
-        const double* xi = x + 3 * near_i[k];
-        const double* xj = x + 3 * near_j[k];
-        const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
-        near_distance_[k] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
-      }
+      pair_distances(x, near_i.data(), near_j.data(), b * kBlock, std::min(candidates, (b + 1) * kBlock),
+                     near_distance_.data());
     });
     pair_i_.clear();
     pair_j_.clear();
@@ -166,13 +169,7 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
   force_.resize(3 * pairs);
   for_each(parallel_, (pairs + kBlock - 1) / kBlock, [&](std::size_t b) {
     const std::size_t lo = b * kBlock, hi = std::min(pairs, lo + kBlock);
-    if (all_pairs)
-      for (std::size_t k = lo; k < hi; ++k) {
-        const double* xi = x + 3 * pair_i_[k];
-        const double* xj = x + 3 * pair_j_[k];
-        const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
-        distance_[k] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
-      }
+    if (all_pairs) pair_distances(x, pair_i_.data(), pair_j_.data(), lo, hi, distance_.data());
     const auto len = static_cast<Eigen::Index>(hi - lo);
     Eigen::Map<Eigen::ArrayXd>(decay_.data() + lo, len) =
         cr * (Eigen::Map<const Eigen::ArrayXd>(distance_.data() + lo, len) * -inv_lr).exp();

@@ -205,8 +205,7 @@ class ApproachTracker {
       near_.update(x, n_, radius, radius);
       for (std::size_t k = 0; k < near_.size(); ++k) {
         const std::uint32_t i = near_.first()[k], j = near_.second()[k];
-        const double w0 = x[3 * i] - x[3 * j], w1 = x[3 * i + 1] - x[3 * j + 1], w2 = x[3 * i + 2] - x[3 * j + 2];
-        const double d = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+        const double d = pair_distance(x, i, j);
         if (!(d < radius)) continue;
         record(separation, d, t, i, j);
         const double rate = pair_rate(x, v, i, j);
@@ -214,16 +213,11 @@ class ApproachTracker {
         if (rate_begin < 0.0 && rate >= 0.0 &&
             may_beat(separation, d, pair_speed(v, i, j), pair_speed(v_prev_.data(), i, j), h))
           refine(t_begin, t, [&](double s) {
-            double xi[3], vi[3], xj[3], vj[3];
-            poly->craft(i, s, xi, vi);
-            poly->craft(j, s, xj, vj);
-            double w[3], rate_s = 0.0;
-            for (int a = 0; a < 3; ++a) {
-              w[a] = xi[a] - xj[a];
-              rate_s += w[a] * (vi[a] - vj[a]);
-            }
-            record(separation, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), s, i, j);
-            return rate_s;
+            double xs[6], vs[6];  // craft i, then craft j
+            poly->craft(i, s, xs, vs);
+            poly->craft(j, s, xs + 3, vs + 3);
+            record(separation, pair_distance(xs, 0, 1), s, i, j);
+            return pair_rate(xs, vs, 0, 1);
           });
       }
     }
@@ -299,10 +293,10 @@ class ApproachTracker {
   }
 
   // Records the clearance of craft i from obstacle m at t and returns x_im . (v_i - w_m).
-  // The clearance rate of the craft at index i of x and v, recorded as craft `who`.
   double obstacle_rate(const double* x, const double* v, std::size_t i, std::size_t m, double t) {
     return obstacle_rate(x, v, i, m, t, i);
   }
+  // The same for the craft at index i of x and v, recorded as craft `who`.
   double obstacle_rate(const double* x, const double* v, std::size_t i, std::size_t m, double t, std::size_t who) {
     const Obstacle& o = obstacles_[m];
     const Vec3 p = o.position_at(t);
@@ -465,7 +459,7 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
                      (options.pair_search == PairSearch::Auto && n >= kCellListCraft);
   const double velocity_bound = options.pair_tolerance.value_or(1e-3 * atol);
   if (!(velocity_bound > 0.0) || !std::isfinite(velocity_bound))
-    throw std::invalid_argument("pair_tolerance = " + std::to_string(velocity_bound) + ": must be positive");
+    throw std::invalid_argument("pair_tolerance = " + show_number(velocity_bound) + ": must be positive");
   const double cutoff = cells ? pair_cutoff(scenario.field.potential, n, velocity_bound) : INFINITY;
   st.pair_search = cells ? "cells" : "all-pairs";
   st.pair_cutoff = cutoff;
@@ -550,7 +544,6 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
   double* vk = N_VGetArrayPointer(sun.dky1);
   StepPolynomial poly(sun.cvode, sun.dky, dim, prob);
 
-  std::vector<double> v_end(dim);
   double t = 0.0;
   while (t < t_final) {
     const int flag = CVode(sun.cvode, t_final, sun.y, &t, CV_ONE_STEP);
@@ -570,9 +563,8 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
       ++next;
     }
     check(CVodeGetDky(sun.cvode, t, 1, sun.dky1), "CVodeGetDky", prob);
-    std::copy(vk, vk + dim, v_end.begin());
-    poly.begin_step(t);
-    tracker.observe(t - h, t, y, v_end.data(), &poly);
+    poly.begin_step(t);  // it uses sun.dky as scratch, so vk stays valid
+    tracker.observe(t - h, t, y, vk, &poly);
     st.observe_seconds += seconds_since(t_obs);
   }
 

@@ -15,6 +15,7 @@ import math
 import numbers
 import os
 import sys
+import time
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
@@ -180,8 +181,6 @@ def optimize(
     OMP_NUM_THREADS). Ctrl-C stops between generations and returns the best
     so far (``message`` says so).
     """
-    import time
-
     opt = Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, **options)
     if callback is not None and not callable(callback):
         raise TypeError(f"callback = {callback!r}: expected a callable or None")
