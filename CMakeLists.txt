@@ -33,6 +33,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # The engine, linked into the CLI, the Python module and the tests.
 add_library(swarmc STATIC
   cpp/src/model.cpp
+  cpp/src/sundials_kernels.cpp
   cpp/src/scenario.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
@@ -44,10 +45,12 @@ target_include_directories(swarmc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
 target_link_libraries(swarmc
   PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
-          SUNDIALS::sunlinsoldense_shared SUNDIALS::sunlinsolspgmr_shared
+          SUNDIALS::sunlinsolspgmr_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 set_target_properties(swarmc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(swarmc PRIVATE -Wall -Wextra)
+# SUNDIALS's vector arithmetic, bit for bit: no fused multiply-adds.
+set_source_files_properties(cpp/src/sundials_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # Parallelism is ours (over candidates); Eigen's own would make results depend on threads.
 target_compile_definitions(swarmc PUBLIC EIGEN_DONT_PARALLELIZE)
 
@@ -72,10 +75,12 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
   add_executable(swarmc_tests
     tests/cpp/main.cpp
     tests/cpp/test_model.cpp
+    tests/cpp/test_sundials_kernels.cpp
     tests/cpp/test_scenario.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_optimize.cpp)
-  target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2)
+  target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
+                        SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
   target_compile_definitions(swarmc_tests PRIVATE
     SWARMC_PAPER_TOML="${CMAKE_CURRENT_SOURCE_DIR}/python/swarmc/scenarios/paper.toml")
   catch_discover_tests(swarmc_tests)

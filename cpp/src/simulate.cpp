@@ -1,9 +1,10 @@
 #include "swarmc/simulate.hpp"
 
+#include "swarmc/sundials_kernels.hpp"
+
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
@@ -470,13 +471,12 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
   Sundials sun;
   if (SUNContext_Create(nullptr, &sun.ctx) != 0) throw SimulationError("SUNContext_Create failed");
   const auto len = static_cast<sunindextype>(dim);
-  sun.y = N_VNew_Serial(len, sun.ctx);
-  sun.dky = N_VNew_Serial(len, sun.ctx);
-  sun.dky1 = N_VNew_Serial(len, sun.ctx);
-  sun.q = N_VNew_Serial(static_cast<sunindextype>(2 * n), sun.ctx);
-  // Fused vector operations: fewer passes over the state in CVODES's updates.
-  N_VEnableFusedOps_Serial(sun.y, SUNTRUE);
-  N_VEnableFusedOps_Serial(sun.q, SUNTRUE);
+  // Serial vectors with our compiled arithmetic (sundials_kernels.hpp), fused operations included.
+  sun.y = new_serial_vector(len, sun.ctx);
+  sun.dky = new_serial_vector(len, sun.ctx);
+  sun.dky1 = new_serial_vector(len, sun.ctx);
+  sun.q = new_serial_vector(static_cast<sunindextype>(2 * n), sun.ctx);
+  if (!sun.y || !sun.dky || !sun.dky1 || !sun.q) throw SimulationError("N_VNew_Serial failed");
   double* y = N_VGetArrayPointer(sun.y);
   for (std::size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) y[3 * i + a] = scenario.positions[i][a];
@@ -494,8 +494,9 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
   check(CVodeSetQuadErrCon(sun.cvode, SUNTRUE), "CVodeSetQuadErrCon", prob);
   if (method == Method::BDF) {
     if (linsol == LinearSolver::Dense) {
-      sun.A = SUNDenseMatrix(len, len, sun.ctx);
-      sun.LS = SUNLinSol_Dense(sun.y, sun.A, sun.ctx);
+      sun.A = new_dense_matrix(len, len, sun.ctx);
+      sun.LS = new_dense_lu_solver(sun.A, sun.ctx);
+      if (!sun.LS) throw SimulationError("dense linear solver: allocation failed");
       check(CVodeSetLinearSolver(sun.cvode, sun.LS, sun.A), "CVodeSetLinearSolver", prob);
       check(CVodeSetJacFn(sun.cvode, dense_jac_fn), "CVodeSetJacFn", prob);
     } else {

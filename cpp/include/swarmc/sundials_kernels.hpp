@@ -1,0 +1,35 @@
+#pragma once
+// SUNDIALS's serial vector and dense matrix with their arithmetic compiled by
+// us, and a dense LU solver on Eigen.
+//
+// Debian's libsundials-dev 6.4.1 is built without optimisation (its object
+// code keeps every local on the stack): at 20 craft its serial vector kernels
+// were 37 % of an Adams simulation, and its dense LU most of a dense BDF one.
+// CVODES reaches every vector and matrix operation through the object's ops
+// table, so we keep SUNDIALS's objects (their content, clone and destroy) and
+// point the arithmetic at the loops in sundials_kernels.cpp. The vector and
+// matrix operations do what SUNDIALS 6.4 does, in the same order, compiled
+// without contraction: the same bits as SUNDIALS's own (the tests check it).
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+namespace swarmc {
+
+// A new serial vector of this length whose arithmetic is ours; its clones
+// (CVODES's internal vectors) inherit the ops.
+N_Vector new_serial_vector(sunindextype length, SUNContext ctx);
+// Points an existing serial vector's arithmetic at ours.
+void use_compiled_ops(N_Vector v);
+
+// A new dense matrix whose arithmetic (zero, copy, scale-add, matvec) is ours;
+// so is its clones'.
+SUNMatrix new_dense_matrix(sunindextype rows, sunindextype columns, SUNContext ctx);
+
+// A direct linear solver for a square dense matrix: Eigen's LU with partial
+// pivoting in place of SUNLinSol_Dense. A singular matrix makes setup return
+// SUNLS_LUFACT_FAIL (recoverable: CVODES retries with a smaller step).
+SUNLinearSolver new_dense_lu_solver(SUNMatrix A, SUNContext ctx);
+
+}  // namespace swarmc

@@ -1,0 +1,441 @@
+// SUNDIALS's vector and dense matrix arithmetic compiled here, and a dense LU
+// solver (see sundials_kernels.hpp). Each vector and matrix operation does what
+// SUNDIALS 6.4's nvector_serial.c and sunmatrix_dense.c do, in the same order per
+// element, including the special cases of the linear sum; the file is compiled
+// with -ffp-contract=off so no multiply-add is fused. The unit tests hold every
+// operation against SUNDIALS's own, bit for bit.
+#include "swarmc/sundials_kernels.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+#include <new>
+
+namespace swarmc {
+namespace {
+
+using Index = sunindextype;
+
+Index size(N_Vector v) { return NV_LENGTH_S(v); }
+double* data(N_Vector v) { return NV_DATA_S(v); }
+
+// z = a x + b y, case by case as SUNDIALS: the cases differ in rounding
+// (a (x + y) against a x + a y) and in the sign of zero (y - x against -(x - y)).
+void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
+  const Index n = size(x);
+  const double* xd = data(x);
+  const double* yd = data(y);
+  double* zd = data(z);
+  auto each = [&](auto&& f) {
+    for (Index i = 0; i < n; ++i) zd[i] = f(xd[i], yd[i]);
+  };
+  if (a == 1.0 && b == 1.0) each([](double u, double w) { return u + w; });
+  else if (a == 1.0 && b == -1.0) each([](double u, double w) { return u - w; });
+  else if (a == -1.0 && b == 1.0) each([](double u, double w) { return w - u; });
+  else if (a == 1.0) each([b](double u, double w) { return b * w + u; });
+  else if (b == 1.0) each([a](double u, double w) { return a * u + w; });
+  else if (a == -1.0) each([b](double u, double w) { return b * w - u; });
+  else if (b == -1.0) each([a](double u, double w) { return a * u - w; });
+  else if (a == b) each([a](double u, double w) { return a * (u + w); });
+  else if (a == -b) each([a](double u, double w) { return a * (u - w); });
+  else each([a, b](double u, double w) { return a * u + b * w; });
+}
+
+void constant(double c, N_Vector z) {
+  double* zd = data(z);
+  for (Index i = 0, n = size(z); i < n; ++i) zd[i] = c;
+}
+
+void product(N_Vector x, N_Vector y, N_Vector z) {
+  const double *xd = data(x), *yd = data(y);
+  double* zd = data(z);
+  for (Index i = 0, n = size(x); i < n; ++i) zd[i] = xd[i] * yd[i];
+}
+
+void quotient(N_Vector x, N_Vector y, N_Vector z) {
+  const double *xd = data(x), *yd = data(y);
+  double* zd = data(z);
+  for (Index i = 0, n = size(x); i < n; ++i) zd[i] = xd[i] / yd[i];
+}
+
+void scale(double c, N_Vector x, N_Vector z) {
+  const double* xd = data(x);
+  double* zd = data(z);
+  for (Index i = 0, n = size(x); i < n; ++i) zd[i] = c * xd[i];
+}
+
+void absolute(N_Vector x, N_Vector z) {
+  const double* xd = data(x);
+  double* zd = data(z);
+  for (Index i = 0, n = size(x); i < n; ++i) zd[i] = std::fabs(xd[i]);
+}
+
+void inverse(N_Vector x, N_Vector z) {
+  const double* xd = data(x);
+  double* zd = data(z);
+  for (Index i = 0, n = size(x); i < n; ++i) zd[i] = 1.0 / xd[i];
+}
+
+void add_constant(N_Vector x, double b, N_Vector z) {
+  const double* xd = data(x);
+  double* zd = data(z);
+  for (Index i = 0, n = size(x); i < n; ++i) zd[i] = xd[i] + b;
+}
+
+double dot(N_Vector x, N_Vector y) {
+  const double *xd = data(x), *yd = data(y);
+  double sum = 0.0;
+  for (Index i = 0, n = size(x); i < n; ++i) sum += xd[i] * yd[i];
+  return sum;
+}
+
+double max_norm(N_Vector x) {
+  const double* xd = data(x);
+  double m = 0.0;
+  for (Index i = 0, n = size(x); i < n; ++i)
+    if (std::fabs(xd[i]) > m) m = std::fabs(xd[i]);
+  return m;
+}
+
+double weighted_square_sum(N_Vector x, N_Vector w) {
+  const double *xd = data(x), *wd = data(w);
+  double sum = 0.0;
+  for (Index i = 0, n = size(x); i < n; ++i) {
+    const double p = xd[i] * wd[i];
+    sum += p * p;
+  }
+  return sum;
+}
+
+double weighted_square_sum_masked(N_Vector x, N_Vector w, N_Vector id) {
+  const double *xd = data(x), *wd = data(w), *idd = data(id);
+  double sum = 0.0;
+  for (Index i = 0, n = size(x); i < n; ++i)
+    if (idd[i] > 0.0) {
+      const double p = xd[i] * wd[i];
+      sum += p * p;
+    }
+  return sum;
+}
+
+double wrms_norm(N_Vector x, N_Vector w) {
+  return std::sqrt(weighted_square_sum(x, w) / static_cast<double>(size(x)));
+}
+
+double wrms_norm_masked(N_Vector x, N_Vector w, N_Vector id) {
+  return std::sqrt(weighted_square_sum_masked(x, w, id) / static_cast<double>(size(x)));
+}
+
+double minimum(N_Vector x) {
+  const double* xd = data(x);
+  double m = xd[0];
+  for (Index i = 1, n = size(x); i < n; ++i)
+    if (xd[i] < m) m = xd[i];
+  return m;
+}
+
+double weighted_l2_norm(N_Vector x, N_Vector w) { return std::sqrt(weighted_square_sum(x, w)); }
+
+double l1_norm(N_Vector x) {
+  const double* xd = data(x);
+  double sum = 0.0;
+  for (Index i = 0, n = size(x); i < n; ++i) sum += std::fabs(xd[i]);
+  return sum;
+}
+
+void compare(double c, N_Vector x, N_Vector z) {
+  const double* xd = data(x);
+  double* zd = data(z);
+  for (Index i = 0, n = size(x); i < n; ++i) zd[i] = std::fabs(xd[i]) >= c ? 1.0 : 0.0;
+}
+
+sunbooleantype inverse_test(N_Vector x, N_Vector z) {
+  const double* xd = data(x);
+  double* zd = data(z);
+  sunbooleantype no_zero = SUNTRUE;
+  for (Index i = 0, n = size(x); i < n; ++i) {
+    if (xd[i] == 0.0)
+      no_zero = SUNFALSE;
+    else
+      zd[i] = 1.0 / xd[i];
+  }
+  return no_zero;
+}
+
+// z = sum c_k X_k, pass by pass as SUNDIALS does (z may be X_0).
+int linear_combination(int nvec, double* c, N_Vector* X, N_Vector z) {
+  if (nvec == 1) return scale(c[0], X[0], z), 0;
+  if (nvec == 2) return linear_sum(c[0], X[0], c[1], X[1], z), 0;
+  const Index n = size(z);
+  double* zd = data(z);
+  if (X[0] != z || c[0] != 1.0) scale(c[0], X[0], z);
+  for (int k = 1; k < nvec; ++k) {
+    const double* xd = data(X[k]);
+    const double ck = c[k];
+    for (Index i = 0; i < n; ++i) zd[i] += ck * xd[i];
+  }
+  return 0;
+}
+
+// Z_k = a_k x + Y_k.
+int scale_add_multi(int nvec, double* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
+  const Index n = size(x);
+  const double* xd = data(x);
+  for (int k = 0; k < nvec; ++k) {
+    const double* yd = data(Y[k]);
+    double* zd = data(Z[k]);
+    const double ak = a[k];
+    for (Index i = 0; i < n; ++i) zd[i] = ak * xd[i] + yd[i];
+  }
+  return 0;
+}
+
+int dot_multi(int nvec, N_Vector x, N_Vector* Y, double* dots) {
+  for (int k = 0; k < nvec; ++k) dots[k] = dot(x, Y[k]);
+  return 0;
+}
+
+int linear_sum_array(int nvec, double a, N_Vector* X, double b, N_Vector* Y, N_Vector* Z) {
+  for (int k = 0; k < nvec; ++k) linear_sum(a, X[k], b, Y[k], Z[k]);
+  return 0;
+}
+
+int scale_array(int nvec, double* c, N_Vector* X, N_Vector* Z) {
+  for (int k = 0; k < nvec; ++k) scale(c[k], X[k], Z[k]);
+  return 0;
+}
+
+int constant_array(int nvec, double c, N_Vector* Z) {
+  for (int k = 0; k < nvec; ++k) constant(c, Z[k]);
+  return 0;
+}
+
+int wrms_norm_array(int nvec, N_Vector* X, N_Vector* W, double* norms) {
+  for (int k = 0; k < nvec; ++k) norms[k] = wrms_norm(X[k], W[k]);
+  return 0;
+}
+
+int wrms_norm_masked_array(int nvec, N_Vector* X, N_Vector* W, N_Vector id, double* norms) {
+  for (int k = 0; k < nvec; ++k) norms[k] = wrms_norm_masked(X[k], W[k], id);
+  return 0;
+}
+
+// Z[j][k] = a_j X[k] + Y[j][k].
+int scale_add_multi_array(int nvec, int nsum, double* a, N_Vector* X, N_Vector** Y, N_Vector** Z) {
+  const Index n = size(X[0]);
+  for (int k = 0; k < nvec; ++k) {
+    const double* xd = data(X[k]);
+    for (int j = 0; j < nsum; ++j) {
+      const double* yd = data(Y[j][k]);
+      double* zd = data(Z[j][k]);
+      const double aj = a[j];
+      for (Index i = 0; i < n; ++i) zd[i] = aj * xd[i] + yd[i];
+    }
+  }
+  return 0;
+}
+
+// Z[k] = sum_j c_j X[j][k].
+int linear_combination_array(int nvec, int nsum, double* c, N_Vector** X, N_Vector* Z) {
+  if (nsum == 2) return linear_sum_array(nvec, c[0], X[0], c[1], X[1], Z);
+  const Index n = size(Z[0]);
+  for (int k = 0; k < nvec; ++k) {
+    double* zd = data(Z[k]);
+    if (X[0] != Z || c[0] != 1.0) scale(c[0], X[0][k], Z[k]);
+    for (int j = 1; j < nsum; ++j) {
+      const double* xd = data(X[j][k]);
+      const double cj = c[j];
+      for (Index i = 0; i < n; ++i) zd[i] += cj * xd[i];
+    }
+  }
+  return 0;
+}
+
+// Dense matrices: column-major, the columns contiguous (ldata = rows x columns).
+double* entries(SUNMatrix A) { return SUNDenseMatrix_Data(A); }
+sunindextype rows(SUNMatrix A) { return SUNDenseMatrix_Rows(A); }
+sunindextype columns(SUNMatrix A) { return SUNDenseMatrix_Columns(A); }
+sunindextype entry_count(SUNMatrix A) { return SUNDenseMatrix_LData(A); }
+
+void use_compiled_matrix_ops(SUNMatrix A);
+
+SUNMatrix clone_matrix(SUNMatrix A) {
+  SUNMatrix B = SUNMatClone_Dense(A);
+  if (B) use_compiled_matrix_ops(B);
+  return B;
+}
+
+int zero_matrix(SUNMatrix A) {
+  double* a = entries(A);
+  for (sunindextype k = 0, m = entry_count(A); k < m; ++k) a[k] = 0.0;
+  return 0;
+}
+
+// B = A.
+int copy_matrix(SUNMatrix A, SUNMatrix B) {
+  if (rows(A) != rows(B) || columns(A) != columns(B)) return SUNMAT_ILL_INPUT;
+  const double* a = entries(A);
+  double* b = entries(B);
+  for (sunindextype k = 0, m = entry_count(A); k < m; ++k) b[k] = a[k];
+  return 0;
+}
+
+// A = c A + B.
+int scale_add_matrix(double c, SUNMatrix A, SUNMatrix B) {
+  if (rows(A) != rows(B) || columns(A) != columns(B)) return SUNMAT_ILL_INPUT;
+  double* a = entries(A);
+  const double* b = entries(B);
+  for (sunindextype k = 0, m = entry_count(A); k < m; ++k) a[k] = c * a[k] + b[k];
+  return 0;
+}
+
+// A = c A + I.
+int scale_add_identity(double c, SUNMatrix A) {
+  const sunindextype m = rows(A), n = columns(A);
+  double* a = entries(A);
+  for (sunindextype j = 0; j < n; ++j)
+    for (sunindextype i = 0; i < m; ++i) {
+      double& e = a[j * m + i];
+      e = c * e;
+      if (i == j) e += 1.0;
+    }
+  return 0;
+}
+
+// y = A x.
+int matrix_vector(SUNMatrix A, N_Vector x, N_Vector y) {
+  const sunindextype m = rows(A), n = columns(A);
+  if (size(x) != n || size(y) != m) return SUNMAT_ILL_INPUT;
+  const double* a = entries(A);
+  const double* xd = data(x);
+  double* yd = data(y);
+  for (sunindextype i = 0; i < m; ++i) yd[i] = 0.0;
+  for (sunindextype j = 0; j < n; ++j)
+    for (sunindextype i = 0; i < m; ++i) yd[i] += a[j * m + i] * xd[j];
+  return 0;
+}
+
+void use_compiled_matrix_ops(SUNMatrix A) {
+  A->ops->clone = clone_matrix;
+  A->ops->zero = zero_matrix;
+  A->ops->copy = copy_matrix;
+  A->ops->scaleadd = scale_add_matrix;
+  A->ops->scaleaddi = scale_add_identity;
+  A->ops->matvec = matrix_vector;
+}
+
+// The dense LU solver's content: the factorisation of the last setup.
+struct DenseLU {
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::VectorXd rhs;
+  sunindextype last_flag = 0;
+};
+
+DenseLU& content(SUNLinearSolver S) { return *static_cast<DenseLU*>(S->content); }
+
+SUNLinearSolver_Type lu_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID lu_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int lu_initialize(SUNLinearSolver S) { return static_cast<int>(content(S).last_flag = 0); }
+
+int lu_setup(SUNLinearSolver S, SUNMatrix A) {
+  DenseLU& c = content(S);
+  if (rows(A) != columns(A)) return static_cast<int>(c.last_flag = SUNLS_ILL_INPUT);
+  const Eigen::Map<const Eigen::MatrixXd> a(entries(A), rows(A), columns(A));
+  c.lu.compute(a);
+  // A zero or non-finite pivot: singular to working precision.
+  const auto pivots = c.lu.matrixLU().diagonal().array();
+  const bool singular = (pivots == 0.0).any() || !pivots.isFinite().all();
+  return static_cast<int>(c.last_flag = singular ? SUNLS_LUFACT_FAIL : 0);
+}
+
+int lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, double) {
+  DenseLU& c = content(S);
+  const sunindextype n = columns(A);
+  c.rhs = Eigen::Map<const Eigen::VectorXd>(data(b), n);  // x and b may be one vector
+  Eigen::Map<Eigen::VectorXd>(data(x), n) = c.lu.solve(c.rhs);
+  return static_cast<int>(c.last_flag = 0);
+}
+
+sunindextype lu_last_flag(SUNLinearSolver S) { return content(S).last_flag; }
+
+int lu_free(SUNLinearSolver S) {
+  if (!S) return 0;
+  delete static_cast<DenseLU*>(S->content);
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return 0;
+}
+
+}  // namespace
+
+void use_compiled_ops(N_Vector v) {
+  N_Vector_Ops ops = v->ops;
+  ops->nvlinearsum = linear_sum;
+  ops->nvconst = constant;
+  ops->nvprod = product;
+  ops->nvdiv = quotient;
+  ops->nvscale = scale;
+  ops->nvabs = absolute;
+  ops->nvinv = inverse;
+  ops->nvaddconst = add_constant;
+  ops->nvdotprod = dot;
+  ops->nvmaxnorm = max_norm;
+  ops->nvwrmsnorm = wrms_norm;
+  ops->nvwrmsnormmask = wrms_norm_masked;
+  ops->nvmin = minimum;
+  ops->nvwl2norm = weighted_l2_norm;
+  ops->nvl1norm = l1_norm;
+  ops->nvcompare = compare;
+  ops->nvinvtest = inverse_test;
+  // Fused and vector-array operations (CVODES uses them when present).
+  ops->nvlinearcombination = linear_combination;
+  ops->nvscaleaddmulti = scale_add_multi;
+  ops->nvdotprodmulti = dot_multi;
+  ops->nvlinearsumvectorarray = linear_sum_array;
+  ops->nvscalevectorarray = scale_array;
+  ops->nvconstvectorarray = constant_array;
+  ops->nvwrmsnormvectorarray = wrms_norm_array;
+  ops->nvwrmsnormmaskvectorarray = wrms_norm_masked_array;
+  ops->nvscaleaddmultivectorarray = scale_add_multi_array;
+  ops->nvlinearcombinationvectorarray = linear_combination_array;
+  // Local reductions: one process, so the same as the global ones.
+  ops->nvdotprodlocal = dot;
+  ops->nvmaxnormlocal = max_norm;
+  ops->nvminlocal = minimum;
+  ops->nvl1normlocal = l1_norm;
+  ops->nvinvtestlocal = inverse_test;
+  ops->nvwsqrsumlocal = weighted_square_sum;
+  ops->nvwsqrsummasklocal = weighted_square_sum_masked;
+}
+
+N_Vector new_serial_vector(sunindextype length, SUNContext ctx) {
+  N_Vector v = N_VNew_Serial(length, ctx);
+  if (v) use_compiled_ops(v);
+  return v;
+}
+
+SUNMatrix new_dense_matrix(sunindextype rows, sunindextype columns, SUNContext ctx) {
+  SUNMatrix A = SUNDenseMatrix(rows, columns, ctx);
+  if (A) use_compiled_matrix_ops(A);
+  return A;
+}
+
+SUNLinearSolver new_dense_lu_solver(SUNMatrix A, SUNContext ctx) {
+  if (!A || SUNMatGetID(A) != SUNMATRIX_DENSE || rows(A) != columns(A)) return nullptr;
+  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!S) return nullptr;
+  S->content = new (std::nothrow) DenseLU();
+  if (!S->content) {
+    SUNLinSolFreeEmpty(S);
+    return nullptr;
+  }
+  S->ops->gettype = lu_type;
+  S->ops->getid = lu_id;
+  S->ops->initialize = lu_initialize;
+  S->ops->setup = lu_setup;
+  S->ops->solve = lu_solve;
+  S->ops->lastflag = lu_last_flag;
+  S->ops->free = lu_free;
+  return S;
+}
+
+}  // namespace swarmc
