@@ -16,10 +16,25 @@ endif()
 option(SWARMC_BUILD_PYTHON "Build the pybind11 module" ${_swarmc_python_default})
 option(SWARMC_BUILD_TESTS "Build the C++ unit tests" ON)
 option(SWARMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# This machine's vector instructions (AVX2, AVX-512: Eigen's exponentials run 2-4x
+# wider). The package is built from source where it runs; turn it off for a
+# binary to be copied to other machines. Every target gets it, so Eigen's
+# alignment is the same on both sides of every interface.
+option(SWARMC_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
 
 if(SWARMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SWARMC_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native SWARMC_HAVE_MARCH_NATIVE)
+  if(SWARMC_HAVE_MARCH_NATIVE)
+    add_compile_options(-march=native)
+    # GCC 12 warns falsely inside its own AVX-512 intrinsics as Eigen inlines them.
+    add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  endif()
 endif()
 
 # Debian: libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev catch2

@@ -168,8 +168,13 @@ class FieldKernel {
   std::vector<std::uint32_t> pair_i_, pair_j_;       // the pairs (i < j) of the last evaluation
   NeighborList near_;                                // pairs within cutoff + skin
   std::vector<double> near_distance_;                // scratch: their distances now
-  std::vector<double> distance_, decay_;             // scratch: pair distances and exponentials
-  std::vector<double> obstacle_decay_;               // scratch: craft x obstacle exponentials
+  // Eigen vectorises the exponentials from the first aligned element on, and
+  // the elements before it go through the scalar exp: with buffers aligned
+  // for the widest packet, which ones those are never depends on where the
+  // allocator put the buffer, so a result never depends on the thread or run.
+  using AlignedBuffer = std::vector<double, Eigen::aligned_allocator<double>>;
+  AlignedBuffer distance_, decay_;                   // scratch: pair distances and exponentials
+  AlignedBuffer obstacle_decay_;                     // scratch: craft x obstacle exponentials
   mutable std::vector<double> force_;                // scratch: one 3-vector per pair
   bool parallel_;                                    // OpenMP over craft and pairs
 };
