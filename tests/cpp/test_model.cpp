@@ -2,6 +2,7 @@
 // derivatives against finite differences (the only place FD is used).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 #include <set>
 
 #include "helpers.hpp"
@@ -105,6 +106,29 @@ TEST_CASE("hand-derived kernel equals the templated field and its dual derivativ
     }
     CHECK(worst <= 1e-12 * scale);
   }
+}
+
+TEST_CASE("the kernel's values do not depend on where its buffers lie", "[model]") {
+  // Vectorised loops treat the elements before the first aligned one apart:
+  // kernels built among allocations of every size must agree to the bit.
+  const Field f = busy_field();
+  const std::size_t n = 37;  // pair and obstacle counts that are no multiple of a packet
+  const auto x = random_positions(n, 3);
+  std::vector<std::vector<double>> results;
+  std::vector<std::unique_ptr<std::vector<char>>> clutter;
+  for (std::size_t shift = 1; shift <= 24; ++shift) {
+    clutter.push_back(std::make_unique<std::vector<char>>(8 * shift + 3));
+    FieldKernel kernel(f, n);
+    std::vector<double> v(3 * n), a(3 * n);
+    kernel.velocity(2.5, x.data(), v.data());
+    kernel.derivative(v.data(), 1.0, a.data());
+    v.insert(v.end(), a.begin(), a.end());
+    std::vector<double> only(3 * n);
+    kernel.velocity_only(2.5, x.data(), only.data());
+    v.insert(v.end(), only.begin(), only.end());
+    results.push_back(v);
+  }
+  for (const auto& r : results) REQUIRE(r == results.front());
 }
 
 TEST_CASE("a craft at the frame centre or on the axis gives finite values", "[model]") {
