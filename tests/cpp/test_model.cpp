@@ -116,9 +116,11 @@ TEST_CASE("the kernel's values do not depend on where its buffers lie", "[model]
   const auto x = random_positions(n, 3);
   std::vector<std::vector<double>> results;
   std::vector<std::unique_ptr<std::vector<char>>> clutter;
+  std::vector<std::unique_ptr<FieldKernel>> kernels;  // all alive: each has buffers of its own
   for (std::size_t shift = 1; shift <= 24; ++shift) {
     clutter.push_back(std::make_unique<std::vector<char>>(8 * shift + 3));
-    FieldKernel kernel(f, n);
+    kernels.push_back(std::make_unique<FieldKernel>(f, n));
+    FieldKernel& kernel = *kernels.back();
     std::vector<double> v(3 * n), a(3 * n);
     kernel.velocity(2.5, x.data(), v.data());
     kernel.derivative(v.data(), 1.0, a.data());
