@@ -61,16 +61,19 @@ def openmp(repeat):
             t0 = time.perf_counter()
             f1, _, _ = opt.evaluate(X, threads=threads)
             times[threads].append(time.perf_counter() - t0)
+    # The fastest of the repeats measures the code; the median also measures
+    # the machine's other tenants, which slow a two-thread run the most.
+    m1, m2 = min(times[1]), min(times[2])
     t1, t2 = statistics.median(times[1]), statistics.median(times[2])
-    print(f"\none generation of 16 random candidates (paper scenario), median of {repeat}:")
-    print(f"  1 thread {t1 * 1e3:.1f} ms, 2 threads {t2 * 1e3:.1f} ms: speed-up {t1 / t2:.2f}x")
-
+    print(f"\none generation of 16 random candidates (paper scenario), {repeat} repeats:")
+    print(f"  fastest: 1 thread {m1 * 1e3:.1f} ms, 2 threads {m2 * 1e3:.1f} ms: speed-up {m1 / m2:.2f}x")
+    print(f"  median:  1 thread {t1 * 1e3:.1f} ms, 2 threads {t2 * 1e3:.1f} ms: speed-up {t1 / t2:.2f}x")
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--skip-ga", action="store_true", help="paper-ga only (the ga runs take ~20 s each)")
-    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--repeat", type=int, default=15)
     args = ap.parse_args()
     optimisers(args.seeds, ["paper-ga"] if args.skip_ga else ["paper-ga", "ga"])
     openmp(args.repeat)

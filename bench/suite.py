@@ -53,24 +53,26 @@ def simulation_rows(sizes):
 
 
 def thread_rows():
-    print("\n2. one thread against two (alternating, median of 7)")
+    print("\n2. one thread against two (alternating; the fastest of the repeats, and the median)")
     sc = swarmc.Scenario.paper()
     opt = swarmc.Optimizer(sc, "ga", seed=1)
     rng = np.random.default_rng(0)
     X = opt.lower + rng.random((16, len(opt.names))) * (opt.upper - opt.lower)
     times = {1: [], 2: []}
-    for _ in range(7):
+    for _ in range(15):
         for th in (1, 2):
             t0 = time.perf_counter()
             opt.evaluate(X, threads=th)
             times[th].append(time.perf_counter() - t0)
+    m1, m2 = min(times[1]), min(times[2])
     t1, t2 = statistics.median(times[1]), statistics.median(times[2])
-    print(f"  a generation of 16 candidates:      1 thread {t1:.3f} s, 2 threads {t2:.3f} s: {t1 / t2:.2f}x")
+    print(f"  a generation of 16 candidates:      1 thread {m1:.3f} s, 2 threads {m2:.3f} s: {m1 / m2:.2f}x"
+          f" (medians {t1:.3f} / {t2:.3f} s: {t1 / t2:.2f}x)")
     # A single large simulation: OMP_NUM_THREADS decides, so each count in its own process.
     code = ("import swarmc,time; sc=swarmc.Scenario.scaled(3000).replace(simulation={'t_final': 8.0});"
             "t=time.perf_counter(); r=swarmc.simulate(sc, outputs=2); print(time.perf_counter()-t, r.total_fuel)")
     res = {}
-    for th in (1, 2, 1, 2):
+    for th in (1, 2, 1, 2, 1, 2):
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                              env={**os.environ, "OMP_NUM_THREADS": str(th)}).stdout.split()
         res.setdefault(th, []).append((float(out[0]), out[1]))
