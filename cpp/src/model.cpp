@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace swarmc {
 namespace {
@@ -79,7 +80,7 @@ FieldKernel::FieldKernel(const Field& field, std::size_t n, double pair_cutoff)
         pair_i_.push_back(static_cast<std::uint32_t>(i));
         pair_j_.push_back(static_cast<std::uint32_t>(j));
       }
-    distance_.resize(pair_i_.size());
+    index_pairs();
   }
   const Potential& p = field_.potential;
   k_ = Vec3(p.a, p.b, p.c);
@@ -134,61 +135,56 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
     }
   });
 
-  // Inter-craft repulsion, each pair once (antisymmetric): the pairs are
-  // listed, then each pair's term is computed (in parallel for a large swarm,
-  // the exponentials as vectorised array operations) into its own slot, then
-  // added to both craft in list order, so the sums do not depend on the
-  // number of threads.
+  // Inter-craft repulsion, each pair once (antisymmetric): each pair's term is
+  // computed (in parallel for a large swarm, the exponentials as vectorised
+  // array operations) into its own slot, then each craft gathers its pairs'
+  // terms in list order, so the sums do not depend on the number of threads.
+  // With a cutoff the pairs are the neighbour list's (within cutoff + skin, a
+  // list that changes only when the craft have moved); those beyond the
+  // cutoff get a zero term.
   const double cr = p.C_r / p.L_r;
   const double inv_lr = 1.0 / p.L_r;
-  if (!std::isinf(pair_cutoff_)) {
-    near_.update(x, n_, pair_cutoff_, kSkin * pair_cutoff_);
-    // The pairs within the cutoff now, in the neighbour list's order.
-    const std::vector<std::uint32_t>& near_i = near_.first();
-    const std::vector<std::uint32_t>& near_j = near_.second();
-    const std::size_t candidates = near_.size();
-    near_distance_.resize(candidates);
-    for_each(parallel_, (candidates + kBlock - 1) / kBlock, [&](std::size_t b) {
-      pair_distances(x, near_i.data(), near_j.data(), b * kBlock, std::min(candidates, (b + 1) * kBlock),
-                     near_distance_.data());
-    });
-    pair_i_.clear();
-    pair_j_.clear();
-    distance_.clear();
-    for (std::size_t k = 0; k < candidates; ++k)
-      if (near_distance_[k] < pair_cutoff_) {
-        pair_i_.push_back(near_i[k]);
-        pair_j_.push_back(near_j[k]);
-        distance_.push_back(near_distance_[k]);
-      }
+  const bool cutoff = !std::isinf(pair_cutoff_);
+  if (cutoff && near_.update(x, n_, pair_cutoff_, kSkin * pair_cutoff_)) {
+    pair_i_ = near_.first();
+    pair_j_ = near_.second();
+    index_pairs();
   }
   const std::size_t pairs = pair_i_.size();
-  const bool all_pairs = std::isinf(pair_cutoff_);
+  const std::size_t blocks = (pairs + kBlock - 1) / kBlock;
   if (Keep) pair_.resize(pairs);
+  distance_.resize(pairs);
   decay_.resize(pairs);
   force_.resize(3 * pairs);
-  for_each(parallel_, (pairs + kBlock - 1) / kBlock, [&](std::size_t b) {
+  block_within_.assign(blocks, 0);
+  for_each(parallel_, blocks, [&](std::size_t b) {
     const std::size_t lo = b * kBlock, hi = std::min(pairs, lo + kBlock);
-    if (all_pairs) pair_distances(x, pair_i_.data(), pair_j_.data(), lo, hi, distance_.data());
+    pair_distances(x, pair_i_.data(), pair_j_.data(), lo, hi, distance_.data());
     const auto len = static_cast<Eigen::Index>(hi - lo);
     Eigen::Map<Eigen::ArrayXd>(decay_.data() + lo, len) =
         cr * (Eigen::Map<const Eigen::ArrayXd>(distance_.data() + lo, len) * -inv_lr).exp();
+    std::size_t within = 0;
     for (std::size_t k = lo; k < hi; ++k) {
       const double* xi = x + 3 * pair_i_[k];
       const double* xj = x + 3 * pair_j_[k];
       const double w[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-      const double e = decay_[k];
+      const bool counted = distance_[k] < pair_cutoff_;
+      within += counted;
+      const double e = counted ? decay_[k] : 0.0;
       double f;
       if constexpr (Keep) {
         Radial& R = pair_[k];
-        f = set_radial(w[0], w[1], w[2], distance_[k], e, -e * inv_lr, R.u, R.dphi, R.phi_r);
+        f = set_radial(w[0], w[1], w[2], counted ? distance_[k] : 0.0, e, -e * inv_lr, R.u, R.dphi, R.phi_r);
       } else {
-        f = distance_[k] > 0.0 ? e / distance_[k] : 0.0;
+        f = counted && distance_[k] > 0.0 ? e / distance_[k] : 0.0;
       }
       for (int a = 0; a < 3; ++a) force_[3 * k + static_cast<std::size_t>(a)] = f * w[a];
     }
+    block_within_[b] = within;
   });
-  scatter_pairs(force_.data(), v);
+  pairs_within_ = 0;
+  for (std::size_t c : block_within_) pairs_within_ += c;
+  gather_pairs(force_.data(), v);
 
   // Obstacle repulsion, craft by craft.
   const std::size_t m = field_.obstacles.size();
@@ -225,15 +221,32 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
   }
 }
 
-void FieldKernel::scatter_pairs(const double* g, double* out) const {
+void FieldKernel::index_pairs() {
+  if (pair_i_.size() > (std::size_t{1} << 31) - 1)
+    throw std::length_error("more than 2^31 - 1 inter-craft pairs: use pair_search = \"cells\"");
+  // Counting sort of the pair ends by craft, in list order.
+  pair_begin_.assign(n_ + 1, 0);
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) ++pair_begin_[pair_i_[k] + 1], ++pair_begin_[pair_j_[k] + 1];
+  for (std::size_t i = 0; i < n_; ++i) pair_begin_[i + 1] += pair_begin_[i];
+  pair_end_.resize(2 * pair_i_.size());
+  std::vector<std::size_t> next(pair_begin_.begin(), pair_begin_.end() - 1);
   for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    double* oi = out + 3 * pair_i_[k];
-    double* oj = out + 3 * pair_j_[k];
-    for (int a = 0; a < 3; ++a) {
-      oi[a] += g[3 * k + static_cast<std::size_t>(a)];
-      oj[a] -= g[3 * k + static_cast<std::size_t>(a)];
-    }
+    pair_end_[next[pair_i_[k]]++] = static_cast<std::uint32_t>(2 * k);      // craft i: + g_k
+    pair_end_[next[pair_j_[k]]++] = static_cast<std::uint32_t>(2 * k + 1);  // craft j: - g_k
   }
+}
+
+void FieldKernel::gather_pairs(const double* g, double* out) const {
+  for_each(parallel_, n_, [&](std::size_t i) {
+    double sum[3] = {0.0, 0.0, 0.0};
+    for (std::size_t e = pair_begin_[i]; e < pair_begin_[i + 1]; ++e) {
+      const std::uint32_t end = pair_end_[e];
+      const double* gk = g + 3 * static_cast<std::size_t>(end >> 1);
+      const double sign = (end & 1u) ? -1.0 : 1.0;
+      for (int a = 0; a < 3; ++a) sum[a] += sign * gk[a];
+    }
+    for (int a = 0; a < 3; ++a) out[3 * i + static_cast<std::size_t>(a)] += sum[a];
+  });
 }
 
 void FieldKernel::derivative(const double* dx, double dt, double* out) const {
@@ -254,7 +267,7 @@ void FieldKernel::derivative(const double* dx, double dt, double* out) const {
     const Radial& H = hyp_[i];
     add_radial_derivative(H.u, H.dphi, H.phi_r, pd, oi);
   });
-  // Pair terms into their slots, then added in list order (as in evaluate()).
+  // Pair terms into their slots, then gathered craft by craft (as in evaluate()).
   for_each(parallel_, pair_i_.size(), [&](std::size_t k) {
     const std::size_t i = pair_i_[k], j = pair_j_[k];
     const double w[3] = {dx[3 * i] - dx[3 * j], dx[3 * i + 1] - dx[3 * j + 1], dx[3 * i + 2] - dx[3 * j + 2]};
@@ -262,7 +275,7 @@ void FieldKernel::derivative(const double* dx, double dt, double* out) const {
     const double ud = (R.u[0] * w[0] + R.u[1] * w[1] + R.u[2] * w[2]) * (R.dphi - R.phi_r);
     for (int a = 0; a < 3; ++a) force_[3 * k + static_cast<std::size_t>(a)] = R.phi_r * w[a] + ud * R.u[a];
   });
-  scatter_pairs(force_.data(), out);
+  gather_pairs(force_.data(), out);
   const std::size_t m = field_.obstacles.size();
   for (std::size_t o = 0; o < m; ++o) {
     const Vec3& wo = field_.obstacles[o].velocity;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <memory>
+#include <omp.h>
 #include <set>
 
 #include "helpers.hpp"
@@ -131,6 +132,30 @@ TEST_CASE("the kernel's values do not depend on where its buffers lie", "[model]
     results.push_back(v);
   }
   for (const auto& r : results) REQUIRE(r == results.front());
+}
+
+TEST_CASE("a large swarm's field has the same bits on 1 and 2 threads", "[model][neighbors]") {
+  // From kParallelCraft craft the kernel's passes run over OpenMP threads;
+  // each pair's term has its own slot and each craft gathers its own pairs in
+  // list order, so no sum may depend on the thread count.
+  const Field f = busy_field();
+  const std::size_t n = kParallelCraft + 37;
+  const auto x = random_positions(n, 11, 30.0);
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    FieldKernel kernel(f, n, 4.0);
+    std::vector<double> v(3 * n), a(3 * n), only(3 * n);
+    kernel.velocity(1.5, x.data(), v.data());
+    kernel.derivative(v.data(), 1.0, a.data());
+    kernel.velocity_only(1.5, x.data(), only.data());
+    v.insert(v.end(), a.begin(), a.end());
+    v.insert(v.end(), only.begin(), only.end());
+    return std::make_pair(v, kernel.pairs());
+  };
+  const auto one = run(1), two = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  CHECK(one.second > n);  // the cutoff leaves pairs to compute
+  REQUIRE(one.first == two.first);
 }
 
 TEST_CASE("a craft at the frame centre or on the axis gives finite values", "[model]") {

@@ -130,8 +130,8 @@ class FieldKernel {
 
   std::size_t craft() const { return n_; }
   double pair_cutoff() const { return pair_cutoff_; }
-  // Pairs computed at the last evaluation.
-  std::size_t pairs() const { return pair_i_.size(); }
+  // Pairs within the cutoff at the last evaluation.
+  std::size_t pairs() const { return pairs_within_; }
   const Field& field() const { return field_; }
 
   // v = f(x, t); remembers the point for the calls below.
@@ -156,8 +156,11 @@ class FieldKernel {
   template <bool Keep>
   void evaluate(double t, const double* x, double* v);
   static constexpr double kSkin = 0.1;  // the neighbour list's skin, as a fraction of the cutoff
-  // out_i += g_k, out_j -= g_k for every pair k = (i, j), in list order.
-  void scatter_pairs(const double* g, double* out) const;
+  // Lists each craft's pair ends (pair_begin_, pair_end_) for gather_pairs.
+  void index_pairs();
+  // out_i += sum of +g_k over the pairs k = (i, j) and of -g_k over k = (j, i),
+  // in list order: craft by craft, so in parallel and thread-independent.
+  void gather_pairs(const double* g, double* out) const;
   static constexpr std::size_t kBlock = 512;  // pairs (or craft) per vectorised block
   Field field_;
   std::size_t n_;
@@ -165,9 +168,12 @@ class FieldKernel {
   std::vector<Radial> exp_, hyp_, pair_, obstacle_;  // per craft, per craft, per pair, craft x obstacle
   std::vector<double> axial_;                        // -C_h (sigma^2 + 1)^(-3/2) per craft
   double pair_cutoff_;
-  std::vector<std::uint32_t> pair_i_, pair_j_;       // the pairs (i < j) of the last evaluation
+  std::vector<std::uint32_t> pair_i_, pair_j_;       // the pairs (i < j): all, or the neighbour list's
+  std::vector<std::size_t> pair_begin_;              // craft i's pair ends: pair_end_[pair_begin_[i]..[i+1])
+  std::vector<std::uint32_t> pair_end_;              // 2k for craft i of pair k, 2k + 1 for craft j
+  std::size_t pairs_within_ = 0;                     // pairs within the cutoff at the last evaluation
+  std::vector<std::size_t> block_within_;            // scratch: their count per block
   NeighborList near_;                                // pairs within cutoff + skin
-  std::vector<double> near_distance_;                // scratch: their distances now
   // Eigen vectorises the exponentials from the first aligned element on, and
   // the elements before it go through the scalar exp: with buffers aligned
   // for the widest packet, which ones those are never depends on where the
