@@ -6,7 +6,8 @@ Each size runs in its own process so that its peak memory (ru_maxrss) is its
 own. Prints wall time, steps, the pairs inside the repulsion cutoff, the cost
 per craft and step (its growth from the first size is the linearity check),
 peak memory and the size of the output arrays; then the cell list against
-all pairs at the first size, in the same run.
+all pairs at the first size, in the same run; then both on small swarms, where
+pair_search="auto" switches from one to the other.
 """
 
 import argparse
@@ -62,6 +63,27 @@ def main():
         cutoff = "-" if r["cutoff"] is None else f"{r['cutoff']:.1f}"
         print(f"{r['n']:>6} {formation:>9} {r['pair_search']:>9} {r['wall']:>8.2f} {r['steps']:>6} {r['pairs']:>8}"
               f" {cutoff:>9} {per:>14.3f} {per / base:>6.2f}x {r['peak_mb']:>8.0f} {r['output_mb']:>11.1f}",
+              flush=True)
+    crossover(args.rtol, args.outputs)
+
+
+def crossover(rtol, outputs, sizes=(32, 48, 64, 80, 128, 256)):
+    """Where pair_search="auto" switches to cells: both searches on small scaled swarms, best of 3."""
+    import swarmc
+
+    print(f"\ncell list against all pairs on small swarms (kCellListCraft = where auto switches), best of 3:")
+    print(f"{'n':>6} {'all-pairs s':>12} {'cells s':>8} {'all / cells':>12}")
+    for n in sizes:
+        sc = swarmc.Scenario.scaled(n)
+        best = {}
+        for ps in ("all-pairs", "cells"):
+            times = []
+            for _ in range(3):
+                t0 = time.perf_counter()
+                swarmc.simulate(sc, rtol=rtol, atol=rtol * 1e-2, outputs=outputs, pair_search=ps)
+                times.append(time.perf_counter() - t0)
+            best[ps] = min(times)
+        print(f"{n:>6} {best['all-pairs']:>12.3f} {best['cells']:>8.3f} {best['all-pairs'] / best['cells']:>11.2f}x",
               flush=True)
 
 

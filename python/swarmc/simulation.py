@@ -144,7 +144,7 @@ def simulate(
     100 craft) or ``"spgmr"`` (matrix-free exact Jacobian-vector products).
     pair_search: ``"all-pairs"`` (every inter-craft pair), ``"cells"`` (a cell
     list: only pairs within the repulsion cutoff), or ``"auto"`` (cells from
-    256 craft on). pair_tolerance: the cutoff's bound on the velocity error of
+    96 craft on). pair_tolerance: the cutoff's bound on the velocity error of
     any craft from the pairs it drops (default 1e-3 atol); the cutoff is
     ``L_r ln((n - 1) C_r / (L_r pair_tolerance))``, in ``stats["pair_cutoff"]``.
 

@@ -30,8 +30,10 @@ LinearSolver parse_linear_solver(const std::string& s);  // "auto", "dense", "sp
 const char* to_string(PairSearch s);
 PairSearch parse_pair_search(const std::string& s);      // "auto", "all-pairs", "cells"
 
-// Below this many craft, PairSearch::Auto computes all pairs (measured faster; BENCHMARKS.md).
-constexpr std::size_t kCellListCraft = 256;
+// Below this many craft, PairSearch::Auto computes all pairs: exact, and no slower
+// (measured on Scenario.scaled(n), bench/bench_scale.py: the same up to 80 craft,
+// within the machine's noise; cells 1.7x faster at 96 and 3.6x at 256).
+constexpr std::size_t kCellListCraft = 96;
 
 // The repulsion cutoff for n craft: the pairs it drops change any craft's
 // velocity by at most velocity_bound (each dropped pair's term is below
