@@ -38,14 +38,14 @@ void for_each(bool parallel, std::size_t count, Body&& body) {
   }
 }
 
-// d[k] = |x_i[k] - x_j[k]| for the pairs k in [lo, hi).
+// d[k - lo] = |x_i[k] - x_j[k]| for the pairs k in [lo, hi).
 void pair_distances(const double* x, const std::uint32_t* i, const std::uint32_t* j, std::size_t lo,
                     std::size_t hi, double* d) {
   for (std::size_t k = lo; k < hi; ++k) {
     const double* xi = x + 3 * i[k];
     const double* xj = x + 3 * j[k];
     const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
-    d[k] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+    d[k - lo] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
   }
 }
 
@@ -153,30 +153,32 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
   const std::size_t pairs = pair_i_.size();
   const std::size_t blocks = (pairs + kBlock - 1) / kBlock;
   if (Keep) pair_.resize(pairs);
-  distance_.resize(pairs);
-  decay_.resize(pairs);
   force_.resize(3 * pairs);
   block_within_.assign(blocks, 0);
   for_each(parallel_, blocks, [&](std::size_t b) {
     const std::size_t lo = b * kBlock, hi = std::min(pairs, lo + kBlock);
-    pair_distances(x, pair_i_.data(), pair_j_.data(), lo, hi, distance_.data());
+    // A block's distances and exponentials live on the stack: no pass over
+    // memory for them. Aligned for the widest packet, so that which elements
+    // take Eigen's scalar path never depends on the stack's address.
+    alignas(64) double distance[kBlock], decay[kBlock];
+    pair_distances(x, pair_i_.data(), pair_j_.data(), lo, hi, distance);
     const auto len = static_cast<Eigen::Index>(hi - lo);
-    Eigen::Map<Eigen::ArrayXd>(decay_.data() + lo, len) =
-        cr * (Eigen::Map<const Eigen::ArrayXd>(distance_.data() + lo, len) * -inv_lr).exp();
+    Eigen::Map<Eigen::ArrayXd>(decay, len) = cr * (Eigen::Map<const Eigen::ArrayXd>(distance, len) * -inv_lr).exp();
     std::size_t within = 0;
     for (std::size_t k = lo; k < hi; ++k) {
       const double* xi = x + 3 * pair_i_[k];
       const double* xj = x + 3 * pair_j_[k];
       const double w[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-      const bool counted = distance_[k] < pair_cutoff_;
+      const double d = distance[k - lo];
+      const bool counted = d < pair_cutoff_;
       within += counted;
-      const double e = counted ? decay_[k] : 0.0;
+      const double e = counted ? decay[k - lo] : 0.0;
       double f;
       if constexpr (Keep) {
         Radial& R = pair_[k];
-        f = set_radial(w[0], w[1], w[2], counted ? distance_[k] : 0.0, e, -e * inv_lr, R.u, R.dphi, R.phi_r);
+        f = set_radial(w[0], w[1], w[2], counted ? d : 0.0, e, -e * inv_lr, R.u, R.dphi, R.phi_r);
       } else {
-        f = counted && distance_[k] > 0.0 ? e / distance_[k] : 0.0;
+        f = counted && d > 0.0 ? e / d : 0.0;
       }
       for (int a = 0; a < 3; ++a) force_[3 * k + static_cast<std::size_t>(a)] = f * w[a];
     }

@@ -179,7 +179,6 @@ class FieldKernel {
   // for the widest packet, which ones those are never depends on where the
   // allocator put the buffer, so a result never depends on the thread or run.
   using AlignedBuffer = std::vector<double, Eigen::aligned_allocator<double>>;
-  AlignedBuffer distance_, decay_;                   // scratch: pair distances and exponentials
   AlignedBuffer obstacle_decay_;                     // scratch: craft x obstacle exponentials
   mutable std::vector<double> force_;                // scratch: one 3-vector per pair
   bool parallel_;                                    // OpenMP over craft and pairs
