@@ -3,15 +3,14 @@ solve_ivp baseline (bench/numpy_baseline.py), same tolerances, in one run.
 
     python3 bench/bench_simulate.py [--repeat 21]
 
-Prints a table: median wall time, the ratio to the baseline, solver
-statistics and where swarmc's time goes (right-hand side, quadrature,
-Jacobian, observables, and the rest inside CVODES). Also the stiff case
-where BDF matters (C_h = 50).
+Prints a table: the fastest wall time of the repeats (for the baseline too),
+the ratio to the baseline, solver statistics and where swarmc's time goes
+(right-hand side, quadrature, Jacobian, observables, and the rest inside
+CVODES). Also the stiff case where BDF matters (C_h = 50).
 """
 
 import argparse
 import os
-import statistics
 import sys
 import time
 
@@ -22,18 +21,20 @@ from numpy_baseline import simulate_numpy  # noqa: E402
 
 
 def timed(fn, repeat):
+    """The fastest of the repeats (what the code costs; the machine's other
+    tenants only ever add time) and the result."""
     times, out = [], None
     for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
+    return min(times), out
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=21)
-    ap.add_argument("--baseline-repeat", type=int, default=3)
+    ap.add_argument("--baseline-repeat", type=int, default=5)
     args = ap.parse_args()
     rtol, atol = 1e-6, 1e-8
     sc = swarmc.Scenario.paper()
@@ -44,7 +45,7 @@ def main():
     print(f"numpy+scipy RK45 baseline: {t_base * 1e3:8.2f} ms  ({sol.nfev} rhs evaluations, "
           f"total work {work_base:.8g} J)")
     print()
-    print(f"{'swarmc method':<18}{'median ms':>10}{'speed-up':>10}{'steps':>7}{'rhs':>6}{'quad':>6}"
+    print(f"{'swarmc method':<18}{'best ms':>10}{'speed-up':>10}{'steps':>7}{'rhs':>6}{'quad':>6}"
           f"{'jac':>5}{'rhs%':>6}{'quad%':>6}{'jac%':>6}{'obs%':>6}{'cvodes%':>8}  total fuel")
     for method, ls in [("adams", "auto"), ("bdf", "dense"), ("bdf", "spgmr")]:
         t, r = timed(lambda: swarmc.simulate(sc, rtol=rtol, atol=atol, method=method, linear_solver=ls),
