@@ -99,4 +99,9 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
   target_compile_definitions(swarmc_tests PRIVATE
     SWARMC_PAPER_TOML="${CMAKE_CURRENT_SOURCE_DIR}/python/swarmc/scenarios/paper.toml")
   catch_discover_tests(swarmc_tests)
+  # A caller built for the baseline instruction set (the last -march wins).
+  add_executable(swarmc_portable_caller tests/cpp/portable_caller.cpp)
+  target_link_libraries(swarmc_portable_caller PRIVATE swarmc)
+  target_compile_options(swarmc_portable_caller PRIVATE -march=x86-64)
+  add_test(NAME portable_caller COMMAND swarmc_portable_caller)
 endif()
