@@ -50,7 +50,9 @@ def optimisers(seeds, methods):
         print(f"{method:<9}{'all':>5}{'':>10}{min(cuts):>7.1%} (worst){'':>1}  median wall {statistics.median(walls):.2f} s")
 
 
-def openmp(repeat):
+def generation_times(repeat):
+    """Wall times of one generation (16 random paper-scenario candidates) on 1
+    and 2 threads, alternating: {threads: [seconds per repeat]}."""
     sc = swarmc.Scenario.paper()
     opt = swarmc.Optimizer(sc, "ga", seed=1)
     rng = np.random.default_rng(0)
@@ -59,8 +61,13 @@ def openmp(repeat):
     for _ in range(repeat):
         for threads in (1, 2):
             t0 = time.perf_counter()
-            f1, _, _ = opt.evaluate(X, threads=threads)
+            opt.evaluate(X, threads=threads)
             times[threads].append(time.perf_counter() - t0)
+    return times
+
+
+def openmp(repeat):
+    times = generation_times(repeat)
     # The fastest of the repeats measures the code; the median also measures
     # the machine's other tenants, which slow a two-thread run the most.
     m1, m2 = min(times[1]), min(times[2])
@@ -68,6 +75,7 @@ def openmp(repeat):
     print(f"\none generation of 16 random candidates (paper scenario), {repeat} repeats:")
     print(f"  fastest: 1 thread {m1 * 1e3:.1f} ms, 2 threads {m2 * 1e3:.1f} ms: speed-up {m1 / m2:.2f}x")
     print(f"  median:  1 thread {t1 * 1e3:.1f} ms, 2 threads {t2 * 1e3:.1f} ms: speed-up {t1 / t2:.2f}x")
+
 
 def main():
     ap = argparse.ArgumentParser()

@@ -20,7 +20,7 @@ import swarmc  # noqa: E402
 from numpy_baseline import simulate_numpy  # noqa: E402
 
 
-def timed(fn, repeat):
+def best_of(fn, repeat):
     """The fastest of the repeats (what the code costs; the machine's other
     tenants only ever add time) and the result."""
     times, out = [], None
@@ -39,7 +39,7 @@ def main():
     rtol, atol = 1e-6, 1e-8
     sc = swarmc.Scenario.paper()
 
-    t_base, (work_base, sol) = timed(lambda: simulate_numpy(sc, rtol, atol, t_eval=sc.output_times),
+    t_base, (work_base, sol) = best_of(lambda: simulate_numpy(sc, rtol, atol, t_eval=sc.output_times),
                                      args.baseline_repeat)
     print(f"paper scenario, rtol {rtol:g}, atol {atol:g}, 601 outputs")
     print(f"numpy+scipy RK45 baseline: {t_base * 1e3:8.2f} ms  ({sol.nfev} rhs evaluations, "
@@ -48,7 +48,7 @@ def main():
     print(f"{'swarmc method':<18}{'best ms':>10}{'speed-up':>10}{'steps':>7}{'rhs':>6}{'quad':>6}"
           f"{'jac':>5}{'rhs%':>6}{'quad%':>6}{'jac%':>6}{'obs%':>6}{'cvodes%':>8}  total fuel")
     for method, ls in [("adams", "auto"), ("bdf", "dense"), ("bdf", "spgmr")]:
-        t, r = timed(lambda: swarmc.simulate(sc, rtol=rtol, atol=atol, method=method, linear_solver=ls),
+        t, r = best_of(lambda: swarmc.simulate(sc, rtol=rtol, atol=atol, method=method, linear_solver=ls),
                      args.repeat)
         s = r.stats
         tot = s["seconds"]
@@ -64,7 +64,7 @@ def main():
     stiff = sc.replace(potential={"C_h": 50.0})
     print("stiff case (C_h = 50): where BDF matters")
     for method in ["adams", "bdf"]:
-        t, r = timed(lambda: swarmc.simulate(stiff, rtol=rtol, atol=atol, method=method), 3)
+        t, r = best_of(lambda: swarmc.simulate(stiff, rtol=rtol, atol=atol, method=method), 3)
         print(f"  {method:<6} {t * 1e3:9.1f} ms  {r.stats['steps']:>6} steps  {r.stats['rhs_evals']:>6} rhs  "
               f"total fuel {r.total_fuel:.8g}")
 

@@ -29,16 +29,9 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import swarmc  # noqa: E402
+from bench_optimize import generation_times  # noqa: E402
+from bench_simulate import best_of  # noqa: E402
 from numpy_baseline import simulate_numpy  # noqa: E402
-
-
-def best_of(fn, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def simulation_rows(sizes):
@@ -54,16 +47,7 @@ def simulation_rows(sizes):
 
 def thread_rows():
     print("\n2. one thread against two (alternating; the fastest of the repeats, and the median)")
-    sc = swarmc.Scenario.paper()
-    opt = swarmc.Optimizer(sc, "ga", seed=1)
-    rng = np.random.default_rng(0)
-    X = opt.lower + rng.random((16, len(opt.names))) * (opt.upper - opt.lower)
-    times = {1: [], 2: []}
-    for _ in range(15):
-        for th in (1, 2):
-            t0 = time.perf_counter()
-            opt.evaluate(X, threads=th)
-            times[th].append(time.perf_counter() - t0)
+    times = generation_times(15)
     m1, m2 = min(times[1]), min(times[2])
     t1, t2 = statistics.median(times[1]), statistics.median(times[2])
     print(f"  a generation of 16 candidates:      1 thread {m1:.3f} s, 2 threads {m2:.3f} s: {m1 / m2:.2f}x"

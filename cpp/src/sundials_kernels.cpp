@@ -365,9 +365,7 @@ int lu_free(SUNLinearSolver S) {
   return 0;
 }
 
-}  // namespace
-
-void use_compiled_ops(N_Vector v) {
+void use_compiled_vector_ops(N_Vector v) {
   N_Vector_Ops ops = v->ops;
   ops->nvlinearsum = linear_sum;
   ops->nvconst = constant;
@@ -407,9 +405,11 @@ void use_compiled_ops(N_Vector v) {
   ops->nvwsqrsummasklocal = weighted_square_sum_masked;
 }
 
+}  // namespace
+
 N_Vector new_serial_vector(sunindextype length, SUNContext ctx) {
   N_Vector v = N_VNew_Serial(length, ctx);
-  if (v) use_compiled_ops(v);
+  if (v) use_compiled_vector_ops(v);
   return v;
 }
 

@@ -20,8 +20,6 @@ namespace swarmc {
 // A new serial vector of this length whose arithmetic is ours; its clones
 // (CVODES's internal vectors) inherit the ops.
 N_Vector new_serial_vector(sunindextype length, SUNContext ctx);
-// Points an existing serial vector's arithmetic at ours.
-void use_compiled_ops(N_Vector v);
 
 // A new dense matrix whose arithmetic (zero, copy, scale-add, matvec) is ours;
 // so is its clones'.
