@@ -64,6 +64,14 @@ target_link_libraries(swarmc
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 set_target_properties(swarmc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(swarmc PRIVATE -Wall -Wextra)
+# The field kernel's loops vectorise only if sqrt need not set errno (nothing reads it).
+set_source_files_properties(cpp/src/model.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# Its exponentials use glibc's vector math library where there is one.
+find_library(SWARMC_LIBMVEC mvec)
+if(SWARMC_LIBMVEC)
+  target_compile_definitions(swarmc PRIVATE SWARMC_HAVE_LIBMVEC)
+  target_link_libraries(swarmc PUBLIC ${SWARMC_LIBMVEC})
+endif()
 # SUNDIALS's vector arithmetic, bit for bit: no fused multiply-adds.
 set_source_files_properties(cpp/src/sundials_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # Parallelism is ours (over candidates); Eigen's own would make results depend on threads.

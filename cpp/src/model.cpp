@@ -4,26 +4,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(SWARMC_HAVE_LIBMVEC) && (defined(__AVX512F__) || defined(__AVX2__))
+#include <immintrin.h>
+// glibc's vector math library (libmvec): exp on 8 (AVX-512) or 4 (AVX2) lanes.
+extern "C" __m512d _ZGVeN8v_exp(__m512d);
+extern "C" __m256d _ZGVdN4v_exp(__m256d);
+#endif
+
 namespace swarmc {
 namespace {
-
-// Fills a Radial for the profile value phi and slope dphi at w; returns phi/|w|
-// (the factor that turns w into the term). Zero for w = 0.
-double set_radial(double w0, double w1, double w2, double rho, double phi, double dphi,
-                  double* u, double& dphi_out, double& phi_r_out) {
-  if (rho == 0.0) {
-    u[0] = u[1] = u[2] = 0.0;
-    dphi_out = phi_r_out = 0.0;
-    return 0.0;
-  }
-  const double inv = 1.0 / rho;
-  u[0] = w0 * inv;
-  u[1] = w1 * inv;
-  u[2] = w2 * inv;
-  dphi_out = dphi;
-  phi_r_out = phi * inv;
-  return phi_r_out;
-}
 
 // body(k) for k in [0, count): over OpenMP threads when parallel, else a plain
 // loop (an OpenMP region costs microseconds even when it runs on one thread).
@@ -38,22 +27,29 @@ void for_each(bool parallel, std::size_t count, Body&& body) {
   }
 }
 
-// d[k - lo] = |x_i[k] - x_j[k]| for the pairs k in [lo, hi).
-void pair_distances(const double* x, const std::uint32_t* i, const std::uint32_t* j, std::size_t lo,
-                    std::size_t hi, double* d) {
-  for (std::size_t k = lo; k < hi; ++k) {
-    const double* xi = x + 3 * i[k];
-    const double* xj = x + 3 * j[k];
-    const double w0 = xi[0] - xj[0], w1 = xi[1] - xj[1], w2 = xi[2] - xj[2];
-    d[k - lo] = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
-  }
-}
+constexpr std::size_t round_up8(std::size_t n) { return (n + 7) / 8 * 8; }
 
-// out += phi_r * d + (dphi - phi_r) (u.d) u
-inline void add_radial_derivative(const double* u, double dphi, double phi_r, const double* d,
-                                  double* out, double sign = 1.0) {
-  const double ud = (u[0] * d[0] + u[1] * d[1] + u[2] * d[2]) * (dphi - phi_r);
-  for (int a = 0; a < 3; ++a) out[a] += sign * (phi_r * d[a] + ud * u[a]);
+// a[k] = scale * exp(a[k]) for k in [0, len), a aligned for the widest packet
+// and with room for len rounded up to 8 (the rest is overwritten). With glibc's
+// vector math library every element takes the same vector path (twice as fast
+// as Eigen's exp here); otherwise Eigen's exp.
+void scaled_exp(double* a, std::size_t len, double scale) {
+#if defined(SWARMC_HAVE_LIBMVEC) && (defined(__AVX512F__) || defined(__AVX2__))
+  const std::size_t padded = round_up8(len);
+  for (std::size_t k = len; k < padded; ++k) a[k] = 0.0;
+#if defined(__AVX512F__)
+  const __m512d s = _mm512_set1_pd(scale);
+  for (std::size_t k = 0; k < padded; k += 8)
+    _mm512_store_pd(a + k, _mm512_mul_pd(s, _ZGVeN8v_exp(_mm512_load_pd(a + k))));
+#else
+  const __m256d s = _mm256_set1_pd(scale);
+  for (std::size_t k = 0; k < padded; k += 4)
+    _mm256_store_pd(a + k, _mm256_mul_pd(s, _ZGVdN4v_exp(_mm256_load_pd(a + k))));
+#endif
+#else
+  Eigen::Map<Eigen::ArrayXd> m(a, static_cast<Eigen::Index>(len));
+  m = scale * m.exp();
+#endif
 }
 
 }  // namespace
@@ -63,16 +59,23 @@ double repulsion_cutoff(const Potential& p, double force_bound) {
   return ratio > 1.0 ? p.L_r * std::log(ratio) : 0.0;
 }
 
+void FieldKernel::Radials::resize(std::size_t count) {
+  stride = round_up8(count);
+  data.assign(5 * stride, 0.0);
+}
+
 FieldKernel::FieldKernel(const Field& field, std::size_t n, double pair_cutoff)
     : field_(field),
       n_(n),
-      exp_(n),
-      hyp_(n),
-      obstacle_(n * field.obstacles.size()),
-      axial_(n),
+      stride_(round_up8(n)),
+      axial_(stride_),
       pair_cutoff_(pair_cutoff),
-      obstacle_decay_(obstacle_.size()),
+      xs_(3 * stride_),
+      out_(3 * stride_),
       parallel_(n >= kParallelCraft) {
+  exp_.resize(n);
+  hyp_.resize(n);
+  obstacle_.resize(stride_ * field.obstacles.size());
   if (std::isinf(pair_cutoff_)) {
     // All pairs, in a fixed order (i < j, row by row).
     for (std::size_t i = 0; i < n; ++i)
@@ -93,133 +96,201 @@ void FieldKernel::velocity_only(double t, const double* x, double* v) { evaluate
 
 template <bool Keep>
 void FieldKernel::evaluate(double t, const double* x, double* v) {
-  const Potential& p = field_.potential;
-  const Vec3 c = field_.center_at(t);
-  const Vec3& u_c = field_.velocity;
-  const double exp_scale = 2.0 * p.mu * p.C_e / p.L_e;
-
-  for_each(parallel_, n_, [&](std::size_t i) {
-    const double* xi = x + 3 * i;
-    double* vi = v + 3 * i;
-    const double y[3] = {xi[0] - c[0], xi[1] - c[1], xi[2] - c[2]};
-    for (int a = 0; a < 3; ++a) vi[a] = u_c[a];
-
-    // Exponential term on |y|.
-    {
-      const double rho = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
-      const double s = rho - p.r;
-      const double g = exp_scale * std::exp(-s * s / p.L_e);
-      Radial& R = exp_[i];
-      const double f = set_radial(y[0], y[1], y[2], rho, g * s, g * (1.0 - 2.0 * s * s / p.L_e),
-                                  R.u, R.dphi, R.phi_r);
-      for (int a = 0; a < 3; ++a) vi[a] += f * y[a];
-    }
-    // Hyperbolic term: axial part along k, normal part towards the ring.
-    {
-      const double sigma = k_[0] * y[0] + k_[1] * y[1] + k_[2] * y[2];
-      const double q = sigma * sigma + 1.0;
-      const double sq = std::sqrt(q);
-      axial_[i] = -p.C_h / (q * sq);
-      for (int a = 0; a < 3; ++a) vi[a] -= p.C_h * sigma / sq * k_[a];
-
-      const double kh = k_hat_[0] * y[0] + k_hat_[1] * y[1] + k_hat_[2] * y[2];
-      const double yn[3] = {y[0] - kh * k_hat_[0], y[1] - kh * k_hat_[1], y[2] - kh * k_hat_[2]};
-      const double rho = std::sqrt(yn[0] * yn[0] + yn[1] * yn[1] + yn[2] * yn[2]);
-      const double s = rho - p.r;
-      const double qs = s * s + 1.0;
-      const double sqs = std::sqrt(qs);
-      Radial& R = hyp_[i];
-      const double f = set_radial(yn[0], yn[1], yn[2], rho, -p.C_h * s / sqs, -p.C_h / (qs * sqs),
-                                  R.u, R.dphi, R.phi_r);
-      for (int a = 0; a < 3; ++a) vi[a] += f * yn[a];
-    }
+  // The passes read and write by axis, so that they run vectorised over craft and pairs.
+  double* xs = xs_.data();
+  double* out = out_.data();
+  const std::size_t craft_blocks = (n_ + kBlock - 1) / kBlock;
+  for_each(parallel_, craft_blocks, [&](std::size_t b) {
+    const std::size_t lo = b * kBlock, hi = std::min(n_, lo + kBlock);
+    for (std::size_t i = lo; i < hi; ++i)
+      for (std::size_t a = 0; a < 3; ++a) xs[a * stride_ + i] = x[3 * i + a];
+    formation_block<Keep>(t, lo, hi);
   });
 
   // Inter-craft repulsion, each pair once (antisymmetric): each pair's term is
-  // computed (in parallel for a large swarm, the exponentials as vectorised
-  // array operations) into its own slot, then each craft gathers its pairs'
-  // terms in list order, so the sums do not depend on the number of threads.
-  // With a cutoff the pairs are the neighbour list's (within cutoff + skin, a
-  // list that changes only when the craft have moved); those beyond the
-  // cutoff get a zero term.
-  const double cr = p.C_r / p.L_r;
-  const double inv_lr = 1.0 / p.L_r;
-  const bool cutoff = !std::isinf(pair_cutoff_);
-  if (cutoff && near_.update(x, n_, pair_cutoff_, kSkin * pair_cutoff_)) {
+  // computed (in parallel for a large swarm) into its own slot, then each
+  // craft gathers its pairs' terms in list order, so the sums do not depend on
+  // the number of threads. With a cutoff the pairs are the neighbour list's
+  // (within cutoff + skin, a list that changes only when the craft have
+  // moved); those beyond the cutoff get a zero term.
+  if (!std::isinf(pair_cutoff_) && near_.update(x, n_, pair_cutoff_, kSkin * pair_cutoff_)) {
     pair_i_ = near_.first();
     pair_j_ = near_.second();
     index_pairs();
   }
   const std::size_t pairs = pair_i_.size();
   const std::size_t blocks = (pairs + kBlock - 1) / kBlock;
-  if (Keep) pair_.resize(pairs);
-  force_.resize(3 * pairs);
+  if (Keep && pair_.stride < pairs) pair_.resize(pairs);
+  if (force_.size() < 4 * pairs) force_.resize(4 * pairs);
   block_within_.assign(blocks, 0);
   for_each(parallel_, blocks, [&](std::size_t b) {
-    const std::size_t lo = b * kBlock, hi = std::min(pairs, lo + kBlock);
-    // A block's distances and exponentials live on the stack: no pass over
-    // memory for them. Aligned for the widest packet, so that which elements
-    // take Eigen's scalar path never depends on the stack's address.
-    alignas(64) double distance[kBlock], decay[kBlock];
-    pair_distances(x, pair_i_.data(), pair_j_.data(), lo, hi, distance);
-    const auto len = static_cast<Eigen::Index>(hi - lo);
-    Eigen::Map<Eigen::ArrayXd>(decay, len) = cr * (Eigen::Map<const Eigen::ArrayXd>(distance, len) * -inv_lr).exp();
-    std::size_t within = 0;
-    for (std::size_t k = lo; k < hi; ++k) {
-      const double* xi = x + 3 * pair_i_[k];
-      const double* xj = x + 3 * pair_j_[k];
-      const double w[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-      const double d = distance[k - lo];
-      const bool counted = d < pair_cutoff_;
-      within += counted;
-      const double e = counted ? decay[k - lo] : 0.0;
-      double f;
-      if constexpr (Keep) {
-        Radial& R = pair_[k];
-        f = set_radial(w[0], w[1], w[2], counted ? d : 0.0, e, -e * inv_lr, R.u, R.dphi, R.phi_r);
-      } else {
-        f = counted && d > 0.0 ? e / d : 0.0;
-      }
-      for (int a = 0; a < 3; ++a) force_[3 * k + static_cast<std::size_t>(a)] = f * w[a];
-    }
-    block_within_[b] = within;
+    block_within_[b] = pair_block<Keep>(b * kBlock, std::min(pairs, (b + 1) * kBlock));
   });
   pairs_within_ = 0;
   for (std::size_t c : block_within_) pairs_within_ += c;
-  gather_pairs(force_.data(), v);
+  gather_pairs(force_.data(), out);
 
-  // Obstacle repulsion, craft by craft.
-  const std::size_t m = field_.obstacles.size();
-  for (std::size_t o = 0; o < m; ++o) {
-    const Obstacle& ob = field_.obstacles[o];
-    const Vec3 po = ob.position_at(t);
-    const double co = ob.C / ob.L;
-    const double inv_l = 1.0 / ob.L;
-    double* decay = obstacle_decay_.data() + o * n_;
-    for_each(parallel_, (n_ + kBlock - 1) / kBlock, [&](std::size_t b) {
-      const std::size_t lo = b * kBlock, hi = std::min(n_, lo + kBlock);
-      for (std::size_t i = lo; i < hi; ++i) {
-        const double* xi = x + 3 * i;
-        const double w0 = xi[0] - po[0], w1 = xi[1] - po[1], w2 = xi[2] - po[2];
-        decay[i] = -std::sqrt(w0 * w0 + w1 * w1 + w2 * w2) * inv_l;
+  for_each(parallel_, craft_blocks, [&](std::size_t b) {
+    const std::size_t lo = b * kBlock, hi = std::min(n_, lo + kBlock);
+    for (std::size_t o = 0; o < field_.obstacles.size(); ++o) obstacle_block<Keep>(o, t, lo, hi);
+    for (std::size_t i = lo; i < hi; ++i)
+      for (std::size_t a = 0; a < 3; ++a) v[3 * i + a] = out[a * stride_ + i];
+  });
+}
+
+template <bool Keep>
+void FieldKernel::formation_block(double t, std::size_t lo, std::size_t hi) {
+  const Potential& p = field_.potential;
+  const Vec3 c = field_.center_at(t);
+  const Vec3& u_c = field_.velocity;
+  const double exp_scale = 2.0 * p.mu * p.C_e / p.L_e;
+  const double inv_le = 1.0 / p.L_e;
+  const double* X = xs_.data();
+  const double* Y = X + stride_;
+  const double* Z = Y + stride_;
+  double* VX = out_.data();
+  double* VY = VX + stride_;
+  double* VZ = VY + stride_;
+  const std::size_t len = hi - lo;
+  // The exponential term's Gaussian factor, exp(-s^2 / L_e) with s = |y| - r, y = x - c.
+  alignas(64) double rho[kBlock], g[kBlock];
+  for (std::size_t k = 0; k < len; ++k) {
+    const std::size_t i = lo + k;
+    const double y0 = X[i] - c[0], y1 = Y[i] - c[1], y2 = Z[i] - c[2];
+    rho[k] = std::sqrt(y0 * y0 + y1 * y1 + y2 * y2);
+    const double s = rho[k] - p.r;
+    g[k] = -s * s * inv_le;
+  }
+  scaled_exp(g, len, exp_scale);
+#pragma omp simd
+  for (std::size_t k = 0; k < len; ++k) {
+    const std::size_t i = lo + k;
+    const double y[3] = {X[i] - c[0], Y[i] - c[1], Z[i] - c[2]};
+    double vi[3] = {u_c[0], u_c[1], u_c[2]};
+    // Exponential term on |y| (zero at y = 0: the unit vector of 0 is 0).
+    {
+      const double s = rho[k] - p.r;
+      const double inv = rho[k] > 0.0 ? 1.0 / rho[k] : 0.0;
+      const double f = g[k] * s * inv;
+      for (int a = 0; a < 3; ++a) vi[a] += f * y[a];
+      if constexpr (Keep) {
+        for (int a = 0; a < 3; ++a) exp_.u(a)[i] = y[a] * inv;
+        exp_.dphi()[i] = rho[k] > 0.0 ? g[k] * (1.0 - 2.0 * s * s * inv_le) : 0.0;
+        exp_.phi_r()[i] = f;
       }
-      Eigen::Map<Eigen::ArrayXd> e(decay + lo, static_cast<Eigen::Index>(hi - lo));
-      e = e.exp();
-      for (std::size_t i = lo; i < hi; ++i) {
-        const double* xi = x + 3 * i;
-        const double w[3] = {xi[0] - po[0], xi[1] - po[1], xi[2] - po[2]};
-        const double d = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-        const double ei = co * decay[i];
-        double f;
-        if constexpr (Keep) {
-          Radial& R = obstacle_[o * n_ + i];
-          f = set_radial(w[0], w[1], w[2], d, ei, -ei * inv_l, R.u, R.dphi, R.phi_r);
-        } else {
-          f = d > 0.0 ? ei / d : 0.0;
-        }
-        for (int a = 0; a < 3; ++a) v[3 * i + a] += f * w[a];
+    }
+    // Hyperbolic term: axial part along k, normal part towards the ring.
+    {
+      const double sigma = k_[0] * y[0] + k_[1] * y[1] + k_[2] * y[2];
+      const double q = sigma * sigma + 1.0;
+      const double inv_sq = 1.0 / std::sqrt(q);
+      if constexpr (Keep) axial_[i] = -p.C_h * inv_sq * inv_sq * inv_sq;
+      const double h = p.C_h * sigma * inv_sq;
+      for (int a = 0; a < 3; ++a) vi[a] -= h * k_[a];
+
+      const double kh = k_hat_[0] * y[0] + k_hat_[1] * y[1] + k_hat_[2] * y[2];
+      const double yn[3] = {y[0] - kh * k_hat_[0], y[1] - kh * k_hat_[1], y[2] - kh * k_hat_[2]};
+      const double rn = std::sqrt(yn[0] * yn[0] + yn[1] * yn[1] + yn[2] * yn[2]);
+      const double s = rn - p.r;
+      const double inv_sqs = 1.0 / std::sqrt(s * s + 1.0);
+      const double inv = rn > 0.0 ? 1.0 / rn : 0.0;
+      const double f = -p.C_h * s * inv_sqs * inv;
+      for (int a = 0; a < 3; ++a) vi[a] += f * yn[a];
+      if constexpr (Keep) {
+        for (int a = 0; a < 3; ++a) hyp_.u(a)[i] = yn[a] * inv;
+        hyp_.dphi()[i] = rn > 0.0 ? -p.C_h * inv_sqs * inv_sqs * inv_sqs : 0.0;
+        hyp_.phi_r()[i] = f;
       }
-    });
+    }
+    VX[i] = vi[0];
+    VY[i] = vi[1];
+    VZ[i] = vi[2];
+  }
+}
+
+template <bool Keep>
+std::size_t FieldKernel::pair_block(std::size_t lo, std::size_t hi) {
+  const Potential& p = field_.potential;
+  const double cr = p.C_r / p.L_r;
+  const double inv_lr = 1.0 / p.L_r;
+  const double* X = xs_.data();
+  const double* Y = X + stride_;
+  const double* Z = Y + stride_;
+  const std::uint32_t* pi = pair_i_.data();
+  const std::uint32_t* pj = pair_j_.data();
+  const std::size_t len = hi - lo;
+  // A block's separations and exponentials live on the stack: no pass over
+  // memory for them. Aligned for the widest packet, so that which elements
+  // take Eigen's scalar path never depends on the stack's address.
+  alignas(64) double w0[kBlock], w1[kBlock], w2[kBlock], d[kBlock], e[kBlock];
+  for (std::size_t k = 0; k < len; ++k) {
+    const std::size_t i = pi[lo + k], j = pj[lo + k];
+    w0[k] = X[i] - X[j];
+    w1[k] = Y[i] - Y[j];
+    w2[k] = Z[i] - Z[j];
+    d[k] = std::sqrt(w0[k] * w0[k] + w1[k] * w1[k] + w2[k] * w2[k]);
+    e[k] = -d[k] * inv_lr;
+  }
+  scaled_exp(e, len, cr);
+  std::size_t within = 0;
+  double* force = force_.data() + 4 * lo;
+#pragma omp simd reduction(+ : within)
+  for (std::size_t k = 0; k < len; ++k) {
+    const bool counted = d[k] < pair_cutoff_;
+    within += counted;
+    const double inv = counted && d[k] > 0.0 ? 1.0 / d[k] : 0.0;
+    const double f = e[k] * inv;
+    force[4 * k] = f * w0[k];
+    force[4 * k + 1] = f * w1[k];
+    force[4 * k + 2] = f * w2[k];
+    force[4 * k + 3] = 0.0;
+    if constexpr (Keep) {
+      pair_.u(0)[lo + k] = w0[k] * inv;
+      pair_.u(1)[lo + k] = w1[k] * inv;
+      pair_.u(2)[lo + k] = w2[k] * inv;
+      pair_.dphi()[lo + k] = counted && d[k] > 0.0 ? -e[k] * inv_lr : 0.0;
+      pair_.phi_r()[lo + k] = f;
+    }
+  }
+  return within;
+}
+
+template <bool Keep>
+void FieldKernel::obstacle_block(std::size_t o, double t, std::size_t lo, std::size_t hi) {
+  const Obstacle& ob = field_.obstacles[o];
+  const Vec3 po = ob.position_at(t);
+  const double co = ob.C / ob.L;
+  const double inv_l = 1.0 / ob.L;
+  const double* X = xs_.data();
+  const double* Y = X + stride_;
+  const double* Z = Y + stride_;
+  double* V[3] = {out_.data(), out_.data() + stride_, out_.data() + 2 * stride_};
+  const std::size_t len = hi - lo, base = o * stride_;
+  alignas(64) double w0[kBlock], w1[kBlock], w2[kBlock], d[kBlock], e[kBlock];
+  for (std::size_t k = 0; k < len; ++k) {
+    const std::size_t i = lo + k;
+    w0[k] = X[i] - po[0];
+    w1[k] = Y[i] - po[1];
+    w2[k] = Z[i] - po[2];
+    d[k] = std::sqrt(w0[k] * w0[k] + w1[k] * w1[k] + w2[k] * w2[k]);
+    e[k] = -d[k] * inv_l;
+  }
+  scaled_exp(e, len, co);
+#pragma omp simd
+  for (std::size_t k = 0; k < len; ++k) {
+    const std::size_t i = lo + k;
+    const double inv = d[k] > 0.0 ? 1.0 / d[k] : 0.0;
+    const double f = e[k] * inv;
+    V[0][i] += f * w0[k];
+    V[1][i] += f * w1[k];
+    V[2][i] += f * w2[k];
+    if constexpr (Keep) {
+      obstacle_.u(0)[base + i] = w0[k] * inv;
+      obstacle_.u(1)[base + i] = w1[k] * inv;
+      obstacle_.u(2)[base + i] = w2[k] * inv;
+      obstacle_.dphi()[base + i] = d[k] > 0.0 ? -e[k] * inv_l : 0.0;
+      obstacle_.phi_r()[base + i] = f;
+    }
   }
 }
 
@@ -240,85 +311,125 @@ void FieldKernel::index_pairs() {
 
 void FieldKernel::gather_pairs(const double* g, double* out) const {
   for_each(parallel_, n_, [&](std::size_t i) {
-    double sum[3] = {0.0, 0.0, 0.0};
-    for (std::size_t e = pair_begin_[i]; e < pair_begin_[i + 1]; ++e) {
-      const std::uint32_t end = pair_end_[e];
-      const double* gk = g + 3 * static_cast<std::size_t>(end >> 1);
-      const double sign = (end & 1u) ? -1.0 : 1.0;
-      for (int a = 0; a < 3; ++a) sum[a] += sign * gk[a];
+    // Two running sums (even and odd ends), added at the end: half the chain
+    // of dependent additions. A term is a 4-vector (padded), one packet.
+    using Term = Eigen::Matrix<double, 4, 1>;
+    Term s0 = Term::Zero(), s1 = Term::Zero();
+    auto term = [&](std::uint32_t pe) {
+      const Eigen::Map<const Term, Eigen::Aligned32> gk(g + 4 * static_cast<std::size_t>(pe >> 1));
+      return ((pe & 1u) ? -1.0 : 1.0) * gk;
+    };
+    const std::uint32_t* ends = pair_end_.data();
+    std::size_t e = pair_begin_[i];
+    const std::size_t end = pair_begin_[i + 1];
+    for (; e + 1 < end; e += 2) {
+      s0 += term(ends[e]);
+      s1 += term(ends[e + 1]);
     }
-    for (int a = 0; a < 3; ++a) out[3 * i + static_cast<std::size_t>(a)] += sum[a];
+    if (e < end) s0 += term(ends[e]);
+    for (std::size_t a = 0; a < 3; ++a) out[a * stride_ + i] += s0[a] + s1[a];
   });
 }
 
-void FieldKernel::derivative(const double* dx, double dt, double* out) const {
+void FieldKernel::derivative(const double* dx, double dt, double* result) const {
   const Vec3& u_c = field_.velocity;
-  for_each(parallel_, n_, [&](std::size_t i) {
-    const double* di = dx + 3 * i;
-    double* oi = out + 3 * i;
-    // The formation terms see y = x - c(t): their direction is dx - u_c dt.
-    const double d[3] = {di[0] - u_c[0] * dt, di[1] - u_c[1] * dt, di[2] - u_c[2] * dt};
-    oi[0] = oi[1] = oi[2] = 0.0;
-    const Radial& E = exp_[i];
-    add_radial_derivative(E.u, E.dphi, E.phi_r, d, oi);
-    const double kd = (k_[0] * d[0] + k_[1] * d[1] + k_[2] * d[2]) * axial_[i];
-    for (int a = 0; a < 3; ++a) oi[a] += kd * k_[a];
-    // The normal part acts on P d, P = I - k_hat k_hat^T.
-    const double khd = k_hat_[0] * d[0] + k_hat_[1] * d[1] + k_hat_[2] * d[2];
-    const double pd[3] = {d[0] - khd * k_hat_[0], d[1] - khd * k_hat_[1], d[2] - khd * k_hat_[2]};
-    const Radial& H = hyp_[i];
-    add_radial_derivative(H.u, H.dphi, H.phi_r, pd, oi);
+  double* ds = xs_.data();  // dx by axis (the positions are not needed any more)
+  double* out = out_.data();
+  const std::size_t craft_blocks = (n_ + kBlock - 1) / kBlock;
+  for_each(parallel_, craft_blocks, [&](std::size_t b) {
+    const std::size_t lo = b * kBlock, hi = std::min(n_, lo + kBlock);
+    for (std::size_t i = lo; i < hi; ++i)
+      for (std::size_t a = 0; a < 3; ++a) ds[a * stride_ + i] = dx[3 * i + a];
+#pragma omp simd
+    for (std::size_t i = lo; i < hi; ++i) {
+      // The formation terms see y = x - c(t): their direction is dx - u_c dt.
+      const double d[3] = {ds[i] - u_c[0] * dt, ds[stride_ + i] - u_c[1] * dt,
+                           ds[2 * stride_ + i] - u_c[2] * dt};
+      double o[3];
+      const double ue = (exp_.u(0)[i] * d[0] + exp_.u(1)[i] * d[1] + exp_.u(2)[i] * d[2]) *
+                        (exp_.dphi()[i] - exp_.phi_r()[i]);
+      for (int a = 0; a < 3; ++a) o[a] = exp_.phi_r()[i] * d[a] + ue * exp_.u(a)[i];
+      const double kd = (k_[0] * d[0] + k_[1] * d[1] + k_[2] * d[2]) * axial_[i];
+      for (int a = 0; a < 3; ++a) o[a] += kd * k_[a];
+      // The normal part acts on P d, P = I - k_hat k_hat^T.
+      const double khd = k_hat_[0] * d[0] + k_hat_[1] * d[1] + k_hat_[2] * d[2];
+      const double pd[3] = {d[0] - khd * k_hat_[0], d[1] - khd * k_hat_[1], d[2] - khd * k_hat_[2]};
+      const double uh = (hyp_.u(0)[i] * pd[0] + hyp_.u(1)[i] * pd[1] + hyp_.u(2)[i] * pd[2]) *
+                        (hyp_.dphi()[i] - hyp_.phi_r()[i]);
+      for (int a = 0; a < 3; ++a) o[a] += hyp_.phi_r()[i] * pd[a] + uh * hyp_.u(a)[i];
+      for (std::size_t a = 0; a < 3; ++a) out[a * stride_ + i] = o[a];
+    }
   });
   // Pair terms into their slots, then gathered craft by craft (as in evaluate()).
-  for_each(parallel_, pair_i_.size(), [&](std::size_t k) {
-    const std::size_t i = pair_i_[k], j = pair_j_[k];
-    const double w[3] = {dx[3 * i] - dx[3 * j], dx[3 * i + 1] - dx[3 * j + 1], dx[3 * i + 2] - dx[3 * j + 2]};
-    const Radial& R = pair_[k];
-    const double ud = (R.u[0] * w[0] + R.u[1] * w[1] + R.u[2] * w[2]) * (R.dphi - R.phi_r);
-    for (int a = 0; a < 3; ++a) force_[3 * k + static_cast<std::size_t>(a)] = R.phi_r * w[a] + ud * R.u[a];
+  const std::size_t pairs = pair_i_.size();
+  for_each(parallel_, (pairs + kBlock - 1) / kBlock, [&](std::size_t b) {
+    const std::size_t lo = b * kBlock, hi = std::min(pairs, lo + kBlock);
+    const double* DX = ds;
+    const double* DY = ds + stride_;
+    const double* DZ = ds + 2 * stride_;
+#pragma omp simd
+    for (std::size_t k = lo; k < hi; ++k) {
+      const std::size_t i = pair_i_[k], j = pair_j_[k];
+      const double w[3] = {DX[i] - DX[j], DY[i] - DY[j], DZ[i] - DZ[j]};
+      const double u[3] = {pair_.u(0)[k], pair_.u(1)[k], pair_.u(2)[k]};
+      const double phi_r = pair_.phi_r()[k];
+      const double ud = (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) * (pair_.dphi()[k] - phi_r);
+      for (int a = 0; a < 3; ++a) force_[4 * k + static_cast<std::size_t>(a)] = phi_r * w[a] + ud * u[a];
+      force_[4 * k + 3] = 0.0;
+    }
   });
   gather_pairs(force_.data(), out);
-  const std::size_t m = field_.obstacles.size();
-  for (std::size_t o = 0; o < m; ++o) {
-    const Vec3& wo = field_.obstacles[o].velocity;
-    for_each(parallel_, n_, [&](std::size_t i) {
-      const double d[3] = {dx[3 * i] - wo[0] * dt, dx[3 * i + 1] - wo[1] * dt,
-                           dx[3 * i + 2] - wo[2] * dt};
-      const Radial& R = obstacle_[o * n_ + i];
-      add_radial_derivative(R.u, R.dphi, R.phi_r, d, out + 3 * i);
-    });
-  }
+  for_each(parallel_, craft_blocks, [&](std::size_t b) {
+    const std::size_t lo = b * kBlock, hi = std::min(n_, lo + kBlock);
+    for (std::size_t o = 0; o < field_.obstacles.size(); ++o) {
+      const Vec3& wo = field_.obstacles[o].velocity;
+      const std::size_t base = o * stride_;
+#pragma omp simd
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double d[3] = {ds[i] - wo[0] * dt, ds[stride_ + i] - wo[1] * dt, ds[2 * stride_ + i] - wo[2] * dt};
+        const double u[3] = {obstacle_.u(0)[base + i], obstacle_.u(1)[base + i], obstacle_.u(2)[base + i]};
+        const double phi_r = obstacle_.phi_r()[base + i];
+        const double ud = (u[0] * d[0] + u[1] * d[1] + u[2] * d[2]) * (obstacle_.dphi()[base + i] - phi_r);
+        for (std::size_t a = 0; a < 3; ++a) out[a * stride_ + i] += phi_r * d[a] + ud * u[a];
+      }
+    }
+    for (std::size_t i = lo; i < hi; ++i)
+      for (std::size_t a = 0; a < 3; ++a) result[3 * i + a] = out[a * stride_ + i];
+  });
 }
 
 void FieldKernel::jacobian(double* J, std::size_t ld) const {
   const std::size_t dim = 3 * n_;
   for (std::size_t col = 0; col < dim; ++col)
     for (std::size_t row = 0; row < dim; ++row) J[col * ld + row] = 0.0;
-  // Adds s * (phi_r B + (dphi - phi_r) u u^T) to the 3x3 block (bi, bj), B = I or P.
-  auto add_block = [&](std::size_t bi, std::size_t bj, const Radial& R, const Eigen::Matrix3d& B,
-                       double s) {
+  // Adds s * (phi_r B + (dphi - phi_r) u u^T) of entry e to the 3x3 block (bi, bj), B = I or P.
+  auto add_block = [&](std::size_t bi, std::size_t bj, const Radials& R, std::size_t e,
+                       const Eigen::Matrix3d& B, double s) {
+    const double phi_r = R.phi_r()[e], c = R.dphi()[e] - phi_r;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
-        J[(3 * bj + b) * ld + 3 * bi + a] +=
-            s * (R.phi_r * B(a, b) + (R.dphi - R.phi_r) * R.u[a] * R.u[b]);
+        J[(3 * bj + static_cast<std::size_t>(b)) * ld + 3 * bi + static_cast<std::size_t>(a)] +=
+            s * (phi_r * B(a, b) + c * R.u(a)[e] * R.u(b)[e]);
   };
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   const Eigen::Matrix3d P = I - k_hat_ * k_hat_.transpose();
   for (std::size_t i = 0; i < n_; ++i) {
-    add_block(i, i, exp_[i], I, 1.0);
-    add_block(i, i, hyp_[i], P, 1.0);
+    add_block(i, i, exp_, i, I, 1.0);
+    add_block(i, i, hyp_, i, P, 1.0);
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) J[(3 * i + b) * ld + 3 * i + a] += axial_[i] * k_[a] * k_[b];
+      for (int b = 0; b < 3; ++b)
+        J[(3 * i + static_cast<std::size_t>(b)) * ld + 3 * i + static_cast<std::size_t>(a)] +=
+            axial_[i] * k_[a] * k_[b];
   }
   for (std::size_t k = 0; k < pair_i_.size(); ++k) {
     const std::size_t i = pair_i_[k], j = pair_j_[k];
-    add_block(i, i, pair_[k], I, 1.0);
-    add_block(j, j, pair_[k], I, 1.0);
-    add_block(i, j, pair_[k], I, -1.0);
-    add_block(j, i, pair_[k], I, -1.0);
+    add_block(i, i, pair_, k, I, 1.0);
+    add_block(j, j, pair_, k, I, 1.0);
+    add_block(i, j, pair_, k, I, -1.0);
+    add_block(j, i, pair_, k, I, -1.0);
   }
   for (std::size_t o = 0; o < field_.obstacles.size(); ++o)
-    for (std::size_t i = 0; i < n_; ++i) add_block(i, i, obstacle_[o * n_ + i], I, 1.0);
+    for (std::size_t i = 0; i < n_; ++i) add_block(i, i, obstacle_, o * stride_ + i, I, 1.0);
 }
 
 }  // namespace swarmc

@@ -34,6 +34,10 @@ struct Problem {
   std::string error;  // the last CVODES error message
 };
 
+// Adams's fixed-point iterations stop when the correction is estimated below
+// this fraction of the local error tolerance.
+constexpr double kFixedPointConvergence = 0.02;
+
 bool all_finite(const double* x, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(x[i])) return false;
@@ -188,7 +192,7 @@ class ApproachTracker {
  public:
   ApproachTracker(const Scenario& s, std::size_t n)
       : n_(n), obstacles_(s.field.obstacles), rho_(s.craft_radius), x_prev_(3 * n), v_prev_(3 * n),
-        obstacle_rate_(n * obstacles_.size()), obstacle_speed_(obstacle_rate_.size()) {}
+        obstacle_rate_(n * obstacles_.size()) {}
 
   Approach separation, clearance;
 
@@ -206,8 +210,9 @@ class ApproachTracker {
       near_.update(x, n_, radius, radius);
       for (std::size_t k = 0; k < near_.size(); ++k) {
         const std::uint32_t i = near_.first()[k], j = near_.second()[k];
-        const double d = pair_distance(x, i, j);
-        if (!(d < radius)) continue;
+        const double d2 = pair_distance_squared(x, i, j);
+        if (!(d2 < radius * radius)) continue;
+        const double d = std::sqrt(d2);
         record(separation, d, t, i, j);
         const double rate = pair_rate(x, v, i, j);
         const double rate_begin = pair_rate(x_prev_.data(), v_prev_.data(), i, j);
@@ -224,24 +229,26 @@ class ApproachTracker {
     }
     std::copy(x, x + 3 * n_, x_prev_.begin());
     std::copy(v, v + 3 * n_, v_prev_.begin());
-    speed_prev_ = speed;
+    // Obstacles: |v_i - w_m| <= |v_i| + |w_m| bounds a craft's speed relative to one.
     for (std::size_t m = 0; m < obstacles_.size(); ++m) {
+      const Obstacle& o = obstacles_[m];
+      const Vec3 p = o.position_at(t);
+      const double w_speed = o.velocity.norm();
       for (std::size_t i = 0; i < n_; ++i) {
-        const double rate = obstacle_rate(x, v, i, m, t);
+        const double rate = obstacle_rate(x, v, i, m, p, t, i);
         double& previous = obstacle_rate_[m * n_ + i];
-        double& previous_speed = obstacle_speed_[m * n_ + i];
-        const double speed_im = obstacle_speed(v, i, m);
         if (!first && previous < 0.0 && rate >= 0.0 &&
-            may_beat(clearance, obstacle_clearance(x, i, m, t), speed_im, previous_speed, t - t_begin))
+            may_beat(clearance, obstacle_clearance(x, i, m, t), speed + w_speed, speed_prev_ + w_speed,
+                     t - t_begin))
           refine(t_begin, t, [&](double s) {
             double xi[3], vi[3];
             poly->craft(i, s, xi, vi);
-            return obstacle_rate(xi, vi, 0, m, s, i);
+            return obstacle_rate(xi, vi, 0, m, o.position_at(s), s, i);
           });
         previous = rate;
-        previous_speed = speed_im;
       }
     }
+    speed_prev_ = speed;
   }
 
  private:
@@ -273,17 +280,17 @@ class ApproachTracker {
     return value_end - 2.0 * h * std::max(speed_end, speed_begin) < best.value;
   }
 
-  double pair_distance(const double* x, std::size_t i, std::size_t j) const {
+  static double pair_distance_squared(const double* x, std::size_t i, std::size_t j) {
     const double w[3] = {x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
-    return std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    return w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  }
+  static double pair_distance(const double* x, std::size_t i, std::size_t j) {
+    return std::sqrt(pair_distance_squared(x, i, j));
   }
   double pair_speed(const double* v, std::size_t i, std::size_t j) const { return pair_distance(v, i, j); }
   double obstacle_clearance(const double* x, std::size_t i, std::size_t m, double t) const {
     const Obstacle& o = obstacles_[m];
     return (Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - o.position_at(t)).norm() - o.radius - rho_;
-  }
-  double obstacle_speed(const double* v, std::size_t i, std::size_t m) const {
-    return (Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]) - obstacles_[m].velocity).norm();
   }
 
   // d/dt |x_ij|^2 / 2 = x_ij . v_ij.
@@ -293,21 +300,20 @@ class ApproachTracker {
     return r;
   }
 
-  // Records the clearance of craft i from obstacle m at t and returns x_im . (v_i - w_m).
-  double obstacle_rate(const double* x, const double* v, std::size_t i, std::size_t m, double t) {
-    return obstacle_rate(x, v, i, m, t, i);
-  }
-  // The same for the craft at index i of x and v, recorded as craft `who`.
-  double obstacle_rate(const double* x, const double* v, std::size_t i, std::size_t m, double t, std::size_t who) {
+  // Records the clearance of craft i of x and v (recorded as craft `who`) from
+  // obstacle m, at p at time t, and returns x_im . (v_i - w_m).
+  double obstacle_rate(const double* x, const double* v, std::size_t i, std::size_t m, const Vec3& p, double t,
+                       std::size_t who) {
     const Obstacle& o = obstacles_[m];
-    const Vec3 p = o.position_at(t);
     double w[3], dw[3];
     for (int a = 0; a < 3; ++a) {
       w[a] = x[3 * i + a] - p[a];
       dw[a] = v[3 * i + a] - o.velocity[a];
     }
-    const double d = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-    record(clearance, d - o.radius - rho_, t, who, m);
+    // The square root only where the clearance can beat the best so far.
+    const double reach = clearance.value + o.radius + rho_;
+    const double d2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    if (reach > 0.0 && d2 < reach * reach) record(clearance, std::sqrt(d2) - o.radius - rho_, t, who, m);
     return w[0] * dw[0] + w[1] * dw[1] + w[2] * dw[2];
   }
 
@@ -346,7 +352,7 @@ class ApproachTracker {
   NeighborList near_;   // candidate pairs step by step
   std::vector<double> x_prev_, v_prev_;  // the state at the end of the previous step
   double speed_prev_ = 0.0;
-  std::vector<double> obstacle_rate_, obstacle_speed_;
+  std::vector<double> obstacle_rate_;
 };
 
 }  // namespace
@@ -507,6 +513,11 @@ SimulationResult simulate(const Scenario& scenario, const SolverOptions& options
   } else {
     sun.NLS = SUNNonlinSol_FixedPoint(sun.y, 0, sun.ctx);
     check(CVodeSetNonlinearSolver(sun.cvode, sun.NLS), "CVodeSetNonlinearSolver", prob);
+    // The local error estimate is the corrector's correction, so iteration
+    // error left by the default test (0.1 of the tolerance, made for Newton)
+    // is taken for truncation error: on the paper scenario at rtol 1e-6 that
+    // forced 596 steps instead of 391, for no better fuel (BENCHMARKS.md).
+    check(CVodeSetNonlinConvCoef(sun.cvode, kFixedPointConvergence), "CVodeSetNonlinConvCoef", prob);
   }
 
   // Launch impulse, charged at t = 0 when launching from rest.

@@ -164,35 +164,6 @@ class FieldKernel {
   void jacobian(double* J, std::size_t ld) const;
 
  private:
-  // A radial term phi(|w|) w/|w|; its derivative along d is
-  // phi_r d + (dphi - phi_r) (u.d) u with u = w/|w|, phi_r = phi/|w|, dphi = phi'.
-  struct Radial {
-    double u[3];
-    double dphi;
-    double phi_r;
-  };
-  template <bool Keep>
-  void evaluate(double t, const double* x, double* v);
-  static constexpr double kSkin = 0.1;  // the neighbour list's skin, as a fraction of the cutoff
-  // Lists each craft's pair ends (pair_begin_, pair_end_) for gather_pairs.
-  void index_pairs();
-  // out_i += sum of +g_k over the pairs k = (i, j) and of -g_k over k = (j, i),
-  // in list order: craft by craft, so in parallel and thread-independent (at
-  // 20 craft as fast as adding pair by pair: 2.2 us a right-hand side either way).
-  void gather_pairs(const double* g, double* out) const;
-  static constexpr std::size_t kBlock = 512;  // pairs (or craft) per vectorised block
-  Field field_;
-  std::size_t n_;
-  Vec3 k_, k_hat_;
-  std::vector<Radial> exp_, hyp_, pair_, obstacle_;  // per craft, per craft, per pair, craft x obstacle
-  std::vector<double> axial_;                        // -C_h (sigma^2 + 1)^(-3/2) per craft
-  double pair_cutoff_;
-  std::vector<std::uint32_t> pair_i_, pair_j_;       // the pairs (i < j): all, or the neighbour list's
-  std::vector<std::size_t> pair_begin_;              // craft i's pair ends: pair_end_[pair_begin_[i]..[i+1])
-  std::vector<std::uint32_t> pair_end_;              // 2k for craft i of pair k, 2k + 1 for craft j
-  std::size_t pairs_within_ = 0;                     // pairs within the cutoff at the last evaluation
-  std::vector<std::size_t> block_within_;            // scratch: their count per block
-  NeighborList near_;                                // pairs within cutoff + skin
   // Eigen vectorises the exponentials from the first aligned element on, and
   // the elements before it go through the scalar exp: with buffers aligned
   // for the widest packet, which ones those are never depends on where the
@@ -201,8 +172,55 @@ class FieldKernel {
   // code's instruction set, so code built without -march=native would free
   // differently what the library allocated.)
   using AlignedBuffer = std::vector<double, detail::CacheLineAllocator<double>>;
-  AlignedBuffer obstacle_decay_;                     // scratch: craft x obstacle exponentials
-  mutable std::vector<double> force_;                // scratch: one 3-vector per pair
+  // Radial terms phi(|w|) w/|w|, one entry per craft, pair or craft x obstacle,
+  // as a structure of arrays (the passes run vectorised over entries). Their
+  // derivative along d is phi_r d + (dphi - phi_r) (u.d) u with u = w/|w|,
+  // phi_r = phi/|w|, dphi = phi'.
+  struct Radials {
+    AlignedBuffer data;
+    std::size_t stride = 0;  // a multiple of 8 doubles: every array starts aligned
+    void resize(std::size_t count);
+    double* u(int a) { return data.data() + static_cast<std::size_t>(a) * stride; }
+    double* dphi() { return data.data() + 3 * stride; }
+    double* phi_r() { return data.data() + 4 * stride; }
+    const double* u(int a) const { return data.data() + static_cast<std::size_t>(a) * stride; }
+    const double* dphi() const { return data.data() + 3 * stride; }
+    const double* phi_r() const { return data.data() + 4 * stride; }
+  };
+  static constexpr std::size_t kBlock = 512;  // pairs (or craft) per vectorised block
+  static constexpr double kSkin = 0.1;        // the neighbour list's skin, as a fraction of the cutoff
+  template <bool Keep>
+  void evaluate(double t, const double* x, double* v);
+  // The passes of evaluate() over craft [lo, hi) or pairs [lo, hi), on the
+  // positions by axis (xs_) into the velocity by axis (out_).
+  template <bool Keep>
+  void formation_block(double t, std::size_t lo, std::size_t hi);
+  template <bool Keep>
+  std::size_t pair_block(std::size_t lo, std::size_t hi);
+  template <bool Keep>
+  void obstacle_block(std::size_t o, double t, std::size_t lo, std::size_t hi);
+  // Lists each craft's pair ends (pair_begin_, pair_end_) for gather_pairs.
+  void index_pairs();
+  // out_i += sum of +g_k over the pairs k = (i, j) and of -g_k over k = (j, i),
+  // in list order: craft by craft, so in parallel and thread-independent.
+  void gather_pairs(const double* g, double* out) const;
+  Field field_;
+  std::size_t n_;
+  std::size_t stride_;                               // n rounded up to a multiple of 8
+  Vec3 k_, k_hat_;
+  Radials exp_, hyp_, pair_, obstacle_;              // per craft, per craft, per pair, obstacle x craft
+  AlignedBuffer axial_;                              // -C_h (sigma^2 + 1)^(-3/2) per craft
+  double pair_cutoff_;
+  std::vector<std::uint32_t> pair_i_, pair_j_;       // the pairs (i < j): all, or the neighbour list's
+  std::vector<std::size_t> pair_begin_;              // craft i's pair ends: pair_end_[pair_begin_[i]..[i+1])
+  std::vector<std::uint32_t> pair_end_;              // 2k for craft i of pair k, 2k + 1 for craft j
+  std::size_t pairs_within_ = 0;                     // pairs within the cutoff at the last evaluation
+  std::vector<std::size_t> block_within_;            // scratch: their count per block
+  NeighborList near_;                                // pairs within cutoff + skin
+  // Scratch by axis (x at stride_ * a + i): the positions or displacements
+  // read, and the velocity or derivative written.
+  mutable AlignedBuffer xs_, out_;
+  mutable AlignedBuffer force_;                      // scratch: one 3-vector per pair, padded to 4
   bool parallel_;                                    // OpenMP over craft and pairs
 };
 
