@@ -65,6 +65,18 @@ def test_agrees_with_independent_numpy_implementation():
     np.testing.assert_allclose(r.delta_v[-1], sol.y[4 * n:, -1], rtol=1e-7)
 
 
+def test_adams_iterations_converge_below_the_error_estimate():
+    """Adams's fixed-point iterations stop at 0.02 of the local tolerance.
+    With CVODES's default (0.1, made for Newton) the iteration error passed for
+    truncation error: 596 steps at rtol 1e-6 instead of 391, for a fuel no
+    closer to the converged value (3.3e-6 against 4.7e-6 now)."""
+    sc = swarmc.Scenario.paper()
+    converged = swarmc.simulate(sc, rtol=1e-12, atol=1e-14, outputs=2).total_fuel
+    r = swarmc.simulate(sc, rtol=1e-6, atol=1e-8, method="adams")
+    assert r.stats["steps"] < 480  # halfway between the two; the count varies by a few with rounding
+    assert abs(r.total_fuel - converged) / converged < 2e-5  # 20 rtol: at rtol 1e-6 the fuel's error is a few rtol
+
+
 def test_numpy_baseline_acceleration_by_complex_step():
     """The baseline's hand-derived acceleration against a complex-step derivative."""
     sc = busy_scenario()

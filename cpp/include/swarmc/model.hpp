@@ -137,11 +137,12 @@ constexpr std::size_t kParallelCraft = 2000;
 
 // The hand-derived field: one value sweep that keeps per-pair quantities, from
 // which directional derivatives and the dense Jacobian follow without another
-// exp or sqrt. Not thread-safe: one kernel per integrator.
+// exp or sqrt. Its passes run by axis (a structure of arrays), vectorised over
+// craft and over pairs. Not thread-safe: one kernel per integrator.
 //
 // Inter-craft pairs: all of them (pair_cutoff = inf), or only those closer than
-// pair_cutoff, found by a cell list rebuilt at every evaluation. Either way the
-// derivatives are exact for the pairs that are computed.
+// pair_cutoff, from a neighbour list over a cell list, rebuilt when the craft
+// have moved. Either way the derivatives are exact for the pairs that are computed.
 class FieldKernel {
  public:
   FieldKernel(const Field& field, std::size_t n, double pair_cutoff = std::numeric_limits<double>::infinity());
@@ -164,10 +165,11 @@ class FieldKernel {
   void jacobian(double* J, std::size_t ld) const;
 
  private:
-  // Eigen vectorises the exponentials from the first aligned element on, and
-  // the elements before it go through the scalar exp: with buffers aligned
-  // for the widest packet, which ones those are never depends on where the
-  // allocator put the buffer, so a result never depends on the thread or run.
+  // Eigen (where glibc's vector exp is not used) vectorises the exponentials
+  // from the first aligned element on, and the elements before it go through
+  // the scalar exp: with buffers aligned for the widest packet, which ones
+  // those are never depends on where the allocator put the buffer, so a
+  // result never depends on the thread or run.
   // (Not Eigen's aligned_allocator: its allocation depends on the including
   // code's instruction set, so code built without -march=native would free
   // differently what the library allocated.)
