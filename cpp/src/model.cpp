@@ -27,6 +27,23 @@ void for_each(bool parallel, std::size_t count, Body&& body) {
   }
 }
 
+// body(lo, hi) for the blocks [lo, hi) of `size` elements (kBlock each, the last shorter).
+template <class Body>
+void for_blocks(bool parallel, std::size_t size, std::size_t block, Body&& body) {
+  for_each(parallel, (size + block - 1) / block,
+           [&](std::size_t b) { body(b * block, std::min(size, (b + 1) * block)); });
+}
+
+// Craft [lo, hi) between craft-major 3-vectors (x[3 i + a]) and axes (axes[a * stride + i]).
+void to_axes(const double* x, std::size_t stride, std::size_t lo, std::size_t hi, double* axes) {
+  for (std::size_t i = lo; i < hi; ++i)
+    for (std::size_t a = 0; a < 3; ++a) axes[a * stride + i] = x[3 * i + a];
+}
+void from_axes(const double* axes, std::size_t stride, std::size_t lo, std::size_t hi, double* x) {
+  for (std::size_t i = lo; i < hi; ++i)
+    for (std::size_t a = 0; a < 3; ++a) x[3 * i + a] = axes[a * stride + i];
+}
+
 constexpr std::size_t round_up8(std::size_t n) { return (n + 7) / 8 * 8; }
 
 // a[k] = scale * exp(a[k]) for k in [0, len), a aligned for the widest packet
@@ -97,13 +114,8 @@ void FieldKernel::velocity_only(double t, const double* x, double* v) { evaluate
 template <bool Keep>
 void FieldKernel::evaluate(double t, const double* x, double* v) {
   // The passes read and write by axis, so that they run vectorised over craft and pairs.
-  double* xs = xs_.data();
-  double* out = out_.data();
-  const std::size_t craft_blocks = (n_ + kBlock - 1) / kBlock;
-  for_each(parallel_, craft_blocks, [&](std::size_t b) {
-    const std::size_t lo = b * kBlock, hi = std::min(n_, lo + kBlock);
-    for (std::size_t i = lo; i < hi; ++i)
-      for (std::size_t a = 0; a < 3; ++a) xs[a * stride_ + i] = x[3 * i + a];
+  for_blocks(parallel_, n_, kBlock, [&](std::size_t lo, std::size_t hi) {
+    to_axes(x, stride_, lo, hi, xs_.data());
     formation_block<Keep>(t, lo, hi);
   });
 
@@ -119,22 +131,19 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
     index_pairs();
   }
   const std::size_t pairs = pair_i_.size();
-  const std::size_t blocks = (pairs + kBlock - 1) / kBlock;
   if (Keep && pair_.stride < pairs) pair_.resize(pairs);
   if (force_.size() < 4 * pairs) force_.resize(4 * pairs);
-  block_within_.assign(blocks, 0);
-  for_each(parallel_, blocks, [&](std::size_t b) {
-    block_within_[b] = pair_block<Keep>(b * kBlock, std::min(pairs, (b + 1) * kBlock));
+  block_within_.assign((pairs + kBlock - 1) / kBlock, 0);
+  for_blocks(parallel_, pairs, kBlock, [&](std::size_t lo, std::size_t hi) {
+    block_within_[lo / kBlock] = pair_block<Keep>(lo, hi);
   });
   pairs_within_ = 0;
   for (std::size_t c : block_within_) pairs_within_ += c;
-  gather_pairs(force_.data(), out);
+  gather_pairs(force_.data(), out_.data());
 
-  for_each(parallel_, craft_blocks, [&](std::size_t b) {
-    const std::size_t lo = b * kBlock, hi = std::min(n_, lo + kBlock);
+  for_blocks(parallel_, n_, kBlock, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t o = 0; o < field_.obstacles.size(); ++o) obstacle_block<Keep>(o, t, lo, hi);
-    for (std::size_t i = lo; i < hi; ++i)
-      for (std::size_t a = 0; a < 3; ++a) v[3 * i + a] = out[a * stride_ + i];
+    from_axes(out_.data(), stride_, lo, hi, v);
   });
 }
 
@@ -335,11 +344,8 @@ void FieldKernel::derivative(const double* dx, double dt, double* result) const 
   const Vec3& u_c = field_.velocity;
   double* ds = xs_.data();  // dx by axis (the positions are not needed any more)
   double* out = out_.data();
-  const std::size_t craft_blocks = (n_ + kBlock - 1) / kBlock;
-  for_each(parallel_, craft_blocks, [&](std::size_t b) {
-    const std::size_t lo = b * kBlock, hi = std::min(n_, lo + kBlock);
-    for (std::size_t i = lo; i < hi; ++i)
-      for (std::size_t a = 0; a < 3; ++a) ds[a * stride_ + i] = dx[3 * i + a];
+  for_blocks(parallel_, n_, kBlock, [&](std::size_t lo, std::size_t hi) {
+    to_axes(dx, stride_, lo, hi, ds);
 #pragma omp simd
     for (std::size_t i = lo; i < hi; ++i) {
       // The formation terms see y = x - c(t): their direction is dx - u_c dt.
@@ -362,8 +368,7 @@ void FieldKernel::derivative(const double* dx, double dt, double* result) const 
   });
   // Pair terms into their slots, then gathered craft by craft (as in evaluate()).
   const std::size_t pairs = pair_i_.size();
-  for_each(parallel_, (pairs + kBlock - 1) / kBlock, [&](std::size_t b) {
-    const std::size_t lo = b * kBlock, hi = std::min(pairs, lo + kBlock);
+  for_blocks(parallel_, pairs, kBlock, [&](std::size_t lo, std::size_t hi) {
     const double* DX = ds;
     const double* DY = ds + stride_;
     const double* DZ = ds + 2 * stride_;
@@ -379,8 +384,7 @@ void FieldKernel::derivative(const double* dx, double dt, double* result) const 
     }
   });
   gather_pairs(force_.data(), out);
-  for_each(parallel_, craft_blocks, [&](std::size_t b) {
-    const std::size_t lo = b * kBlock, hi = std::min(n_, lo + kBlock);
+  for_blocks(parallel_, n_, kBlock, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t o = 0; o < field_.obstacles.size(); ++o) {
       const Vec3& wo = field_.obstacles[o].velocity;
       const std::size_t base = o * stride_;
@@ -393,8 +397,7 @@ void FieldKernel::derivative(const double* dx, double dt, double* result) const 
         for (std::size_t a = 0; a < 3; ++a) out[a * stride_ + i] += phi_r * d[a] + ud * u[a];
       }
     }
-    for (std::size_t i = lo; i < hi; ++i)
-      for (std::size_t a = 0; a < 3; ++a) result[3 * i + a] = out[a * stride_ + i];
+    from_axes(out, stride_, lo, hi, result);
   });
 }
 
