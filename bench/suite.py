@@ -5,7 +5,7 @@
 1. One simulation, swarmc against the numpy + scipy baseline (bench/numpy_baseline.py,
    RK45, same tolerances rtol 1e-6 / atol 1e-8), at several swarm sizes.
 2. One thread against two: a generation of 16 paper-scenario candidates, and
-   one large simulation (Scenario.scaled(3000), 8 s).
+   one large simulation (Scenario.scaled(3000) to 8 s, scaled(10000) to 5 s).
 3. Optimisers at equal simulation budgets (355, the paper's, and 2,000) on
    the paper scenario, seeds 1-5: swarmc's paper-ga and ga against pygmo's
    sga, de and cmaes (death-penalty constraint handling, pygmo.unconstrain)
@@ -53,17 +53,19 @@ def thread_rows():
     print(f"  a generation of 16 candidates:      1 thread {m1:.3f} s, 2 threads {m2:.3f} s: {m1 / m2:.2f}x"
           f" (medians {t1:.3f} / {t2:.3f} s: {t1 / t2:.2f}x)")
     # A single large simulation: OMP_NUM_THREADS decides, so each count in its own process.
-    code = ("import swarmc,time; sc=swarmc.Scenario.scaled(3000).replace(simulation={'t_final': 8.0});"
-            "t=time.perf_counter(); r=swarmc.simulate(sc, outputs=2); print(time.perf_counter()-t, r.total_fuel)")
-    res = {}
-    for th in (1, 2, 1, 2, 1, 2):
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                             env={**os.environ, "OMP_NUM_THREADS": str(th)}).stdout.split()
-        res.setdefault(th, []).append((float(out[0]), out[1]))
-    s1, s2 = min(t for t, _ in res[1]), min(t for t, _ in res[2])
-    same = res[1][0][1] == res[2][0][1]
-    print(f"  one simulation, 3000 craft, 8 s:    1 thread {s1:.2f} s, 2 threads {s2:.2f} s: {s1 / s2:.2f}x"
-          f" (same total fuel to the last digit: {same})")
+    for n, t_final in ((3000, 8.0), (10000, 5.0)):
+        code = (f"import swarmc,time; sc=swarmc.Scenario.scaled({n}).replace(simulation={{'t_final': {t_final}}});"
+                "t=time.perf_counter(); r=swarmc.simulate(sc, outputs=2); print(time.perf_counter()-t, r.total_fuel)")
+        res = {}
+        for th in (1, 2, 1, 2, 1, 2):
+            out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                                 env={**os.environ, "OMP_NUM_THREADS": str(th)}).stdout.split()
+            res.setdefault(th, []).append((float(out[0]), out[1]))
+        s1, s2 = min(t for t, _ in res[1]), min(t for t, _ in res[2])
+        same = res[1][0][1] == res[2][0][1]
+        label = f"one simulation, {n} craft, {t_final:g} s:"
+        print(f"  {label:<36}1 thread {s1:.2f} s, 2 threads {s2:.2f} s: {s1 / s2:.2f}x"
+              f" (same total fuel to the last digit: {same})")
 
 
 class Counter:
