@@ -170,12 +170,14 @@ def test_no_obstacles_one_craft_gives_inf():
 
 
 def test_gil_released_while_integrating():
-    sc = swarmc.Scenario.paper().replace(simulation={"rtol": 1e-11, "atol": 1e-13})
+    # Five of these take ~0.15 s: time for the main thread to tick many times meanwhile.
+    sc = swarmc.Scenario.paper().replace(simulation={"rtol": 1e-11, "atol": 1e-13, "t_final": 240.0, "outputs": 241})
     ticks = 0
     done = threading.Event()
 
     def work():
-        swarmc.simulate(sc)
+        for _ in range(5):
+            swarmc.simulate(sc)
         done.set()
 
     th = threading.Thread(target=work)
