@@ -252,7 +252,6 @@ std::size_t FieldKernel::pair_block(std::size_t lo, std::size_t hi) {
     force[4 * k] = f * w0[k];
     force[4 * k + 1] = f * w1[k];
     force[4 * k + 2] = f * w2[k];
-    force[4 * k + 3] = 0.0;
     if constexpr (Keep) {
       pair_.u(0)[lo + k] = w0[k] * inv;
       pair_.u(1)[lo + k] = w1[k] * inv;
@@ -380,7 +379,6 @@ void FieldKernel::derivative(const double* dx, double dt, double* result) const 
       const double phi_r = pair_.phi_r()[k];
       const double ud = (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) * (pair_.dphi()[k] - phi_r);
       for (int a = 0; a < 3; ++a) force_[4 * k + static_cast<std::size_t>(a)] = phi_r * w[a] + ud * u[a];
-      force_[4 * k + 3] = 0.0;
     }
   });
   gather_pairs(force_.data(), out);

@@ -222,7 +222,7 @@ class FieldKernel {
   // Scratch by axis (x at stride_ * a + i): the positions or displacements
   // read, and the velocity or derivative written.
   mutable AlignedBuffer xs_, out_;
-  mutable AlignedBuffer force_;                      // scratch: one 3-vector per pair, padded to 4
+  mutable AlignedBuffer force_;                      // scratch: one 3-vector per pair, padded to 4 (the 4th lane is summed and dropped)
   bool parallel_;                                    // OpenMP over craft and pairs
 };
 
