@@ -52,6 +52,7 @@ add_library(swarmc STATIC
   cpp/src/scenario.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
+  cpp/src/optimize/methods.cpp
   cpp/src/optimize/optimizer.cpp
   cpp/src/optimize/paper_ga.cpp
   cpp/src/optimize/ga.cpp

@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "swarmc/optimize/methods.hpp"
 #include "swarmc/scenario_toml.hpp"
 
 namespace swarmc {
@@ -466,25 +467,8 @@ void Scenario::validate() const {
     fail("constraints.min_clearance", show(constraints.min_clearance), "must be finite");
   require_non_negative("constraints.formation_tolerance", constraints.formation_tolerance);
 
+  validate_optimizer_settings(optimizer);
   const OptimizerSettings& o = optimizer;
-  if (o.method != "ga" && o.method != "paper-ga")
-    fail("optimizer.method", "\"" + o.method + "\"", "expected \"ga\" or \"paper-ga\"");
-  if (o.seed < 0) fail("optimizer.seed", std::to_string(o.seed), "must not be negative");
-  if (o.max_evaluations < 1)
-    fail("optimizer.max_evaluations", std::to_string(o.max_evaluations), "must be at least 1");
-  if (o.population && *o.population < 2)
-    fail("optimizer.population", std::to_string(*o.population), "must be at least 2");
-  if (o.bits && (*o.bits < 1 || *o.bits > 32))
-    fail("optimizer.bits", std::to_string(*o.bits), "must be between 1 and 32");
-  if (o.mutation_rate && !(*o.mutation_rate >= 0.0 && *o.mutation_rate <= 1.0))
-    fail("optimizer.mutation_rate", show(*o.mutation_rate), "must be in [0, 1]");
-  if (o.elitism && *o.elitism < 0)
-    fail("optimizer.elitism", std::to_string(*o.elitism), "must not be negative");
-  if (o.elitism && o.population && *o.elitism > *o.population)
-    fail("optimizer.elitism", std::to_string(*o.elitism), "must not exceed the population");
-  if (o.max_generations && *o.max_generations < 1)
-    fail("optimizer.max_generations", std::to_string(*o.max_generations), "must be at least 1");
-  if (o.tolerance) require_non_negative("optimizer.tolerance", *o.tolerance);
   if (o.bounds.empty()) fail("optimizer.bounds", "{}", "needs at least one free parameter");
   for (const Bound& b : o.bounds) {
     const std::string key = "optimizer.bounds." + b.name;
