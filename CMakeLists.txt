@@ -77,6 +77,8 @@ endif()
 set_source_files_properties(cpp/src/sundials_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # Parallelism is ours (over candidates); Eigen's own would make results depend on threads.
 target_compile_definitions(swarmc PUBLIC EIGEN_DONT_PARALLELIZE)
+# One version: the project's, also swarmc.__version__ (a test holds pyproject.toml to it).
+target_compile_definitions(swarmc PUBLIC SWARMC_VERSION="${PROJECT_VERSION}")
 
 add_executable(swarmc_cli cpp/cli/main.cpp)
 target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
@@ -101,12 +103,14 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_model.cpp
     tests/cpp/test_sundials_kernels.cpp
     tests/cpp/test_scenario.cpp
+    tests/cpp/test_bad_inputs.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_optimize.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
   target_compile_definitions(swarmc_tests PRIVATE
-    SWARMC_PAPER_TOML="${CMAKE_CURRENT_SOURCE_DIR}/python/swarmc/scenarios/paper.toml")
+    SWARMC_PAPER_TOML="${CMAKE_CURRENT_SOURCE_DIR}/python/swarmc/scenarios/paper.toml"
+    SWARMC_BAD_INPUTS_JSON="${CMAKE_CURRENT_SOURCE_DIR}/tests/data/bad_inputs.json")
   catch_discover_tests(swarmc_tests)
   # A caller built for the baseline instruction set (the last -march wins).
   add_executable(swarmc_portable_caller tests/cpp/portable_caller.cpp)

@@ -48,7 +48,7 @@ def main():
     print(f"{'swarmc method':<18}{'best ms':>10}{'speed-up':>10}{'steps':>7}{'rhs':>6}{'quad':>6}"
           f"{'jac':>5}{'rhs%':>6}{'quad%':>6}{'jac%':>6}{'obs%':>6}{'cvodes%':>8}  total fuel")
     for method, ls in [("adams", "auto"), ("bdf", "dense"), ("bdf", "spgmr")]:
-        t, r = best_of(lambda: swarmc.simulate(sc, rtol=rtol, atol=atol, method=method, linear_solver=ls),
+        t, r = best_of(lambda: swarmc.simulate(sc, rtol=rtol, atol=atol, integrator=method, linear_solver=ls),
                      args.repeat)
         s = r.stats
         tot = s["seconds"]
@@ -64,7 +64,7 @@ def main():
     stiff = sc.replace(potential={"C_h": 50.0})
     print("stiff case (C_h = 50): where BDF matters")
     for method in ["adams", "bdf"]:
-        t, r = best_of(lambda: swarmc.simulate(stiff, rtol=rtol, atol=atol, method=method), 3)
+        t, r = best_of(lambda: swarmc.simulate(stiff, rtol=rtol, atol=atol, integrator=method), 3)
         print(f"  {method:<6} {t * 1e3:9.1f} ms  {r.stats['steps']:>6} steps  {r.stats['rhs_evals']:>6} rhs  "
               f"total fuel {r.total_fuel:.8g}")
 

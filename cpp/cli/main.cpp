@@ -1,5 +1,5 @@
 // swarmc_cli: the engine from the shell.
-//   swarmc_cli simulate FILE [--summary-json] [--csv PATH] [--method M] [--rtol X] [--atol X]
+//   swarmc_cli simulate FILE [--summary-json] [--csv PATH] [--integrator I] [--rtol X] [--atol X]
 //   swarmc_cli optimize FILE [--method M] [--seed N] [--generations N] [--json PATH] [method options]
 // Bad input: exit code 2 and one line on stderr; a failed integration: exit code 1.
 #include <CLI/CLI.hpp>
@@ -127,9 +127,10 @@ int optimize(const std::string& file, const OptimizeOverrides& overrides, int th
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"swarmc: spacecraft swarms in bifurcating potential fields"};
-  app.require_subcommand(1);
-  std::string file, csv, method = "auto", linear_solver = "auto", pair_search = "auto";
+  CLI::App app{"swarmc: spacecraft swarms in bifurcating potential fields", "swarmc_cli"};
+  app.require_subcommand(0, 1);
+  app.set_version_flag("--version", SWARMC_VERSION);
+  std::string file, csv, integrator = "auto", linear_solver = "auto", pair_search = "auto";
   std::optional<double> pair_tolerance;
   bool summary_json = false;
   std::optional<double> rtol, atol;
@@ -137,7 +138,7 @@ int main(int argc, char** argv) {
   sim->add_option("FILE", file, "scenario TOML file")->required();
   sim->add_flag("--summary-json", summary_json, "print the summary as one JSON object");
   sim->add_option("--csv", csv, "write one row per sample and craft to this file");
-  sim->add_option("--method", method, "integrator: auto, bdf or adams");
+  sim->add_option("--integrator", integrator, "auto, bdf or adams");
   sim->add_option("--linear-solver", linear_solver, "BDF's linear solver: auto, dense or spgmr");
   sim->add_option("--rtol", rtol, "relative tolerance (default: the scenario's)");
   sim->add_option("--atol", atol, "absolute tolerance (default: the scenario's)");
@@ -169,11 +170,15 @@ int main(int argc, char** argv) {
   }
 
   if (opt->parsed()) return optimize(file, over, threads, json, quiet);
+  if (!sim->parsed()) {
+    std::cout << app.help();
+    return 0;
+  }
 
   swarmc::SolverOptions options;
   swarmc::Scenario scenario;
   try {
-    options.method = swarmc::parse_method(method);
+    options.method = swarmc::parse_method(integrator);
     options.linear_solver = swarmc::parse_linear_solver(linear_solver);
     options.pair_search = swarmc::parse_pair_search(pair_search);
     options.pair_tolerance = pair_tolerance;

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "swarmc/evaluate.hpp"
+#include "swarmc/optimize/methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/report.hpp"
 #include "swarmc/scenario.hpp"
@@ -70,20 +71,40 @@ py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t>
   return a;
 }
 
-py::dict record_dict(const GenerationRecord& r) {
-  py::dict d;
-  d["generation"] = r.generation;
-  d["candidates"] = r.candidates;
-  d["evaluations"] = r.evaluations;
-  d["best"] = r.best;
-  d["best_violation"] = r.best_violation;
-  d["best_x"] = r.best_x;
-  d["mean"] = r.mean;
-  d["worst"] = r.worst;
-  d["feasible"] = r.feasible;
-  d["failed"] = r.failed;
-  d["seconds"] = r.seconds;
-  return d;
+// A JSON value of the engine's reports as Python objects: arrays of numbers
+// become numpy arrays (arrays of integers, tuples), and non-finite numbers
+// stay inf/NaN (JSON prints them as null).
+py::object to_python(const nlohmann::ordered_json& j) {
+  switch (j.type()) {
+    case nlohmann::ordered_json::value_t::null: return py::none();
+    case nlohmann::ordered_json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::ordered_json::value_t::number_integer:
+    case nlohmann::ordered_json::value_t::number_unsigned: return py::int_(j.get<long long>());
+    case nlohmann::ordered_json::value_t::number_float: return py::float_(j.get<double>());
+    case nlohmann::ordered_json::value_t::string: return py::str(j.get<std::string>());
+    case nlohmann::ordered_json::value_t::object: {
+      py::dict d;
+      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = to_python(it.value());
+      return std::move(d);
+    }
+    default: break;
+  }
+  py::list items;
+  bool integers = !j.empty(), numbers = true;
+  for (const auto& v : j) {
+    items.append(to_python(v));
+    integers = integers && v.is_number_integer();
+    numbers = numbers && (v.is_number() || (v.is_array() && !v.empty() && v[0].is_number()));
+  }
+  if (integers) return py::tuple(items);
+  if (numbers && !j.empty()) return py::module_::import("numpy").attr("array")(items, "float64");
+  return std::move(items);
+}
+
+py::list history_list(const Optimizer& o) {
+  py::list l;
+  for (const GenerationRecord& r : o.history()) l.append(to_python(generation_json(r, o.space())));
+  return l;
 }
 
 py::array_t<double> matrix(const std::vector<std::vector<double>>& rows, std::size_t cols) {
@@ -101,19 +122,11 @@ std::vector<std::vector<double>> rows_of(const py::array_t<double, py::array::c_
   return rows;
 }
 
-py::dict approach_dict(const Approach& a) {
-  py::dict d;
-  d["value"] = a.value;
-  d["time"] = a.time;
-  d["i"] = a.i;
-  d["j"] = a.j;
-  return d;
-}
-
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "swarmc's C++ engine (use the swarmc package, not this module)";
+  m.attr("version") = SWARMC_VERSION;
 
   // Translators run last-registered first: the subclass goes after its base.
   py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError);
@@ -149,6 +162,7 @@ PYBIND11_MODULE(_core, m) {
       });
 
   m.def("parameter_names", &parameter_names);
+  m.def("optimizer_method_names", &optimizer_method_names);
 
   py::class_<SimulationResult>(m, "SimulationResult")
       .def_property_readonly("t", [](const SimulationResult& r) {
@@ -166,47 +180,26 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("delta_v", [](const SimulationResult& r) {
         return array(r.delta_v, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft)});
       })
-      .def_property_readonly("final_positions", [](const SimulationResult& r) {
-        return array(r.final_positions, {static_cast<py::ssize_t>(r.craft), 3});
+      .def_property_readonly("fuel", [](const SimulationResult& r) {
+        std::vector<double> fuel(r.work.size());
+        for (std::size_t k = 0; k < fuel.size(); ++k) fuel[k] = r.fuel(r.work[k], r.delta_v[k]);
+        return array(fuel, {static_cast<py::ssize_t>(r.t.size()), static_cast<py::ssize_t>(r.craft)});
       })
-      .def_property_readonly("final_velocities", [](const SimulationResult& r) {
-        return array(r.final_velocities, {static_cast<py::ssize_t>(r.craft), 3});
-      })
-      .def_property_readonly("final_work", [](const SimulationResult& r) {
-        return array(r.final_work, {static_cast<py::ssize_t>(r.craft)});
-      })
-      .def_property_readonly("final_delta_v", [](const SimulationResult& r) {
-        return array(r.final_delta_v, {static_cast<py::ssize_t>(r.craft)});
-      })
-      .def_readonly("mass", &SimulationResult::mass)
-      .def_property_readonly("fuel_metric", [](const SimulationResult& r) {
-        return r.fuel_metric == FuelMetric::Work ? "work" : "delta_v";
-      })
-      .def_readonly("total_work", &SimulationResult::total_work)
-      .def_readonly("total_delta_v", &SimulationResult::total_delta_v)
-      .def_readonly("total_fuel", &SimulationResult::total_fuel)
-      .def_property_readonly("min_separation", [](const SimulationResult& r) { return approach_dict(r.min_separation); })
-      .def_property_readonly("min_clearance", [](const SimulationResult& r) { return approach_dict(r.min_clearance); })
-      .def_readonly("formation_error", &SimulationResult::formation_error)
-      .def_readonly("violation", &SimulationResult::violation)
-      .def_readonly("feasible", &SimulationResult::feasible)
-      .def_property_readonly("stats", [](const SimulationResult& r) {
-        return py::module_::import("json").attr("loads")(summary_json(r)["stats"].dump());
-      })
+      .def("summary", [](const SimulationResult& r) { return to_python(summary_json(r)); })
       .def("summary_json", [](const SimulationResult& r) { return summary_json(r).dump(); })
       .def("write_csv", &write_csv, py::arg("path"));
 
   m.def(
       "simulate",
       [](const Scenario& s, std::optional<double> rtol, std::optional<double> atol,
-         std::optional<std::vector<double>> outputs, const std::string& method,
+         std::optional<std::vector<double>> outputs, const std::string& integrator,
          const std::string& linear_solver, long max_steps, const std::string& pair_search,
          std::optional<double> pair_tolerance) {
         SolverOptions o;
         o.rtol = rtol;
         o.atol = atol;
         o.outputs = std::move(outputs);
-        o.method = parse_method(method);
+        o.method = parse_method(integrator);
         o.linear_solver = parse_linear_solver(linear_solver);
         o.max_steps = max_steps;
         o.pair_search = parse_pair_search(pair_search);
@@ -215,7 +208,7 @@ PYBIND11_MODULE(_core, m) {
         return simulate(s, o);
       },
       py::arg("scenario"), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
-      py::arg("outputs") = py::none(), py::arg("method") = "auto", py::arg("linear_solver") = "auto",
+      py::arg("outputs") = py::none(), py::arg("integrator") = "auto", py::arg("linear_solver") = "auto",
       py::arg("max_steps") = 1'000'000, py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none());
 
   py::class_<Problem>(m, "Problem")
@@ -263,11 +256,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("generations", &Optimizer::generations)
       .def_property_readonly("failures", &Optimizer::failures)
       .def_property_readonly("names", [](const Optimizer& o) { return o.space().names; })
-      .def_property_readonly("history", [](const Optimizer& o) {
-        py::list l;
-        for (const GenerationRecord& r : o.history()) l.append(record_dict(r));
-        return l;
-      });
+      .def_property_readonly("history", &history_list);
 
   m.def("make_optimizer", [](const Problem& p, const Scenario& s) { return make_optimizer(p.space(), s.optimizer); },
         py::arg("problem"), py::arg("scenario"));
@@ -284,7 +273,9 @@ PYBIND11_MODULE(_core, m) {
         return false;
       }
       if (callback.is_none()) return true;
-      return !callback(record_dict(rec)).is(py::bool_(false));
+      // None continues; anything else by its truth value (np.False_ and 0 stop too).
+      const py::object keep_going = callback(to_python(generation_json(rec, opt.space())));
+      return keep_going.is_none() || py::bool_(keep_going);
     };
     py::gil_scoped_release release;
     return run(opt, problem, on_generation, threads);

@@ -10,12 +10,16 @@
 namespace swarmc {
 namespace {
 
-nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
-nlohmann::ordered_json nullable(double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(); }
+// A closest approach's two indices, or null when there was nothing to measure.
+nlohmann::ordered_json pair_json(const Approach& a) {
+  if (a.i < 0) return nullptr;
+  return nlohmann::ordered_json::array({a.i, a.j});
+}
 
-nlohmann::json approach_json(const Approach& a) {
-  if (!std::isfinite(a.value)) return nullptr;
-  return {{"value", a.value}, {"time", a.time}, {"i", a.i}, {"j", a.j}};
+nlohmann::ordered_json rows_of_three(const std::vector<double>& v) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i + 2 < v.size(); i += 3) rows.push_back({v[i], v[i + 1], v[i + 2]});
+  return rows;
 }
 
 void put(std::string& line, double x) {
@@ -26,49 +30,48 @@ void put(std::string& line, double x) {
 
 }  // namespace
 
-nlohmann::json summary_json(const SimulationResult& r) {
-  nlohmann::json j;
+nlohmann::ordered_json summary_json(const SimulationResult& r) {
   const std::size_t n = r.craft;
-  j["total_fuel"] = r.total_fuel;
-  j["total_work"] = r.total_work;
-  j["total_delta_v"] = r.total_delta_v;
   std::vector<double> fuel(n);
   for (std::size_t i = 0; i < n; ++i) fuel[i] = r.fuel(r.final_work[i], r.final_delta_v[i]);
-  j["fuel_metric"] = r.fuel_metric == FuelMetric::Work ? "work" : "delta_v";
-  j["fuel_per_craft"] = fuel;
-  j["delta_v_per_craft"] = r.final_delta_v;
-  nlohmann::json pos = nlohmann::json::array();
-  for (std::size_t i = 0; i < n; ++i)
-    pos.push_back({r.final_positions[3 * i], r.final_positions[3 * i + 1], r.final_positions[3 * i + 2]});
-  j["final_positions"] = pos;
-  j["min_separation"] = finite_or_null(r.min_separation.value);
-  j["min_clearance"] = finite_or_null(r.min_clearance.value);
-  j["closest_pair"] = approach_json(r.min_separation);
-  j["closest_obstacle"] = approach_json(r.min_clearance);
-  j["formation_error"] = r.formation_error;
-  j["feasible"] = r.feasible;
-  j["violation"] = r.violation;
   const SolverStats& s = r.stats;
-  j["stats"] = {{"method", s.method},
-                {"linear_solver", s.linear_solver},
-                {"pair_search", s.pair_search},
-                {"pair_cutoff", finite_or_null(s.pair_cutoff)},
-                {"pairs", s.pairs},
-                {"steps", s.steps},
-                {"rhs_evals", s.rhs_evals},
-                {"quad_evals", s.quad_evals},
-                {"jac_evals", s.jac_evals},
-                {"jtimes_evals", s.jtimes_evals},
-                {"linear_iterations", s.linear_iterations},
-                {"nonlinear_iterations", s.nonlinear_iterations},
-                {"error_test_failures", s.error_test_failures},
-                {"convergence_failures", s.convergence_failures},
-                {"rhs_seconds", s.rhs_seconds},
-                {"quad_seconds", s.quad_seconds},
-                {"jac_seconds", s.jac_seconds},
-                {"observe_seconds", s.observe_seconds},
-                {"seconds", s.total_seconds}};
-  return j;
+  return {{"total_fuel", r.total_fuel},
+          {"fuel_metric", r.fuel_metric == FuelMetric::Work ? "work" : "delta_v"},
+          {"total_work", r.total_work},
+          {"total_delta_v", r.total_delta_v},
+          {"fuel_per_craft", fuel},
+          {"delta_v_per_craft", r.final_delta_v},
+          {"final_positions", rows_of_three(r.final_positions)},
+          {"final_velocities", rows_of_three(r.final_velocities)},
+          {"min_separation", r.min_separation.value},
+          {"min_separation_time", r.min_separation.time},
+          {"min_separation_pair", pair_json(r.min_separation)},
+          {"min_clearance", r.min_clearance.value},
+          {"min_clearance_time", r.min_clearance.time},
+          {"min_clearance_craft_obstacle", pair_json(r.min_clearance)},
+          {"formation_error", r.formation_error},
+          {"violation", r.violation},
+          {"feasible", r.feasible},
+          {"stats",
+           {{"integrator", s.method},
+            {"linear_solver", s.linear_solver},
+            {"pair_search", s.pair_search},
+            {"pair_cutoff", s.pair_cutoff},
+            {"pairs", s.pairs},
+            {"steps", s.steps},
+            {"rhs_evals", s.rhs_evals},
+            {"quad_evals", s.quad_evals},
+            {"jac_evals", s.jac_evals},
+            {"jtimes_evals", s.jtimes_evals},
+            {"linear_iterations", s.linear_iterations},
+            {"nonlinear_iterations", s.nonlinear_iterations},
+            {"error_test_failures", s.error_test_failures},
+            {"convergence_failures", s.convergence_failures},
+            {"rhs_seconds", s.rhs_seconds},
+            {"quad_seconds", s.quad_seconds},
+            {"jac_seconds", s.jac_seconds},
+            {"observe_seconds", s.observe_seconds},
+            {"seconds", s.total_seconds}}}};
 }
 
 namespace {
@@ -127,32 +130,35 @@ void write_csv(const SimulationResult& r, const std::string& path) {
   });
 }
 
+nlohmann::ordered_json named_json(const SearchSpace& space, const std::vector<double>& x) {
+  nlohmann::ordered_json d = nlohmann::ordered_json::object();
+  for (std::size_t j = 0; j < x.size(); ++j) d[space.names[j]] = x[j];
+  return d;
+}
+
+nlohmann::ordered_json generation_json(const GenerationRecord& g, const SearchSpace& space) {
+  return {{"generation", g.generation},
+          {"candidates", g.candidates},
+          {"evaluations", g.evaluations},
+          {"best", g.best},
+          {"best_violation", g.best_violation},
+          {"best_x", named_json(space, g.best_x)},
+          {"mean", g.mean},
+          {"worst", g.worst},
+          {"feasible", g.feasible},
+          {"failed", g.failed},
+          {"seconds", g.seconds}};
+}
+
 nlohmann::ordered_json optimize_json(const Optimizer& opt, const std::string& first_failure) {
-  const SearchSpace& space = opt.space();
-  auto named = [&](const std::vector<double>& x) {
-    nlohmann::ordered_json d = nlohmann::ordered_json::object();
-    for (std::size_t j = 0; j < x.size(); ++j) d[space.names[j]] = x[j];
-    return d;
-  };
   nlohmann::ordered_json history = nlohmann::ordered_json::array();
-  for (const GenerationRecord& g : opt.history())
-    history.push_back({{"generation", g.generation},
-                       {"candidates", g.candidates},
-                       {"evaluations", g.evaluations},
-                       {"best", nullable(g.best)},
-                       {"best_violation", nullable(g.best_violation)},
-                       {"best_x", named(g.best_x)},
-                       {"mean", nullable(g.mean)},
-                       {"worst", nullable(g.worst)},
-                       {"feasible", g.feasible},
-                       {"failed", g.failed},
-                       {"seconds", g.seconds}});
+  for (const GenerationRecord& g : opt.history()) history.push_back(generation_json(g, opt.space()));
   const Candidate& best = opt.best();
   return {{"method", opt.name()},
-          {"x", named(best.x)},
-          {"fun", nullable(best.fitness)},
+          {"x", named_json(opt.space(), best.x)},
+          {"fun", best.fitness},
           {"feasible", best.feasible()},
-          {"violation", nullable(best.violation)},
+          {"violation", best.violation},
           {"nfev", opt.evaluations()},
           {"ngen", opt.generations()},
           {"nfail", opt.failures()},

@@ -18,6 +18,8 @@ from .scenario import Scenario, parameter_names
 from .simulation import SimulationResult, simulate
 from .optimize import METHODS, OptimizeResult, Optimizer, optimize
 
-__version__ = "0.1.0"
+from . import _core
+
+__version__ = _core.version
 __all__ = ["Scenario", "SimulationResult", "simulate", "parameter_names", "optimize", "OptimizeResult",
            "Optimizer", "METHODS", "__version__"]

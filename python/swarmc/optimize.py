@@ -26,7 +26,7 @@ from .simulation import SimulationResult, simulate
 
 __all__ = ["optimize", "OptimizeResult", "Optimizer", "METHODS"]
 
-METHODS = ("ga", "paper-ga")
+METHODS = tuple(_core.optimizer_method_names())
 
 
 class OptimizeResult:
@@ -109,22 +109,25 @@ class Optimizer:
                  bounds: Mapping[str, Sequence[float]] | None = None, max_steps: int = 1_000_000,
                  **options: Any):
         self.scenario = _configured(scenario, method, seed, bounds, options)
-        self._problem = _core.Problem(self.scenario._core, _int("max_steps", max_steps))
+        self._max_steps = _int("max_steps", max_steps)
+        self._problem = _core.Problem(self.scenario._core, self._max_steps)
         self._core = _core.make_optimizer(self._problem, self.scenario._core)
 
     names = property(lambda self: list(self._core.names), doc="The free parameters, in column order.")
     lower = property(lambda self: np.array(self._problem.lower), doc="Lower bounds.")
     upper = property(lambda self: np.array(self._problem.upper), doc="Upper bounds.")
-    method = property(lambda self: self._core.name)
-    done = property(lambda self: self._core.done)
-    converged = property(lambda self: self._core.converged)
-    message = property(lambda self: self._core.message)
-    evaluations = property(lambda self: self._core.evaluations)
-    generations = property(lambda self: self._core.generations)
-    failures = property(lambda self: self._core.failures)
-    history = property(lambda self: self._core.history)
-    best_fitness = property(lambda self: self._core.best_fitness)
-    best_violation = property(lambda self: self._core.best_violation)
+    method = property(lambda self: self._core.name, doc="The method's name (see METHODS).")
+    done = property(lambda self: self._core.done,
+                    doc="True once the run has ended: converged, budget used, or stopped.")
+    converged = property(lambda self: self._core.converged, doc="True if the method's own stopping test ended the run.")
+    message = property(lambda self: self._core.message, doc="Why the run ended (or 'running').")
+    evaluations = property(lambda self: self._core.evaluations, doc="Simulations told so far.")
+    generations = property(lambda self: self._core.generations, doc="Generations so far, the initial one included.")
+    failures = property(lambda self: self._core.failures, doc="Candidates told as failed (NaN or infinite values).")
+    history = property(lambda self: self._core.history,
+                       doc="A record a generation (the keys of OptimizeResult.history).")
+    best_fitness = property(lambda self: self._core.best_fitness, doc="The incumbent's fuel.")
+    best_violation = property(lambda self: self._core.best_violation, doc="The incumbent's violation (0: feasible).")
 
     @property
     def best_x(self) -> dict:
@@ -142,7 +145,20 @@ class Optimizer:
         self._core.tell(f.tolist(), v.tolist())
 
     def stop(self, why: str = "stopped by the caller") -> None:
+        """End the run now; the incumbent stays and ``message`` says ``why``."""
         self._core.stop(why)
+
+    def result(self, *, failure: str | None = None, seconds: float = math.nan,
+               initial: SimulationResult | None = None) -> OptimizeResult:
+        """The run so far as an :class:`OptimizeResult` (what :func:`optimize` returns
+        for the same seed once ``done``), usable by every plot."""
+        x = self.best_x
+        return OptimizeResult(
+            method=self.method, x=x, fun=self.best_fitness, feasible=self.best_violation == 0.0,
+            violation=self.best_violation, nfev=self.evaluations, ngen=self.generations, nfail=self.failures,
+            failure=failure or None, converged=self.converged, message=self.message, history=self.history,
+            seconds=seconds, initial=initial, scenario=self.scenario.with_parameters(x) if x else self.scenario,
+            initial_scenario=self.scenario, max_steps=self._max_steps)
 
     def evaluate(self, candidates: np.ndarray, threads: int | None = None) -> tuple[np.ndarray, np.ndarray, list]:
         """Simulate candidates in parallel: (fitness, violation, error messages)."""
@@ -219,13 +235,7 @@ def optimize(
             bar.close()
     seconds = time.perf_counter() - t0
 
-    x = opt.best_x
-    best_scenario = sc.with_parameters(x) if x else sc
-    return OptimizeResult(
-        method=opt.method, x=x, fun=opt.best_fitness, feasible=opt.best_violation == 0.0,
-        violation=opt.best_violation, nfev=opt.evaluations, ngen=opt.generations, nfail=opt.failures,
-        failure=failure or None, converged=opt.converged, message=opt.message, history=opt.history,
-        seconds=seconds, initial=initial, scenario=best_scenario, initial_scenario=sc, max_steps=max_steps)
+    return opt.result(failure=failure, seconds=seconds, initial=initial)
 
 
 def _json_safe(v):

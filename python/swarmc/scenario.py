@@ -11,7 +11,6 @@ import numbers
 import math
 import os
 import tomllib
-from importlib import resources
 from typing import Any, Mapping
 
 import numpy as np
@@ -63,9 +62,8 @@ class Scenario:
     # --- construction -------------------------------------------------------
     @classmethod
     def paper(cls) -> "Scenario":
-        """The paper scenario (MODEL.md section 4), from the packaged ``scenarios/paper.toml``."""
-        text = resources.files("swarmc").joinpath("scenarios/paper.toml").read_text()
-        return cls.from_toml(text, source="paper.toml")
+        """The paper scenario (MODEL.md section 4); ``scenarios/paper.toml`` is the same as a file."""
+        return cls._wrap(_core.Scenario.paper())
 
     @classmethod
     def scaled(cls, n: int, formation: str = "ring") -> "Scenario":
@@ -225,6 +223,10 @@ class Scenario:
     @property
     def optimizer(self) -> dict:
         return self.to_dict()["optimizer"]
+
+    def __reduce__(self):
+        # Pickles (and deep-copies) as its TOML text, which parses back to the same scenario.
+        return (Scenario.from_toml, (self.to_toml(),))
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Scenario) and self.to_toml() == other.to_toml()

@@ -21,12 +21,15 @@ class SimulationResult:
 
     Series at the output times: ``t`` (T,), ``positions`` and ``velocities``
     (T, N, 3), ``fuel`` (by the scenario's metric), ``work`` and ``delta_v``
-    (T, N, cumulative per craft). Totals and observables are at t_final:
-    ``total_fuel``, ``total_work``, ``total_delta_v``, ``min_separation``
-    (with ``min_separation_time`` and ``min_separation_pair``),
-    ``min_clearance`` (inf without obstacles; ``min_clearance_time``,
-    ``min_clearance_craft_obstacle``), ``formation_error``, ``feasible``,
-    ``violation``, and the solver's ``stats``.
+    (T, N, cumulative per craft). The summary at t_final, every key of
+    :meth:`summary` as an attribute: ``total_fuel`` (by ``fuel_metric``),
+    ``total_work``, ``total_delta_v``, ``fuel_per_craft``,
+    ``delta_v_per_craft``, ``final_positions``, ``final_velocities``,
+    ``min_separation`` (inf with one craft; ``min_separation_time``,
+    ``min_separation_pair``), ``min_clearance`` (inf without obstacles;
+    ``min_clearance_time``, ``min_clearance_craft_obstacle``),
+    ``formation_error``, ``violation``, ``feasible``, and the solver's
+    ``stats``.
     """
 
     def __init__(self, core: "_core.SimulationResult", scenario: Scenario):
@@ -36,26 +39,9 @@ class SimulationResult:
         self.positions = core.positions
         self.work = core.work
         self.delta_v = core.delta_v
-        self.fuel = self.work if core.fuel_metric == "work" else core.mass * self.delta_v
-        self.final_positions = core.final_positions
-        self.final_velocities = core.final_velocities
-        self.fuel_metric = core.fuel_metric
-        self.total_fuel = core.total_fuel
-        self.total_work = core.total_work
-        self.total_delta_v = core.total_delta_v
-        self.fuel_per_craft = core.final_work if self.fuel_metric == "work" else core.mass * core.final_delta_v
-        self.delta_v_per_craft = core.final_delta_v
-        sep, clr = core.min_separation, core.min_clearance
-        self.min_separation = sep["value"]
-        self.min_separation_time = sep["time"]
-        self.min_separation_pair = (sep["i"], sep["j"]) if sep["i"] >= 0 else None
-        self.min_clearance = clr["value"]
-        self.min_clearance_time = clr["time"]
-        self.min_clearance_craft_obstacle = (clr["i"], clr["j"]) if clr["i"] >= 0 else None
-        self.formation_error = core.formation_error
-        self.violation = core.violation
-        self.feasible = core.feasible
-        self.stats = core.stats
+        self.fuel = core.fuel
+        # The engine's summary is the one list of result fields.
+        self.__dict__.update(core.summary())
 
     @functools.cached_property
     def velocities(self) -> np.ndarray:
@@ -82,7 +68,7 @@ class SimulationResult:
             f"SimulationResult(N={self.positions.shape[1]}, T={self.t.size}, "
             f"total_fuel={self.total_fuel:.8g} ({self.fuel_metric}), min_separation={sep}, "
             f"min_clearance={clr}, formation_error={self.formation_error:.3g} m, "
-            f"feasible={self.feasible}, steps={self.stats['steps']}, method={self.stats['method']!r})"
+            f"feasible={self.feasible}, steps={self.stats['steps']}, integrator={self.stats['integrator']!r})"
         )
 
 
@@ -127,7 +113,7 @@ def simulate(
     atol: float | None = None,
     outputs: int | Sequence[float] | None = None,
     params: Mapping[str, float] | None = None,
-    method: str = "auto",
+    integrator: str = "auto",
     linear_solver: str = "auto",
     max_steps: int = 1_000_000,
     pair_search: str = "auto",
@@ -138,7 +124,7 @@ def simulate(
     rtol, atol: tolerances (default: the scenario's ``[simulation]``).
     outputs: a sample count on [0, t_final] or a sorted list of times.
     params: potential parameters overridden by name, e.g. ``{"C_h": 0.5}``.
-    method: ``"adams"`` (non-stiff; the default, ``"auto"``) or ``"bdf"``
+    integrator: ``"adams"`` (non-stiff; the default, ``"auto"``) or ``"bdf"``
     (Newton iterations with an exact Jacobian; stiff-safe).
     linear_solver: BDF's ``"dense"`` (exact dense Jacobian; the default up to
     100 craft) or ``"spgmr"`` (matrix-free exact Jacobian-vector products).
@@ -157,7 +143,7 @@ def simulate(
         scenario = scenario.with_parameters(_check_params(params))
     elif params is not None:
         _check_params(params)
-    for name, value in (("method", method), ("linear_solver", linear_solver), ("pair_search", pair_search)):
+    for name, value in (("integrator", integrator), ("linear_solver", linear_solver), ("pair_search", pair_search)):
         if not isinstance(value, str):
             raise TypeError(f"{name} = {value!r}: expected a str")
     if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral):
@@ -167,7 +153,7 @@ def simulate(
         _positive_real("rtol", rtol),
         _positive_real("atol", atol),
         _output_times(outputs, scenario.t_final),
-        method,
+        integrator,
         linear_solver,
         int(max_steps),
         pair_search,

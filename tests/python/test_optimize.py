@@ -63,7 +63,7 @@ def test_history_records(paper_ga):
     assert all(r["candidates"] == 5 for r in h) and paper_ga.nfev <= 5 * paper_ga.ngen
     best = paper_ga.history_array("best")
     assert np.all(np.diff(best) <= 0)  # the incumbent never gets worse
-    assert best[-1] == paper_ga.fun and h[-1]["best_x"] == list(paper_ga.x.values())
+    assert best[-1] == paper_ga.fun and h[-1]["best_x"] == paper_ga.x
     assert all(r["worst"] >= r["mean"] for r in h)
     assert paper_ga.converged and "equally fit" in paper_ga.message
     d = json.loads(json.dumps(paper_ga.to_dict(), allow_nan=False))

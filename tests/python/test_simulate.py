@@ -72,7 +72,7 @@ def test_adams_iterations_converge_below_the_error_estimate():
     closer to the converged value (3.3e-6 against 4.7e-6 now)."""
     sc = swarmc.Scenario.paper()
     converged = swarmc.simulate(sc, rtol=1e-12, atol=1e-14, outputs=2).total_fuel
-    r = swarmc.simulate(sc, rtol=1e-6, atol=1e-8, method="adams")
+    r = swarmc.simulate(sc, rtol=1e-6, atol=1e-8, integrator="adams")
     assert r.stats["steps"] < 480  # halfway between the two; the count varies by a few with rounding
     assert abs(r.total_fuel - converged) / converged < 2e-5  # 20 rtol: at rtol 1e-6 the fuel's error is a few rtol
 
@@ -141,8 +141,8 @@ def test_simulate_rejects_bad_arguments():
         swarmc.simulate(sc, outputs=[3.0, 1.0])
     with pytest.raises(ValueError, match="outputs = 1000000000"):
         swarmc.simulate(sc, outputs=10**9)
-    with pytest.raises(ValueError, match="method"):
-        swarmc.simulate(sc, method="rk4")
+    with pytest.raises(ValueError, match='integrator = "rk4"'):
+        swarmc.simulate(sc, integrator="rk4")
     with pytest.raises(ValueError, match="params.zeta"):
         swarmc.simulate(sc, params={"zeta": 1})
     with pytest.raises(ValueError, match="L_e = 0"):

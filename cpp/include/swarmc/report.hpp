@@ -11,16 +11,21 @@
 
 namespace swarmc {
 
-// total_fuel, total_work, total_delta_v, fuel_per_craft, delta_v_per_craft,
-// final_positions, min_separation, min_clearance (null when there is nothing
-// to measure), formation_error, feasible, and the solver statistics.
-nlohmann::json summary_json(const SimulationResult& r);
+// The one list of a simulation's summary fields: `swarmc_cli simulate
+// --summary-json` prints it and Python's SimulationResult takes its attributes
+// from it. Non-finite values stay in the object (inf: nothing to measure) and
+// JSON prints them as null.
+nlohmann::ordered_json summary_json(const SimulationResult& r);
 
 // One row per sample and craft: t, craft, x, y, z, vx, vy, vz, fuel, delta_v.
 // Written to a temporary file beside `path` and renamed, so that a failure
 // leaves no half-written file. Throws std::runtime_error when it cannot write.
 void write_csv(const SimulationResult& r, const std::string& path);
 
+// A parameter vector as name -> value, in the space's order.
+nlohmann::ordered_json named_json(const SearchSpace& space, const std::vector<double>& x);
+// One generation's history record (the keys of OptimizeResult.history).
+nlohmann::ordered_json generation_json(const GenerationRecord& g, const SearchSpace& space);
 // method, x (name -> value), fun, feasible, violation, nfev, ngen, nfail,
 // failure (the first failed simulation's message, or null), converged,
 // message, and the history (a record a generation).

@@ -1,0 +1,90 @@
+"""The Python layer's own promises: one version, pickling, results that wrap
+the engine's summary, callbacks by truth value, ask/tell into a result."""
+
+import copy
+import math
+import pickle
+import subprocess
+import tomllib
+
+import numpy as np
+import pytest
+
+import swarmc
+import swarmc.plot
+
+
+def short_scenario(**optimizer):
+    return swarmc.Scenario.paper().replace(
+        simulation={"t_final": 20.0, "rtol": 1e-6, "atol": 1e-8, "outputs": 21},
+        constraints={"formation_tolerance": 5.0},
+        optimizer=optimizer,
+    )
+
+
+def test_one_version_everywhere():
+    with open("pyproject.toml", "rb") as f:
+        declared = tomllib.load(f)["project"]["version"]
+    assert swarmc.__version__ == declared
+    p = subprocess.run(["swarmc_cli", "--version"], capture_output=True, text=True, timeout=30)
+    assert p.returncode == 0 and p.stdout.strip() == declared
+
+
+def test_bare_cli_prints_its_help():
+    p = subprocess.run(["swarmc_cli"], capture_output=True, text=True, timeout=30)
+    assert p.returncode == 0
+    assert "Usage: swarmc_cli" in p.stdout and "simulate" in p.stdout and "optimize" in p.stdout
+
+
+def test_scenario_pickles_and_deep_copies():
+    sc = swarmc.Scenario.paper().replace(potential={"C_h": 0.7}, swarm={"count": 7})
+    assert pickle.loads(pickle.dumps(sc)) == sc
+    assert copy.deepcopy(sc) == sc and copy.copy(sc) == sc
+
+
+def test_paper_scenario_is_the_packaged_file():
+    assert swarmc.Scenario.paper() == swarmc.Scenario.load("scenarios/paper.toml")
+
+
+def test_result_attributes_are_the_engine_summary():
+    sc = swarmc.Scenario.paper().replace(simulation={"t_final": 10.0, "outputs": 11})
+    r = swarmc.simulate(sc)
+    s = r.summary()  # JSON-ready: the same keys, inf as None
+    for key, value in s.items():
+        mine = getattr(r, key)
+        if isinstance(mine, np.ndarray):
+            np.testing.assert_array_equal(mine, np.array(value))
+        elif isinstance(mine, tuple):
+            assert list(mine) == value
+        elif key != "stats":
+            assert mine == value
+    assert r.min_separation_pair == tuple(s["min_separation_pair"])
+    np.testing.assert_array_equal(r.fuel[-1], r.fuel_per_craft)
+    assert r.fuel_per_craft.sum() == pytest.approx(r.total_fuel, rel=1e-12)
+
+
+@pytest.mark.parametrize("stop", [False, np.False_, 0, ""])
+def test_a_falsy_callback_result_stops_and_none_continues(stop):
+    res = swarmc.optimize(short_scenario(), "ga", callback=lambda r: stop, progress=False)
+    assert res.ngen == 1 and "stopped by the caller" in res.message
+    res = swarmc.optimize(short_scenario(max_evaluations=40), "ga", callback=lambda r: None, progress=False)
+    assert res.ngen > 1
+
+
+def test_ask_tell_becomes_the_same_result_as_optimize():
+    sc = short_scenario(max_evaluations=40)
+    opt = swarmc.Optimizer(sc, "ga", seed=3)
+    while not opt.done:
+        X = opt.ask()
+        if len(X) == 0:
+            break
+        f, v, _ = opt.evaluate(X)
+        opt.tell(f, v)
+    mine = opt.result()
+    ref = swarmc.optimize(sc, "ga", seed=3, progress=False)
+    for key in ("method", "x", "fun", "feasible", "violation", "nfev", "ngen", "nfail", "converged", "message"):
+        assert getattr(mine, key) == getattr(ref, key), key
+    assert [h["best"] for h in mine.history] == [h["best"] for h in ref.history]
+    assert mine.result.total_fuel == ref.fun and math.isfinite(mine.cut)
+    swarmc.plot.convergence(mine)
+    swarmc.plot.comparison(mine)
