@@ -56,6 +56,7 @@ add_library(swarmc STATIC
   cpp/src/optimize/optimizer.cpp
   cpp/src/optimize/paper_ga.cpp
   cpp/src/optimize/ga.cpp
+  cpp/src/output_file.cpp
   cpp/src/report.cpp)
 target_include_directories(swarmc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
 target_link_libraries(swarmc

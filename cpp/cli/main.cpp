@@ -3,6 +3,7 @@
 //   swarmc_cli optimize FILE [--method M] [--seed N] [--generations N] [--json PATH] [method options]
 // Bad input: exit code 2 and one line on stderr; a failed integration: exit code 1.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -10,11 +11,26 @@
 
 #include "swarmc/evaluate.hpp"
 #include "swarmc/optimize/optimizer.hpp"
+#include "swarmc/output_file.hpp"
 #include "swarmc/report.hpp"
 #include "swarmc/scenario.hpp"
 #include "swarmc/simulate.hpp"
 
 namespace {
+
+// Ctrl-C and SIGTERM only raise this flag: an optimisation stops between
+// generations and writes what it has; no output file is left half-written.
+volatile std::sig_atomic_t g_interrupted = 0;
+void on_signal(int) { g_interrupted = 1; }
+constexpr int kInterruptedExit = 130;
+
+void install_signal_handlers() {
+  struct sigaction sa = {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 int fail(int code, const std::string& message) {
   std::string line = message;
@@ -63,13 +79,14 @@ struct OptimizeOverrides {
   }
 };
 
-int optimize(const std::string& file, const OptimizeOverrides& overrides, int threads, const std::string& json,
+int optimize(const std::string& file, const OptimizeOverrides& overrides, long long threads, const std::string& json,
              bool quiet) {
   swarmc::Scenario scenario;
   std::unique_ptr<swarmc::Problem> problem;
   std::unique_ptr<swarmc::Optimizer> opt;
   try {
-    if (threads < 0) throw std::invalid_argument("--threads = " + std::to_string(threads) + ": must be at least 1");
+    swarmc::checked_threads(threads, "--threads");
+    if (!json.empty()) swarmc::check_output_path("--json", json);
     scenario = swarmc::load_scenario(file);
     overrides.apply(scenario.optimizer);
     scenario.validate();
@@ -86,6 +103,10 @@ int optimize(const std::string& file, const OptimizeOverrides& overrides, int th
                 file.c_str(), problem->space().dimension(), static_cast<long long>(scenario.optimizer.max_evaluations),
                 f0, initial.violation == 0.0 ? "feasible" : "infeasible");
     auto line = [&](const swarmc::Optimizer&, const swarmc::GenerationRecord& g) {
+      if (g_interrupted) {
+        opt->stop("interrupted after generation " + std::to_string(g.generation));
+        return false;
+      }
       if (!quiet) {
         std::printf("gen %4ld  sims %5ld  best %.8g", g.generation, g.evaluations, g.best);
         if (g.best_violation == 0.0)
@@ -98,12 +119,12 @@ int optimize(const std::string& file, const OptimizeOverrides& overrides, int th
       }
       return true;
     };
-    const std::string first_failure = swarmc::run(*opt, *problem, line, threads);
+    const std::string first_failure = swarmc::run(*opt, *problem, line, static_cast<int>(threads));
     const swarmc::Candidate& best = opt->best();
     std::printf("%s: %s\n", opt->name(), opt->message().c_str());
     std::printf("simulations %ld in %ld generations, %ld failed%s%s\n", opt->evaluations(), opt->generations(),
                 opt->failures(), first_failure.empty() ? "" : " (first: ", first_failure.empty() ? "" : (first_failure + ")").c_str());
-    if (std::isfinite(best.violation)) {
+    if (std::isfinite(best.violation) && !g_interrupted) {
       const swarmc::SimulationResult r = swarmc::simulate(problem->scenario_at(best.x));
       for (std::size_t j = 0; j < best.x.size(); ++j)
         std::printf("  %-4s = %.10g\n", problem->space().names[j].c_str(), best.x[j]);
@@ -116,6 +137,7 @@ int optimize(const std::string& file, const OptimizeOverrides& overrides, int th
       j["initial_fuel"] = f0;
       swarmc::write_json(j, json);
     }
+    if (g_interrupted) return kInterruptedExit;
   } catch (const std::invalid_argument& e) {
     return fail(2, e.what());
   } catch (const std::exception& e) {
@@ -146,7 +168,7 @@ int main(int argc, char** argv) {
   sim->add_option("--pair-tolerance", pair_tolerance, "velocity bound of the repulsion cutoff (default 1e-3 atol)");
   OptimizeOverrides over;
   std::string json;
-  int threads = 0;
+  long long threads = 0;
   bool quiet = false;
   CLI::App* opt = app.add_subcommand("optimize", "optimise the scenario's free parameters for fuel");
   opt->add_option("FILE", file, "scenario TOML file")->required();
@@ -169,6 +191,7 @@ int main(int argc, char** argv) {
     return fail(2, e.what());
   }
 
+  install_signal_handlers();
   if (opt->parsed()) return optimize(file, over, threads, json, quiet);
   if (!sim->parsed()) {
     std::cout << app.help();
@@ -184,12 +207,14 @@ int main(int argc, char** argv) {
     options.pair_tolerance = pair_tolerance;
     options.rtol = rtol;
     options.atol = atol;
+    if (!csv.empty()) swarmc::check_output_path("--csv", csv);
     scenario = swarmc::load_scenario(file);
   } catch (const std::exception& e) {
     return fail(2, e.what());
   }
   try {
     const swarmc::SimulationResult r = swarmc::simulate(scenario, options);
+    if (g_interrupted) return fail(kInterruptedExit, "interrupted");
     if (!csv.empty()) swarmc::write_csv(r, csv);
     if (summary_json)
       std::cout << swarmc::summary_json(r).dump() << "\n";

@@ -101,6 +101,18 @@ py::object to_python(const nlohmann::ordered_json& j) {
   return std::move(items);
 }
 
+// A thread count from Python: None is OpenMP's default (0); the range is the engine's.
+int threads_arg(const py::object& threads) {
+  if (threads.is_none()) return 0;
+  if (py::isinstance<py::bool_>(threads) || !py::isinstance<py::int_>(threads))
+    throw py::type_error("threads = " + py::repr(threads).cast<std::string>() + ": expected an int");
+  int overflow = 0;
+  const long long n = PyLong_AsLongLongAndOverflow(threads.ptr(), &overflow);
+  if (overflow != 0 || n == 0) throw std::invalid_argument("threads = " + py::repr(threads).cast<std::string>() +
+                                                            ": must be in [1, " + std::to_string(kMaxThreads) + "]");
+  return checked_threads(n);
+}
+
 py::list history_list(const Optimizer& o) {
   py::list l;
   for (const GenerationRecord& r : o.history()) l.append(to_python(generation_json(r, o.space())));
@@ -132,6 +144,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError);
   py::register_exception<ScenarioTypeError>(m, "ScenarioTypeError", PyExc_TypeError);
   py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+  m.attr("MAX_THREADS") = kMaxThreads;
 
   py::class_<Scenario>(m, "Scenario")
       .def_static("paper", &Scenario::paper)
@@ -223,7 +236,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("initial", [](const Problem& p) { return p.space().initial; })
       .def("scenario_at", &Problem::scenario_at)
       .def("evaluate_batch", [](const Problem& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& xs,
-                                int threads) {
+                                const py::object& threads_obj) {
+        const int threads = threads_arg(threads_obj);
         const std::vector<std::vector<double>> rows = rows_of(xs, p.space().dimension());
         std::vector<Evaluation> evals;
         {
@@ -239,7 +253,7 @@ PYBIND11_MODULE(_core, m) {
         }
         return py::make_tuple(array(fitness, {static_cast<py::ssize_t>(fitness.size())}),
                               array(violation, {static_cast<py::ssize_t>(violation.size())}), errors);
-      }, py::arg("candidates"), py::arg("threads") = 0);
+      }, py::arg("candidates"), py::arg("threads") = py::none());
 
   py::class_<Optimizer>(m, "Optimizer")
       .def_property_readonly("name", &Optimizer::name)
@@ -263,7 +277,8 @@ PYBIND11_MODULE(_core, m) {
 
   // The OpenMP driver. The GIL is released while a generation is evaluated and
   // taken back for the callback, which is also where Ctrl-C is noticed.
-  m.def("run", [](Optimizer& opt, const Problem& problem, py::object callback, int threads) {
+  m.def("run", [](Optimizer& opt, const Problem& problem, py::object callback, const py::object& threads_obj) {
+    const int threads = threads_arg(threads_obj);
     GenerationCallback on_generation = [&](const Optimizer&, const GenerationRecord& rec) {
       py::gil_scoped_acquire acquire;
       if (PyErr_CheckSignals() != 0) {
@@ -279,5 +294,5 @@ PYBIND11_MODULE(_core, m) {
     };
     py::gil_scoped_release release;
     return run(opt, problem, on_generation, threads);
-  }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = 0);
+  }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = py::none());
 }

@@ -46,9 +46,16 @@ Evaluation Problem::evaluate(const std::vector<double>& x) const {
   return e;
 }
 
+int checked_threads(long long threads, const std::string& key) {
+  if (threads < 0 || threads > kMaxThreads)
+    throw std::invalid_argument(key + " = " + std::to_string(threads) + ": must be in [1, " +
+                                std::to_string(kMaxThreads) + "]");
+  return static_cast<int>(threads);
+}
+
 std::vector<Evaluation> evaluate_batch(const Problem& problem, const std::vector<std::vector<double>>& candidates,
                                        int threads) {
-  if (threads < 0) throw std::invalid_argument("threads = " + std::to_string(threads) + ": must not be negative");
+  checked_threads(threads);
   std::vector<Evaluation> out(candidates.size());
   const long n = static_cast<long>(candidates.size());
   const int team = threads > 0 ? threads : omp_get_max_threads();

@@ -1,5 +1,7 @@
 #include "swarmc/report.hpp"
 
+#include "swarmc/output_file.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -74,39 +76,8 @@ nlohmann::ordered_json summary_json(const SimulationResult& r) {
             {"seconds", s.total_seconds}}}};
 }
 
-namespace {
-
-// Writes to a temporary file beside `path` and renames it: a failure leaves no half-written file.
-void write_atomically(const std::string& path, const std::string& what,
-                      const std::function<void(std::ostream&)>& write) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write the " + what + " file");
-    try {
-      write(out);
-    } catch (...) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw;
-    }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": writing the " + what + " file failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot write the " + what + " file");
-  }
-}
-
-}  // namespace
-
 void write_csv(const SimulationResult& r, const std::string& path) {
-  write_atomically(path, "CSV", [&](std::ostream& out) {
+  write_file_atomically(path, "CSV", [&](std::ostream& out) {
     out << "t,craft,x,y,z,vx,vy,vz,fuel,delta_v\n";
     const std::size_t n = r.craft;
     const std::vector<double> velocities = r.velocities();
@@ -169,7 +140,7 @@ nlohmann::ordered_json optimize_json(const Optimizer& opt, const std::string& fi
 }
 
 void write_json(const nlohmann::ordered_json& j, const std::string& path) {
-  write_atomically(path, "JSON", [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+  write_file_atomically(path, "JSON", [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 }  // namespace swarmc

@@ -276,10 +276,6 @@ def _int(name: str, value) -> int:
     return int(value)
 
 
-def _threads(threads) -> int:
-    if threads is None:
-        return 0
-    n = _int("threads", threads)
-    if n < 1:
-        raise ValueError(f"threads = {threads!r}: must be at least 1")
-    return n
+def _threads(threads):
+    """A thread count for the engine, which checks it (None: OMP_NUM_THREADS)."""
+    return threads

@@ -50,6 +50,13 @@ class Problem {
   SearchSpace space_;
 };
 
+// The most OpenMP threads a batch may ask for: beyond it libgomp may fail to
+// create them, and no machine this runs on has as many cores.
+constexpr long long kMaxThreads = 1024;
+// Throws std::invalid_argument unless 0 (OpenMP's default) or 1..kMaxThreads;
+// `key` names the option in the message.
+int checked_threads(long long threads, const std::string& key = "threads");
+
 // Evaluates every candidate, in parallel over `threads` OpenMP threads
 // (0: OpenMP's default, OMP_NUM_THREADS). Results are in the candidates'
 // order and do not depend on the thread count.

@@ -18,8 +18,8 @@ namespace swarmc {
 nlohmann::ordered_json summary_json(const SimulationResult& r);
 
 // One row per sample and craft: t, craft, x, y, z, vx, vy, vz, fuel, delta_v.
-// Written to a temporary file beside `path` and renamed, so that a failure
-// leaves no half-written file. Throws std::runtime_error when it cannot write.
+// Written whole or not at all (output_file.hpp); throws std::runtime_error
+// when it cannot write.
 void write_csv(const SimulationResult& r, const std::string& path);
 
 // A parameter vector as name -> value, in the space's order.
@@ -31,7 +31,7 @@ nlohmann::ordered_json generation_json(const GenerationRecord& g, const SearchSp
 // message, and the history (a record a generation).
 nlohmann::ordered_json optimize_json(const Optimizer& optimizer, const std::string& first_failure);
 
-// Pretty-printed JSON, written like the CSV (temporary file, then rename).
+// Pretty-printed JSON, written like the CSV.
 void write_json(const nlohmann::ordered_json& j, const std::string& path);
 
 }  // namespace swarmc
