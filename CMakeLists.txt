@@ -50,6 +50,11 @@ add_library(swarmc STATIC
   cpp/src/model.cpp
   cpp/src/sundials_kernels.cpp
   cpp/src/scenario.cpp
+  cpp/src/solver_options.cpp
+  cpp/src/observables.cpp
+  cpp/src/cvodes_system.cpp
+  cpp/src/step_polynomial.cpp
+  cpp/src/approach_tracker.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
   cpp/src/optimize/methods.cpp

@@ -41,7 +41,7 @@ void print_summary(const swarmc::SimulationResult& r) {
   std::printf("feasible         %s (violation %.3g)\n", r.feasible ? "yes" : "no", r.violation);
   const swarmc::SolverStats& s = r.stats;
   std::printf("solver           %s, %s: %ld steps, %ld rhs, %ld quadrature, %ld Jacobian evaluations, %.3f s\n",
-              s.method.c_str(), s.linear_solver.c_str(), s.steps, s.rhs_evals, s.quad_evals, s.jac_evals,
+              s.integrator.c_str(), s.linear_solver.c_str(), s.steps, s.rhs_evals, s.quad_evals, s.jac_evals,
               s.total_seconds);
 }
 
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
   swarmc::SolverOptions options;
   swarmc::Scenario scenario;
   try {
-    options.method = swarmc::parse_method(method);
+    options.integrator = swarmc::parse_integrator(method);
     options.linear_solver = swarmc::parse_linear_solver(linear_solver);
     options.pair_search = swarmc::parse_pair_search(pair_search);
     options.pair_tolerance = pair_tolerance;

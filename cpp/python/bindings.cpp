@@ -206,7 +206,7 @@ PYBIND11_MODULE(_core, m) {
         o.rtol = rtol;
         o.atol = atol;
         o.outputs = std::move(outputs);
-        o.method = parse_method(method);
+        o.integrator = parse_integrator(method);
         o.linear_solver = parse_linear_solver(linear_solver);
         o.max_steps = max_steps;
         o.pair_search = parse_pair_search(pair_search);

@@ -49,7 +49,7 @@ nlohmann::json summary_json(const SimulationResult& r) {
   j["feasible"] = r.feasible;
   j["violation"] = r.violation;
   const SolverStats& s = r.stats;
-  j["stats"] = {{"method", s.method},
+  j["stats"] = {{"method", s.integrator},
                 {"linear_solver", s.linear_solver},
                 {"pair_search", s.pair_search},
                 {"pair_cutoff", finite_or_null(s.pair_cutoff)},

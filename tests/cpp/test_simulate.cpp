@@ -15,11 +15,11 @@ Scenario small_paper(double t_final = 20.0) {
   return s;
 }
 
-SolverOptions tolerances(double rtol, double atol, Method m = Method::Auto) {
+SolverOptions tolerances(double rtol, double atol, Integrator m = Integrator::Auto) {
   SolverOptions o;
   o.rtol = rtol;
   o.atol = atol;
-  o.method = m;
+  o.integrator = m;
   return o;
 }
 
@@ -61,10 +61,10 @@ TEST_CASE("total fuel converges as rtol tightens, and BDF agrees with Adams", "[
     last_error = err;
   }
   CHECK(last_error < 1e-2 * first_error);
-  const SimulationResult bdf = simulate(s, tolerances(1e-10, 1e-12, Method::BDF));
+  const SimulationResult bdf = simulate(s, tolerances(1e-10, 1e-12, Integrator::BDF));
   CHECK(bdf.total_fuel == Approx(reference).epsilon(1e-7));
   CHECK(bdf.stats.jac_evals > 0);
-  SolverOptions spgmr = tolerances(1e-10, 1e-12, Method::BDF);
+  SolverOptions spgmr = tolerances(1e-10, 1e-12, Integrator::BDF);
   spgmr.linear_solver = LinearSolver::SPGMR;
   const SimulationResult krylov = simulate(s, spgmr);
   CHECK(krylov.total_fuel == Approx(reference).epsilon(1e-7));

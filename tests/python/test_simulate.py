@@ -141,7 +141,7 @@ def test_simulate_rejects_bad_arguments():
         swarmc.simulate(sc, outputs=[3.0, 1.0])
     with pytest.raises(ValueError, match="outputs = 1000000000"):
         swarmc.simulate(sc, outputs=10**9)
-    with pytest.raises(ValueError, match="method"):
+    with pytest.raises(ValueError, match='integrator = "rk4": expected "auto", "bdf" or "adams"'):
         swarmc.simulate(sc, method="rk4")
     with pytest.raises(ValueError, match="params.zeta"):
         swarmc.simulate(sc, params={"zeta": 1})

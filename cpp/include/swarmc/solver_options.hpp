@@ -1,0 +1,76 @@
+// How a simulation is integrated: the integrator, BDF's linear solver, the
+// inter-craft pair search, tolerances and budgets; their names (one table per
+// choice) and their checks.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmc/scenario.hpp"
+
+namespace swarmc {
+
+enum class Integrator { Auto, BDF, Adams };
+enum class LinearSolver { Auto, Dense, SPGMR };
+// Inter-craft pairs: all of them, or those within a cutoff found by a cell list.
+enum class PairSearch { Auto, AllPairs, Cells };
+
+// Each choice's names, in the enum's order: to_string, parse_* and their
+// error messages all read these lists.
+const std::vector<std::string>& integrator_names();     // "auto", "bdf", "adams"
+const std::vector<std::string>& linear_solver_names();  // "auto", "dense", "spgmr"
+const std::vector<std::string>& pair_search_names();    // "auto", "all-pairs", "cells"
+
+const char* to_string(Integrator integrator);
+const char* to_string(LinearSolver solver);
+const char* to_string(PairSearch search);
+// Throw std::invalid_argument("integrator = \"x\": expected ...") for an unknown name.
+Integrator parse_integrator(const std::string& name);
+LinearSolver parse_linear_solver(const std::string& name);
+PairSearch parse_pair_search(const std::string& name);
+
+// Steps a run may take before it is "too much work".
+constexpr long kDefaultMaxSteps = 1'000'000;
+
+// Below this many craft, PairSearch::Auto computes all pairs: exact, and no
+// slower there (bench/bench_scale.py; the figures are in BENCHMARKS.md).
+constexpr std::size_t kCellListCraft = 96;
+
+// The repulsion cutoff for n craft: the pairs it drops change any craft's
+// velocity by at most velocity_bound (each dropped pair's term is below
+// velocity_bound / (n - 1)).
+double pair_cutoff(const Potential& p, std::size_t n, double velocity_bound);
+
+struct SolverOptions {
+  std::optional<double> rtol, atol;            // default: the scenario's
+  std::optional<std::vector<double>> outputs;  // default: the scenario's output times
+  Integrator integrator = Integrator::Auto;    // Auto: Adams (see BENCHMARKS.md)
+  LinearSolver linear_solver = LinearSolver::Auto;  // BDF only; Auto: dense up to 100 craft
+  long max_steps = kDefaultMaxSteps;           // then "too much work"
+  PairSearch pair_search = PairSearch::Auto;   // Auto: cells from kCellListCraft craft on
+  std::optional<double> pair_tolerance;        // velocity bound of the cutoff; default 1e-3 atol
+};
+
+// Throws std::invalid_argument ("key = value: why") unless the settings a run
+// of the scenario with these options would use are valid: rtol in (0, 1),
+// atol > 0, the output times and their count, max_steps >= 1, pair_tolerance > 0.
+void validate(const SolverOptions& options, const Scenario& scenario);
+
+// What a run uses: each option where given, else the scenario's value, and
+// every Auto choice made for the scenario's craft count.
+struct RunSettings {
+  double rtol = 0, atol = 0;
+  std::vector<double> outputs;
+  Integrator integrator = Integrator::Adams;          // Adams or BDF
+  LinearSolver linear_solver = LinearSolver::Dense;   // Dense or SPGMR, for BDF
+  PairSearch pair_search = PairSearch::AllPairs;      // AllPairs or Cells
+  double pair_tolerance = 0;
+  long max_steps = kDefaultMaxSteps;
+};
+
+// The validated settings (validate() throws first).
+RunSettings resolve(const SolverOptions& options, const Scenario& scenario);
+
+}  // namespace swarmc

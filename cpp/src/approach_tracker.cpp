@@ -1,0 +1,163 @@
+#include "approach_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "step_polynomial.hpp"
+
+namespace swarmc {
+namespace {
+
+// Whether a minimum inside a step of length h can beat the best so far:
+// within the step the distance falls at most h times the relative speed,
+// bounded here by twice the larger of the speeds at the step's two ends.
+bool may_beat(const Approach& best, double value_end, double speed_end, double speed_begin, double h) {
+  return value_end - 2.0 * h * std::max(speed_end, speed_begin) < best.value;
+}
+
+double pair_distance_squared(const double* x, std::size_t i, std::size_t j) {
+  const double w[3] = {x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
+  return w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+}
+double pair_distance(const double* x, std::size_t i, std::size_t j) {
+  return std::sqrt(pair_distance_squared(x, i, j));
+}
+double pair_speed(const double* v, std::size_t i, std::size_t j) { return pair_distance(v, i, j); }
+
+// d/dt |x_ij|^2 / 2 = x_ij . v_ij.
+double pair_rate(const double* x, const double* v, std::size_t i, std::size_t j) {
+  double r = 0.0;
+  for (int a = 0; a < 3; ++a) r += (x[3 * i + a] - x[3 * j + a]) * (v[3 * i + a] - v[3 * j + a]);
+  return r;
+}
+
+void record(Approach& best, double value, double t, std::size_t i, std::size_t j) {
+  if (value < best.value) best = {value, t, static_cast<int>(i), static_cast<int>(j)};
+}
+
+// The rate's sign change in [lo, hi] (rate(lo) < 0 <= rate(hi)) by the
+// Illinois variant of regula falsi; rate_at records each point it visits.
+template <class RateAt>
+void refine(double lo, double hi, RateAt&& rate_at) {
+  double f_lo = rate_at(lo), f_hi = rate_at(hi);
+  int side = 0;
+  for (int it = 0; it < 100 && f_lo < 0.0 && f_hi > 0.0 && hi - lo > 1e-13 * std::max(1.0, std::fabs(hi));
+       ++it) {
+    double mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
+    const double f = rate_at(mid);
+    if (f < 0.0) {
+      lo = mid, f_lo = f;
+      if (side == -1) f_hi *= 0.5;
+      side = -1;
+    } else {
+      hi = mid, f_hi = f;
+      if (side == 1) f_lo *= 0.5;
+      side = 1;
+    }
+  }
+}
+
+}  // namespace
+
+void ApproachTracker::observe(double t_begin, double t, const double* x, const double* v, StepPolynomial* poly) {
+  const bool first = t == t_begin;
+  const double speed = max_speed(v);
+  if (first)
+    initial_separation(x);
+  else if (n_ > 1)
+    observe_pairs(t_begin, t, x, v, speed, poly);
+  std::copy(x, x + 3 * n_, x_prev_.begin());
+  std::copy(v, v + 3 * n_, v_prev_.begin());
+  observe_obstacles(t_begin, t, x, v, speed, first, poly);
+  speed_prev_ = speed;
+}
+
+void ApproachTracker::observe_pairs(double t_begin, double t, const double* x, const double* v, double speed,
+                                    StepPolynomial* poly) {
+  const double h = t - t_begin;
+  const double radius = separation.value + 4.0 * h * std::max(speed, speed_prev_);
+  // A neighbour list with a skin as wide again: rebuilt only every so often.
+  near_.update(x, n_, radius, radius);
+  for (std::size_t k = 0; k < near_.size(); ++k) {
+    const std::uint32_t i = near_.first()[k], j = near_.second()[k];
+    const double d2 = pair_distance_squared(x, i, j);
+    if (!(d2 < radius * radius)) continue;
+    const double d = std::sqrt(d2);
+    record(separation, d, t, i, j);
+    const double rate = pair_rate(x, v, i, j);
+    const double rate_begin = pair_rate(x_prev_.data(), v_prev_.data(), i, j);
+    if (rate_begin < 0.0 && rate >= 0.0 &&
+        may_beat(separation, d, pair_speed(v, i, j), pair_speed(v_prev_.data(), i, j), h))
+      refine(t_begin, t, [&](double s) {
+        double xs[6], vs[6];  // craft i, then craft j
+        poly->craft(i, s, xs, vs);
+        poly->craft(j, s, xs + 3, vs + 3);
+        record(separation, pair_distance(xs, 0, 1), s, i, j);
+        return pair_rate(xs, vs, 0, 1);
+      });
+  }
+}
+
+void ApproachTracker::observe_obstacles(double t_begin, double t, const double* x, const double* v, double speed,
+                                        bool first, StepPolynomial* poly) {
+  // |v_i - w_m| <= |v_i| + |w_m| bounds a craft's speed relative to an obstacle.
+  for (std::size_t m = 0; m < obstacles_.size(); ++m) {
+    const Obstacle& o = obstacles_[m];
+    const Vec3 p = o.position_at(t);
+    const double w_speed = o.velocity.norm();
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double rate = obstacle_rate(x, v, i, m, p, t, i);
+      double& previous = obstacle_rate_[m * n_ + i];
+      if (!first && previous < 0.0 && rate >= 0.0 &&
+          may_beat(clearance, obstacle_clearance(x, i, m, t), speed + w_speed, speed_prev_ + w_speed, t - t_begin))
+        refine(t_begin, t, [&](double s) {
+          double xi[3], vi[3];
+          poly->craft(i, s, xi, vi);
+          return obstacle_rate(xi, vi, 0, m, o.position_at(s), s, i);
+        });
+      previous = rate;
+    }
+  }
+}
+
+void ApproachTracker::initial_separation(const double* x) {
+  if (n_ < 2) return;
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t k = 0; k < 3 * n_; ++k) lo = std::min(lo, x[k]), hi = std::max(hi, x[k]);
+  double radius = std::max(1e-300, (hi - lo) / std::cbrt(static_cast<double>(n_)));
+  for (bool found = false; !found; radius *= 2.0)
+    cells_.for_pairs_within(x, n_, radius, [&](std::uint32_t i, std::uint32_t j, double d) {
+      found = true;
+      record(separation, d, 0.0, i, j);
+    });
+}
+
+double ApproachTracker::max_speed(const double* v) const {
+  double s2 = 0.0;
+  for (std::size_t i = 0; i < n_; ++i)
+    s2 = std::max(s2, v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]);
+  return std::sqrt(s2);
+}
+
+double ApproachTracker::obstacle_clearance(const double* x, std::size_t i, std::size_t m, double t) const {
+  const Obstacle& o = obstacles_[m];
+  return (Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - o.position_at(t)).norm() - o.radius - rho_;
+}
+
+double ApproachTracker::obstacle_rate(const double* x, const double* v, std::size_t i, std::size_t m, const Vec3& p,
+                                      double t, std::size_t who) {
+  const Obstacle& o = obstacles_[m];
+  double w[3], dw[3];
+  for (int a = 0; a < 3; ++a) {
+    w[a] = x[3 * i + a] - p[a];
+    dw[a] = v[3 * i + a] - o.velocity[a];
+  }
+  // The square root only where the clearance can beat the best so far.
+  const double reach = clearance.value + o.radius + rho_;
+  const double d2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  if (reach > 0.0 && d2 < reach * reach) record(clearance, std::sqrt(d2) - o.radius - rho_, t, who, m);
+  return w[0] * dw[0] + w[1] * dw[1] + w[2] * dw[2];
+}
+
+}  // namespace swarmc

@@ -1,0 +1,58 @@
+// The swarm as CVODES sees it: the callback context, the SUNDIALS objects of
+// one integration and their set-up.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nonlinearsolver.h>
+
+#include "swarmc/simulate.hpp"
+
+namespace swarmc {
+
+// Everything the CVODES callbacks need. The rhs kernel serves the right-hand
+// side, the quadrature and the outputs; the Jacobian kernel keeps its point
+// between the Jacobian-times-vector setup and the products.
+struct OdeSystem {
+  OdeSystem(const Field& field, std::size_t craft, double cutoff, double craft_mass, SolverStats& solver_stats);
+
+  FieldKernel rhs, jac;
+  std::size_t n;
+  double mass;
+  std::vector<double> v, a;  // scratch for the quadrature
+  SolverStats* stats;
+  std::string error;  // the last CVODES error message
+};
+
+// Throws SimulationError for a negative CVODES flag, with CVODES's last message.
+void check(int flag, const char* what, const OdeSystem& system);
+
+// The SUNDIALS objects of one integration, freed together.
+struct Sundials {
+  SUNContext ctx = nullptr;
+  void* cvode = nullptr;
+  // The state, the fuel quadratures, and scratch for interpolated states and velocities.
+  N_Vector y = nullptr, q = nullptr, dky = nullptr, dky1 = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  SUNNonlinearSolver NLS = nullptr;
+
+  Sundials() = default;
+  Sundials(const Sundials&) = delete;
+  Sundials& operator=(const Sundials&) = delete;
+  ~Sundials();
+};
+
+// CVODES ready to integrate the system from the scenario's positions at t = 0
+// to t_final, the fuel integrals as quadratures from 0.
+void set_up_cvodes(Sundials& sun, OdeSystem& system, const RunSettings& settings, const Scenario& scenario);
+
+// CVODES's counters into stats (the linear solver's for BDF only).
+void read_counters(const Sundials& sun, Integrator integrator, SolverStats& stats);
+
+}  // namespace swarmc

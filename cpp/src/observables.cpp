@@ -1,0 +1,51 @@
+#include "swarmc/observables.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarmc {
+
+double formation_distance(const Potential& p, const Vec3& y) {
+  const Vec3 k(p.a, p.b, p.c);
+  const double kn = k.norm();
+  if (kn == 0.0) return std::fabs(y.norm() - p.r);
+  const Vec3 kh = k / kn;
+  const double axial = kh.dot(y);
+  const double radial = (y - axial * kh).norm() - p.r;
+  return std::sqrt(axial * axial + radial * radial);
+}
+
+double formation_error(const Field& field, double t, const double* x, std::size_t n) {
+  const Vec3 c = field.center_at(t);
+  double error = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 yi = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - c;
+    error = std::max(error, formation_distance(field.potential, yi));
+  }
+  return error;
+}
+
+double ConstraintRule::violation(const Constraints& c, const Observables& o) const {
+  const double gap = at_most ? observed(o) - c.*bound : c.*bound - observed(o);
+  return std::max(0.0, gap);
+}
+
+const std::vector<ConstraintRule>& constraint_rules() {
+  static const std::vector<ConstraintRule> rules = {
+      {"min_separation", &Constraints::min_separation,
+       [](const Observables& o) { return o.min_separation.value; }, false},
+      {"min_clearance", &Constraints::min_clearance, [](const Observables& o) { return o.min_clearance.value; },
+       false},
+      {"formation_tolerance", &Constraints::formation_tolerance,
+       [](const Observables& o) { return o.formation_error; }, true},
+  };
+  return rules;
+}
+
+double constraint_violation(const Constraints& c, const Observables& o) {
+  double total = 0.0;
+  for (const ConstraintRule& rule : constraint_rules()) total += rule.violation(c, o);
+  return total;
+}
+
+}  // namespace swarmc

@@ -1,0 +1,107 @@
+#include "swarmc/solver_options.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace swarmc {
+namespace {
+
+[[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& why) {
+  throw std::invalid_argument(key + " = " + value + ": " + why);
+}
+
+// "a", "b" or "c"
+std::string quoted_choices(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("\"" + names[i] + "\"");
+  return s;
+}
+
+// The enum value whose name (its index in names) is `name`.
+template <class Enum>
+Enum parse_choice(const std::vector<std::string>& names, const std::string& key, const std::string& name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) fail(key, "\"" + name + "\"", "expected " + quoted_choices(names));
+  return static_cast<Enum>(it - names.begin());
+}
+
+template <class Enum>
+const char* name_of(const std::vector<std::string>& names, Enum value) {
+  return names[static_cast<std::size_t>(value)].c_str();
+}
+
+// The options with the scenario's defaults and the Auto choices filled in.
+RunSettings with_defaults(const SolverOptions& o, const Scenario& s) {
+  const std::size_t n = s.count();
+  RunSettings r;
+  r.rtol = o.rtol.value_or(s.simulation.rtol);
+  r.atol = o.atol.value_or(s.simulation.atol);
+  r.outputs = o.outputs ? *o.outputs : s.output_times();
+  r.integrator = o.integrator == Integrator::Auto ? Integrator::Adams : o.integrator;
+  if (r.integrator == Integrator::BDF)
+    r.linear_solver = o.linear_solver != LinearSolver::Auto ? o.linear_solver
+                      : n <= 100                            ? LinearSolver::Dense
+                                                            : LinearSolver::SPGMR;
+  const bool cells = o.pair_search == PairSearch::Cells || (o.pair_search == PairSearch::Auto && n >= kCellListCraft);
+  r.pair_search = cells ? PairSearch::Cells : PairSearch::AllPairs;
+  r.pair_tolerance = o.pair_tolerance.value_or(1e-3 * r.atol);
+  r.max_steps = o.max_steps;
+  return r;
+}
+
+}  // namespace
+
+const std::vector<std::string>& integrator_names() {
+  static const std::vector<std::string> names = {"auto", "bdf", "adams"};
+  return names;
+}
+const std::vector<std::string>& linear_solver_names() {
+  static const std::vector<std::string> names = {"auto", "dense", "spgmr"};
+  return names;
+}
+const std::vector<std::string>& pair_search_names() {
+  static const std::vector<std::string> names = {"auto", "all-pairs", "cells"};
+  return names;
+}
+
+const char* to_string(Integrator integrator) { return name_of(integrator_names(), integrator); }
+const char* to_string(LinearSolver solver) { return name_of(linear_solver_names(), solver); }
+const char* to_string(PairSearch search) { return name_of(pair_search_names(), search); }
+
+Integrator parse_integrator(const std::string& name) {
+  return parse_choice<Integrator>(integrator_names(), "integrator", name);
+}
+LinearSolver parse_linear_solver(const std::string& name) {
+  return parse_choice<LinearSolver>(linear_solver_names(), "linear_solver", name);
+}
+PairSearch parse_pair_search(const std::string& name) {
+  return parse_choice<PairSearch>(pair_search_names(), "pair_search", name);
+}
+
+double pair_cutoff(const Potential& p, std::size_t n, double velocity_bound) {
+  return n < 2 ? 0.0 : repulsion_cutoff(p, velocity_bound / static_cast<double>(n - 1));
+}
+
+void validate(const SolverOptions& options, const Scenario& scenario) {
+  const RunSettings r = with_defaults(options, scenario);
+  if (!(r.rtol > 0.0) || !(r.rtol < 1.0) || !std::isfinite(r.rtol))
+    fail("rtol", show_number(r.rtol), "must be in (0, 1)");
+  if (!(r.atol > 0.0) || !std::isfinite(r.atol)) fail("atol", show_number(r.atol), "must be positive");
+  if (options.outputs) validate_output_times(*options.outputs, scenario.simulation.t_final, "outputs");
+  // Positions at the outputs are T x N x 3 doubles: refuse what cannot be held.
+  if (static_cast<double>(r.outputs.size()) * static_cast<double>(3 * scenario.count()) > 1e9)
+    fail("outputs", std::to_string(r.outputs.size()) + " samples x " + std::to_string(scenario.count()) + " craft",
+         "too many (at most 1e9 / (3 N) samples)");
+  if (r.max_steps < 1) fail("max_steps", std::to_string(r.max_steps), "must be at least 1");
+  if (!(r.pair_tolerance > 0.0) || !std::isfinite(r.pair_tolerance))
+    fail("pair_tolerance", show_number(r.pair_tolerance), "must be positive");
+}
+
+RunSettings resolve(const SolverOptions& options, const Scenario& scenario) {
+  validate(options, scenario);
+  return with_defaults(options, scenario);
+}
+
+}  // namespace swarmc
