@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "swarmc/scenario.hpp"
 #include "swarmc/simulate.hpp"
@@ -169,4 +171,71 @@ TEST_CASE("a run past its step budget is a SimulationError", "[simulate]") {
   CHECK_THROWS_AS(simulate(small_paper(), o), SimulationError);
   o.max_steps = 0;
   CHECK_THROWS_AS(simulate(small_paper(), o), std::invalid_argument);
+}
+
+TEST_CASE("each choice's names parse back to it, and unknown names list the choices", "[simulate]") {
+  for (const std::string& name : integrator_names()) CHECK(to_string(parse_integrator(name)) == name);
+  for (const std::string& name : linear_solver_names()) CHECK(to_string(parse_linear_solver(name)) == name);
+  for (const std::string& name : pair_search_names()) CHECK(to_string(parse_pair_search(name)) == name);
+  CHECK(parse_integrator("bdf") == Integrator::BDF);
+  CHECK(parse_linear_solver("spgmr") == LinearSolver::SPGMR);
+  CHECK(parse_pair_search("all-pairs") == PairSearch::AllPairs);
+  CHECK_THROWS_WITH(parse_integrator("rk4"), "integrator = \"rk4\": expected \"auto\", \"bdf\" or \"adams\"");
+  CHECK_THROWS_WITH(parse_linear_solver("lu"), "linear_solver = \"lu\": expected \"auto\", \"dense\" or \"spgmr\"");
+  CHECK_THROWS_WITH(parse_pair_search("near"), "pair_search = \"near\": expected \"auto\", \"all-pairs\" or \"cells\"");
+}
+
+TEST_CASE("invalid solver options name the key and the value", "[simulate]") {
+  const Scenario s = small_paper();
+  SolverOptions o;
+  CHECK_NOTHROW(validate(o, s));
+  o.rtol = -1.0;
+  CHECK_THROWS_WITH(validate(o, s), "rtol = -1.0: must be in (0, 1)");
+  o = SolverOptions{};
+  o.atol = 0.0;
+  CHECK_THROWS_WITH(simulate(s, o), "atol = 0.0: must be positive");
+  o = SolverOptions{};
+  o.pair_tolerance = -0.5;
+  CHECK_THROWS_WITH(validate(o, s), "pair_tolerance = -0.5: must be positive");
+  o = SolverOptions{};
+  o.max_steps = 0;
+  CHECK_THROWS_WITH(validate(o, s), "max_steps = 0: must be at least 1");
+}
+
+TEST_CASE("the settings resolve Auto by the craft count", "[simulate]") {
+  Scenario s = small_paper();
+  SolverOptions o;
+  RunSettings r = resolve(o, s);
+  CHECK(r.integrator == Integrator::Adams);
+  CHECK(r.pair_search == PairSearch::AllPairs);
+  CHECK(r.rtol == s.simulation.rtol);
+  CHECK(r.pair_tolerance == 1e-3 * s.simulation.atol);
+  CHECK(r.max_steps == kDefaultMaxSteps);
+  o.integrator = Integrator::BDF;
+  CHECK(resolve(o, s).linear_solver == LinearSolver::Dense);
+  s.positions = launch_positions(s.launch, kCellListCraft);
+  r = resolve(o, s);
+  CHECK(r.linear_solver == LinearSolver::Dense);
+  CHECK(r.pair_search == PairSearch::Cells);
+  s.positions = launch_positions(s.launch, 101);
+  CHECK(resolve(o, s).linear_solver == LinearSolver::SPGMR);
+}
+
+TEST_CASE("each constraint adds how far its observable is past its bound", "[simulate]") {
+  Constraints c;
+  c.min_separation = 1.0;
+  c.min_clearance = 0.25;
+  c.formation_tolerance = 0.5;
+  Observables o;
+  o.min_separation.value = 2.0;
+  o.min_clearance.value = 1.0;
+  o.formation_error = 0.1;
+  CHECK(constraint_violation(c, o) == 0.0);
+  o.min_separation.value = 0.75;
+  o.min_clearance.value = -0.25;
+  o.formation_error = 0.625;
+  CHECK(constraint_violation(c, o) == 0.25 + 0.5 + 0.125);
+  std::vector<std::string> names;
+  for (const ConstraintRule& rule : constraint_rules()) names.push_back(rule.name);
+  CHECK(names == std::vector<std::string>{"min_separation", "min_clearance", "formation_tolerance"});
 }
