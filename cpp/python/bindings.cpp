@@ -101,16 +101,31 @@ py::object to_python(const nlohmann::ordered_json& j) {
   return std::move(items);
 }
 
+// An integer option from Python, checked here so that a wrong type or an
+// out-of-range value gets the engine's one-line message, not pybind11's dump.
+long long integer_arg(const char* key, const py::object& value, long long fallback) {
+  if (value.is_none()) return fallback;
+  const std::string shown = py::repr(value).cast<std::string>();
+  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value))
+    throw py::type_error(std::string(key) + " = " + shown + ": expected an int");
+  int overflow = 0;
+  const long long n = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+  if (overflow != 0) throw std::invalid_argument(std::string(key) + " = " + shown + ": out of range");
+  return n;
+}
+
 // A thread count from Python: None is OpenMP's default (0); the range is the engine's.
 int threads_arg(const py::object& threads) {
   if (threads.is_none()) return 0;
-  if (py::isinstance<py::bool_>(threads) || !py::isinstance<py::int_>(threads))
-    throw py::type_error("threads = " + py::repr(threads).cast<std::string>() + ": expected an int");
-  int overflow = 0;
-  const long long n = PyLong_AsLongLongAndOverflow(threads.ptr(), &overflow);
-  if (overflow != 0 || n == 0) throw std::invalid_argument("threads = " + py::repr(threads).cast<std::string>() +
-                                                            ": must be in [1, " + std::to_string(kMaxThreads) + "]");
-  return checked_threads(n);
+  long long n = -1;  // out of range, shown as given
+  try {
+    n = integer_arg("threads", threads, 0);
+  } catch (const std::invalid_argument&) {
+  }
+  if (n < 1 || n > kMaxThreads)
+    throw std::invalid_argument("threads = " + py::repr(threads).cast<std::string>() + ": must be in [1, " +
+                                std::to_string(kMaxThreads) + "]");
+  return static_cast<int>(n);
 }
 
 py::list history_list(const Optimizer& o) {
@@ -145,6 +160,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<ScenarioTypeError>(m, "ScenarioTypeError", PyExc_TypeError);
   py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
   m.attr("MAX_THREADS") = kMaxThreads;
+  m.def("check_threads", &threads_arg, py::arg("threads"));
 
   py::class_<Scenario>(m, "Scenario")
       .def_static("paper", &Scenario::paper)
@@ -206,15 +222,15 @@ PYBIND11_MODULE(_core, m) {
       "simulate",
       [](const Scenario& s, std::optional<double> rtol, std::optional<double> atol,
          std::optional<std::vector<double>> outputs, const std::string& integrator,
-         const std::string& linear_solver, long max_steps, const std::string& pair_search,
+         const std::string& linear_solver, const py::object& max_steps, const std::string& pair_search,
          std::optional<double> pair_tolerance) {
         SolverOptions o;
         o.rtol = rtol;
         o.atol = atol;
         o.outputs = std::move(outputs);
-        o.method = parse_method(integrator);
+        o.integrator = parse_integrator(integrator);
         o.linear_solver = parse_linear_solver(linear_solver);
-        o.max_steps = max_steps;
+        o.max_steps = static_cast<long>(integer_arg("max_steps", max_steps, kDefaultMaxSteps));
         o.pair_search = parse_pair_search(pair_search);
         o.pair_tolerance = pair_tolerance;
         py::gil_scoped_release release;
@@ -222,14 +238,14 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("scenario"), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("outputs") = py::none(), py::arg("integrator") = "auto", py::arg("linear_solver") = "auto",
-      py::arg("max_steps") = 1'000'000, py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none());
+      py::arg("max_steps") = py::none(), py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none());
 
   py::class_<Problem>(m, "Problem")
-      .def(py::init([](const Scenario& s, long max_steps) {
+      .def(py::init([](const Scenario& s, const py::object& max_steps) {
         SolverOptions o;
-        o.max_steps = max_steps;
+        o.max_steps = static_cast<long>(integer_arg("max_steps", max_steps, kDefaultMaxSteps));
         return Problem(s, o);
-      }), py::arg("scenario"), py::arg("max_steps") = 1'000'000)
+      }), py::arg("scenario"), py::arg("max_steps") = py::none())
       .def_property_readonly("names", [](const Problem& p) { return p.space().names; })
       .def_property_readonly("lower", [](const Problem& p) { return p.space().lower; })
       .def_property_readonly("upper", [](const Problem& p) { return p.space().upper; })

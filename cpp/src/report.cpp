@@ -55,7 +55,7 @@ nlohmann::ordered_json summary_json(const SimulationResult& r) {
           {"violation", r.violation},
           {"feasible", r.feasible},
           {"stats",
-           {{"integrator", s.method},
+           {{"integrator", s.integrator},
             {"linear_solver", s.linear_solver},
             {"pair_search", s.pair_search},
             {"pair_cutoff", s.pair_cutoff},

@@ -30,10 +30,10 @@ class SwarmFuelProblem:
     so archipelagos of processes can use it."""
 
     def __init__(self, scenario: Scenario, bounds: Mapping[str, Sequence[float]] | None = None,
-                 threads: int | None = None, max_steps: int = 1_000_000):
+                 threads: int | None = None, max_steps: int | None = None):
         self.scenario = _configured(scenario, None, None, bounds, {})
         self.threads = _threads(threads)
-        self.max_steps = _int("max_steps", max_steps)
+        self.max_steps = max_steps
         self._build()
 
     def _build(self):
@@ -80,7 +80,7 @@ class SwarmFuelProblem:
 
 
 def pygmo_problem(scenario: Scenario, bounds: Mapping[str, Sequence[float]] | None = None,
-                  threads: int | None = None, max_steps: int = 1_000_000) -> SwarmFuelProblem:
+                  threads: int | None = None, max_steps: int | None = None) -> SwarmFuelProblem:
     """The scenario's fuel problem as a pygmo user-defined problem: wrap it in
     ``pygmo.problem(...)``. bounds: the free parameters (default: the
     scenario's ``[optimizer.bounds]``); threads: for batch fitness."""

@@ -106,10 +106,10 @@ class Optimizer:
     """
 
     def __init__(self, scenario: Scenario, method: str | None = None, *, seed: int | None = None,
-                 bounds: Mapping[str, Sequence[float]] | None = None, max_steps: int = 1_000_000,
+                 bounds: Mapping[str, Sequence[float]] | None = None, max_steps: int | None = None,
                  **options: Any):
         self.scenario = _configured(scenario, method, seed, bounds, options)
-        self._max_steps = _int("max_steps", max_steps)
+        self._max_steps = max_steps
         self._problem = _core.Problem(self.scenario._core, self._max_steps)
         self._core = _core.make_optimizer(self._problem, self.scenario._core)
 
@@ -178,7 +178,7 @@ def optimize(
     callback: Callable[[dict], Any] | None = None,
     progress: bool | None = None,
     threads: int | None = None,
-    max_steps: int = 1_000_000,
+    max_steps: int | None = None,
     **options: Any,
 ) -> OptimizeResult:
     """Minimise the swarm's total fuel over the free potential parameters.
@@ -277,5 +277,6 @@ def _int(name: str, value) -> int:
 
 
 def _threads(threads):
-    """A thread count for the engine, which checks it (None: OMP_NUM_THREADS)."""
+    """A thread count, checked by the engine now rather than at the first batch (None: OMP_NUM_THREADS)."""
+    _core.check_threads(threads)
     return threads

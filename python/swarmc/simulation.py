@@ -115,7 +115,7 @@ def simulate(
     params: Mapping[str, float] | None = None,
     integrator: str = "auto",
     linear_solver: str = "auto",
-    max_steps: int = 1_000_000,
+    max_steps: int | None = None,
     pair_search: str = "auto",
     pair_tolerance: float | None = None,
 ) -> SimulationResult:
@@ -146,8 +146,6 @@ def simulate(
     for name, value in (("integrator", integrator), ("linear_solver", linear_solver), ("pair_search", pair_search)):
         if not isinstance(value, str):
             raise TypeError(f"{name} = {value!r}: expected a str")
-    if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral):
-        raise TypeError(f"max_steps = {max_steps!r}: expected an int")
     core = _core.simulate(
         scenario._core,
         _positive_real("rtol", rtol),
@@ -155,7 +153,7 @@ def simulate(
         _output_times(outputs, scenario.t_final),
         integrator,
         linear_solver,
-        int(max_steps),
+        max_steps,
         pair_search,
         _positive_real("pair_tolerance", pair_tolerance),
     )
