@@ -52,9 +52,11 @@ add_library(swarmc STATIC
   cpp/src/scenario.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
+  cpp/src/optimize/genetic_operators.cpp
   cpp/src/optimize/methods.cpp
   cpp/src/optimize/optimizer.cpp
   cpp/src/optimize/paper_ga.cpp
+  cpp/src/optimize/registry.cpp
   cpp/src/optimize/ga.cpp
   cpp/src/report.cpp)
 target_include_directories(swarmc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)

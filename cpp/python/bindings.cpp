@@ -9,6 +9,7 @@
 
 #include "swarmc/evaluate.hpp"
 #include "swarmc/optimize/optimizer.hpp"
+#include "swarmc/optimize/registry.hpp"
 #include "swarmc/report.hpp"
 #include "swarmc/scenario.hpp"
 #include "swarmc/scenario_toml.hpp"

@@ -1,11 +1,14 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <set>
 
 #include "swarmc/evaluate.hpp"
-#include "swarmc/optimize/ga.hpp"
+#include "swarmc/optimize/genetic_operators.hpp"
+#include "swarmc/optimize/methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/optimize/paper_ga.hpp"
+#include "swarmc/optimize/registry.hpp"
 
 using namespace swarmc;
 
@@ -22,8 +25,8 @@ SearchSpace seven() {
   return s;
 }
 
-// A short paper scenario: 20 s (~5 ms a simulation); the formation has not
-// settled by then, so its tolerance is loosened to leave feasible candidates.
+// A short paper scenario (20 s), so that the simulating tests stay short; the formation
+// has not settled by then, so its tolerance is loosened to leave feasible candidates.
 Scenario short_paper(const std::string& method) {
   Scenario s = Scenario::paper();
   s.simulation.t_final = 20.0;
@@ -85,7 +88,7 @@ TEST_CASE("single-point crossover swaps a prefix and keeps every position's bits
     Chromosome p1(40), p2(40), c1, c2;
     for (auto& b : p1) b = rng.bernoulli(0.5);
     for (auto& b : p2) b = rng.bernoulli(0.5);
-    crossover(p1, p2, rng, c1, c2);
+    single_point_crossover(p1, p2, rng, c1, c2);
     REQUIRE(c1.size() == 40u);
     // The multiset {c1[i], c2[i]} equals {p1[i], p2[i]} at every position ...
     std::size_t cut = 40;
@@ -111,7 +114,7 @@ TEST_CASE("bit-flip mutation flips bits at the rate asked", "[optimize]") {
   long flipped = 0;
   for (std::size_t t = 0; t < trials; ++t) {
     Chromosome c(bits, 0);
-    mutate(c, rate, rng);
+    bit_flip_mutation(c, rate, rng);
     for (auto b : c) flipped += b;
   }
   const double n = static_cast<double>(bits * trials);
@@ -281,4 +284,75 @@ TEST_CASE("a repeated candidate is looked up, not simulated again", "[optimize]"
     candidates += g.candidates;
   }
   CHECK(candidates == 4 * opt->generations());
+}
+
+TEST_CASE("every method in the table has a factory and every factory a table entry", "[optimize]") {
+  std::vector<std::string> registered = registered_optimizers(), listed = optimizer_method_names();
+  std::sort(registered.begin(), registered.end());
+  std::sort(listed.begin(), listed.end());
+  CHECK(registered == listed);
+  for (const OptimizerMethod& m : optimizer_methods()) {
+    OptimizerSettings s;
+    s.method = m.name;
+    CHECK(make_optimizer(seven(), s)->name() == m.name);
+    for (const OptionDefault& d : m.options) CHECK(find_optimizer_option(d.key) != nullptr);
+  }
+  OptimizerSettings unknown;
+  unknown.method = "annealing";
+  CHECK_THROWS_WITH(make_optimizer(seven(), unknown),
+                    "optimizer.method = \"annealing\": expected \"ga\" or \"paper-ga\"");
+}
+
+TEST_CASE("validation follows the option table's ranges", "[optimize]") {
+  CHECK_NOTHROW(validate_optimizer_settings(OptimizerSettings{}));
+  for (const OptimizerOption& o : optimizer_options()) {
+    INFO(o.key);
+    const bool real = o.type == OptionType::real;
+    const auto value = [&](double x) { return real ? OptionValue{x} : OptionValue{std::int64_t(x)}; };
+    const auto accepts = [&](double x) {
+      OptimizerSettings s;
+      o.write(s, value(x));
+      CHECK(o.read(s) == std::optional<OptionValue>(value(x)));
+      validate_optimizer_settings(s);
+    };
+    const auto rejects = [&](double x) {
+      OptimizerSettings s;
+      o.write(s, value(x));
+      const std::string shown = real ? show_number(x) : std::to_string(std::int64_t(x));
+      CHECK_THROWS_WITH(validate_optimizer_settings(s), Catch::StartsWith("optimizer." + o.key + " = " + shown + ":"));
+    };
+    const double step = real ? 0.5 : 1.0;
+    accepts(o.lower);
+    rejects(o.lower - step);
+    if (std::isfinite(o.upper)) {
+      accepts(o.upper);
+      rejects(o.upper + step);
+    }
+  }
+}
+
+TEST_CASE("the optimisers' defaults are the method table's", "[optimize]") {
+  const SearchSpace space = seven();
+  for (const OptimizerMethod& m : optimizer_methods())
+    for (const OptionDefault& d : m.options) {
+      INFO(m.name << " " << d.key);
+      const double expected = d.kind == DefaultKind::value ? d.value : d.kind == DefaultKind::none ? 0 : d.value / 7;
+      const OptimizerOption& o = *find_optimizer_option(d.key);
+      const double got = o.type == OptionType::integer
+                             ? static_cast<double>(integer_option(m.name, OptimizerSettings{}, d.key, 7))
+                             : real_option(m.name, OptimizerSettings{}, d.key, 7);
+      CHECK(got == expected);
+    }
+  CHECK(describe_default(find_optimizer_method("ga")->options[1]) == "1/n");
+  // paper-ga as MODEL.md section 5 states it.
+  OptimizerSettings s;
+  s.method = "paper-ga";
+  const PaperGA pga(space, s);
+  CHECK((pga.population_size() == 5 && pga.bits() == 16));
+  CHECK(pga.mutation_rate() == 0.01);
+  CHECK(pga.elitism() == 1);
+  CHECK(pga.max_generations() == 200);
+  CHECK(pga.tolerance() == 1e-3);
+  s.tolerance = 0.25;
+  CHECK(PaperGA(space, s).tolerance() == 0.25);  // the scenario's value wins
 }

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "swarmc/optimize/paper_ga.hpp"
+#include "swarmc/optimize/genetic_operators.hpp"
+#include "swarmc/optimize/methods.hpp"
 
 namespace swarmc {
 
@@ -17,57 +18,15 @@ constexpr double kCrossoverRate = 0.9;
 // Generations without improvement before a restart.
 constexpr long kStallGenerations = 8;
 
-double sbx_spread(double beta, double eta, double u) {
-  const double alpha = 2.0 - std::pow(beta, -(eta + 1.0));
-  return u <= 1.0 / alpha ? std::pow(u * alpha, 1.0 / (eta + 1.0))
-                          : std::pow(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0));
-}
-
 }  // namespace
-
-void sbx_crossover(const std::vector<double>& p1, const std::vector<double>& p2, double eta, Random& rng,
-                   std::vector<double>& c1, std::vector<double>& c2) {
-  c1 = p1;
-  c2 = p2;
-  for (std::size_t i = 0; i < p1.size(); ++i) {
-    if (!rng.bernoulli(0.5)) continue;
-    const double y1 = std::min(p1[i], p2[i]), y2 = std::max(p1[i], p2[i]);
-    if (y2 - y1 < 1e-14) continue;
-    const double u = rng.uniform();
-    const double b1 = sbx_spread(1.0 + 2.0 * y1 / (y2 - y1), eta, u);
-    const double b2 = sbx_spread(1.0 + 2.0 * (1.0 - y2) / (y2 - y1), eta, u);
-    double a = std::clamp(0.5 * ((y1 + y2) - b1 * (y2 - y1)), 0.0, 1.0);
-    double b = std::clamp(0.5 * ((y1 + y2) + b2 * (y2 - y1)), 0.0, 1.0);
-    if (rng.bernoulli(0.5)) std::swap(a, b);
-    c1[i] = a;
-    c2[i] = b;
-  }
-}
-
-void polynomial_mutation(std::vector<double>& u, double rate, double eta, Random& rng) {
-  const double power = 1.0 / (eta + 1.0);
-  for (double& y : u) {
-    if (!rng.bernoulli(rate)) continue;
-    const double r = rng.uniform();
-    double dq;
-    if (r < 0.5) {
-      const double val = 2.0 * r + (1.0 - 2.0 * r) * std::pow(y, eta + 1.0);
-      dq = std::pow(val, power) - 1.0;
-    } else {
-      const double val = 2.0 * (1.0 - r) + 2.0 * (r - 0.5) * std::pow(1.0 - y, eta + 1.0);
-      dq = 1.0 - std::pow(val, power);
-    }
-    y = std::clamp(y + dq, 0.0, 1.0);
-  }
-}
 
 RealGA::RealGA(const SearchSpace& space, const OptimizerSettings& s)
     : Optimizer(space, static_cast<long>(s.max_evaluations), static_cast<std::uint64_t>(s.seed)),
-      population_size_(option_or(s.population, 16)),
-      elitism_(option_or(s.elitism, 1)),
-      max_generations_(option_or(s.max_generations, 0)),
-      mutation_rate_(s.mutation_rate.value_or(1.0 / static_cast<double>(space.dimension()))),
-      tolerance_(s.tolerance.value_or(1e-3)) {
+      population_size_(integer_option(kName, s, "population", space.dimension())),
+      elitism_(integer_option(kName, s, "elitism", space.dimension())),
+      max_generations_(integer_option(kName, s, "max_generations", space.dimension())),
+      mutation_rate_(real_option(kName, s, "mutation_rate", space.dimension())),
+      tolerance_(real_option(kName, s, "tolerance", space.dimension())) {
   check_population_options(population_size_, elitism_, s.max_evaluations);
 }
 

@@ -4,8 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "swarmc/optimize/ga.hpp"
-#include "swarmc/optimize/paper_ga.hpp"
+#include "swarmc/optimize/methods.hpp"
 
 namespace swarmc {
 
@@ -19,8 +18,7 @@ bool better(const Candidate& a, const Candidate& b) {
 Optimizer::Optimizer(SearchSpace space, long max_evaluations, std::uint64_t seed)
     : space_(std::move(space)), rng_(seed), max_evaluations_(max_evaluations) {
   if (space_.dimension() == 0) throw ScenarioError("optimizer.bounds = {}: needs at least one free parameter");
-  if (max_evaluations_ < 1)
-    throw ScenarioError("optimizer.max_evaluations = " + std::to_string(max_evaluations_) + ": must be at least 1");
+  check_option_range("max_evaluations", OptionValue{std::int64_t{max_evaluations_}});
 }
 
 std::vector<std::vector<double>> Optimizer::ask() {
@@ -113,27 +111,6 @@ void Optimizer::finish(bool converged, const std::string& message) {
   converged_ = converged;
   message_ = message;
   pending_.clear();
-}
-
-long option_or(const std::optional<std::int64_t>& value, long fallback) {
-  return value ? static_cast<long>(*value) : fallback;
-}
-
-void check_population_options(long population, long elitism, std::int64_t max_evaluations) {
-  if (population < 2)
-    throw ScenarioError("optimizer.population = " + std::to_string(population) + ": must be at least 2");
-  if (elitism < 0 || elitism > population)
-    throw ScenarioError("optimizer.elitism = " + std::to_string(elitism) + ": must be in [0, population = " +
-                        std::to_string(population) + "]");
-  if (max_evaluations < population)
-    throw ScenarioError("optimizer.max_evaluations = " + std::to_string(max_evaluations) +
-                        ": smaller than one generation (population = " + std::to_string(population) + ")");
-}
-
-std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const OptimizerSettings& settings) {
-  if (settings.method == "paper-ga") return std::make_unique<PaperGA>(space, settings);
-  if (settings.method == "ga") return std::make_unique<RealGA>(space, settings);
-  throw ScenarioError("optimizer.method = \"" + settings.method + "\": expected \"ga\" or \"paper-ga\"");
 }
 
 std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCallback& on_generation,

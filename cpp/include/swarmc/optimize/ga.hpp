@@ -10,20 +10,15 @@
 
 namespace swarmc {
 
-// Simulated binary crossover (Deb & Agrawal 1995) of two parents in the unit
-// box, each coordinate crossed with probability 1/2; children stay in [0, 1].
-void sbx_crossover(const std::vector<double>& p1, const std::vector<double>& p2, double eta, Random& rng,
-                   std::vector<double>& c1, std::vector<double>& c2);
-// Polynomial mutation (Deb & Goyal 1996) in the unit box, each coordinate with probability rate.
-void polynomial_mutation(std::vector<double>& u, double rate, double eta, Random& rng);
-
 class RealGA : public Optimizer {
  public:
-  // Options: population, mutation_rate (1/n), elitism (members kept across a
-  // restart), max_generations (none: the budget decides), tolerance (relative
-  // improvement below which a generation counts as stagnant), max_evaluations, seed.
+  static constexpr const char* kName = "ga";
+  // Reads the options and defaults that optimizer_methods() lists for kName:
+  // elitism is the members kept across a restart, max_generations none lets
+  // the budget decide, tolerance is the relative improvement below which a
+  // generation counts as stagnant.
   RealGA(const SearchSpace& space, const OptimizerSettings& settings);
-  const char* name() const override { return "ga"; }
+  const char* name() const override { return kName; }
   long restarts() const { return restarts_; }
 
  protected:

@@ -13,8 +13,6 @@
 #include <functional>
 #include <limits>
 #include <map>
-#include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -99,16 +97,6 @@ class Optimizer {
   std::chrono::steady_clock::time_point asked_at_;
   std::vector<GenerationRecord> history_;
 };
-
-// A method option's value, or the method's default.
-long option_or(const std::optional<std::int64_t>& value, long fallback);
-// The options every population-based method shares: throws ScenarioError
-// unless population >= 2, 0 <= elitism <= population and one generation fits
-// in max_evaluations.
-void check_population_options(long population, long elitism, std::int64_t max_evaluations);
-
-// The scenario's [optimizer] method with its options (MODEL.md section 5).
-std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const OptimizerSettings& settings);
 
 // Called after each generation; return false to stop the run.
 using GenerationCallback = std::function<bool(const Optimizer&, const GenerationRecord&)>;

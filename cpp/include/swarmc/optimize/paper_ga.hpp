@@ -4,39 +4,19 @@
 // population is equally fit.
 #pragma once
 
-#include <cstdint>
 #include <vector>
 
+#include "swarmc/optimize/genetic_operators.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 
 namespace swarmc {
 
-using Chromosome = std::vector<std::uint8_t>;  // one 0/1 entry per bit, gene by gene, MSB first
-
-// The binary coding of a search space with `bits` bits per parameter.
-struct BinaryCoding {
-  const SearchSpace* space;
-  int bits;
-  // Gene k in [0, 2^B - 1] maps linearly onto [lower, upper].
-  std::vector<double> decode(const Chromosome& c) const;
-  // The nearest chromosome to x (x clamped to the bounds).
-  Chromosome encode(const std::vector<double>& x) const;
-  std::size_t length() const { return space->dimension() * static_cast<std::size_t>(bits); }
-};
-
-// Single-point crossover: a random cut in [1, L-1], prefixes swapped.
-void crossover(const Chromosome& p1, const Chromosome& p2, Random& rng, Chromosome& c1, Chromosome& c2);
-// Flips each bit with probability rate.
-void mutate(Chromosome& c, double rate, Random& rng);
-// True when every member is feasible and (max - min) of the fitness <= tol |mean|.
-bool equally_fit(const std::vector<Candidate>& population, double tolerance);
-
 class PaperGA : public Optimizer {
  public:
-  // Options: population (5), bits (16), mutation_rate (0.01), elitism (1),
-  // max_generations (200), tolerance (1e-3), max_evaluations, seed.
+  static constexpr const char* kName = "paper-ga";
+  // Reads the options and defaults that optimizer_methods() lists for kName.
   PaperGA(const SearchSpace& space, const OptimizerSettings& settings);
-  const char* name() const override { return "paper-ga"; }
+  const char* name() const override { return kName; }
 
   long population_size() const { return population_size_; }
   int bits() const { return coding_.bits; }

@@ -1,0 +1,42 @@
+#include "swarmc/optimize/registry.hpp"
+
+#include <map>
+#include <stdexcept>
+
+#include "swarmc/optimize/ga.hpp"
+#include "swarmc/optimize/methods.hpp"
+#include "swarmc/optimize/paper_ga.hpp"
+
+namespace swarmc {
+namespace {
+
+template <class Method>
+std::unique_ptr<Optimizer> make(const SearchSpace& space, const OptimizerSettings& settings) {
+  return std::make_unique<Method>(space, settings);
+}
+
+const std::map<std::string, OptimizerFactory>& factories() {
+  static const std::map<std::string, OptimizerFactory> table = {
+      {RealGA::kName, make<RealGA>},
+      {PaperGA::kName, make<PaperGA>},
+  };
+  return table;
+}
+
+}  // namespace
+
+std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const OptimizerSettings& settings) {
+  validate_optimizer_method(settings.method);
+  const auto it = factories().find(settings.method);
+  if (it == factories().end())
+    throw std::logic_error("optimizer method \"" + settings.method + "\" is in the method table but has no factory");
+  return it->second(space, settings);
+}
+
+std::vector<std::string> registered_optimizers() {
+  std::vector<std::string> names;
+  for (const auto& [name, factory] : factories()) names.push_back(name);
+  return names;
+}
+
+}  // namespace swarmc
