@@ -344,7 +344,7 @@ TEST_CASE("the optimisers' defaults are the method table's", "[optimize]") {
       CHECK(got == expected);
     }
   CHECK(describe_default(find_optimizer_method("ga")->options[1]) == "1/n");
-  // paper-ga as MODEL.md section 5 states it.
+  // paper-ga as MODEL.md section 5 (v2) states it.
   OptimizerSettings s;
   s.method = "paper-ga";
   const PaperGA pga(space, s);
@@ -352,7 +352,7 @@ TEST_CASE("the optimisers' defaults are the method table's", "[optimize]") {
   CHECK(pga.mutation_rate() == 0.01);
   CHECK(pga.elitism() == 1);
   CHECK(pga.max_generations() == 200);
-  CHECK(pga.tolerance() == 1e-3);
+  CHECK(pga.tolerance() == 1e-6);
   s.tolerance = 0.25;
   CHECK(PaperGA(space, s).tolerance() == 0.25);  // the scenario's value wins
 }

@@ -116,6 +116,16 @@ def test_ask_tell_from_python_gives_the_same_run_as_optimize():
     assert "swarmc.Optimizer('paper-ga'" in repr(opt)
 
 
+def test_paper_ga_tolerance_follows_model_v2():
+    """MODEL.md v2: tolerance 1e-6, so the population is not called equally fit
+    while low-order bit flips still change the fuel (seed 2 stops after 7
+    generations with v1's 1e-3; over seeds 1-10 no 1e-3 run went past 24)."""
+    res = swarmc.optimize(swarmc.Scenario.paper(), "paper-ga", seed=2, progress=False)
+    assert res.converged and res.ngen > 24 and res.feasible
+    v1 = swarmc.optimize(swarmc.Scenario.paper(), "paper-ga", seed=2, tolerance=1e-3, progress=False)
+    assert v1.converged and v1.ngen == 7
+
+
 def test_options_from_the_table_and_keywords():
     sc = short_scenario(method="paper-ga", population=6, bits=8, max_generations=3)
     res = swarmc.optimize(sc, progress=False)

@@ -121,7 +121,9 @@ const std::vector<OptimizerMethod>& optimizer_methods() {
           {"mutation_rate", DefaultKind::value, 0.01},
           {"elitism", DefaultKind::value, 1},
           {"max_generations", DefaultKind::value, 200},
-          {"tolerance", DefaultKind::value, 1e-3},
+          // MODEL.md v2: with 1e-3 a low-order bit flip barely changes the fuel, so the
+          // population looks equally fit long before the paper's 71 generations.
+          {"tolerance", DefaultKind::value, 1e-6},
           seed,
           budget}},
     };
