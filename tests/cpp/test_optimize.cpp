@@ -37,12 +37,12 @@ Scenario short_paper(const std::string& method) {
   return s;
 }
 
-// Drives an optimiser with an analytic evaluator (no simulation).
+// Drives an optimiser with an analytic evaluator (no simulation), by the documented loop.
 template <class F>
 void drive(Optimizer& opt, F f) {
   while (!opt.done()) {
     const auto xs = opt.ask();
-    if (xs.empty()) break;
+    REQUIRE_FALSE(xs.empty());  // not done: there is a batch
     std::vector<double> fit, vio;
     for (const auto& x : xs) {
       const auto [fx, vx] = f(x);
@@ -355,4 +355,46 @@ TEST_CASE("the optimisers' defaults are the method table's", "[optimize]") {
   CHECK(pga.tolerance() == 1e-6);
   s.tolerance = 0.25;
   CHECK(PaperGA(space, s).tolerance() == 0.25);  // the scenario's value wins
+}
+
+TEST_CASE("the documented ask/tell loop ends cleanly and matches run()", "[optimize][simulate]") {
+  for (const std::string method : {"ga", "paper-ga"}) {
+    INFO(method);
+    Scenario s = short_paper(method);
+    s.optimizer.max_evaluations = 45;
+    s.optimizer.seed = 3;
+    const Problem problem(s);
+    auto looped = make_optimizer(problem.space(), s.optimizer);
+    while (!looped->done()) {
+      std::vector<double> fitness, violation;
+      for (const Evaluation& e : evaluate_batch(problem, looped->ask(), 1)) {
+        fitness.push_back(e.fitness);
+        violation.push_back(e.violation);
+      }
+      looped->tell(fitness, violation);
+    }
+    CHECK(looped->ask().empty());
+    auto driven = make_optimizer(problem.space(), s.optimizer);
+    run(*driven, problem);
+    CHECK(looped->message() == driven->message());
+    CHECK((looped->best().x == driven->best().x && looped->best().fitness == driven->best().fitness));
+    REQUIRE(looped->history().size() == driven->history().size());
+    for (std::size_t g = 0; g < driven->history().size(); ++g) {
+      const GenerationRecord &a = looped->history()[g], &b = driven->history()[g];
+      CHECK((a.evaluations == b.evaluations && a.candidates == b.candidates && a.feasible == b.feasible));
+      CHECK((a.best == b.best && a.best_x == b.best_x));
+      CHECK((a.mean == b.mean || (std::isnan(a.mean) && std::isnan(b.mean))));
+    }
+  }
+}
+
+TEST_CASE("an infinite fitness counts as a failed candidate, like NaN", "[optimize]") {
+  OptimizerSettings s;
+  s.method = "paper-ga";
+  auto opt = make_optimizer(seven(), s);
+  REQUIRE(opt->ask().size() == 5u);
+  opt->tell({5, INFINITY, -INFINITY, NAN, 4}, {0, 0, 0, 0, 0});
+  CHECK(opt->failures() == 3);
+  CHECK(opt->best().fitness == 4.0);  // -inf is a failure, not the best fuel
+  CHECK(opt->history()[0].feasible == 2);
 }

@@ -116,6 +116,30 @@ def test_ask_tell_from_python_gives_the_same_run_as_optimize():
     assert "swarmc.Optimizer('paper-ga'" in repr(opt)
 
 
+@pytest.mark.parametrize("method", ["ga", "paper-ga"])
+def test_the_documented_ask_tell_loop_ends_cleanly(method):
+    """Issue 12: done turns true with the tell() that ends the run, so the loop
+    needs no empty-batch check, and it gives optimize()'s run."""
+    sc = short_scenario(max_evaluations=45)
+    opt = swarmc.Optimizer(sc, method, seed=3)
+    while not opt.done:
+        X = opt.ask()
+        assert len(X) > 0
+        f, v, errors = opt.evaluate(X)
+        opt.tell(f, v)
+    assert len(opt.ask()) == 0
+    res = swarmc.optimize(sc, method, seed=3, progress=False)
+    assert opt.best_x == res.x and opt.best_fitness == res.fun and opt.message == res.message
+    assert [h["best"] for h in opt.history] == res.history_array("best").tolist()
+
+
+def test_an_infinite_fitness_is_a_failed_candidate():
+    opt = swarmc.Optimizer(short_scenario(), "paper-ga", seed=1)
+    assert len(opt.ask()) == 5
+    opt.tell([5.0, math.inf, -math.inf, math.nan, 4.0], [0.0] * 5)
+    assert opt.failures == 3 and opt.best_fitness == 4.0
+
+
 def test_paper_ga_tolerance_follows_model_v2():
     """MODEL.md v2: tolerance 1e-6, so the population is not called equally fit
     while low-order bit flips still change the fuel (seed 2 stops after 7

@@ -22,8 +22,18 @@ Optimizer::Optimizer(SearchSpace space, long max_evaluations, std::uint64_t seed
 }
 
 std::vector<std::vector<double>> Optimizer::ask() {
+  if (!started_) {
+    started_ = true;
+    prepare_generation();
+  }
   if (done_) return {};
-  if (!pending_.empty()) throw std::logic_error("ask() called twice: tell() the pending batch first");
+  if (handed_out_) throw std::logic_error("ask() called twice: tell() the pending batch first");
+  handed_out_ = true;
+  asked_at_ = std::chrono::steady_clock::now();
+  return pending_;
+}
+
+void Optimizer::prepare_generation() {
   for (long idle = 0; !done_; ++idle) {
     generation_ = propose();
     asked_at_ = std::chrono::steady_clock::now();
@@ -34,17 +44,16 @@ std::vector<std::vector<double>> Optimizer::ask() {
       finish(false, "simulation budget used (" + std::to_string(evaluations_) + " of max_evaluations = " +
                         std::to_string(max_evaluations_) + "; the next generation needs " +
                         std::to_string(pending_.size()) + ")");
-      return {};
+      return;
     }
-    if (!pending_.empty()) return pending_;
+    if (!pending_.empty()) return;
     if (idle >= 10000) finish(false, "10000 generations in a row proposed nothing new");
     complete_generation(0);
   }
-  return {};
 }
 
 void Optimizer::tell(const std::vector<double>& fitness, const std::vector<double>& violation) {
-  if (pending_.empty()) throw std::logic_error("tell() without a pending batch: call ask() first");
+  if (!handed_out_) throw std::logic_error("tell() without a pending batch: call ask() first");
   if (fitness.size() != pending_.size() || violation.size() != pending_.size())
     throw std::invalid_argument("tell() got " + std::to_string(fitness.size()) + " fitness and " +
                                 std::to_string(violation.size()) + " violation values for a batch of " +
@@ -57,7 +66,7 @@ void Optimizer::tell(const std::vector<double>& fitness, const std::vector<doubl
   for (std::size_t k = 0; k < pending_.size(); ++k) {
     Candidate c;
     c.x = pending_[k];
-    if (std::isnan(fitness[k]) || std::isnan(violation[k]) || std::isinf(violation[k])) {
+    if (!std::isfinite(fitness[k]) || !std::isfinite(violation[k])) {
       ++failed;  // stays infeasible with infinite fitness and violation
     } else {
       c.fitness = fitness[k];
@@ -68,7 +77,10 @@ void Optimizer::tell(const std::vector<double>& fitness, const std::vector<doubl
   evaluations_ += static_cast<long>(pending_.size());
   failures_ += failed;
   pending_.clear();
+  handed_out_ = false;
   complete_generation(failed);
+  // The next batch now, so that done() already tells whether there is one.
+  if (!done_) prepare_generation();
 }
 
 void Optimizer::complete_generation(long failed) {
@@ -111,6 +123,7 @@ void Optimizer::finish(bool converged, const std::string& message) {
   converged_ = converged;
   message_ = message;
   pending_.clear();
+  handed_out_ = false;
 }
 
 std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCallback& on_generation,

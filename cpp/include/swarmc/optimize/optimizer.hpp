@@ -4,8 +4,11 @@
 //
 // The base class keeps what all methods share: the budget, the incumbent by
 // the feasibility rules, the per-generation history and the stop reason.
-// Every random number is drawn inside ask() and tell(), on the caller's
-// thread, so a seed gives the same history however the batch is evaluated.
+// tell() prepares the next batch as soon as a generation is complete, so
+// done() is true right after the tell() that ends the run and the loop above
+// ends without an empty ask(). Every random number is drawn inside ask() and
+// tell(), on the caller's thread, so a seed gives the same history however
+// the batch is evaluated.
 #pragma once
 
 #include <chrono>
@@ -57,7 +60,7 @@ class Optimizer {
   // candidate takes its recorded result). Empty once done().
   std::vector<std::vector<double>> ask();
   // The batch's fitness and violation, in ask()'s order. A NaN in either, or an
-  // infinite violation, marks a failed candidate (counted, infeasible).
+  // infinite one, marks a failed candidate (counted, infeasible).
   void tell(const std::vector<double>& fitness, const std::vector<double>& violation);
   // Ends the run (for example on Ctrl-C); the incumbent stays.
   void stop(const std::string& why);
@@ -84,12 +87,18 @@ class Optimizer {
   Random rng_;
 
  private:
+  // Proposes generations until one has candidates never simulated and fits
+  // the budget (it becomes pending_), or the run ends; a generation of repeats
+  // only is completed on the spot.
+  void prepare_generation();
   // Records the generation (its candidates all simulated by now) and updates the method.
   void complete_generation(long failed);
 
   long max_evaluations_;
   long evaluations_ = 0, failures_ = 0;
   bool done_ = false, converged_ = false;
+  bool started_ = false;     // the first generation was prepared
+  bool handed_out_ = false;  // ask() returned pending_, tell() is due
   std::string message_ = "running";
   Candidate best_;
   std::vector<std::vector<double>> generation_, pending_;  // proposed; of those, to simulate
