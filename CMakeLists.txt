@@ -57,9 +57,11 @@ add_library(swarmc STATIC
   cpp/src/approach_tracker.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
+  cpp/src/optimize/genetic_operators.cpp
   cpp/src/optimize/methods.cpp
   cpp/src/optimize/optimizer.cpp
   cpp/src/optimize/paper_ga.cpp
+  cpp/src/optimize/registry.cpp
   cpp/src/optimize/ga.cpp
   cpp/src/output_file.cpp
   cpp/src/report.cpp)

@@ -11,6 +11,7 @@
 
 #include "swarmc/evaluate.hpp"
 #include "swarmc/optimize/optimizer.hpp"
+#include "swarmc/optimize/registry.hpp"
 #include "swarmc/output_file.hpp"
 #include "swarmc/report.hpp"
 #include "swarmc/scenario.hpp"

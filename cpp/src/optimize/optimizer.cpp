@@ -4,8 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "swarmc/optimize/ga.hpp"
-#include "swarmc/optimize/paper_ga.hpp"
+#include "swarmc/optimize/methods.hpp"
 
 namespace swarmc {
 
@@ -19,13 +18,22 @@ bool better(const Candidate& a, const Candidate& b) {
 Optimizer::Optimizer(SearchSpace space, long max_evaluations, std::uint64_t seed)
     : space_(std::move(space)), rng_(seed), max_evaluations_(max_evaluations) {
   if (space_.dimension() == 0) throw ScenarioError("optimizer.bounds = {}: needs at least one free parameter");
-  if (max_evaluations_ < 1)
-    throw ScenarioError("optimizer.max_evaluations = " + std::to_string(max_evaluations_) + ": must be at least 1");
+  check_option_range("max_evaluations", OptionValue{std::int64_t{max_evaluations_}});
 }
 
 std::vector<std::vector<double>> Optimizer::ask() {
+  if (!started_) {
+    started_ = true;
+    prepare_generation();
+  }
   if (done_) return {};
-  if (!pending_.empty()) throw std::logic_error("ask() called twice: tell() the pending batch first");
+  if (handed_out_) throw std::logic_error("ask() called twice: tell() the pending batch first");
+  handed_out_ = true;
+  asked_at_ = std::chrono::steady_clock::now();
+  return pending_;
+}
+
+void Optimizer::prepare_generation() {
   for (long idle = 0; !done_; ++idle) {
     generation_ = propose();
     asked_at_ = std::chrono::steady_clock::now();
@@ -36,17 +44,16 @@ std::vector<std::vector<double>> Optimizer::ask() {
       finish(false, "simulation budget used (" + std::to_string(evaluations_) + " of max_evaluations = " +
                         std::to_string(max_evaluations_) + "; the next generation needs " +
                         std::to_string(pending_.size()) + ")");
-      return {};
+      return;
     }
-    if (!pending_.empty()) return pending_;
+    if (!pending_.empty()) return;
     if (idle >= 10000) finish(false, "10000 generations in a row proposed nothing new");
     complete_generation(0);
   }
-  return {};
 }
 
 void Optimizer::tell(const std::vector<double>& fitness, const std::vector<double>& violation) {
-  if (pending_.empty()) throw std::logic_error("tell() without a pending batch: call ask() first");
+  if (!handed_out_) throw std::logic_error("tell() without a pending batch: call ask() first");
   if (fitness.size() != pending_.size() || violation.size() != pending_.size())
     throw std::invalid_argument("tell() got " + std::to_string(fitness.size()) + " fitness and " +
                                 std::to_string(violation.size()) + " violation values for a batch of " +
@@ -59,7 +66,7 @@ void Optimizer::tell(const std::vector<double>& fitness, const std::vector<doubl
   for (std::size_t k = 0; k < pending_.size(); ++k) {
     Candidate c;
     c.x = pending_[k];
-    if (std::isnan(fitness[k]) || std::isnan(violation[k]) || std::isinf(violation[k])) {
+    if (!std::isfinite(fitness[k]) || !std::isfinite(violation[k])) {
       ++failed;  // stays infeasible with infinite fitness and violation
     } else {
       c.fitness = fitness[k];
@@ -70,7 +77,10 @@ void Optimizer::tell(const std::vector<double>& fitness, const std::vector<doubl
   evaluations_ += static_cast<long>(pending_.size());
   failures_ += failed;
   pending_.clear();
+  handed_out_ = false;
   complete_generation(failed);
+  // The next batch now, so that done() already tells whether there is one.
+  if (!done_) prepare_generation();
 }
 
 void Optimizer::complete_generation(long failed) {
@@ -113,27 +123,7 @@ void Optimizer::finish(bool converged, const std::string& message) {
   converged_ = converged;
   message_ = message;
   pending_.clear();
-}
-
-long option_or(const std::optional<std::int64_t>& value, long fallback) {
-  return value ? static_cast<long>(*value) : fallback;
-}
-
-void check_population_options(long population, long elitism, std::int64_t max_evaluations) {
-  if (population < 2)
-    throw ScenarioError("optimizer.population = " + std::to_string(population) + ": must be at least 2");
-  if (elitism < 0 || elitism > population)
-    throw ScenarioError("optimizer.elitism = " + std::to_string(elitism) + ": must be in [0, population = " +
-                        std::to_string(population) + "]");
-  if (max_evaluations < population)
-    throw ScenarioError("optimizer.max_evaluations = " + std::to_string(max_evaluations) +
-                        ": smaller than one generation (population = " + std::to_string(population) + ")");
-}
-
-std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const OptimizerSettings& settings) {
-  if (settings.method == "paper-ga") return std::make_unique<PaperGA>(space, settings);
-  if (settings.method == "ga") return std::make_unique<RealGA>(space, settings);
-  throw ScenarioError("optimizer.method = \"" + settings.method + "\": expected \"ga\" or \"paper-ga\"");
+  handed_out_ = false;
 }
 
 std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCallback& on_generation,

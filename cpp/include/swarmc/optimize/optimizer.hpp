@@ -4,8 +4,11 @@
 //
 // The base class keeps what all methods share: the budget, the incumbent by
 // the feasibility rules, the per-generation history and the stop reason.
-// Every random number is drawn inside ask() and tell(), on the caller's
-// thread, so a seed gives the same history however the batch is evaluated.
+// tell() prepares the next batch as soon as a generation is complete, so
+// done() is true right after the tell() that ends the run and the loop above
+// ends without an empty ask(). Every random number is drawn inside ask() and
+// tell(), on the caller's thread, so a seed gives the same history however
+// the batch is evaluated.
 #pragma once
 
 #include <chrono>
@@ -13,8 +16,6 @@
 #include <functional>
 #include <limits>
 #include <map>
-#include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,7 +60,7 @@ class Optimizer {
   // candidate takes its recorded result). Empty once done().
   std::vector<std::vector<double>> ask();
   // The batch's fitness and violation, in ask()'s order. A NaN in either, or an
-  // infinite violation, marks a failed candidate (counted, infeasible).
+  // infinite one, marks a failed candidate (counted, infeasible).
   void tell(const std::vector<double>& fitness, const std::vector<double>& violation);
   // Ends the run (for example on Ctrl-C); the incumbent stays.
   void stop(const std::string& why);
@@ -86,12 +87,18 @@ class Optimizer {
   Random rng_;
 
  private:
+  // Proposes generations until one has candidates never simulated and fits
+  // the budget (it becomes pending_), or the run ends; a generation of repeats
+  // only is completed on the spot.
+  void prepare_generation();
   // Records the generation (its candidates all simulated by now) and updates the method.
   void complete_generation(long failed);
 
   long max_evaluations_;
   long evaluations_ = 0, failures_ = 0;
   bool done_ = false, converged_ = false;
+  bool started_ = false;     // the first generation was prepared
+  bool handed_out_ = false;  // ask() returned pending_, tell() is due
   std::string message_ = "running";
   Candidate best_;
   std::vector<std::vector<double>> generation_, pending_;  // proposed; of those, to simulate
@@ -99,16 +106,6 @@ class Optimizer {
   std::chrono::steady_clock::time_point asked_at_;
   std::vector<GenerationRecord> history_;
 };
-
-// A method option's value, or the method's default.
-long option_or(const std::optional<std::int64_t>& value, long fallback);
-// The options every population-based method shares: throws ScenarioError
-// unless population >= 2, 0 <= elitism <= population and one generation fits
-// in max_evaluations.
-void check_population_options(long population, long elitism, std::int64_t max_evaluations);
-
-// The scenario's [optimizer] method with its options (MODEL.md section 5).
-std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const OptimizerSettings& settings);
 
 // Called after each generation; return false to stop the run.
 using GenerationCallback = std::function<bool(const Optimizer&, const GenerationRecord&)>;
