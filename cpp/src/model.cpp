@@ -1,75 +1,26 @@
+// The hand-derived field kernel (FieldKernel, model.hpp): value sweeps by axis
+// over craft and pairs, their directional derivatives and the dense Jacobian.
 #include "swarmc/model.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#if defined(SWARMC_HAVE_LIBMVEC) && (defined(__AVX512F__) || defined(__AVX2__))
-#include <immintrin.h>
-// glibc's vector math library (libmvec): exp on 8 (AVX-512) or 4 (AVX2) lanes.
-extern "C" __m512d _ZGVeN8v_exp(__m512d);
-extern "C" __m256d _ZGVdN4v_exp(__m256d);
+#include "simd.hpp"
+
+// The loops vectorise only if sqrt need not set errno (nothing reads it): the
+// kernel's sources are built with -fno-math-errno (CMakeLists.txt,
+// swarmc_field_kernel). Moved out of that target, this file would still build
+// and give the same bits, only slower; this stops it.
+#if !defined(__NO_MATH_ERRNO__)
+#error "model.cpp must be compiled with -fno-math-errno (CMake target swarmc_field_kernel)"
 #endif
 
 namespace swarmc {
-namespace {
 
-// body(k) for k in [0, count): over OpenMP threads when parallel, else a plain
-// loop (an OpenMP region costs microseconds even when it runs on one thread).
-template <class Body>
-void for_each(bool parallel, std::size_t count, Body&& body) {
-  const auto n = static_cast<long>(count);
-  if (parallel) {
-#pragma omp parallel for schedule(static)
-    for (long k = 0; k < n; ++k) body(static_cast<std::size_t>(k));
-  } else {
-    for (long k = 0; k < n; ++k) body(static_cast<std::size_t>(k));
-  }
-}
-
-// body(lo, hi) for the blocks [lo, hi) of `size` elements (kBlock each, the last shorter).
-template <class Body>
-void for_blocks(bool parallel, std::size_t size, std::size_t block, Body&& body) {
-  for_each(parallel, (size + block - 1) / block,
-           [&](std::size_t b) { body(b * block, std::min(size, (b + 1) * block)); });
-}
-
-// Craft [lo, hi) between craft-major 3-vectors (x[3 i + a]) and axes (axes[a * stride + i]).
-void to_axes(const double* x, std::size_t stride, std::size_t lo, std::size_t hi, double* axes) {
-  for (std::size_t i = lo; i < hi; ++i)
-    for (std::size_t a = 0; a < 3; ++a) axes[a * stride + i] = x[3 * i + a];
-}
-void from_axes(const double* axes, std::size_t stride, std::size_t lo, std::size_t hi, double* x) {
-  for (std::size_t i = lo; i < hi; ++i)
-    for (std::size_t a = 0; a < 3; ++a) x[3 * i + a] = axes[a * stride + i];
-}
-
-constexpr std::size_t round_up8(std::size_t n) { return (n + 7) / 8 * 8; }
-
-// a[k] = scale * exp(a[k]) for k in [0, len), a aligned for the widest packet
-// and with room for len rounded up to 8 (the rest is overwritten). With glibc's
-// vector math library every element takes the same vector path (twice as fast
-// as Eigen's exp here); otherwise Eigen's exp.
-void scaled_exp(double* a, std::size_t len, double scale) {
-#if defined(SWARMC_HAVE_LIBMVEC) && (defined(__AVX512F__) || defined(__AVX2__))
-  const std::size_t padded = round_up8(len);
-  for (std::size_t k = len; k < padded; ++k) a[k] = 0.0;
-#if defined(__AVX512F__)
-  const __m512d s = _mm512_set1_pd(scale);
-  for (std::size_t k = 0; k < padded; k += 8)
-    _mm512_store_pd(a + k, _mm512_mul_pd(s, _ZGVeN8v_exp(_mm512_load_pd(a + k))));
-#else
-  const __m256d s = _mm256_set1_pd(scale);
-  for (std::size_t k = 0; k < padded; k += 4)
-    _mm256_store_pd(a + k, _mm256_mul_pd(s, _ZGVdN4v_exp(_mm256_load_pd(a + k))));
-#endif
-#else
-  Eigen::Map<Eigen::ArrayXd> m(a, static_cast<Eigen::Index>(len));
-  m = scale * m.exp();
-#endif
-}
-
-}  // namespace
+using simd::for_blocks;
+using simd::from_axes;
+using simd::scaled_exp;
+using simd::to_axes;
 
 double repulsion_cutoff(const Potential& p, double force_bound) {
   const double ratio = p.C_r / (p.L_r * force_bound);
@@ -318,7 +269,7 @@ void FieldKernel::index_pairs() {
 }
 
 void FieldKernel::gather_pairs(const double* g, double* out) const {
-  for_each(parallel_, n_, [&](std::size_t i) {
+  simd::for_each(parallel_, n_, [&](std::size_t i) {
     // Two running sums (even and odd ends), added at the end: half the chain
     // of dependent additions. A term is a 4-vector (padded), one packet.
     using Term = Eigen::Matrix<double, 4, 1>;

@@ -11,9 +11,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <new>
 #include <vector>
 
+#include "swarmc/aligned_buffer.hpp"
 #include "swarmc/dual.hpp"
 #include "swarmc/neighbors.hpp"
 
@@ -52,23 +52,6 @@ struct Field {
 namespace detail {
 template <class S>
 using V3 = Eigen::Matrix<S, 3, 1>;
-
-// Allocates on 64-byte boundaries (the widest vector register, a cache line),
-// the same way in every translation unit whatever its compiler flags.
-template <class T>
-struct CacheLineAllocator {
-  using value_type = T;
-  static constexpr std::align_val_t kAlignment{64};
-  CacheLineAllocator() = default;
-  template <class U>
-  CacheLineAllocator(const CacheLineAllocator<U>&) {}
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
-  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlignment); }
-  template <class U>
-  bool operator==(const CacheLineAllocator<U>&) const { return true; }
-  template <class U>
-  bool operator!=(const CacheLineAllocator<U>&) const { return false; }
-};
 
 template <class S>
 V3<S> lift(const Vec3& v) {
@@ -165,15 +148,6 @@ class FieldKernel {
   void jacobian(double* J, std::size_t ld) const;
 
  private:
-  // Eigen (where glibc's vector exp is not used) vectorises the exponentials
-  // from the first aligned element on, and the elements before it go through
-  // the scalar exp: with buffers aligned for the widest packet, which ones
-  // those are never depends on where the allocator put the buffer, so a
-  // result never depends on the thread or run.
-  // (Not Eigen's aligned_allocator: its allocation depends on the including
-  // code's instruction set, so code built without -march=native would free
-  // differently what the library allocated.)
-  using AlignedBuffer = std::vector<double, detail::CacheLineAllocator<double>>;
   // Radial terms phi(|w|) w/|w|, one entry per craft, pair or craft x obstacle,
   // as a structure of arrays (the passes run vectorised over entries). Their
   // derivative along d is phi_r d + (dphi - phi_r) (u.d) u with u = w/|w|,
