@@ -48,7 +48,9 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # The engine, linked into the CLI, the Python module and the tests.
 add_library(swarmc STATIC
   cpp/src/model.cpp
-  cpp/src/sundials_kernels.cpp
+  cpp/src/sundials_serial_vector.cpp
+  cpp/src/sundials_dense_matrix.cpp
+  cpp/src/sundials_dense_lu.cpp
   cpp/src/scenario.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
@@ -74,7 +76,8 @@ if(SWARMC_LIBMVEC)
   target_link_libraries(swarmc PUBLIC ${SWARMC_LIBMVEC})
 endif()
 # SUNDIALS's vector arithmetic, bit for bit: no fused multiply-adds.
-set_source_files_properties(cpp/src/sundials_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(cpp/src/sundials_serial_vector.cpp cpp/src/sundials_dense_matrix.cpp
+                            cpp/src/sundials_dense_lu.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # Parallelism is ours (over candidates); Eigen's own would make results depend on threads.
 target_compile_definitions(swarmc PUBLIC EIGEN_DONT_PARALLELIZE)
 

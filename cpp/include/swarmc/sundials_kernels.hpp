@@ -3,13 +3,14 @@
 // us, and a dense LU solver on Eigen.
 //
 // Debian's libsundials-dev 6.4.1 is built without optimisation (its object
-// code keeps every local on the stack): at 20 craft its serial vector kernels
-// were 37 % of an Adams simulation, and its dense LU most of a dense BDF one.
-// CVODES reaches every vector and matrix operation through the object's ops
-// table, so we keep SUNDIALS's objects (their content, clone and destroy) and
-// point the arithmetic at the loops in sundials_kernels.cpp. The vector and
-// matrix operations do what SUNDIALS 6.4 does, in the same order, compiled
-// without contraction: the same bits as SUNDIALS's own (the tests check it).
+// code keeps every local on the stack), and its vector kernels and dense LU
+// were a large share of a simulation (BENCHMARKS.md). CVODES reaches every
+// vector and matrix operation through the object's ops table, so we keep
+// SUNDIALS's objects (their content, clone and destroy) and point the
+// arithmetic at our loops: cpp/src/sundials_serial_vector.cpp,
+// sundials_dense_matrix.cpp and sundials_dense_lu.cpp. The vector and matrix
+// operations do what SUNDIALS 6.4 does, in the same order, compiled without
+// contraction: the same bits as SUNDIALS's own (the tests check it).
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_linearsolver.h>

@@ -1,22 +1,20 @@
-// SUNDIALS's vector and dense matrix arithmetic compiled here, and a dense LU
-// solver (see sundials_kernels.hpp). Each vector and matrix operation does what
-// SUNDIALS 6.4's nvector_serial.c and sunmatrix_dense.c do, in the same order per
-// element, including the special cases of the linear sum; the file is compiled
-// with -ffp-contract=off so no multiply-add is fused. The unit tests hold every
-// operation against SUNDIALS's own, bit for bit.
-#include "swarmc/sundials_kernels.hpp"
-
-#include <Eigen/LU>
+// SUNDIALS's serial vector arithmetic compiled here (sundials_kernels.hpp).
+// Each operation does what SUNDIALS 6.4's nvector_serial.c does, in the same
+// order per element, including the special cases of the linear sum.
+// Compiled with -ffp-contract=off (CMake target swarmc_sundials_kernels): no
+// multiply-add is fused, so the bits are SUNDIALS's (tests/cpp/test_sundials_kernels.cpp
+// holds every operation against SUNDIALS's own and fails if the flag is lost).
 #include <cmath>
-#include <new>
+
+#include "sundials_content.hpp"
+#include "swarmc/sundials_kernels.hpp"
 
 namespace swarmc {
 namespace {
 
 using Index = sunindextype;
-
-Index size(N_Vector v) { return NV_LENGTH_S(v); }
-double* data(N_Vector v) { return NV_DATA_S(v); }
+using sundials_content::data;
+using sundials_content::size;
 
 // z = a x + b y, case by case as SUNDIALS: the cases differ in rounding
 // (a (x + y) against a x + a y) and in the sign of zero (y - x against -(x - y)).
@@ -250,121 +248,6 @@ int linear_combination_array(int nvec, int nsum, double* c, N_Vector** X, N_Vect
   return 0;
 }
 
-// Dense matrices: column-major, the columns contiguous (ldata = rows x columns).
-double* entries(SUNMatrix A) { return SUNDenseMatrix_Data(A); }
-sunindextype rows(SUNMatrix A) { return SUNDenseMatrix_Rows(A); }
-sunindextype columns(SUNMatrix A) { return SUNDenseMatrix_Columns(A); }
-sunindextype entry_count(SUNMatrix A) { return SUNDenseMatrix_LData(A); }
-
-void use_compiled_matrix_ops(SUNMatrix A);
-
-SUNMatrix clone_matrix(SUNMatrix A) {
-  SUNMatrix B = SUNMatClone_Dense(A);
-  if (B) use_compiled_matrix_ops(B);
-  return B;
-}
-
-int zero_matrix(SUNMatrix A) {
-  double* a = entries(A);
-  for (sunindextype k = 0, m = entry_count(A); k < m; ++k) a[k] = 0.0;
-  return 0;
-}
-
-// B = A.
-int copy_matrix(SUNMatrix A, SUNMatrix B) {
-  if (rows(A) != rows(B) || columns(A) != columns(B)) return SUNMAT_ILL_INPUT;
-  const double* a = entries(A);
-  double* b = entries(B);
-  for (sunindextype k = 0, m = entry_count(A); k < m; ++k) b[k] = a[k];
-  return 0;
-}
-
-// A = c A + B.
-int scale_add_matrix(double c, SUNMatrix A, SUNMatrix B) {
-  if (rows(A) != rows(B) || columns(A) != columns(B)) return SUNMAT_ILL_INPUT;
-  double* a = entries(A);
-  const double* b = entries(B);
-  for (sunindextype k = 0, m = entry_count(A); k < m; ++k) a[k] = c * a[k] + b[k];
-  return 0;
-}
-
-// A = c A + I.
-int scale_add_identity(double c, SUNMatrix A) {
-  const sunindextype m = rows(A), n = columns(A);
-  double* a = entries(A);
-  for (sunindextype j = 0; j < n; ++j)
-    for (sunindextype i = 0; i < m; ++i) {
-      double& e = a[j * m + i];
-      e = c * e;
-      if (i == j) e += 1.0;
-    }
-  return 0;
-}
-
-// y = A x.
-int matrix_vector(SUNMatrix A, N_Vector x, N_Vector y) {
-  const sunindextype m = rows(A), n = columns(A);
-  if (size(x) != n || size(y) != m) return SUNMAT_ILL_INPUT;
-  const double* a = entries(A);
-  const double* xd = data(x);
-  double* yd = data(y);
-  for (sunindextype i = 0; i < m; ++i) yd[i] = 0.0;
-  for (sunindextype j = 0; j < n; ++j)
-    for (sunindextype i = 0; i < m; ++i) yd[i] += a[j * m + i] * xd[j];
-  return 0;
-}
-
-void use_compiled_matrix_ops(SUNMatrix A) {
-  A->ops->clone = clone_matrix;
-  A->ops->zero = zero_matrix;
-  A->ops->copy = copy_matrix;
-  A->ops->scaleadd = scale_add_matrix;
-  A->ops->scaleaddi = scale_add_identity;
-  A->ops->matvec = matrix_vector;
-}
-
-// The dense LU solver's content: the factorisation of the last setup.
-struct DenseLU {
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  Eigen::VectorXd rhs;
-  sunindextype last_flag = 0;
-};
-
-DenseLU& content(SUNLinearSolver S) { return *static_cast<DenseLU*>(S->content); }
-
-SUNLinearSolver_Type lu_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID lu_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-int lu_initialize(SUNLinearSolver S) { return static_cast<int>(content(S).last_flag = 0); }
-
-int lu_setup(SUNLinearSolver S, SUNMatrix A) {
-  DenseLU& c = content(S);
-  if (rows(A) != columns(A)) return static_cast<int>(c.last_flag = SUNLS_ILL_INPUT);
-  const Eigen::Map<const Eigen::MatrixXd> a(entries(A), rows(A), columns(A));
-  c.lu.compute(a);
-  // A zero or non-finite pivot: singular to working precision.
-  const auto pivots = c.lu.matrixLU().diagonal().array();
-  const bool singular = (pivots == 0.0).any() || !pivots.isFinite().all();
-  return static_cast<int>(c.last_flag = singular ? SUNLS_LUFACT_FAIL : 0);
-}
-
-int lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, double) {
-  DenseLU& c = content(S);
-  const sunindextype n = columns(A);
-  c.rhs = Eigen::Map<const Eigen::VectorXd>(data(b), n);  // x and b may be one vector
-  Eigen::Map<Eigen::VectorXd>(data(x), n) = c.lu.solve(c.rhs);
-  return static_cast<int>(c.last_flag = 0);
-}
-
-sunindextype lu_last_flag(SUNLinearSolver S) { return content(S).last_flag; }
-
-int lu_free(SUNLinearSolver S) {
-  if (!S) return 0;
-  delete static_cast<DenseLU*>(S->content);
-  S->content = nullptr;
-  SUNLinSolFreeEmpty(S);
-  return 0;
-}
-
 void use_compiled_vector_ops(N_Vector v) {
   N_Vector_Ops ops = v->ops;
   ops->nvlinearsum = linear_sum;
@@ -411,31 +294,6 @@ N_Vector new_serial_vector(sunindextype length, SUNContext ctx) {
   N_Vector v = N_VNew_Serial(length, ctx);
   if (v) use_compiled_vector_ops(v);
   return v;
-}
-
-SUNMatrix new_dense_matrix(sunindextype rows, sunindextype columns, SUNContext ctx) {
-  SUNMatrix A = SUNDenseMatrix(rows, columns, ctx);
-  if (A) use_compiled_matrix_ops(A);
-  return A;
-}
-
-SUNLinearSolver new_dense_lu_solver(SUNMatrix A, SUNContext ctx) {
-  if (!A || SUNMatGetID(A) != SUNMATRIX_DENSE || rows(A) != columns(A)) return nullptr;
-  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
-  if (!S) return nullptr;
-  S->content = new (std::nothrow) DenseLU();
-  if (!S->content) {
-    SUNLinSolFreeEmpty(S);
-    return nullptr;
-  }
-  S->ops->gettype = lu_type;
-  S->ops->getid = lu_id;
-  S->ops->initialize = lu_initialize;
-  S->ops->setup = lu_setup;
-  S->ops->solve = lu_solve;
-  S->ops->lastflag = lu_last_flag;
-  S->ops->free = lu_free;
-  return S;
 }
 
 }  // namespace swarmc
