@@ -16,8 +16,8 @@ endif()
 option(SWARMC_BUILD_PYTHON "Build the pybind11 module" ${_swarmc_python_default})
 option(SWARMC_BUILD_TESTS "Build the C++ unit tests" ON)
 option(SWARMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# This machine's vector instructions (AVX2, AVX-512: Eigen's exponentials run 2-4x
-# wider). The package is built from source where it runs; turn it off for a
+# This machine's vector instructions (AVX2, AVX-512: the exponentials run on 4 or 8
+# lanes instead of 2). The package is built from source where it runs; turn it off for a
 # binary to be copied to other machines. Every target gets it, so Eigen's
 # alignment is the same on both sides of every interface.
 option(SWARMC_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
@@ -45,12 +45,44 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-# The engine, linked into the CLI, the Python module and the tests.
-add_library(swarmc STATIC
-  cpp/src/model.cpp
+# What every part of the engine is compiled with: the public headers, Eigen
+# and OpenMP, position-independent code (the Python module links the engine)
+# and the warnings. Parallelism is ours (over candidates); Eigen's own would
+# make results depend on threads.
+function(swarmc_engine_part target)
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+  target_compile_definitions(${target} PUBLIC EIGEN_DONT_PARALLELIZE)
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+endfunction()
+
+# The field kernel: its loops vectorise only if sqrt need not set errno
+# (nothing reads it). model.cpp does not compile without the flag.
+add_library(swarmc_field_kernel OBJECT
+  cpp/src/model.cpp)
+swarmc_engine_part(swarmc_field_kernel)
+target_compile_options(swarmc_field_kernel PRIVATE -fno-math-errno)
+# Its exponentials use glibc's vector math library where there is one.
+find_library(SWARMC_LIBMVEC mvec)
+if(SWARMC_LIBMVEC)
+  target_compile_definitions(swarmc_field_kernel PRIVATE SWARMC_HAVE_LIBMVEC)
+  target_link_libraries(swarmc_field_kernel PUBLIC ${SWARMC_LIBMVEC})
+endif()
+
+# SUNDIALS's vector and matrix arithmetic, and the LU solver that works with
+# it, bit for bit: no fused multiply-adds. The bit-for-bit tests in
+# tests/cpp/test_sundials_kernels.cpp fail without the flag.
+add_library(swarmc_sundials_kernels OBJECT
   cpp/src/sundials_serial_vector.cpp
   cpp/src/sundials_dense_matrix.cpp
-  cpp/src/sundials_dense_lu.cpp
+  cpp/src/sundials_dense_lu.cpp)
+swarmc_engine_part(swarmc_sundials_kernels)
+target_compile_options(swarmc_sundials_kernels PRIVATE -ffp-contract=off)
+target_link_libraries(swarmc_sundials_kernels PUBLIC SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared)
+
+# The engine, linked into the CLI, the Python module and the tests.
+add_library(swarmc STATIC
   cpp/src/scenario.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
@@ -59,27 +91,13 @@ add_library(swarmc STATIC
   cpp/src/optimize/paper_ga.cpp
   cpp/src/optimize/ga.cpp
   cpp/src/report.cpp)
-target_include_directories(swarmc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+swarmc_engine_part(swarmc)
 target_link_libraries(swarmc
-  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+  PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PRIVATE swarmc_field_kernel swarmc_sundials_kernels
+          SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsolspgmr_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
-set_target_properties(swarmc PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(swarmc PRIVATE -Wall -Wextra)
-# The field kernel's loops vectorise only if sqrt need not set errno (nothing reads it).
-set_source_files_properties(cpp/src/model.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-# Its exponentials use glibc's vector math library where there is one.
-find_library(SWARMC_LIBMVEC mvec)
-if(SWARMC_LIBMVEC)
-  target_compile_definitions(swarmc PRIVATE SWARMC_HAVE_LIBMVEC)
-  target_link_libraries(swarmc PUBLIC ${SWARMC_LIBMVEC})
-endif()
-# SUNDIALS's vector arithmetic, bit for bit: no fused multiply-adds.
-set_source_files_properties(cpp/src/sundials_serial_vector.cpp cpp/src/sundials_dense_matrix.cpp
-                            cpp/src/sundials_dense_lu.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# Parallelism is ours (over candidates); Eigen's own would make results depend on threads.
-target_compile_definitions(swarmc PUBLIC EIGEN_DONT_PARALLELIZE)
 
 add_executable(swarmc_cli cpp/cli/main.cpp)
 target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
