@@ -49,6 +49,13 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(swarmc STATIC
   cpp/src/model.cpp
   cpp/src/sundials_kernels.cpp
+  cpp/src/toml_reader.cpp
+  cpp/src/parameters.cpp
+  cpp/src/fuel_metric.cpp
+  cpp/src/scenario_keys.cpp
+  cpp/src/shaped_keys.cpp
+  cpp/src/launch_positions.cpp
+  cpp/src/output_times.cpp
   cpp/src/scenario.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp

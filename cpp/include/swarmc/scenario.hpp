@@ -25,6 +25,12 @@ class ScenarioTypeError : public ScenarioError {
 };
 
 enum class FuelMetric { Work, DeltaV };
+// Its name in scenarios and reports ("work", ...).
+const char* to_string(FuelMetric metric);
+// std::nullopt for an unknown name.
+std::optional<FuelMetric> parse_fuel_metric(std::string_view name);
+// Every metric's name, in declaration order.
+std::vector<std::string> fuel_metric_names();
 
 struct Launch {
   Vec3 center = Vec3::Zero();
@@ -83,6 +89,9 @@ struct Scenario {
   static Scenario paper();
 };
 
+// count samples evenly spaced on [0, t_final], the last one t_final exactly.
+std::vector<double> even_output_times(double t_final, std::int64_t count);
+
 // Craft i of n on the launch circle (MODEL.md section 4).
 std::vector<Vec3> launch_positions(const Launch& launch, std::size_t n);
 
@@ -99,7 +108,7 @@ std::string to_toml(const Scenario& s);
 // A number as TOML writes it: shortest round-trip digits, and a ".0" on integral values.
 std::string show_number(double x);
 
-// Parameters that can be overridden by name and optimised.
+// Parameters that can be overridden by name and optimised (their table: parameters.hpp).
 const std::vector<std::string>& parameter_names();
 double get_parameter(const Scenario& s, const std::string& name);
 // Throws ScenarioError for an unknown name or an invalid value.

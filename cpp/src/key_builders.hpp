@@ -1,0 +1,158 @@
+// Builders for the common kinds of key entry (a float, an integer, a
+// 3-vector, ...). `field` is a generic lambda, [](auto& o) -> auto& { return
+// o.member; }, so that one accessor serves both reading and writing.
+// Internal to the scenario sources.
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "swarmc/scenario_keys.hpp"
+#include "toml_reader.hpp"
+
+namespace swarmc::tomlio {
+
+// The values a float key takes beyond finiteness (which the reader requires).
+enum class Domain { Any, Finite, Positive, NonNegative };
+
+inline void check_domain(Domain domain, const std::string& key, double x) {
+  switch (domain) {
+    case Domain::Any: break;
+    case Domain::Finite: require_finite(key, x); break;
+    case Domain::Positive: require_positive(key, x); break;
+    case Domain::NonNegative: require_non_negative(key, x); break;
+  }
+}
+
+// The rejected examples of a domain, for the docs and the completeness test.
+inline std::vector<std::string> domain_counterexamples(Domain domain) {
+  std::vector<std::string> v = {"nan"};
+  if (domain == Domain::Positive) v.push_back("0.0");
+  if (domain == Domain::NonNegative) v.push_back("-1.0");
+  return v;
+}
+
+template <class Owner>
+KeyEntry<Owner> key_entry(std::string path, std::string type, std::string help, std::string example) {
+  KeyEntry<Owner> k;
+  k.path = std::move(path);
+  k.type = std::move(type);
+  k.help = std::move(help);
+  k.example = std::move(example);
+  return k;
+}
+
+// Writes "name = " followed by the value.
+template <class Owner, class Field, class Show>
+auto value_writer(std::string name, Field field, Show show_value) {
+  return [name = std::move(name), field, show_value](const Owner& o, std::ostream& os) {
+    os << name << " = " << show_value(field(o)) << "\n";
+  };
+}
+
+template <class Owner, class Field, class Read>
+auto value_reader(Field field, Read read_value) {
+  return [field, read_value](const toml::node* n, const toml::table*, const std::string& key, Owner& o) {
+    if (n) field(o) = read_value(*n, key);
+  };
+}
+
+inline std::string show_integer(std::int64_t i) { return std::to_string(i); }
+inline std::string show_boolean(bool b) { return b ? "true" : "false"; }
+inline std::string show_quoted(const std::string& s) { return "\"" + s + "\""; }
+
+inline std::string show_float(double x) { return show(x); }
+inline std::string show_vec3(const Vec3& v) { return show(v); }
+
+// A key read by `read_value` and written by `show_value`.
+template <class Owner, class Field, class Read, class Show>
+KeyEntry<Owner> value_key(std::string path, std::string type, std::string help, std::string example, Field field,
+                          Read read_value, Show show_value) {
+  KeyEntry<Owner> k = key_entry<Owner>(std::move(path), std::move(type), std::move(help), std::move(example));
+  k.read = value_reader<Owner>(field, read_value);
+  k.write = value_writer<Owner>(k.name(), field, show_value);
+  return k;
+}
+
+template <class Owner, class Field>
+KeyEntry<Owner> number_key(std::string path, std::string help, std::string example, Field field,
+                           Domain domain = Domain::Any) {
+  KeyEntry<Owner> k = value_key<Owner>(std::move(path), "float", std::move(help), std::move(example), field,
+                                       read_number, show_float);
+  k.invalid_examples = domain_counterexamples(domain);
+  if (domain != Domain::Any)
+    k.check = [field, domain](const Owner& o, const std::string& key) { check_domain(domain, key, field(o)); };
+  return k;
+}
+
+template <class Owner, class Field>
+KeyEntry<Owner> vec3_key(std::string path, std::string help, std::string example, Field field) {
+  KeyEntry<Owner> k = value_key<Owner>(std::move(path), "array of 3 floats", std::move(help), std::move(example),
+                                       field, read_vec3, show_vec3);
+  k.invalid_examples = {"[nan, 0.0, 0.0]"};
+  return k;
+}
+
+template <class Owner, class Field>
+KeyEntry<Owner> integer_key(std::string path, std::string help, std::string example, Field field) {
+  return value_key<Owner>(std::move(path), "integer", std::move(help), std::move(example), field, read_integer,
+                          show_integer);
+}
+
+template <class Owner, class Field>
+KeyEntry<Owner> boolean_key(std::string path, std::string help, std::string example, Field field) {
+  return value_key<Owner>(std::move(path), "boolean", std::move(help), std::move(example), field, read_boolean,
+                          show_boolean);
+}
+
+template <class Owner, class Field>
+KeyEntry<Owner> string_key(std::string path, std::string help, std::string example, Field field) {
+  return value_key<Owner>(std::move(path), "string", std::move(help), std::move(example), field, read_string,
+                          show_quoted);
+}
+
+// A key that may be unset (`field` gives a std::optional): written only when set.
+template <class Owner, class Field, class Read, class Show>
+KeyEntry<Owner> optional_value_key(std::string path, std::string type, std::string help, std::string example,
+                                   Field field, Read read_value, Show show_value) {
+  KeyEntry<Owner> k = key_entry<Owner>(std::move(path), std::move(type), std::move(help), std::move(example));
+  k.presence = Presence::Optional;
+  k.read = value_reader<Owner>(field, read_value);
+  k.write = [name = k.name(), field, show_value](const Owner& o, std::ostream& os) {
+    if (const auto& value = field(o)) os << name << " = " << show_value(*value) << "\n";
+  };
+  return k;
+}
+
+template <class Owner, class Field>
+KeyEntry<Owner> optional_integer_key(std::string path, std::string help, std::string example, Field field) {
+  return optional_value_key<Owner>(std::move(path), "integer", std::move(help), std::move(example), field,
+                                   read_integer, show_integer);
+}
+
+template <class Owner, class Field>
+KeyEntry<Owner> optional_number_key(std::string path, std::string help, std::string example, Field field) {
+  KeyEntry<Owner> k = optional_value_key<Owner>(std::move(path), "float", std::move(help), std::move(example), field,
+                                                read_number, show_float);
+  k.invalid_examples = {"nan"};
+  return k;
+}
+
+// Keys that apply only while `applies(owner)`: written and checked only then.
+template <class Owner, class Predicate>
+KeyEntry<Owner> only_when(KeyEntry<Owner> k, Predicate applies) {
+  if (k.write)
+    k.write = [write = std::move(k.write), applies](const Owner& o, std::ostream& os) {
+      if (applies(o)) write(o, os);
+    };
+  if (k.check)
+    k.check = [check = std::move(k.check), applies](const Owner& o, const std::string& key) {
+      if (applies(o)) check(o, key);
+    };
+  return k;
+}
+
+}  // namespace swarmc::tomlio

@@ -1,0 +1,180 @@
+#include "swarmc/scenario_keys.hpp"
+
+#include "key_builders.hpp"
+#include "shaped_keys.hpp"
+#include "swarmc/optimize/methods.hpp"
+#include "swarmc/parameters.hpp"
+
+namespace swarmc {
+
+namespace {
+using namespace tomlio;
+
+bool on_launch_circle(const Scenario& s) { return !s.explicit_positions; }
+
+// The domain checks of the parameters stored at `key` (the [potential]
+// entries, and the three components of motion.velocity).
+void check_parameters_at(const Scenario& s, const std::string& key) {
+  for (const ParameterInfo& p : parameter_table()) {
+    if (p.key != key) continue;
+    const double x = p.get(s);
+    if (const char* why = p.domain_violation(x)) fail(key, show(x), why);
+  }
+}
+
+template <class Owner, class Field>
+std::function<void(const Owner&, const std::string&)> finite_vec3(Field field) {
+  return [field](const Owner& o, const std::string& key) { require_finite(key, field(o)); };
+}
+
+// One [potential] entry per parameter the table keeps there.
+void add_potential_keys(std::vector<ScenarioKey>& keys) {
+  const Scenario defaults;
+  for (const ParameterInfo& p : parameter_table()) {
+    if (p.key.rfind("potential.", 0) != 0) continue;
+    ScenarioKey k = key_entry<Scenario>(p.key, "float", "potential parameter " + p.name + " (MODEL.md section 2)",
+                                        show(p.get(defaults) + 0.5));
+    k.invalid_examples = domain_counterexamples(p.positive ? Domain::Positive : Domain::Finite);
+    const auto field = p.field;
+    k.read = [field](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
+      if (n) field(s) = read_number(*n, key);
+    };
+    k.write = [&p](const Scenario& s, std::ostream& os) { os << p.name << " = " << show(p.get(s)) << "\n"; };
+    k.check = check_parameters_at;
+    keys.push_back(std::move(k));
+  }
+}
+
+std::vector<ScenarioKey> make_scenario_keys() {
+  std::vector<ScenarioKey> keys = {
+      number_key<Scenario>("swarm.mass", "mass of each craft", "2.0", [](auto& s) -> auto& { return s.mass; },
+                           Domain::Positive),
+      number_key<Scenario>("swarm.radius", "radius of each craft", "0.25",
+                           [](auto& s) -> auto& { return s.craft_radius; }, Domain::NonNegative),
+      swarm_count_key(),
+      only_when(vec3_key<Scenario>("swarm.launch.center", "centre of the launch circle", "[1.0, 2.0, 3.0]",
+                                   [](auto& s) -> auto& { return s.launch.center; }),
+                on_launch_circle),
+      only_when(number_key<Scenario>("swarm.launch.radius", "radius of the launch circle", "3.0",
+                                     [](auto& s) -> auto& { return s.launch.radius; }, Domain::NonNegative),
+                on_launch_circle),
+  };
+  ScenarioKey normal = vec3_key<Scenario>("swarm.launch.normal", "normal of the launch circle's plane",
+                                          "[0.0, 0.0, 1.0]", [](auto& s) -> auto& { return s.launch.normal; });
+  normal.invalid_examples.push_back("[0.0, 0.0, 0.0]");
+  normal.check = [](const Scenario& s, const std::string& key) {
+    if (s.launch.normal.norm() == 0.0) fail(key, show(s.launch.normal), "must not be zero");
+  };
+  keys.push_back(only_when(std::move(normal), on_launch_circle));
+  keys.push_back(swarm_positions_key());
+
+  add_potential_keys(keys);
+
+  ScenarioKey center = vec3_key<Scenario>("motion.center", "c_0, the virtual leader at t = 0", "[1.0, 0.0, 0.0]",
+                                          [](auto& s) -> auto& { return s.field.center; });
+  center.check = finite_vec3<Scenario>([](auto& s) -> auto& { return s.field.center; });
+  keys.push_back(std::move(center));
+  ScenarioKey velocity = vec3_key<Scenario>("motion.velocity", "u_c, the swarm's travel velocity",
+                                            "[0.5, 0.0, 0.0]", [](auto& s) -> auto& { return s.field.velocity; });
+  velocity.check = check_parameters_at;  // its components are the parameters u_x, u_y, u_z
+  keys.push_back(std::move(velocity));
+
+  keys.push_back(obstacles_key());
+
+  ScenarioKey rtol = number_key<Scenario>("simulation.rtol", "relative tolerance of the integrator", "1e-06",
+                                          [](auto& s) -> auto& { return s.simulation.rtol; }, Domain::Positive);
+  rtol.invalid_examples.push_back("1.0");
+  rtol.check = [](const Scenario& s, const std::string& key) {
+    require_positive(key, s.simulation.rtol);
+    if (s.simulation.rtol >= 1.0) fail(key, show(s.simulation.rtol), "must be below 1");
+  };
+  keys.insert(keys.end(), {
+      number_key<Scenario>("simulation.t_final", "the horizon t_f", "30.0",
+                           [](auto& s) -> auto& { return s.simulation.t_final; }, Domain::Positive),
+      std::move(rtol),
+      number_key<Scenario>("simulation.atol", "absolute tolerance of the integrator", "1e-09",
+                           [](auto& s) -> auto& { return s.simulation.atol; }, Domain::Positive),
+      simulation_outputs_key(),
+      fuel_metric_key(),
+      boolean_key<Scenario>("simulation.launch_from_rest", "craft start at rest instead of on the field", "true",
+                            [](auto& s) -> auto& { return s.simulation.launch_from_rest; }),
+      min_separation_key(),
+      number_key<Scenario>("constraints.min_clearance", "smallest allowed clearance from the obstacles", "0.25",
+                           [](auto& s) -> auto& { return s.constraints.min_clearance; }, Domain::Finite),
+      number_key<Scenario>("constraints.formation_tolerance", "largest allowed final formation error", "0.25",
+                           [](auto& s) -> auto& { return s.constraints.formation_tolerance; },
+                           Domain::NonNegative),
+  });
+
+  ScenarioKey method = string_key<Scenario>("optimizer.method", "the optimiser (MODEL.md section 5)",
+                                            "\"paper-ga\"", [](auto& s) -> auto& { return s.optimizer.method; });
+  method.invalid_examples = {"\"annealing\"", "1"};
+  // The checks of every [optimizer] key depend on the method, so they live with the methods.
+  method.check = [](const Scenario& s, const std::string&) { validate_optimizer_settings(s.optimizer); };
+  auto with_invalid = [](ScenarioKey k, std::vector<std::string> invalid) {
+    k.invalid_examples.insert(k.invalid_examples.end(), invalid.begin(), invalid.end());
+    return k;
+  };
+  keys.insert(keys.end(), {
+      std::move(method),
+      with_invalid(integer_key<Scenario>("optimizer.seed", "random seed", "7",
+                                         [](auto& s) -> auto& { return s.optimizer.seed; }),
+                   {"-1"}),
+      with_invalid(integer_key<Scenario>("optimizer.max_evaluations", "simulation budget", "500",
+                                         [](auto& s) -> auto& { return s.optimizer.max_evaluations; }),
+                   {"0"}),
+      with_invalid(optional_integer_key<Scenario>("optimizer.population", "population size", "9",
+                                                  [](auto& s) -> auto& { return s.optimizer.population; }),
+                   {"1"}),
+      with_invalid(optional_integer_key<Scenario>("optimizer.bits", "bits per parameter (paper-ga)", "12",
+                                                  [](auto& s) -> auto& { return s.optimizer.bits; }),
+                   {"0", "33"}),
+      with_invalid(optional_number_key<Scenario>("optimizer.mutation_rate", "mutation probability", "0.05",
+                                                 [](auto& s) -> auto& { return s.optimizer.mutation_rate; }),
+                   {"1.5"}),
+      with_invalid(optional_integer_key<Scenario>("optimizer.elitism", "members kept each generation", "2",
+                                                  [](auto& s) -> auto& { return s.optimizer.elitism; }),
+                   {"-1"}),
+      with_invalid(optional_integer_key<Scenario>("optimizer.max_generations", "generation limit", "50",
+                                                  [](auto& s) -> auto& { return s.optimizer.max_generations; }),
+                   {"0"}),
+      with_invalid(optional_number_key<Scenario>("optimizer.tolerance", "convergence tolerance", "0.001",
+                                                 [](auto& s) -> auto& { return s.optimizer.tolerance; }),
+                   {"-1.0"}),
+      optimizer_bounds_key(),
+  });
+  return keys;
+}
+
+std::vector<ObstacleKey> make_obstacle_keys() {
+  ObstacleKey position = vec3_key<Obstacle>("position", "position at t = 0", "[5.0, 1.0, 2.0]",
+                                            [](auto& o) -> auto& { return o.position; });
+  position.presence = Presence::Required;
+  position.check = finite_vec3<Obstacle>([](auto& o) -> auto& { return o.position; });
+  ObstacleKey velocity = vec3_key<Obstacle>("velocity", "constant velocity (default static)", "[-0.1, 0.0, 0.0]",
+                                            [](auto& o) -> auto& { return o.velocity; });
+  velocity.check = finite_vec3<Obstacle>([](auto& o) -> auto& { return o.velocity; });
+  return {
+      std::move(position),
+      std::move(velocity),
+      number_key<Obstacle>("C", "repulsion strength", "3.0", [](auto& o) -> auto& { return o.C; }, Domain::Finite),
+      number_key<Obstacle>("L", "repulsion length scale", "0.5", [](auto& o) -> auto& { return o.L; },
+                           Domain::Positive),
+      number_key<Obstacle>("radius", "radius, for the clearance observable", "0.75",
+                           [](auto& o) -> auto& { return o.radius; }, Domain::NonNegative),
+  };
+}
+
+}  // namespace
+
+const std::vector<ScenarioKey>& scenario_keys() {
+  static const std::vector<ScenarioKey> keys = make_scenario_keys();
+  return keys;
+}
+
+const std::vector<ObstacleKey>& obstacle_keys() {
+  static const std::vector<ObstacleKey> keys = make_obstacle_keys();
+  return keys;
+}
+
+}  // namespace swarmc

@@ -1,0 +1,243 @@
+#include "shaped_keys.hpp"
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <ostream>
+
+#include "key_builders.hpp"
+#include "swarmc/parameters.hpp"
+
+namespace swarmc::tomlio {
+
+namespace {
+std::string indexed(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
+}  // namespace
+
+ScenarioKey swarm_count_key() {
+  ScenarioKey k = key_entry<Scenario>("swarm.count", "integer",
+                                      "number of craft, placed on the launch circle (exclusive with positions)", "3");
+  k.invalid_examples = {"0", "1000001", "2.5"};
+  k.read = [](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
+    if (!n) return;
+    const std::int64_t count = read_integer(*n, key);
+    if (count < 1) fail(key, std::to_string(count), "must be at least 1");
+    if (count > 1'000'000) fail(key, std::to_string(count), "too many craft (at most 1000000)");
+    s.positions.assign(static_cast<std::size_t>(count), Vec3::Zero());
+    s.explicit_positions = false;
+  };
+  k.write = [](const Scenario& s, std::ostream& os) {
+    if (!s.explicit_positions) os << "count = " << s.positions.size() << "\n";
+  };
+  k.check = [](const Scenario& s, const std::string& key) {
+    if (s.positions.empty()) fail(key, "0", "must be at least 1");
+  };
+  return k;
+}
+
+ScenarioKey swarm_positions_key() {
+  ScenarioKey k = key_entry<Scenario>("swarm.positions", "array of [x, y, z]",
+                                      "initial positions of the craft (exclusive with count and [swarm.launch])",
+                                      "[[0.0, 0.0, 0.0], [1.0, 0.5, 0.0]]");
+  k.invalid_examples = {"[]", "[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]", "[[1.0, 2.0]]", "[1.0, 2.0, 3.0]"};
+  k.read = [](const toml::node* n, const toml::table* swarm, const std::string& key, Scenario& s) {
+    if (!n) return;
+    if (swarm->contains("count") || swarm->contains("launch"))
+      fail(key, show(*n), "exclusive with swarm.count and [swarm.launch]");
+    const toml::array* a = n->as_array();
+    if (!a) type_fail(key, *n, "expected an array of [x, y, z]");
+    if (a->empty()) fail(key, show(*n), "needs at least one craft");
+    s.positions.clear();
+    for (std::size_t i = 0; i < a->size(); ++i) s.positions.push_back(read_vec3(*a->get(i), indexed(key, i)));
+    s.explicit_positions = true;
+  };
+  k.write = [](const Scenario& s, std::ostream& os) {
+    if (!s.explicit_positions) return;
+    os << "positions = [\n";
+    for (const Vec3& p : s.positions) os << "  " << show(p) << ",\n";
+    os << "]\n";
+  };
+  k.check = [](const Scenario& s, const std::string& key) {
+    const std::vector<Vec3>& positions = s.positions;
+    for (std::size_t i = 0; i < positions.size(); ++i) require_finite(indexed(key, i), positions[i]);
+    // Coincident craft: sort and compare neighbours, O(n log n).
+    std::vector<std::size_t> order(positions.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    auto coordinates = [&](std::size_t i) {
+      return std::array<double, 3>{positions[i].x(), positions[i].y(), positions[i].z()};
+    };
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return coordinates(a) < coordinates(b); });
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      if (coordinates(order[k]) != coordinates(order[k - 1])) continue;
+      const std::size_t i = std::min(order[k], order[k - 1]), j = std::max(order[k], order[k - 1]);
+      if (s.explicit_positions) fail(indexed(key, j), show(positions[j]), "coincides with craft " + std::to_string(i));
+      fail("swarm.launch.radius", show(s.launch.radius),
+           "craft " + std::to_string(i) + " and " + std::to_string(j) + " coincide at launch");
+    }
+  };
+  return k;
+}
+
+ScenarioKey obstacles_key() {
+  ScenarioKey k = key_entry<Scenario>("obstacles", "array of tables",
+                                      "obstacles, one [[obstacles]] table each (none when missing)",
+                                      "[{ position = [5.0, 1.0, 2.0], C = 3.0 }]");
+  k.shape = KeyShape::ArrayOfTables;
+  k.read = [](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
+    s.field.obstacles.clear();
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a) type_fail(key, *n, "expected an array of tables ([[obstacles]])");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const std::string path = indexed(key, i);
+      const toml::table* t = a->get(i)->as_table();
+      if (!t) type_fail(path, *a->get(i), "expected a table");
+      TableReader r(*t, path);
+      Obstacle o;
+      for (const ObstacleKey& ok : obstacle_keys()) ok.read(r.get(ok.path), t, r.key(ok.path), o);
+      r.reject_unknown();
+      for (const ObstacleKey& ok : obstacle_keys())
+        if (ok.presence == Presence::Required && !t->contains(ok.path))
+          fail(r.key(ok.path), "(missing)", "an obstacle needs a " + ok.path);
+      s.field.obstacles.push_back(o);
+    }
+  };
+  k.write = [](const Scenario& s, std::ostream& os) {
+    for (const Obstacle& o : s.field.obstacles) {
+      os << "\n[[obstacles]]\n";
+      for (const ObstacleKey& ok : obstacle_keys()) ok.write(o, os);
+    }
+  };
+  k.check = [](const Scenario& s, const std::string& key) {
+    for (std::size_t m = 0; m < s.field.obstacles.size(); ++m) {
+      const Obstacle& o = s.field.obstacles[m];
+      const std::string path = indexed(key, m);
+      for (const ObstacleKey& ok : obstacle_keys())
+        if (ok.check) ok.check(o, path + "." + ok.path);
+      for (std::size_t i = 0; i < s.positions.size(); ++i)
+        if (s.positions[i] == o.position)
+          fail(path + ".position", show(o.position), "craft " + std::to_string(i) + " starts at the obstacle's centre");
+    }
+  };
+  return k;
+}
+
+ScenarioKey simulation_outputs_key() {
+  ScenarioKey k = key_entry<Scenario>("simulation.outputs", "integer or array of floats",
+                                      "sample count, evenly spaced on [0, t_final], or a sorted list of times",
+                                      "[0.0, 0.5, 60.0]");
+  k.invalid_examples = {"1", "1000000000", "[]", "[0.0, 2.0, 1.0]", "[0.0, 61.0]", "[-1.0, 1.0]", "\"all\""};
+  k.read = [](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
+    if (!n) return;
+    SimulationSettings& sim = s.simulation;
+    if (n->is_integer()) {
+      sim.output_count = n->as_integer()->get();
+      sim.output_times.clear();
+    } else if (const toml::array* a = n->as_array()) {
+      if (a->empty()) fail(key, show(*n), "needs at least one time");
+      sim.output_times.clear();
+      for (std::size_t i = 0; i < a->size(); ++i) sim.output_times.push_back(read_number(*a->get(i), indexed(key, i)));
+    } else {
+      type_fail(key, *n, "expected a sample count or a sorted list of times");
+    }
+  };
+  k.write = [](const Scenario& s, std::ostream& os) {
+    const SimulationSettings& sim = s.simulation;
+    if (sim.output_times.empty()) {
+      os << "outputs = " << sim.output_count << "\n";
+      return;
+    }
+    os << "outputs = [";
+    for (std::size_t i = 0; i < sim.output_times.size(); ++i) os << (i ? ", " : "") << show(sim.output_times[i]);
+    os << "]\n";
+  };
+  k.check = [](const Scenario& s, const std::string& key) {
+    const SimulationSettings& sim = s.simulation;
+    if (sim.output_times.empty()) {
+      if (sim.output_count < 2) fail(key, std::to_string(sim.output_count), "needs at least 2 samples");
+      if (sim.output_count > 100'000'000)
+        fail(key, std::to_string(sim.output_count), "too many samples (at most 100000000)");
+    }
+    validate_output_times(sim.output_times, sim.t_final, key);
+  };
+  return k;
+}
+
+ScenarioKey fuel_metric_key() {
+  std::string names;
+  const std::vector<std::string> all = fuel_metric_names();
+  for (std::size_t i = 0; i < all.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == all.size() ? " or " : ", ") + show_quoted(all[i]);
+  ScenarioKey k = key_entry<Scenario>("simulation.fuel_metric", "string", "the fuel measure: one of " + names,
+                                      show_quoted(to_string(FuelMetric::DeltaV)));
+  k.invalid_examples = {"\"joules\"", "3"};
+  k.read = [names](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
+    if (!n) return;
+    const std::string name = read_string(*n, key);
+    const std::optional<FuelMetric> metric = parse_fuel_metric(name);
+    if (!metric) fail(key, show_quoted(name), "expected " + names);
+    s.simulation.fuel_metric = *metric;
+  };
+  k.write = [](const Scenario& s, std::ostream& os) {
+    os << "fuel_metric = " << show_quoted(to_string(s.simulation.fuel_metric)) << "\n";
+  };
+  return k;
+}
+
+ScenarioKey min_separation_key() {
+  ScenarioKey k = number_key<Scenario>(
+      "constraints.min_separation", "smallest allowed distance between craft centres (default: twice swarm.radius)",
+      "0.5", [](auto& s) -> auto& { return s.constraints.min_separation; }, Domain::NonNegative);
+  // Its default is not the paper's constant but follows the craft radius.
+  k.read = [](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
+    s.constraints.min_separation = n ? read_number(*n, key) : 2.0 * s.craft_radius;
+  };
+  return k;
+}
+
+ScenarioKey optimizer_bounds_key() {
+  ScenarioKey k = key_entry<Scenario>("optimizer.bounds", "table of [lower, upper]",
+                                      "the free parameters and their bounds (default: the paper's seven)",
+                                      "{ r = [4.0, 9.0], u_y = [-0.5, 0.5] }");
+  k.shape = KeyShape::Table;
+  k.invalid_examples = {"{}", "{ r = [5.0, 1.0] }", "{ zeta = [0.0, 1.0] }", "{ L_e = [0.0, 1.0] }", "3"};
+  k.read = [](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
+    if (!n) return;
+    if (!n->is_table()) type_fail(key, *n, "expected a table");
+    std::map<std::string, std::pair<double, double>> given;
+    for (auto&& [name_key, v] : *n->as_table()) {
+      const std::string name(name_key.str());
+      const std::string bound_key = key + "." + name;
+      if (!find_parameter(name)) throw ScenarioError(unknown_parameter_message(bound_key, show(v)));
+      const toml::array* a = v.as_array();
+      if (!a) type_fail(bound_key, v, "expected [lower, upper]");
+      if (a->size() != 2) fail(bound_key, show(v), "expected [lower, upper]");
+      given[name] = {read_number(*a->get(0), bound_key), read_number(*a->get(1), bound_key)};
+    }
+    std::vector<Bound>& bounds = s.optimizer.bounds;
+    bounds.clear();
+    for (const ParameterInfo& p : parameter_table()) {
+      auto it = given.find(p.name);
+      if (it != given.end()) bounds.push_back({p.name, it->second.first, it->second.second});
+    }
+  };
+  k.write = [](const Scenario& s, std::ostream& os) {
+    for (const Bound& b : s.optimizer.bounds) os << b.name << " = [" << show(b.lower) << ", " << show(b.upper) << "]\n";
+  };
+  k.check = [](const Scenario& s, const std::string& key) {
+    if (s.optimizer.bounds.empty()) fail(key, "{}", "needs at least one free parameter");
+    for (const Bound& b : s.optimizer.bounds) {
+      const std::string bound_key = key + "." + b.name;
+      const std::string shown = "[" + show(b.lower) + ", " + show(b.upper) + "]";
+      const ParameterInfo* p = find_parameter(b.name);
+      if (!p) throw ScenarioError(unknown_parameter_message(bound_key, shown));
+      check_parameter_value(*p, b.lower, bound_key, shown);
+      check_parameter_value(*p, b.upper, bound_key, shown);
+      if (b.lower > b.upper) fail(bound_key, shown, "empty bounds (lower > upper)");
+    }
+  };
+  return k;
+}
+
+}  // namespace swarmc::tomlio
