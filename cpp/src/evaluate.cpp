@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "swarmc/parameters.hpp"
+
 namespace swarmc {
 
 Problem::Problem(Scenario scenario, SolverOptions options)
@@ -14,7 +16,7 @@ Problem::Problem(Scenario scenario, SolverOptions options)
   for (const Bound& b : scenario_.optimizer.bounds) {
     const double x0 = get_parameter(scenario_, b.name);
     if (!(x0 >= b.lower && x0 <= b.upper))
-      throw ScenarioError("potential." + b.name + " = " + show_number(x0) + ": the initial set lies outside " +
+      throw ScenarioError(parameter_info(b.name).key + " = " + show_number(x0) + ": the initial set lies outside " +
                           "optimizer.bounds." + b.name + " = [" + show_number(b.lower) + ", " +
                           show_number(b.upper) + "]");
     space_.names.push_back(b.name);
