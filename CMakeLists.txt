@@ -108,6 +108,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_model.cpp
     tests/cpp/test_sundials_kernels.cpp
     tests/cpp/test_scenario.cpp
+    tests/cpp/test_scenario_keys.cpp
+    tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_optimize.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared

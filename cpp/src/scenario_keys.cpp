@@ -147,7 +147,7 @@ std::vector<ScenarioKey> make_scenario_keys() {
 }
 
 std::vector<ObstacleKey> make_obstacle_keys() {
-  ObstacleKey position = vec3_key<Obstacle>("position", "position at t = 0", "[5.0, 1.0, 2.0]",
+  ObstacleKey position = vec3_key<Obstacle>("position", "position at t = 0", "[6.0, 1.0, 2.0]",
                                             [](auto& o) -> auto& { return o.position; });
   position.presence = Presence::Required;
   position.check = finite_vec3<Obstacle>([](auto& o) -> auto& { return o.position; });

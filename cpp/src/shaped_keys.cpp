@@ -84,6 +84,8 @@ ScenarioKey obstacles_key() {
                                       "obstacles, one [[obstacles]] table each (none when missing)",
                                       "[{ position = [5.0, 1.0, 2.0], C = 3.0 }]");
   k.shape = KeyShape::ArrayOfTables;
+  // The paper's craft 0 starts at (0, 4, 0).
+  k.invalid_examples = {"[{ position = [0.0, 4.0, 0.0] }]", "[{ L = 1.0 }]", "3"};
   k.read = [](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
     s.field.obstacles.clear();
     if (!n) return;
