@@ -25,7 +25,7 @@ class ScenarioTypeError : public ScenarioError {
 };
 
 enum class FuelMetric { Work, DeltaV };
-// Its name in scenarios and reports ("work", ...).
+// Its name in scenarios and reports (one table of names, in fuel_metric.cpp).
 const char* to_string(FuelMetric metric);
 // std::nullopt for an unknown name.
 std::optional<FuelMetric> parse_fuel_metric(std::string_view name);
