@@ -3,20 +3,9 @@
 #include <string>
 
 #include "swarmc/scenario.hpp"
+#include "test_scenario_error_of.hpp"
 
 using namespace swarmc;
-
-namespace {
-// The error message for a scenario text, or "" when it loads.
-std::string error_of(const std::string& text) {
-  try {
-    parse_scenario(text, "test.toml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
-}  // namespace
 
 TEST_CASE("the packaged paper scenario is MODEL.md section 4", "[scenario]") {
   const Scenario s = load_scenario(SWARMC_PAPER_TOML);

@@ -7,20 +7,12 @@
 #include <string>
 
 #include "swarmc/scenario.hpp"
+#include "test_scenario_error_of.hpp"
 #include "swarmc/scenario_keys.hpp"
 
 using namespace swarmc;
 
 namespace {
-
-std::string error_of(const std::string& text) {
-  try {
-    parse_scenario(text, "test.toml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // A scenario text giving one key a value (TOML, as in the table's examples).
 std::string text_with(const ScenarioKey& k, const std::string& value) {
