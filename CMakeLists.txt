@@ -83,6 +83,13 @@ target_link_libraries(swarmc_sundials_kernels PUBLIC SUNDIALS::nvecserial_shared
 
 # The engine, linked into the CLI, the Python module and the tests.
 add_library(swarmc STATIC
+  cpp/src/toml_reader.cpp
+  cpp/src/parameters.cpp
+  cpp/src/fuel_metric.cpp
+  cpp/src/scenario_keys.cpp
+  cpp/src/shaped_keys.cpp
+  cpp/src/launch_positions.cpp
+  cpp/src/output_times.cpp
   cpp/src/scenario.cpp
   cpp/src/solver_options.cpp
   cpp/src/observables.cpp
@@ -133,6 +140,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_sundials_kernels.cpp
     tests/cpp/test_scenario.cpp
     tests/cpp/test_bad_inputs.cpp
+    tests/cpp/test_scenario_keys.cpp
+    tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_optimize.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared

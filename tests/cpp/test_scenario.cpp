@@ -3,20 +3,9 @@
 #include <string>
 
 #include "swarmc/scenario.hpp"
+#include "test_scenario_error_of.hpp"
 
 using namespace swarmc;
-
-namespace {
-// The error message for a scenario text, or "" when it loads.
-std::string error_of(const std::string& text) {
-  try {
-    parse_scenario(text, "test.toml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
-}  // namespace
 
 TEST_CASE("the packaged paper scenario is MODEL.md section 4", "[scenario]") {
   const Scenario s = load_scenario(SWARMC_PAPER_TOML);
@@ -71,55 +60,7 @@ TEST_CASE("min_separation defaults to twice the craft radius", "[scenario]") {
   CHECK(parse_scenario("[swarm]\nradius = 0.8\n").constraints.min_separation == 1.6);
 }
 
-TEST_CASE("invalid scenarios name the key and the value", "[scenario]") {
-  struct Case {
-    const char* text;
-    const char* expected;
-  };
-  const Case cases[] = {
-      {"[swarm]\nmass = -1.0\n", "swarm.mass = -1"},
-      {"[swarm]\nmass = 0\n", "swarm.mass = 0"},
-      {"[potential]\nL_e = 0.0\n", "potential.L_e = 0"},
-      {"[potential]\nL_r = -2.0\n", "potential.L_r = -2"},
-      {"[[obstacles]]\nposition = [1.0, 2.0, 3.0]\nL = 0.0\n", "obstacles[0].L = 0"},
-      {"[simulation]\nt_final = 0.0\n", "simulation.t_final = 0"},
-      {"[simulation]\nrtol = -1e-6\n", "simulation.rtol = -1e-06"},
-      {"[simulation]\natol = 0.0\n", "simulation.atol = 0"},
-      {"[potential]\nC_h = nan\n", "potential.C_h = nan"},
-      {"[potential]\nC_e = inf\n", "potential.C_e = inf"},
-      {"[potential]\nfoo = 1.0\n", "potential.foo = 1.0: unknown key"},
-      {"[nonsense]\n", "nonsense = {}: unknown key"},
-      {"[potential]\nC_h = \"big\"\n", "potential.C_h = \"big\": expected a number"},
-      {"[swarm]\ncount = 2.5\n", "swarm.count = 2.5: expected an integer"},
-      {"[swarm]\npositions = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]\n", "swarm.positions[1] = [0.0, 0.0, 0.0]"},
-      {"[swarm]\ncount = 3\n[swarm.launch]\nradius = 0.0\n", "swarm.launch.radius = 0"},
-      {"[swarm]\npositions = [[1.0, 2.0, 3.0]]\n[[obstacles]]\nposition = [1.0, 2.0, 3.0]\n",
-       "obstacles[0].position = [1.0, 2.0, 3.0]"},
-      {"[optimizer.bounds]\nr = [5.0, 1.0]\n", "optimizer.bounds.r = [5.0, 1.0]: empty"},
-      {"[optimizer.bounds]\nzeta = [0.0, 1.0]\n", "optimizer.bounds.zeta"},
-      {"[swarm]\npositions = [[1.0, 2.0]]\n", "swarm.positions[0] = [1.0, 2.0]"},
-      {"[swarm]\npositions = [1.0, 2.0, 3.0]\n", "swarm.positions[0] = 1.0"},
-      {"[motion]\nvelocity = [1.0, 0.0]\n", "motion.velocity = [1.0, 0.0]"},
-      {"[simulation]\noutputs = [0.0, 2.0, 1.0]\n", "simulation.outputs[2] = 1.0"},
-      {"[simulation]\noutputs = [0.0, 61.0]\n", "simulation.outputs[1] = 61"},
-      {"[simulation]\noutputs = [-1.0, 1.0]\n", "simulation.outputs[0] = -1"},
-      {"[simulation]\noutputs = 1\n", "simulation.outputs = 1"},
-      {"[simulation]\nfuel_metric = \"joules\"\n", "simulation.fuel_metric = \"joules\""},
-      {"[optimizer]\nmethod = \"annealing\"\n", "optimizer.method = \"annealing\""},
-      {"[swarm]\ncount = 0\n", "swarm.count = 0"},
-      {"[swarm]\ncount = 4\npositions = [[0.0, 0.0, 1.0]]\n", "swarm.positions"},
-      {"[swarm]\nmass = true\n", "swarm.mass = true: expected a number"},
-      {"[swarm]\nmass = 1.0\nmass = 2.0\n", "test.toml:3"},
-      {"[swarm\n", "test.toml:1"},
-      {"[swarm.launch]\nnormal = [0.0, 0.0, 0.0]\n", "swarm.launch.normal = [0.0, 0.0, 0.0]"},
-  };
-  for (const Case& c : cases) {
-    INFO(c.text);
-    const std::string err = error_of(c.text);
-    REQUIRE(!err.empty());
-    CHECK_THAT(err, Catch::Contains(c.expected));
-  }
-}
+// Invalid scenarios: the shared list in tests/data/bad_inputs.json (test_bad_inputs.cpp).
 
 TEST_CASE("a wrong type is a ScenarioTypeError", "[scenario]") {
   CHECK_THROWS_AS(parse_scenario("[potential]\nC_h = \"x\"\n"), ScenarioTypeError);
