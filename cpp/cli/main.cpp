@@ -3,6 +3,8 @@
 //   swarmc_cli optimize FILE [--method M] [--seed N] [--generations N] [--json PATH] [method options]
 // Bad input: exit code 2 and one line on stderr; a failed integration: exit code 1.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <charconv>
 #include <csignal>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include <optional>
 
 #include "swarmc/evaluate.hpp"
+#include "swarmc/optimize/methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/optimize/registry.hpp"
 #include "swarmc/output_file.hpp"
@@ -62,21 +65,45 @@ void print_summary(const swarmc::SimulationResult& r) {
               s.total_seconds);
 }
 
-// The [optimizer] options that the command line can override.
+// A flag's text as an option value of its type: the whole text, in range.
+swarmc::OptionValue option_value(const std::string& flag, const swarmc::OptimizerOption& o, const std::string& text) {
+  const char* end = text.data() + text.size();
+  if (o.type == swarmc::OptionType::integer) {
+    std::int64_t v = 0;
+    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (ec == std::errc::result_out_of_range) throw std::invalid_argument(flag + " = " + text + ": out of range");
+    if (ec != std::errc() || ptr != end) throw std::invalid_argument(flag + " = " + text + ": expected an integer");
+    return v;
+  }
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v))
+    throw std::invalid_argument(flag + " = " + text + ": expected a finite number");
+  return v;
+}
+
+// The [optimizer] options the command line overrides: one flag per entry of
+// the option table (optimize/methods.hpp), and --method.
 struct OptimizeOverrides {
   std::optional<std::string> method;
-  std::optional<std::int64_t> seed, generations, population, bits, elitism, max_evaluations;
-  std::optional<double> mutation_rate, tolerance;
-  void apply(swarmc::OptimizerSettings& o) const {
-    if (method) o.method = *method;
-    if (seed) o.seed = *seed;
-    if (generations) o.max_generations = *generations;
-    if (population) o.population = *population;
-    if (bits) o.bits = *bits;
-    if (elitism) o.elitism = *elitism;
-    if (max_evaluations) o.max_evaluations = *max_evaluations;
-    if (mutation_rate) o.mutation_rate = *mutation_rate;
-    if (tolerance) o.tolerance = *tolerance;
+  std::vector<std::pair<std::string, const swarmc::OptimizerOption*>> given;  // flag text, option
+
+  void add_flags(CLI::App& cmd) {
+    for (const swarmc::OptimizerOption& o : swarmc::optimizer_options()) {
+      std::string flag = "--" + o.key;
+      std::replace(flag.begin(), flag.end(), '_', '-');
+      if (o.key == "max_generations") flag += ",--generations";
+      cmd.add_option_function<std::string>(flag, [this, &o](const std::string& text) { given.emplace_back(text, &o); },
+                                           o.help);
+    }
+  }
+  void apply(swarmc::OptimizerSettings& settings) const {
+    if (method) settings.method = *method;
+    for (const auto& [text, option] : given) {
+      std::string flag = "--" + option->key;
+      std::replace(flag.begin(), flag.end(), '_', '-');
+      option->write(settings, option_value(flag, *option, text));
+    }
   }
 };
 
@@ -173,15 +200,10 @@ int main(int argc, char** argv) {
   bool quiet = false;
   CLI::App* opt = app.add_subcommand("optimize", "optimise the scenario's free parameters for fuel");
   opt->add_option("FILE", file, "scenario TOML file")->required();
-  opt->add_option("--method", over.method, "ga (default) or paper-ga");
-  opt->add_option("--seed", over.seed, "random seed");
-  opt->add_option("--generations", over.generations, "max_generations");
-  opt->add_option("--population", over.population, "population size");
-  opt->add_option("--bits", over.bits, "paper-ga: bits per parameter");
-  opt->add_option("--mutation-rate", over.mutation_rate, "mutation probability (per bit or per gene)");
-  opt->add_option("--elitism", over.elitism, "members kept from one generation (paper-ga) or restart (ga)");
-  opt->add_option("--tolerance", over.tolerance, "convergence / stagnation tolerance");
-  opt->add_option("--max-evaluations", over.max_evaluations, "simulation budget");
+  std::string methods;
+  for (const std::string& name : swarmc::optimizer_method_names()) methods += (methods.empty() ? "" : ", ") + name;
+  opt->add_option("--method", over.method, "the optimiser: " + methods + " (default: the scenario's)");
+  over.add_flags(*opt);
   opt->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS)");
   opt->add_option("--json", json, "write the result (x, fun, feasible, nfev, ngen, converged, history) here");
   opt->add_flag("--quiet", quiet, "no line per generation");

@@ -16,141 +16,12 @@
 #include "swarmc/scenario_toml.hpp"
 #include "swarmc/simulate.hpp"
 
+#include "convert.hpp"
+
 namespace py = pybind11;
 using namespace swarmc;
+using namespace swarmc_python;
 
-namespace {
-
-// A Python value (from a dict) as a TOML node, keeping its type so that the
-// C++ validation sees exactly what a file would give it.
-std::unique_ptr<toml::node> to_node(const py::handle& obj, const std::string& key);
-
-toml::table to_table(const py::dict& d, const std::string& path) {
-  toml::table t;
-  for (auto item : d) {
-    if (!py::isinstance<py::str>(item.first))
-      throw py::type_error((path.empty() ? "" : path + ".") + py::repr(item.first).cast<std::string>() +
-                           ": scenario keys must be strings");
-    const std::string name = item.first.cast<std::string>();
-    const std::string key = path.empty() ? name : path + "." + name;
-    std::unique_ptr<toml::node> n = to_node(item.second, key);
-    t.insert(name, std::move(*n));
-  }
-  return t;
-}
-
-std::unique_ptr<toml::node> to_node(const py::handle& obj, const std::string& key) {
-  if (py::isinstance<py::bool_>(obj)) return std::make_unique<toml::value<bool>>(obj.cast<bool>());
-  if (py::isinstance<py::int_>(obj)) {
-    try {
-      return std::make_unique<toml::value<int64_t>>(obj.cast<int64_t>());
-    } catch (const py::cast_error&) {
-      throw ScenarioError(key + " = " + py::repr(obj).cast<std::string>() + ": integer out of range");
-    }
-  }
-  if (py::isinstance<py::float_>(obj)) return std::make_unique<toml::value<double>>(obj.cast<double>());
-  if (py::isinstance<py::str>(obj)) return std::make_unique<toml::value<std::string>>(obj.cast<std::string>());
-  if (py::isinstance<py::dict>(obj)) return std::make_unique<toml::table>(to_table(obj.cast<py::dict>(), key));
-  // numpy scalars and arrays: through their Python equivalents.
-  if (py::hasattr(obj, "tolist") && !py::isinstance<py::str>(obj)) return to_node(obj.attr("tolist")(), key);
-  if (py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
-    auto arr = std::make_unique<toml::array>();
-    std::size_t i = 0;
-    for (auto item : obj) {
-      std::unique_ptr<toml::node> n = to_node(item, key + "[" + std::to_string(i++) + "]");
-      arr->push_back(std::move(*n));
-    }
-    return arr;
-  }
-  throw ScenarioTypeError(key + " = " + py::repr(obj).cast<std::string>() + ": unsupported type " +
-                          py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>());
-}
-
-py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t> shape) {
-  py::array_t<double> a(shape);
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
-
-// A JSON value of the engine's reports as Python objects: arrays of numbers
-// become numpy arrays (arrays of integers, tuples), and non-finite numbers
-// stay inf/NaN (JSON prints them as null).
-py::object to_python(const nlohmann::ordered_json& j) {
-  switch (j.type()) {
-    case nlohmann::ordered_json::value_t::null: return py::none();
-    case nlohmann::ordered_json::value_t::boolean: return py::bool_(j.get<bool>());
-    case nlohmann::ordered_json::value_t::number_integer:
-    case nlohmann::ordered_json::value_t::number_unsigned: return py::int_(j.get<long long>());
-    case nlohmann::ordered_json::value_t::number_float: return py::float_(j.get<double>());
-    case nlohmann::ordered_json::value_t::string: return py::str(j.get<std::string>());
-    case nlohmann::ordered_json::value_t::object: {
-      py::dict d;
-      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = to_python(it.value());
-      return std::move(d);
-    }
-    default: break;
-  }
-  py::list items;
-  bool integers = !j.empty(), numbers = true;
-  for (const auto& v : j) {
-    items.append(to_python(v));
-    integers = integers && v.is_number_integer();
-    numbers = numbers && (v.is_number() || (v.is_array() && !v.empty() && v[0].is_number()));
-  }
-  if (integers) return py::tuple(items);
-  if (numbers && !j.empty()) return py::module_::import("numpy").attr("array")(items, "float64");
-  return std::move(items);
-}
-
-// An integer option from Python, checked here so that a wrong type or an
-// out-of-range value gets the engine's one-line message, not pybind11's dump.
-long long integer_arg(const char* key, const py::object& value, long long fallback) {
-  if (value.is_none()) return fallback;
-  const std::string shown = py::repr(value).cast<std::string>();
-  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value))
-    throw py::type_error(std::string(key) + " = " + shown + ": expected an int");
-  int overflow = 0;
-  const long long n = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
-  if (overflow != 0) throw std::invalid_argument(std::string(key) + " = " + shown + ": out of range");
-  return n;
-}
-
-// A thread count from Python: None is OpenMP's default (0); the range is the engine's.
-int threads_arg(const py::object& threads) {
-  if (threads.is_none()) return 0;
-  long long n = -1;  // out of range, shown as given
-  try {
-    n = integer_arg("threads", threads, 0);
-  } catch (const std::invalid_argument&) {
-  }
-  if (n < 1 || n > kMaxThreads)
-    throw std::invalid_argument("threads = " + py::repr(threads).cast<std::string>() + ": must be in [1, " +
-                                std::to_string(kMaxThreads) + "]");
-  return static_cast<int>(n);
-}
-
-py::list history_list(const Optimizer& o) {
-  py::list l;
-  for (const GenerationRecord& r : o.history()) l.append(to_python(generation_json(r, o.space())));
-  return l;
-}
-
-py::array_t<double> matrix(const std::vector<std::vector<double>>& rows, std::size_t cols) {
-  py::array_t<double> a({static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(cols)});
-  for (std::size_t i = 0; i < rows.size(); ++i) std::copy(rows[i].begin(), rows[i].end(), a.mutable_data(i, 0));
-  return a;
-}
-
-std::vector<std::vector<double>> rows_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
-                                         std::size_t cols) {
-  if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != cols)
-    throw py::value_error("candidates: expected an array of shape (k, " + std::to_string(cols) + ")");
-  std::vector<std::vector<double>> rows(static_cast<std::size_t>(a.shape(0)));
-  for (std::size_t i = 0; i < rows.size(); ++i) rows[i].assign(a.data(i, 0), a.data(i, 0) + cols);
-  return rows;
-}
-
-}  // namespace
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "swarmc's C++ engine (use the swarmc package, not this module)";
@@ -184,12 +55,7 @@ PYBIND11_MODULE(_core, m) {
         return array(t, {static_cast<py::ssize_t>(t.size())});
       })
       .def("get_parameter", &get_parameter)
-      .def("with_parameters", [](const Scenario& s, const std::map<std::string, double>& params) {
-        Scenario copy = s;
-        for (const auto& [name, value] : params) set_parameter(copy, name, value);
-        copy.validate();
-        return copy;
-      });
+      .def("with_parameters", &with_params, py::arg("params"));
 
   m.def("parameter_names", &parameter_names);
   m.def("optimizer_method_names", &optimizer_method_names);
@@ -219,25 +85,26 @@ PYBIND11_MODULE(_core, m) {
       .def("summary_json", [](const SimulationResult& r) { return summary_json(r).dump(); })
       .def("write_csv", &write_csv, py::arg("path"));
 
+  // Every argument is checked here or by the engine (convert.hpp): Python passes them through.
   m.def(
       "simulate",
-      [](const Scenario& s, std::optional<double> rtol, std::optional<double> atol,
-         std::optional<std::vector<double>> outputs, const std::string& integrator,
-         const std::string& linear_solver, const py::object& max_steps, const std::string& pair_search,
-         std::optional<double> pair_tolerance) {
+      [](const Scenario& scenario, const py::object& params, const py::object& rtol, const py::object& atol,
+         const py::object& outputs, const py::object& integrator, const py::object& linear_solver,
+         const py::object& max_steps, const py::object& pair_search, const py::object& pair_tolerance) {
+        const Scenario s = with_params(scenario, params);
         SolverOptions o;
-        o.rtol = rtol;
-        o.atol = atol;
-        o.outputs = std::move(outputs);
-        o.integrator = parse_integrator(integrator);
-        o.linear_solver = parse_linear_solver(linear_solver);
+        o.rtol = real_arg("rtol", rtol);
+        o.atol = real_arg("atol", atol);
+        outputs_arg(outputs, o);
+        o.integrator = parse_integrator(string_arg("integrator", integrator));
+        o.linear_solver = parse_linear_solver(string_arg("linear_solver", linear_solver));
         o.max_steps = static_cast<long>(integer_arg("max_steps", max_steps, kDefaultMaxSteps));
-        o.pair_search = parse_pair_search(pair_search);
-        o.pair_tolerance = pair_tolerance;
+        o.pair_search = parse_pair_search(string_arg("pair_search", pair_search));
+        o.pair_tolerance = real_arg("pair_tolerance", pair_tolerance);
         py::gil_scoped_release release;
-        return simulate(s, o);
+        return std::make_pair(simulate(s, o), s);
       },
-      py::arg("scenario"), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
+      py::arg("scenario"), py::arg("params") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("outputs") = py::none(), py::arg("integrator") = "auto", py::arg("linear_solver") = "auto",
       py::arg("max_steps") = py::none(), py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none());
 

@@ -73,10 +73,11 @@ const std::vector<std::string>& parameter_names() {
 
 double get_parameter(const Scenario& s, const std::string& name) { return parameter_info(name).get(s); }
 
-void set_parameter(Scenario& s, const std::string& name, double value) {
+void set_parameter(Scenario& s, const std::string& name, double value, const std::string& key) {
+  const std::string shown_key = key.empty() ? "parameter " + name : key;
   const ParameterInfo* p = find_parameter(name);
-  if (!p) throw ScenarioError(unknown_parameter_message("parameter " + name, show_number(value)));
-  check_parameter_value(*p, value, "parameter " + name, show_number(value));
+  if (!p) throw ScenarioError(unknown_parameter_message(shown_key, show_number(value)));
+  check_parameter_value(*p, value, shown_key, show_number(value));
   p->field(s) = value;
 }
 

@@ -38,7 +38,7 @@ nlohmann::ordered_json summary_json(const SimulationResult& r) {
   for (std::size_t i = 0; i < n; ++i) fuel[i] = r.fuel(r.final_work[i], r.final_delta_v[i]);
   const SolverStats& s = r.stats;
   return {{"total_fuel", r.total_fuel},
-          {"fuel_metric", r.fuel_metric == FuelMetric::Work ? "work" : "delta_v"},
+          {"fuel_metric", to_string(r.fuel_metric)},
           {"total_work", r.total_work},
           {"total_delta_v", r.total_delta_v},
           {"fuel_per_craft", fuel},

@@ -158,8 +158,9 @@ ScenarioKey simulation_outputs_key() {
     const SimulationSettings& sim = s.simulation;
     if (sim.output_times.empty()) {
       if (sim.output_count < 2) fail(key, std::to_string(sim.output_count), "needs at least 2 samples");
-      if (sim.output_count > 100'000'000)
-        fail(key, std::to_string(sim.output_count), "too many samples (at most 100000000)");
+      if (sim.output_count > kMaxOutputSamples)
+        fail(key, std::to_string(sim.output_count),
+             "too many samples (at most " + std::to_string(kMaxOutputSamples) + ")");
     }
     validate_output_times(sim.output_times, sim.t_final, key);
   };

@@ -38,7 +38,9 @@ RunSettings with_defaults(const SolverOptions& o, const Scenario& s) {
   RunSettings r;
   r.rtol = o.rtol.value_or(s.simulation.rtol);
   r.atol = o.atol.value_or(s.simulation.atol);
-  r.outputs = o.outputs ? *o.outputs : s.output_times();
+  r.outputs = o.outputs        ? *o.outputs
+              : o.output_count ? even_output_times(s.simulation.t_final, *o.output_count)
+                               : s.output_times();
   r.integrator = o.integrator == Integrator::Auto ? Integrator::Adams : o.integrator;
   if (r.integrator == Integrator::BDF)
     r.linear_solver = o.linear_solver != LinearSolver::Auto ? o.linear_solver
@@ -85,15 +87,28 @@ double pair_cutoff(const Potential& p, std::size_t n, double velocity_bound) {
 }
 
 void validate(const SolverOptions& options, const Scenario& scenario) {
+  if (options.outputs && options.output_count)
+    throw std::invalid_argument("outputs: give a sample count or a list of times, not both");
+  if (options.output_count) {
+    const std::int64_t count = *options.output_count;
+    if (count < 2) fail("outputs", std::to_string(count), "needs at least 2 samples");
+    if (count > kMaxOutputSamples)
+      fail("outputs", std::to_string(count), "too many samples (at most " + std::to_string(kMaxOutputSamples) + ")");
+  }
+  // Positions at the outputs are T x N x 3 doubles: refuse what cannot be held, before holding it.
+  const std::size_t samples = options.outputs        ? options.outputs->size()
+                              : options.output_count ? static_cast<std::size_t>(*options.output_count)
+                              : scenario.simulation.output_times.empty()
+                                  ? static_cast<std::size_t>(scenario.simulation.output_count)
+                                  : scenario.simulation.output_times.size();
+  if (static_cast<double>(samples) * static_cast<double>(3 * scenario.count()) > 1e9)
+    fail("outputs", std::to_string(samples) + " samples x " + std::to_string(scenario.count()) + " craft",
+         "too many (at most 1e9 / (3 N) samples)");
   const RunSettings r = with_defaults(options, scenario);
   if (!(r.rtol > 0.0) || !(r.rtol < 1.0) || !std::isfinite(r.rtol))
     fail("rtol", show_number(r.rtol), "must be in (0, 1)");
   if (!(r.atol > 0.0) || !std::isfinite(r.atol)) fail("atol", show_number(r.atol), "must be positive");
   if (options.outputs) validate_output_times(*options.outputs, scenario.simulation.t_final, "outputs");
-  // Positions at the outputs are T x N x 3 doubles: refuse what cannot be held.
-  if (static_cast<double>(r.outputs.size()) * static_cast<double>(3 * scenario.count()) > 1e9)
-    fail("outputs", std::to_string(r.outputs.size()) + " samples x " + std::to_string(scenario.count()) + " craft",
-         "too many (at most 1e9 / (3 N) samples)");
   if (r.max_steps < 1) fail("max_steps", std::to_string(r.max_steps), "must be at least 1");
   if (!(r.pair_tolerance > 0.0) || !std::isfinite(r.pair_tolerance))
     fail("pair_tolerance", show_number(r.pair_tolerance), "must be positive");

@@ -165,7 +165,7 @@ class Scenario:
 
     def with_parameters(self, params: Mapping[str, float]) -> "Scenario":
         """A copy with potential parameters (or u_x, u_y, u_z) set by name."""
-        return Scenario._wrap(self._core.with_parameters(_check_params(params)))
+        return Scenario._wrap(self._core.with_parameters(params))
 
     def parameter(self, name: str) -> float:
         """The value of a parameter by name (see :func:`parameter_names`)."""
@@ -243,21 +243,3 @@ class Scenario:
             f"C_h={p['C_h']:g}, C_e={p['C_e']:g}, L_e={p['L_e']:g}, r={p['r']:g}, "
             f"fuel_metric={sim['fuel_metric']!r}, rtol={sim['rtol']:g})"
         )
-
-
-def _check_params(params: Mapping[str, float] | None) -> dict:
-    if params is None:
-        return {}
-    if not isinstance(params, Mapping):
-        raise TypeError(f"params = {params!r}: expected a dict of name -> value")
-    out = {}
-    names = set(parameter_names())
-    for name, value in params.items():
-        if not isinstance(name, str):
-            raise TypeError(f"params key {name!r}: expected a parameter name (str)")
-        if name not in names:
-            raise ValueError(f"params.{name} = {value!r}: unknown parameter (expected one of {', '.join(sorted(names))})")
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-            raise TypeError(f"params.{name} = {value!r}: expected a number")
-        out[name] = float(value)
-    return out

@@ -5,13 +5,12 @@ from __future__ import annotations
 import functools
 import json
 import math
-import numbers
 from typing import Mapping, Sequence
 
 import numpy as np
 
 from . import _core
-from .scenario import Scenario, _check_params
+from .scenario import Scenario
 
 __all__ = ["simulate", "SimulationResult"]
 
@@ -72,40 +71,6 @@ class SimulationResult:
         )
 
 
-def _positive_real(name: str, value) -> float | None:
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} = {value!r}: expected a number")
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} = {value!r}: must be a positive finite number")
-    return value
-
-
-def _output_times(outputs, t_final: float) -> list[float] | None:
-    if outputs is None:
-        return None
-    if isinstance(outputs, bool):
-        raise TypeError(f"outputs = {outputs!r}: expected a sample count or a sorted list of times")
-    if isinstance(outputs, numbers.Integral):
-        if outputs < 2:
-            raise ValueError(f"outputs = {outputs!r}: needs at least 2 samples")
-        if outputs > 100_000_000:
-            raise ValueError(f"outputs = {outputs!r}: too many samples (at most 100000000)")
-        n = int(outputs)
-        times = t_final * np.arange(n, dtype=float) / (n - 1)  # the same times as the C++ engine's
-        times[-1] = t_final
-        return times.tolist()
-    try:
-        times = np.asarray(outputs, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"outputs = {outputs!r}: expected a sample count or a sorted list of times") from None
-    if times.ndim != 1 or times.size == 0:
-        raise ValueError(f"outputs = {outputs!r}: expected a non-empty 1-D list of times")
-    return times.tolist()
-
-
 def simulate(
     scenario: Scenario,
     *,
@@ -139,22 +104,6 @@ def simulate(
     """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
-    if params:
-        scenario = scenario.with_parameters(_check_params(params))
-    elif params is not None:
-        _check_params(params)
-    for name, value in (("integrator", integrator), ("linear_solver", linear_solver), ("pair_search", pair_search)):
-        if not isinstance(value, str):
-            raise TypeError(f"{name} = {value!r}: expected a str")
-    core = _core.simulate(
-        scenario._core,
-        _positive_real("rtol", rtol),
-        _positive_real("atol", atol),
-        _output_times(outputs, scenario.t_final),
-        integrator,
-        linear_solver,
-        max_steps,
-        pair_search,
-        _positive_real("pair_tolerance", pair_tolerance),
-    )
-    return SimulationResult(core, scenario)
+    core, with_params = _core.simulate(scenario._core, params, rtol, atol, outputs, integrator, linear_solver,
+                                       max_steps, pair_search, pair_tolerance)
+    return SimulationResult(core, Scenario._wrap(with_params))

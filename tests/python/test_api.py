@@ -88,3 +88,52 @@ def test_ask_tell_becomes_the_same_result_as_optimize():
     assert mine.result.total_fuel == ref.fun and math.isfinite(mine.cut)
     swarmc.plot.convergence(mine)
     swarmc.plot.comparison(mine)
+
+
+@pytest.mark.parametrize("kwargs,exc,text", [
+    ({"rtol": -1}, ValueError, "rtol = -1.0: must be in (0, 1)"),
+    ({"rtol": "x"}, TypeError, "rtol = 'x': expected a number"),
+    ({"params": {"C_h": 10**400}}, ValueError, "params.C_h = 1000"),
+    ({"params": {"C_h": None}}, TypeError, "params.C_h = None: expected a number"),
+    ({"params": [1]}, TypeError, "params = [1]: expected a dict"),
+    ({"max_steps": 10**30}, ValueError, "max_steps = 1000000000000000000000000000000: out of range"),
+    ({"max_steps": 2.5}, TypeError, "max_steps = 2.5: expected an int"),
+    ({"outputs": 10**8 + 1}, ValueError, "outputs = 100000001: too many samples"),
+    ({"outputs": "abc"}, TypeError, "outputs = 'abc': expected a sample count"),
+    ({"integrator": 3}, TypeError, "integrator = 3: expected a str"),
+])
+def test_simulate_arguments_get_the_engines_one_line_message(kwargs, exc, text):
+    with pytest.raises(exc) as info:
+        swarmc.simulate(swarmc.Scenario.paper(), **kwargs)
+    assert text in str(info.value) and "\n" not in str(info.value)
+
+
+def test_cli_and_python_give_the_same_message(tmp_path):
+    p = subprocess.run(["swarmc_cli", "simulate", "scenarios/paper.toml", "--rtol", "-1"],
+                       capture_output=True, text=True, timeout=30)
+    with pytest.raises(ValueError) as info:
+        swarmc.simulate(swarmc.Scenario.paper(), rtol=-1.0)
+    assert p.returncode == 2 and p.stderr.strip() == f"swarmc_cli: error: {info.value}"
+
+
+def test_self_referencing_and_deep_input_is_refused():
+    rec = []
+    rec.append(rec)
+    with pytest.raises(ValueError, match="nested more than 64 levels deep"):
+        swarmc.Scenario.from_dict({"swarm": {"positions": rec}})
+    deep = [0.0]
+    for _ in range(100_000):
+        deep = [deep]
+    with pytest.raises(ValueError, match="too deep to show"):
+        swarmc.Scenario.from_dict({"swarm": {"positions": deep}})
+    loop = {}
+    loop["a"] = loop
+    with pytest.raises(ValueError, match=r"swarm\.a\.a\.a"):
+        swarmc.Scenario.from_dict({"swarm": loop})
+
+
+def test_outputs_count_gives_the_engines_grid():
+    sc = swarmc.Scenario.paper().replace(simulation={"t_final": 0.3})
+    r = swarmc.simulate(sc, outputs=7)
+    assert r.t[-1] == 0.3 and r.t.tolist() == swarmc.Scenario.paper().replace(
+        simulation={"t_final": 0.3, "outputs": 7}).output_times.tolist()

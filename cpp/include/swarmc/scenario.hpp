@@ -38,6 +38,9 @@ struct Launch {
   Vec3 normal = Vec3(1.0, 0.0, 0.0);
 };
 
+// The most output samples a scenario or a run may ask for.
+constexpr std::int64_t kMaxOutputSamples = 100'000'000;
+
 struct SimulationSettings {
   double t_final = 60.0;
   double rtol = 1e-8;
@@ -112,7 +115,8 @@ std::string show_number(double x);
 const std::vector<std::string>& parameter_names();
 double get_parameter(const Scenario& s, const std::string& name);
 // Throws ScenarioError for an unknown name or an invalid value.
-void set_parameter(Scenario& s, const std::string& name, double value);
+// `key` names the value in messages (default "parameter NAME"; Python says "params.NAME").
+void set_parameter(Scenario& s, const std::string& name, double value, const std::string& key = "");
 // The paper's seven free parameters with their bounds (MODEL.md section 5).
 std::vector<Bound> default_bounds();
 

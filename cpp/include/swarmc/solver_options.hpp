@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,7 +46,8 @@ double pair_cutoff(const Potential& p, std::size_t n, double velocity_bound);
 
 struct SolverOptions {
   std::optional<double> rtol, atol;            // default: the scenario's
-  std::optional<std::vector<double>> outputs;  // default: the scenario's output times
+  std::optional<std::vector<double>> outputs;  // default: the scenario's output times ...
+  std::optional<std::int64_t> output_count;    // ... or this many even samples on [0, t_final]
   Integrator integrator = Integrator::Auto;    // Auto: Adams (see BENCHMARKS.md)
   LinearSolver linear_solver = LinearSolver::Auto;  // BDF only; Auto: dense up to 100 craft
   long max_steps = kDefaultMaxSteps;           // then "too much work"

@@ -1,0 +1,232 @@
+#include "convert.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "swarmc/parameters.hpp"
+
+#include "swarmc/evaluate.hpp"
+#include "swarmc/parameters.hpp"
+#include "swarmc/report.hpp"
+
+namespace swarmc_python {
+
+using namespace swarmc;
+
+namespace {
+// Deeper than any scenario needs; a self-referencing list would recurse forever.
+constexpr int kMaxDepth = 64;
+}  // namespace
+
+std::string shown(const py::handle& value) {
+  std::string s;
+  try {
+    s = py::repr(value).cast<std::string>();
+  } catch (const py::error_already_set&) {  // e.g. nested too deep for repr itself
+    s = "<a " + py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>() + " too deep to show>";
+  }
+  if (s.size() > 80) s = s.substr(0, 77) + "...";
+  return s;
+}
+
+namespace {
+
+std::unique_ptr<toml::node> to_node(const py::handle& obj, const std::string& key, int depth);
+
+toml::table table_of(const py::dict& d, const std::string& path, int depth) {
+  toml::table t;
+  for (auto item : d) {
+    if (!py::isinstance<py::str>(item.first))
+      throw py::type_error((path.empty() ? "" : path + ".") + shown(item.first) + ": scenario keys must be strings");
+    const std::string name = item.first.cast<std::string>();
+    const std::string key = path.empty() ? name : path + "." + name;
+    std::unique_ptr<toml::node> n = to_node(item.second, key, depth + 1);
+    t.insert(name, std::move(*n));
+  }
+  return t;
+}
+
+std::unique_ptr<toml::node> to_node(const py::handle& obj, const std::string& key, int depth) {
+  if (depth > kMaxDepth)
+    throw ScenarioError(key.substr(0, 80) + (key.size() > 80 ? "..." : "") + " = " + shown(obj) +
+                        ": nested more than " + std::to_string(kMaxDepth) + " levels deep");
+  if (py::isinstance<py::bool_>(obj)) return std::make_unique<toml::value<bool>>(obj.cast<bool>());
+  if (py::isinstance<py::int_>(obj)) {
+    try {
+      return std::make_unique<toml::value<int64_t>>(obj.cast<int64_t>());
+    } catch (const py::cast_error&) {
+      throw ScenarioError(key + " = " + shown(obj) + ": integer out of range");
+    }
+  }
+  if (py::isinstance<py::float_>(obj)) return std::make_unique<toml::value<double>>(obj.cast<double>());
+  if (py::isinstance<py::str>(obj)) return std::make_unique<toml::value<std::string>>(obj.cast<std::string>());
+  if (py::isinstance<py::dict>(obj)) return std::make_unique<toml::table>(table_of(obj.cast<py::dict>(), key, depth));
+  // numpy scalars and arrays: through their Python equivalents.
+  if (py::hasattr(obj, "tolist")) return to_node(obj.attr("tolist")(), key, depth);
+  if (py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
+    auto arr = std::make_unique<toml::array>();
+    std::size_t i = 0;
+    for (auto item : obj) {
+      std::unique_ptr<toml::node> n = to_node(item, key + "[" + std::to_string(i++) + "]", depth + 1);
+      arr->push_back(std::move(*n));
+    }
+    return arr;
+  }
+  throw ScenarioTypeError(key + " = " + shown(obj) + ": unsupported type " +
+                          py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>());
+}
+
+bool is_real(const py::handle& value) {
+  return !py::isinstance<py::bool_>(value) &&
+         (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value) ||
+          py::isinstance(value, py::module_::import("numbers").attr("Real")));
+}
+
+}  // namespace
+
+toml::table to_table(const py::dict& d, const std::string& path) { return table_of(d, path, 0); }
+
+py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t> shape) {
+  py::array_t<double> a(shape);
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+// A JSON value of the engine's reports as Python objects: arrays of numbers
+// become numpy arrays (arrays of integers, tuples), and non-finite numbers
+// stay inf/NaN (JSON prints them as null).
+py::object to_python(const nlohmann::ordered_json& j) {
+  switch (j.type()) {
+    case nlohmann::ordered_json::value_t::null: return py::none();
+    case nlohmann::ordered_json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::ordered_json::value_t::number_integer:
+    case nlohmann::ordered_json::value_t::number_unsigned: return py::int_(j.get<long long>());
+    case nlohmann::ordered_json::value_t::number_float: return py::float_(j.get<double>());
+    case nlohmann::ordered_json::value_t::string: return py::str(j.get<std::string>());
+    case nlohmann::ordered_json::value_t::object: {
+      py::dict d;
+      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = to_python(it.value());
+      return std::move(d);
+    }
+    default: break;
+  }
+  py::list items;
+  bool integers = !j.empty(), numbers = true;
+  for (const auto& v : j) {
+    items.append(to_python(v));
+    integers = integers && v.is_number_integer();
+    numbers = numbers && (v.is_number() || (v.is_array() && !v.empty() && v[0].is_number()));
+  }
+  if (integers) return py::tuple(items);
+  if (numbers && !j.empty()) return py::module_::import("numpy").attr("array")(items, "float64");
+  return std::move(items);
+}
+
+// An integer option from Python, checked here so that a wrong type or an
+// out-of-range value gets the engine's one-line message, not pybind11's dump.
+long long integer_arg(const char* key, const py::object& value, long long fallback) {
+  if (value.is_none()) return fallback;
+  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value))
+    throw py::type_error(std::string(key) + " = " + shown(value) + ": expected an int");
+  int overflow = 0;
+  const long long n = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+  if (overflow != 0) throw std::invalid_argument(std::string(key) + " = " + shown(value) + ": out of range");
+  return n;
+}
+
+std::optional<double> real_arg(const char* key, const py::object& value) {
+  if (value.is_none()) return std::nullopt;
+  if (!is_real(value)) throw py::type_error(std::string(key) + " = " + shown(value) + ": expected a number");
+  const double x = PyFloat_AsDouble(value.ptr());
+  if (PyErr_Occurred()) {  // an int beyond the doubles
+    PyErr_Clear();
+    throw std::invalid_argument(std::string(key) + " = " + shown(value) + ": out of range");
+  }
+  return x;
+}
+
+std::string string_arg(const char* key, const py::object& value) {
+  if (!py::isinstance<py::str>(value)) throw py::type_error(std::string(key) + " = " + shown(value) + ": expected a str");
+  return value.cast<std::string>();
+}
+
+void outputs_arg(const py::object& outputs, SolverOptions& options) {
+  if (outputs.is_none()) return;
+  if (py::isinstance<py::int_>(outputs) && !py::isinstance<py::bool_>(outputs)) {
+    options.output_count = integer_arg("outputs", outputs, 0);
+    return;
+  }
+  const auto np = py::module_::import("numpy");
+  py::array_t<double> times;
+  try {
+    if (py::isinstance<py::bool_>(outputs) || py::isinstance<py::str>(outputs)) throw py::type_error("");
+    times = np.attr("asarray")(outputs, "float64");
+  } catch (const py::error_already_set&) {
+    throw py::type_error("outputs = " + shown(outputs) + ": expected a sample count or a sorted list of times");
+  } catch (const py::type_error&) {
+    throw py::type_error("outputs = " + shown(outputs) + ": expected a sample count or a sorted list of times");
+  }
+  if (times.ndim() != 1 || times.size() == 0)
+    throw std::invalid_argument("outputs = " + shown(outputs) + ": expected a non-empty 1-D list of times");
+  options.outputs = std::vector<double>(times.data(), times.data() + times.size());
+}
+
+Scenario with_params(const Scenario& s, const py::object& params) {
+  Scenario copy = s;
+  if (params.is_none()) return copy;
+  if (!py::isinstance(params, py::module_::import("collections.abc").attr("Mapping")))
+    throw py::type_error("params = " + shown(params) + ": expected a dict of name -> value");
+  for (auto item : params.cast<py::dict>()) {
+    if (!py::isinstance<py::str>(item.first))
+      throw py::type_error("params key " + shown(item.first) + ": expected a parameter name (str)");
+    const std::string key = "params." + item.first.cast<std::string>();
+    const py::object value = py::reinterpret_borrow<py::object>(item.second);
+    if (value.is_none()) throw py::type_error(key + " = None: expected a number");
+    if (!find_parameter(item.first.cast<std::string>()))
+      throw ScenarioError(unknown_parameter_message(key, shown(value)));
+    set_parameter(copy, item.first.cast<std::string>(), *real_arg(key.c_str(), value), key);
+  }
+  copy.validate();
+  return copy;
+}
+
+// A thread count from Python: None is OpenMP's default (0); the range is the engine's.
+int threads_arg(const py::object& threads) {
+  if (threads.is_none()) return 0;
+  long long n = -1;  // out of range, shown as given
+  try {
+    n = integer_arg("threads", threads, 0);
+  } catch (const std::invalid_argument&) {
+  }
+  if (n < 1 || n > kMaxThreads)
+    throw std::invalid_argument("threads = " + shown(threads) + ": must be in [1, " +
+                                std::to_string(kMaxThreads) + "]");
+  return static_cast<int>(n);
+}
+
+py::list history_list(const Optimizer& o) {
+  py::list l;
+  for (const GenerationRecord& r : o.history()) l.append(to_python(generation_json(r, o.space())));
+  return l;
+}
+
+py::array_t<double> matrix(const std::vector<std::vector<double>>& rows, std::size_t cols) {
+  py::array_t<double> a({static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(cols)});
+  for (std::size_t i = 0; i < rows.size(); ++i) std::copy(rows[i].begin(), rows[i].end(), a.mutable_data(i, 0));
+  return a;
+}
+
+std::vector<std::vector<double>> rows_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                                         std::size_t cols) {
+  if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != cols)
+    throw py::value_error("candidates: expected an array of shape (k, " + std::to_string(cols) + ")");
+  std::vector<std::vector<double>> rows(static_cast<std::size_t>(a.shape(0)));
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i].assign(a.data(i, 0), a.data(i, 0) + cols);
+  return rows;
+}
+
+
+}  // namespace swarmc_python

@@ -1,0 +1,53 @@
+// Python values to engine values and back, for the bindings: every argument
+// is checked here or by the engine, so a wrong type or value gets the
+// engine's one-line message ("key = value: why"), never pybind11's dump.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <toml++/toml.h>
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmc/optimize/optimizer.hpp"
+#include "swarmc/scenario.hpp"
+#include "swarmc/solver_options.hpp"
+
+namespace swarmc_python {
+
+namespace py = pybind11;
+
+// A dict shaped like a scenario file as a TOML table, keeping each value's
+// type so that the engine's validation sees exactly what a file would give it.
+toml::table to_table(const py::dict& d, const std::string& path);
+
+// A report's JSON as Python objects: arrays of numbers become numpy arrays
+// (of integers, tuples), non-finite numbers stay inf/NaN.
+py::object to_python(const nlohmann::ordered_json& j);
+
+// repr(value), cut to a length a message can carry.
+std::string shown(const py::handle& value);
+
+// None -> fallback; an int in range; else TypeError/ValueError naming key.
+long long integer_arg(const char* key, const py::object& value, long long fallback);
+// None -> nullopt; a real number (not a bool); else TypeError naming key.
+std::optional<double> real_arg(const char* key, const py::object& value);
+// A str; else TypeError naming key.
+std::string string_arg(const char* key, const py::object& value);
+// None -> OpenMP's default (0); an int in [1, kMaxThreads].
+int threads_arg(const py::object& threads);
+// `outputs`: None, a sample count, or a 1-D sequence of times, into options.
+void outputs_arg(const py::object& outputs, swarmc::SolverOptions& options);
+// params {name: value} onto a scenario; messages say "params.NAME".
+swarmc::Scenario with_params(const swarmc::Scenario& s, const py::object& params);
+
+py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t> shape);
+py::array_t<double> matrix(const std::vector<std::vector<double>>& rows, std::size_t cols);
+std::vector<std::vector<double>> rows_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                                         std::size_t cols);
+py::list history_list(const swarmc::Optimizer& o);
+
+}  // namespace swarmc_python
