@@ -26,18 +26,22 @@ double formation_error(const Field& field, double t, const double* x, std::size_
 }
 
 double ConstraintRule::violation(const Constraints& c, const Observables& o) const {
-  const double gap = at_most ? observed(o) - c.*bound : c.*bound - observed(o);
+  const std::optional<double> b = bound(c);
+  if (!b) return 0.0;
+  const double gap = at_most ? observed(o) - *b : *b - observed(o);
   return std::max(0.0, gap);
 }
 
 const std::vector<ConstraintRule>& constraint_rules() {
   static const std::vector<ConstraintRule> rules = {
-      {"min_separation", &Constraints::min_separation,
+      {"min_separation", [](const Constraints& c) -> std::optional<double> { return c.min_separation; },
        [](const Observables& o) { return o.min_separation.value; }, false},
-      {"min_clearance", &Constraints::min_clearance, [](const Observables& o) { return o.min_clearance.value; },
-       false},
-      {"formation_tolerance", &Constraints::formation_tolerance,
+      {"min_clearance", [](const Constraints& c) -> std::optional<double> { return c.min_clearance; },
+       [](const Observables& o) { return o.min_clearance.value; }, false},
+      {"formation_tolerance", [](const Constraints& c) -> std::optional<double> { return c.formation_tolerance; },
        [](const Observables& o) { return o.formation_error; }, true},
+      {"max_craft_delta_v", [](const Constraints& c) { return c.max_craft_delta_v; },
+       [](const Observables& o) { return o.max_craft_delta_v; }, true},
   };
   return rules;
 }

@@ -52,6 +52,7 @@ nlohmann::ordered_json summary_json(const SimulationResult& r) {
           {"min_clearance_time", r.min_clearance.time},
           {"min_clearance_craft_obstacle", pair_json(r.min_clearance)},
           {"formation_error", r.formation_error},
+          {"max_craft_delta_v", r.max_craft_delta_v},
           {"violation", r.violation},
           {"feasible", r.feasible},
           {"stats",

@@ -45,6 +45,18 @@ void add_potential_keys(std::vector<ScenarioKey>& keys) {
   }
 }
 
+// A per-craft propellant budget; unset means no limit.
+ScenarioKey max_craft_delta_v_key() {
+  ScenarioKey k = optional_number_key<Scenario>(
+      "constraints.max_craft_delta_v", "largest delta-v any one craft may spend [m/s] (default: no limit)", "2.5",
+      [](auto& s) -> auto& { return s.constraints.max_craft_delta_v; });
+  k.check = [](const Scenario& s, const std::string& key) {
+    if (s.constraints.max_craft_delta_v) require_non_negative(key, *s.constraints.max_craft_delta_v);
+  };
+  k.invalid_examples.push_back("-1.0");
+  return k;
+}
+
 std::vector<ScenarioKey> make_scenario_keys() {
   std::vector<ScenarioKey> keys = {
       number_key<Scenario>("swarm.mass", "mass of each craft", "2.0", [](auto& s) -> auto& { return s.mass; },
@@ -104,6 +116,7 @@ std::vector<ScenarioKey> make_scenario_keys() {
       number_key<Scenario>("constraints.formation_tolerance", "largest allowed final formation error", "0.25",
                            [](auto& s) -> auto& { return s.constraints.formation_tolerance; },
                            Domain::NonNegative),
+      max_craft_delta_v_key(),
   });
 
   ScenarioKey method = string_key<Scenario>("optimizer.method", "the optimiser (MODEL.md section 5)",

@@ -170,6 +170,7 @@ class Integration {
     res_.min_separation = tracker_.separation;
     res_.min_clearance = tracker_.clearance;
     res_.formation_error = formation_error(scenario_.field, t_final_, state(), n_);
+    res_.max_craft_delta_v = *std::max_element(res_.final_delta_v.begin(), res_.final_delta_v.end());
     res_.violation = constraint_violation(scenario_.constraints, res_);
     res_.feasible = res_.violation == 0.0;
   }

@@ -240,3 +240,25 @@ def test_plots(paper_result, tmp_path):
     np.testing.assert_array_equal(line.get_ydata(), paper_result.fuel[:, 3])
     with pytest.raises(ValueError, match="craft = 99"):
         plot.fuel(paper_result, craft=99)
+
+
+def test_a_per_craft_delta_v_budget_is_a_constraint(tmp_path):
+    sc = swarmc.Scenario.paper().replace(simulation={"t_final": 20.0, "outputs": 3},
+                                         constraints={"formation_tolerance": 50.0})
+    free = swarmc.simulate(sc)
+    # The observable is the hungriest craft's delta-v, the largest entry of the per-craft series at t_final.
+    assert free.max_craft_delta_v == free.delta_v_per_craft.max() == free.delta_v[-1].max()
+    assert free.feasible and "max_craft_delta_v" not in sc.to_toml()  # no budget unless one is set
+    budget = free.max_craft_delta_v - 0.125
+    tight = swarmc.simulate(sc.replace(constraints={"max_craft_delta_v": budget}))
+    assert not tight.feasible and tight.violation == pytest.approx(0.125, abs=1e-12)
+    assert tight.total_fuel == free.total_fuel  # a constraint changes the verdict, not the flight
+    loose = sc.replace(constraints={"max_craft_delta_v": free.max_craft_delta_v + 1.0})
+    assert swarmc.simulate(loose).feasible
+    path = tmp_path / "budget.toml"
+    loose.save(path)
+    p = subprocess.run(["swarmc_cli", "simulate", str(path), "--summary-json"], capture_output=True, text=True,
+                       timeout=60)
+    assert json.loads(p.stdout)["max_craft_delta_v"] == free.max_craft_delta_v
+    with pytest.raises(ValueError, match="constraints.max_craft_delta_v = -1.0: must not be negative"):
+        sc.replace(constraints={"max_craft_delta_v": -1.0})

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "swarmc/scenario.hpp"
@@ -22,6 +23,7 @@ struct Approach {
 struct Observables {
   Approach min_separation, min_clearance;
   double formation_error = 0;
+  double max_craft_delta_v = 0;  // the largest delta-v any one craft spent [m/s]
 };
 
 // Distance from a craft's relative position y to the formation's target set (ring or sphere).
@@ -31,11 +33,11 @@ double formation_error(const Field& field, double t, const double* x, std::size_
 
 // One constraint: an observable held at least, or at most, a [constraints] bound.
 struct ConstraintRule {
-  const char* name;                         // the bound's [constraints] key
-  double Constraints::*bound;
+  const char* name;                                     // the bound's [constraints] key
+  std::optional<double> (*bound)(const Constraints&);  // none: the constraint is not set
   double (*observed)(const Observables&);
-  bool at_most;                             // observed <= bound; else observed >= bound
-  // How far the observable is on the wrong side of the bound; 0 when it holds.
+  bool at_most;                                         // observed <= bound; else observed >= bound
+  // How far the observable is on the wrong side of the bound; 0 when it holds or is not set.
   double violation(const Constraints& c, const Observables& o) const;
 };
 

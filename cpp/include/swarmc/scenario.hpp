@@ -55,6 +55,7 @@ struct Constraints {
   double min_separation = 1.0;  // defaults to twice the craft radius
   double min_clearance = 0.0;
   double formation_tolerance = 0.5;
+  std::optional<double> max_craft_delta_v;  // each craft's delta-v budget [m/s]; none: no limit
 };
 
 struct Bound {
