@@ -1,11 +1,13 @@
 """The main job: the paper scenario end to end.
 
-    python -m swarmc.paper [--out DIR] [--seed N] [--threads N]
+    python -m swarmc.paper [--out DIR] [--seed N] [--threads N] [--seeds K]
 
 Simulates the paper's initial parameter set, optimises it with the paper's
 GA (``paper-ga``) and with swarmc's real-coded GA (``ga``), re-simulates
 both optima, prints a table (fuel before and after, the cut, generations,
-simulations, constraint margins, wall time) and writes the figures.
+simulations, constraint margins, wall time) and writes the figures. Then the
+paper's GA over seeds 1..K (default 10): the median run against the paper's
+(71 generations, about half the fuel; MODEL.md section 5).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import argparse
 import json
 import math
 import os
+import statistics
 import sys
 import time
 
@@ -29,11 +32,30 @@ def _margin(value: float, bound: float, upper: bool = False) -> str:
     return f"{(bound - value) if upper else (value - bound):+.3f}"
 
 
+def _paper_ga_over_seeds(sc: Scenario, k: int, threads) -> list[dict]:
+    """paper-ga on seeds 1..k; prints the median run beside the paper's."""
+    if k < 1:
+        return []
+    t0 = time.perf_counter()
+    runs = [optimize(sc, "paper-ga", seed=seed, threads=threads, progress=False) for seed in range(1, k + 1)]
+    rows = [{"seed": seed, "ngen": r.ngen, "nfev": r.nfev, "cut": r.cut, "feasible": r.feasible,
+             "converged": r.converged} for seed, r in zip(range(1, k + 1), runs)]
+    print(f"\npaper-ga over seeds 1-{k} ({time.perf_counter() - t0:.1f} s): median "
+          f"{statistics.median(r['ngen'] for r in rows):g} generations, "
+          f"{statistics.median(r['nfev'] for r in rows):g} simulations, "
+          f"median cut {statistics.median(r['cut'] for r in rows):.1%} "
+          f"(range {min(r['cut'] for r in rows):.1%} to {max(r['cut'] for r in rows):.1%}), "
+          f"{sum(r['feasible'] for r in rows)}/{k} feasible, {sum(r['converged'] for r in rows)}/{k} equally fit; "
+          "the paper: 71 generations, about half the fuel")
+    return rows
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m swarmc.paper", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out/paper", help="folder for the figures and results (default: out/paper)")
     ap.add_argument("--seed", type=int, default=None, help="optimiser seed (default: the scenario's)")
     ap.add_argument("--threads", type=int, default=None, help="OpenMP threads (default: OMP_NUM_THREADS)")
+    ap.add_argument("--seeds", type=int, default=10, help="paper-ga over seeds 1..K against the paper (0: skip)")
     args = ap.parse_args(argv)
 
     sc = Scenario.paper()
@@ -76,6 +98,7 @@ def main(argv=None) -> int:
     print("\nmargins: min separation - bound, min clearance - bound, tolerance - formation error (metres; >= 0 holds)")
     for method, res in runs.items():
         print(f"{method}: {res.message}; x = " + ", ".join(f"{k}={v:.6g}" for k, v in res.x.items()))
+    seeds = _paper_ga_over_seeds(sc, args.seeds, args.threads)
 
     os.makedirs(args.out, exist_ok=True)
     ga = runs["ga"]
@@ -92,7 +115,8 @@ def main(argv=None) -> int:
     for name, fig in figures.items():
         fig.savefig(os.path.join(args.out, name), dpi=120)
     with open(os.path.join(args.out, "results.json"), "w", encoding="utf-8") as f:
-        json.dump({m: r.to_dict() for m, r in runs.items()} | {"initial_fuel": initial.total_fuel}, f, indent=1)
+        json.dump({m: r.to_dict() for m, r in runs.items()} | {"initial_fuel": initial.total_fuel,
+                                                                "paper_ga_over_seeds": seeds}, f, indent=1)
     print(f"figures and results.json written to {args.out}/")
     return 0
 
