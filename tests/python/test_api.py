@@ -76,8 +76,6 @@ def test_ask_tell_becomes_the_same_result_as_optimize():
     opt = swarmc.Optimizer(sc, "ga", seed=3)
     while not opt.done:
         X = opt.ask()
-        if len(X) == 0:
-            break
         f, v, _ = opt.evaluate(X)
         opt.tell(f, v)
     mine = opt.result()
