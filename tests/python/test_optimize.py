@@ -15,7 +15,7 @@ from numpy_baseline import simulate_numpy
 
 
 def short_scenario(**optimizer):
-    """The paper's setting over 20 s (about 5 ms a simulation); the formation has
+    """The paper's setting over 20 s (a short simulation); the formation has
     not settled by then, so its tolerance is loosened to leave feasible candidates."""
     return swarmc.Scenario.paper().replace(
         simulation={"t_final": 20.0, "rtol": 1e-6, "atol": 1e-8, "outputs": 21},
