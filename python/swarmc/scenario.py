@@ -184,10 +184,12 @@ class Scenario:
 
     @property
     def mass(self) -> float:
+        """Mass of each craft m [kg]."""
         return self.to_dict()["swarm"]["mass"]
 
     @property
     def craft_radius(self) -> float:
+        """Radius of each craft rho [m] (used by the separation and clearance observables)."""
         return self.to_dict()["swarm"]["radius"]
 
     @property
@@ -202,26 +204,32 @@ class Scenario:
 
     @property
     def obstacles(self) -> list[dict]:
+        """The obstacles as dicts: position (at t = 0), velocity, C, L, radius."""
         return self.to_dict().get("obstacles", [])
 
     @property
     def simulation(self) -> dict:
+        """The [simulation] table: t_final, rtol, atol, outputs, fuel_metric, launch_from_rest."""
         return self.to_dict()["simulation"]
 
     @property
     def t_final(self) -> float:
+        """The horizon t_f [s]."""
         return self.simulation["t_final"]
 
     @property
     def output_times(self) -> np.ndarray:
+        """The output sample times [s], as the engine computes them."""
         return self._core.output_times
 
     @property
     def constraints(self) -> dict:
+        """The [constraints] table: min_separation, min_clearance, formation_tolerance (and any optional ones set)."""
         return self.to_dict()["constraints"]
 
     @property
     def optimizer(self) -> dict:
+        """The [optimizer] table: method, seed, max_evaluations, the method options set, bounds."""
         return self.to_dict()["optimizer"]
 
     def __reduce__(self):
