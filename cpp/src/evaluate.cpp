@@ -2,17 +2,32 @@
 
 #include <omp.h>
 
+#include <functional>
 #include <stdexcept>
 
 #include "swarmc/parameters.hpp"
 
 namespace swarmc {
+namespace {
+
+// body(k) for k in [0, n) over `threads` OpenMP threads (0: OpenMP's default).
+// Dynamic schedule: simulation costs differ widely between jobs.
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
+  checked_threads(threads);
+  const long count = static_cast<long>(n);
+  const int team = threads > 0 ? threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
+  for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
+}
+
+}  // namespace
 
 Problem::Problem(Scenario scenario, SolverOptions options)
     : scenario_(std::move(scenario)), options_(std::move(options)) {
   scenario_.validate();
   // The optimiser needs only the totals and the margins, not samples.
   options_.outputs = std::vector<double>{};
+  options_.output_count.reset();
   for (const Bound& b : scenario_.optimizer.bounds) {
     const double x0 = get_parameter(scenario_, b.name);
     if (!(x0 >= b.lower && x0 <= b.upper))
@@ -41,6 +56,7 @@ Evaluation Problem::evaluate(const std::vector<double>& x) const {
     const SimulationResult r = simulate(scenario_at(x), options_);
     e.fitness = r.total_fuel;
     e.violation = r.violation;
+    e.observables = r;
     e.failed = false;
   } catch (const std::exception& err) {
     e.error = err.what();
@@ -57,13 +73,39 @@ int checked_threads(long long threads, const std::string& key) {
 
 std::vector<Evaluation> evaluate_batch(const Problem& problem, const std::vector<std::vector<double>>& candidates,
                                        int threads) {
-  checked_threads(threads);
   std::vector<Evaluation> out(candidates.size());
-  const long n = static_cast<long>(candidates.size());
-  const int team = threads > 0 ? threads : omp_get_max_threads();
-  // Dynamic schedule: simulation costs differ widely between candidates.
-#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
-  for (long k = 0; k < n; ++k) out[static_cast<std::size_t>(k)] = problem.evaluate(candidates[static_cast<std::size_t>(k)]);
+  parallel_for(candidates.size(), threads, [&](std::size_t k) { out[k] = problem.evaluate(candidates[k]); });
+  return out;
+}
+
+std::vector<BatchOutcome> simulate_batch(const std::vector<SimulationChunk>& chunks, const SolverOptions& options,
+                                         int threads) {
+  struct Job {
+    const SimulationChunk* chunk;
+    const std::vector<double>* row;
+  };
+  std::vector<Job> jobs;
+  for (const SimulationChunk& c : chunks)
+    for (const std::vector<double>& row : c.rows) {
+      if (row.size() != c.names.size())
+        throw std::invalid_argument("a batch row has " + std::to_string(row.size()) + " values: expected " +
+                                    std::to_string(c.names.size()) + " (one per name)");
+      jobs.push_back({&c, &row});
+    }
+  std::vector<BatchOutcome> out(jobs.size());
+  parallel_for(jobs.size(), threads, [&](std::size_t k) {
+    BatchOutcome& o = out[k];
+    try {
+      Scenario s = jobs[k].chunk->scenario;
+      for (std::size_t j = 0; j < jobs[k].row->size(); ++j)
+        set_parameter(s, jobs[k].chunk->names[j], (*jobs[k].row)[j], "params." + jobs[k].chunk->names[j]);
+      s.validate();
+      o.result = simulate(s, options);
+      o.scenario = std::move(s);
+    } catch (const std::exception& err) {
+      o.error = err.what();
+    }
+  });
   return out;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct Evaluation {
   double violation = std::numeric_limits<double>::infinity();
   bool failed = true;
   std::string error;
+  Observables observables;  // what the constraints read (the margins); defaults when failed
 };
 
 // The optimisation problem of a scenario: its [optimizer] bounds are the free
@@ -39,6 +41,8 @@ class Problem {
 
   const Scenario& scenario() const { return scenario_; }
   const SearchSpace& space() const { return space_; }
+  // How every candidate is integrated (no output samples).
+  const SolverOptions& options() const { return options_; }
   // The scenario with the free parameters set to x (throws on a bad x).
   Scenario scenario_at(const std::vector<double>& x) const;
   // Never throws: a failure is reported in the Evaluation.
@@ -62,5 +66,30 @@ int checked_threads(long long threads, const std::string& key = "threads");
 // order and do not depend on the thread count.
 std::vector<Evaluation> evaluate_batch(const Problem& problem, const std::vector<std::vector<double>>& candidates,
                                        int threads = 0);
+
+// One chunk of a simulation batch: a scenario and parameter rows over
+// `names` (each row one simulation; no names and one empty row: the scenario
+// itself). A batch travels as such chunks so that a chunk can be shipped
+// elsewhere as its scenario's TOML and a matrix.
+struct SimulationChunk {
+  Scenario scenario;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+};
+
+// One simulation of a batch: its result and the scenario it ran, or why it
+// failed (a bad parameter value or a failed integration: never thrown).
+struct BatchOutcome {
+  std::optional<SimulationResult> result;
+  std::optional<Scenario> scenario;
+  std::string error;
+};
+
+// Every row of every chunk, in parallel over `threads` OpenMP threads (0:
+// OpenMP's default); outcomes in the chunks' and rows' order, each the same
+// bits whatever the thread count. Throws std::invalid_argument for a bad
+// thread count or a row whose length differs from its chunk's names.
+std::vector<BatchOutcome> simulate_batch(const std::vector<SimulationChunk>& chunks, const SolverOptions& options,
+                                         int threads = 0);
 
 }  // namespace swarmc
