@@ -1,9 +1,11 @@
 // swarmc_cli: the engine from the shell.
-//   swarmc_cli simulate FILE [--summary-json] [--csv PATH] [--integrator I] [--rtol X] [--atol X]
-//   swarmc_cli optimize FILE [--method M] [--seed N] [--generations N] [--json PATH] [method options]
+//   swarmc_cli simulate FILE [--set KEY=VALUE]... [--summary-json] [--csv PATH] [--outputs N] [--rtol X] ...
+//   swarmc_cli optimize FILE [--set KEY=VALUE]... [--bounds NAME=LO:HI]... [--method M] [--seed N]
+//                            [--json PATH] [--csv PATH] [--save-scenario PATH] [method options]
 // Bad input: exit code 2 and one line on stderr; a failed integration: exit code 1.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <charconv>
 #include <csignal>
 #include <cmath>
@@ -18,6 +20,7 @@
 #include "swarmc/output_file.hpp"
 #include "swarmc/report.hpp"
 #include "swarmc/scenario.hpp"
+#include "swarmc/scenario_toml.hpp"
 #include "swarmc/simulate.hpp"
 
 namespace {
@@ -82,6 +85,101 @@ swarmc::OptionValue option_value(const std::string& flag, const swarmc::Optimize
   return v;
 }
 
+// `--set KEY=VALUE`: a dotted key of the scenario file set to VALUE, read as
+// a TOML value (anything else is taken as a string, so that the scenario's
+// own check names the key and the value); missing tables are created.
+void set_dotted_key(toml::table& table, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string key = assignment.substr(0, eq);
+  if (eq == std::string::npos || key.empty())
+    throw std::invalid_argument("--set " + assignment + ": expected KEY=VALUE, e.g. potential.C_h=0.5");
+  const std::string text = assignment.substr(eq + 1);
+  toml::table* at = &table;
+  std::size_t start = 0;
+  for (auto dot = key.find('.'); dot != std::string::npos; start = dot + 1, dot = key.find('.', start)) {
+    const std::string part = key.substr(0, dot);
+    toml::node* next = at->get(key.substr(start, dot - start));
+    if (next == nullptr) next = &at->insert_or_assign(key.substr(start, dot - start), toml::table{}).first->second;
+    if (!next->is_table()) throw std::invalid_argument("--set " + assignment + ": " + part + " is not a table");
+    at = next->as_table();
+  }
+  const std::string name = key.substr(start);
+  if (name.empty()) throw std::invalid_argument("--set " + assignment + ": the key ends in a dot");
+  try {
+    toml::table parsed = toml::parse("value = " + text);
+    if (parsed.size() == 1 && parsed.get("value") != nullptr) {
+      at->insert_or_assign(name, std::move(*parsed.get("value")));
+      return;
+    }
+  } catch (const toml::parse_error&) {
+  }
+  at->insert_or_assign(name, text);
+}
+
+// `--bounds NAME=LO:HI` as the [optimizer.bounds] entry NAME = [LO, HI].
+std::pair<std::string, toml::array> bound_entry(const std::string& text) {
+  const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  double lo = 0, hi = 0;
+  if (eq != std::string::npos && colon != std::string::npos && eq > 0) {
+    const char* first = text.data() + eq + 1;
+    const char* mid = text.data() + colon;
+    const char* last = text.data() + text.size();
+    const auto a = std::from_chars(first, mid, lo);
+    const auto b = std::from_chars(mid + 1, last, hi);
+    if (a.ec == std::errc() && a.ptr == mid && b.ec == std::errc() && b.ptr == last)
+      return {text.substr(0, eq), toml::array{lo, hi}};
+  }
+  throw std::invalid_argument("--bounds " + text + ": expected NAME=LO:HI, e.g. C_h=0.1:2");
+}
+
+// The scenario file with the command line's edits: --set assignments in
+// order, then --bounds replacing [optimizer.bounds]. They edit the parsed
+// TOML, so the scenario's checks and messages are the file's.
+struct ScenarioEdits {
+  std::vector<std::string> settings, bounds;
+
+  void add_flags(CLI::App& cmd) {
+    cmd.add_option("--set", settings, "set a scenario key, KEY=VALUE (dotted, e.g. potential.C_h=0.5); repeatable")
+        ->type_name("KEY=VALUE");
+  }
+  swarmc::Scenario load(const std::string& file) const {
+    if (settings.empty() && bounds.empty()) return swarmc::load_scenario(file);
+    toml::table table;
+    try {
+      table = toml::parse_file(file);
+    } catch (const toml::parse_error&) {
+      swarmc::load_scenario(file);  // throws the file's own message
+      throw;
+    }
+    for (const std::string& s : settings) set_dotted_key(table, s);
+    if (!bounds.empty()) {
+      toml::table given;
+      for (const std::string& b : bounds) {
+        auto [name, range] = bound_entry(b);
+        given.insert_or_assign(name, std::move(range));
+      }
+      set_dotted_key(table, "optimizer.bounds={}");  // makes [optimizer] where there is none
+      table["optimizer"].as_table()->insert_or_assign("bounds", std::move(given));
+    }
+    return swarmc::scenario_from_table(table);
+  }
+};
+
+// The run's integration flags shared by both commands.
+struct RunFlags {
+  std::optional<std::int64_t> outputs;
+  long max_steps = swarmc::kDefaultMaxSteps;
+
+  void add_flags(CLI::App& cmd) {
+    cmd.add_option("--outputs", outputs, "output samples on [0, t_final] (default: the scenario's)");
+    cmd.add_option("--max-steps", max_steps, "steps a simulation may take (default 1000000)");
+  }
+  void apply(swarmc::SolverOptions& o) const {
+    o.output_count = outputs;
+    o.max_steps = max_steps;
+  }
+};
+
 // The [optimizer] options the command line overrides: one flag per entry of
 // the option table (optimize/methods.hpp), and --method.
 struct OptimizeOverrides {
@@ -107,23 +205,43 @@ struct OptimizeOverrides {
   }
 };
 
-int optimize(const std::string& file, const OptimizeOverrides& overrides, long long threads, const std::string& json,
-             bool quiet) {
+// Where the optimize command writes: each path checked before any work.
+struct OptimizeOutputs {
+  std::string json, csv, scenario;
+
+  void add_flags(CLI::App& cmd) {
+    cmd.add_option("--json", json, "write the result (x, fun, provenance, margins, history, ...) here");
+    cmd.add_option("--csv", csv, "write the optimum's trajectories, one row per sample and craft, here");
+    cmd.add_option("--save-scenario", scenario, "write the optimum as a scenario file here");
+  }
+  void check() const {
+    if (!json.empty()) swarmc::check_output_path("--json", json);
+    if (!csv.empty()) swarmc::check_output_path("--csv", csv);
+    if (!scenario.empty()) swarmc::check_output_path("--save-scenario", scenario);
+  }
+};
+
+int optimize(const std::string& file, const ScenarioEdits& edits, const OptimizeOverrides& overrides,
+             const RunFlags& run_flags, long long threads, const OptimizeOutputs& outputs, bool quiet) {
   swarmc::Scenario scenario;
+  swarmc::SolverOptions options;
   std::unique_ptr<swarmc::Problem> problem;
   std::unique_ptr<swarmc::Optimizer> opt;
   try {
     swarmc::checked_threads(threads, "--threads");
-    if (!json.empty()) swarmc::check_output_path("--json", json);
-    scenario = swarmc::load_scenario(file);
+    outputs.check();
+    scenario = edits.load(file);
     overrides.apply(scenario.optimizer);
     scenario.validate();
-    problem = std::make_unique<swarmc::Problem>(scenario);
+    run_flags.apply(options);
+    swarmc::validate(options, scenario);
+    problem = std::make_unique<swarmc::Problem>(scenario, options);
     opt = swarmc::make_optimizer(problem->space(), scenario.optimizer);
   } catch (const std::exception& e) {
     return fail(2, e.what());
   }
   try {
+    const auto start = std::chrono::steady_clock::now();
     const swarmc::Evaluation initial = problem->evaluate(problem->space().initial);
     if (initial.failed) throw swarmc::SimulationError("the initial set: " + initial.error);
     const double f0 = initial.fitness;
@@ -147,24 +265,32 @@ int optimize(const std::string& file, const OptimizeOverrides& overrides, long l
       }
       return true;
     };
-    const std::string first_failure = swarmc::run(*opt, *problem, line, static_cast<int>(threads));
+    swarmc::OptimizeReport report;
+    report.first_failure = swarmc::run(*opt, *problem, line, static_cast<int>(threads));
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.initial = initial;
     const swarmc::Candidate& best = opt->best();
+    const std::string& first_failure = report.first_failure;
     std::printf("%s: %s\n", opt->name(), opt->message().c_str());
     std::printf("simulations %ld in %ld generations, %ld failed%s%s\n", opt->evaluations(), opt->generations(),
                 opt->failures(), first_failure.empty() ? "" : " (first: ", first_failure.empty() ? "" : (first_failure + ")").c_str());
     if (std::isfinite(best.violation) && !g_interrupted) {
-      const swarmc::SimulationResult r = swarmc::simulate(problem->scenario_at(best.x));
-      for (std::size_t j = 0; j < best.x.size(); ++j)
-        std::printf("  %-4s = %.10g\n", problem->space().names[j].c_str(), best.x[j]);
-      std::printf("fuel %.10g -> %.10g (cut %.1f%%), %s\n", f0, best.fitness, 100.0 * (1.0 - best.fitness / f0),
-                  best.feasible() ? "feasible" : "INFEASIBLE");
-      print_summary(r);
+      report.optimum = problem->evaluate(best.x);
+      {
+        const swarmc::Scenario optimum = problem->scenario_at(best.x);
+        const swarmc::SimulationResult r = swarmc::simulate(optimum, options);
+        for (std::size_t j = 0; j < best.x.size(); ++j)
+          std::printf("  %-4s = %.10g\n", problem->space().names[j].c_str(), best.x[j]);
+        std::printf("fuel %.10g -> %.10g (cut %.1f%%), %s\n", f0, best.fitness, 100.0 * (1.0 - best.fitness / f0),
+                    best.feasible() ? "feasible" : "INFEASIBLE");
+        print_summary(r);
+        if (!outputs.csv.empty()) swarmc::write_csv(r, outputs.csv);
+        if (!outputs.scenario.empty())
+          swarmc::write_file_atomically(outputs.scenario, "scenario",
+                                        [&](std::ostream& out) { out << swarmc::to_toml(optimum); });
+      }
     }
-    if (!json.empty()) {
-      nlohmann::ordered_json j = swarmc::optimize_json(*opt, first_failure);
-      j["initial_fuel"] = f0;
-      swarmc::write_json(j, json);
-    }
+    if (!outputs.json.empty()) swarmc::write_json(swarmc::optimize_json(*opt, *problem, report), outputs.json);
     if (g_interrupted) return kInterruptedExit;
   } catch (const std::invalid_argument& e) {
     return fail(2, e.what());
@@ -184,8 +310,12 @@ int main(int argc, char** argv) {
   std::optional<double> pair_tolerance;
   bool summary_json = false;
   std::optional<double> rtol, atol;
+  ScenarioEdits edits;
+  RunFlags run_flags;
   CLI::App* sim = app.add_subcommand("simulate", "simulate a scenario file and report its fuel");
   sim->add_option("FILE", file, "scenario TOML file")->required();
+  edits.add_flags(*sim);
+  run_flags.add_flags(*sim);
   sim->add_flag("--summary-json", summary_json, "print the summary as one JSON object");
   sim->add_option("--csv", csv, "write one row per sample and craft to this file");
   sim->add_option("--integrator", integrator, "auto, bdf or adams");
@@ -195,17 +325,21 @@ int main(int argc, char** argv) {
   sim->add_option("--pair-search", pair_search, "inter-craft pairs: auto, all-pairs or cells");
   sim->add_option("--pair-tolerance", pair_tolerance, "velocity bound of the repulsion cutoff (default 1e-3 atol)");
   OptimizeOverrides over;
-  std::string json;
+  OptimizeOutputs outputs;
   long long threads = 0;
   bool quiet = false;
   CLI::App* opt = app.add_subcommand("optimize", "optimise the scenario's free parameters for fuel");
   opt->add_option("FILE", file, "scenario TOML file")->required();
+  edits.add_flags(*opt);
+  opt->add_option("--bounds", edits.bounds, "a free parameter and its range, NAME=LO:HI; repeatable, replaces the "
+                  "scenario's [optimizer.bounds]")->type_name("NAME=LO:HI");
+  run_flags.add_flags(*opt);
   std::string methods;
   for (const std::string& name : swarmc::optimizer_method_names()) methods += (methods.empty() ? "" : ", ") + name;
   opt->add_option("--method", over.method, "the optimiser: " + methods + " (default: the scenario's)");
   over.add_flags(*opt);
   opt->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS)");
-  opt->add_option("--json", json, "write the result (x, fun, feasible, nfev, ngen, converged, history) here");
+  outputs.add_flags(*opt);
   opt->add_flag("--quiet", quiet, "no line per generation");
   try {
     app.parse(argc, argv);
@@ -215,7 +349,7 @@ int main(int argc, char** argv) {
   }
 
   install_signal_handlers();
-  if (opt->parsed()) return optimize(file, over, threads, json, quiet);
+  if (opt->parsed()) return optimize(file, edits, over, run_flags, threads, outputs, quiet);
   if (!sim->parsed()) {
     std::cout << app.help();
     return 0;
@@ -230,8 +364,10 @@ int main(int argc, char** argv) {
     options.pair_tolerance = pair_tolerance;
     options.rtol = rtol;
     options.atol = atol;
+    run_flags.apply(options);
     if (!csv.empty()) swarmc::check_output_path("--csv", csv);
-    scenario = swarmc::load_scenario(file);
+    scenario = edits.load(file);
+    swarmc::validate(options, scenario);
   } catch (const std::exception& e) {
     return fail(2, e.what());
   }
@@ -240,7 +376,7 @@ int main(int argc, char** argv) {
     if (g_interrupted) return fail(kInterruptedExit, "interrupted");
     if (!csv.empty()) swarmc::write_csv(r, csv);
     if (summary_json)
-      std::cout << swarmc::summary_json(r).dump() << "\n";
+      std::cout << swarmc::simulation_json(r, scenario, options).dump() << "\n";
     else
       print_summary(r);
   } catch (const std::invalid_argument& e) {

@@ -1,5 +1,6 @@
 #include "swarmc/report.hpp"
 
+#include "swarmc/optimize/methods.hpp"
 #include "swarmc/output_file.hpp"
 
 #include <charconv>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <stdexcept>
+#include <variant>
 
 namespace swarmc {
 namespace {
@@ -22,6 +24,14 @@ nlohmann::ordered_json rows_of_three(const std::vector<double>& v) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i + 2 < v.size(); i += 3) rows.push_back({v[i], v[i + 1], v[i + 2]});
   return rows;
+}
+
+nlohmann::ordered_json number_or_null(double x, bool present) {
+  return present ? nlohmann::ordered_json(x) : nlohmann::ordered_json();
+}
+
+nlohmann::ordered_json string_or_null(const std::string& s) {
+  return s.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(s);
 }
 
 void put(std::string& line, double x) {
@@ -77,29 +87,66 @@ nlohmann::ordered_json summary_json(const SimulationResult& r) {
             {"seconds", s.total_seconds}}}};
 }
 
-void write_csv(const SimulationResult& r, const std::string& path) {
+nlohmann::ordered_json margins_json(const Observables& o, const Constraints& c) {
+  nlohmann::ordered_json m = nlohmann::ordered_json::object();
+  for (const ConstraintRule& rule : constraint_rules()) {
+    const std::optional<double> bound = rule.bound(c);
+    const double observed = rule.observed(o);
+    m[rule.name] = number_or_null(rule.at_most ? *bound - observed : observed - *bound, bound.has_value());
+  }
+  return m;
+}
+
+nlohmann::ordered_json provenance_json(const Scenario& scenario, const SolverOptions& options) {
+  return {{"swarmc_version", SWARMC_VERSION},
+          {"scenario", to_toml(scenario)},
+          {"tolerances",
+           {{"rtol", options.rtol.value_or(scenario.simulation.rtol)},
+            {"atol", options.atol.value_or(scenario.simulation.atol)},
+            {"max_steps", options.max_steps}}}};
+}
+
+nlohmann::ordered_json simulation_json(const SimulationResult& r, const Scenario& scenario,
+                                       const SolverOptions& options) {
+  nlohmann::ordered_json j = summary_json(r);
+  j["margins"] = margins_json(r, scenario.constraints);
+  j["provenance"] = provenance_json(scenario, options);
+  return j;
+}
+
+void write_csv(const SeriesView& s, const std::string& path) {
+  const std::size_t n = s.craft, samples = s.t.size();
+  if (s.positions.size() != samples * n * 3 || s.velocities.size() != samples * n * 3 ||
+      s.fuel.size() != samples * n || s.delta_v.size() != samples * n)
+    throw std::invalid_argument("CSV " + path + ": the series' sizes do not match " + std::to_string(samples) +
+                                " samples of " + std::to_string(n) + " craft");
   write_file_atomically(path, "CSV", [&](std::ostream& out) {
     out << "t,craft,x,y,z,vx,vy,vz,fuel,delta_v\n";
-    const std::size_t n = r.craft;
-    const std::vector<double> velocities = r.velocities();
     std::string line;
-    for (std::size_t k = 0; k < r.t.size(); ++k) {
+    for (std::size_t k = 0; k < samples; ++k) {
       for (std::size_t i = 0; i < n; ++i) {
         line.clear();
-        put(line, r.t[k]);
+        put(line, s.t[k]);
         line += ',';
         line += std::to_string(i);
-        for (int a = 0; a < 3; ++a) { line += ','; put(line, r.positions[(k * n + i) * 3 + a]); }
-        for (int a = 0; a < 3; ++a) { line += ','; put(line, velocities[(k * n + i) * 3 + a]); }
+        for (int a = 0; a < 3; ++a) { line += ','; put(line, s.positions[(k * n + i) * 3 + a]); }
+        for (int a = 0; a < 3; ++a) { line += ','; put(line, s.velocities[(k * n + i) * 3 + a]); }
         line += ',';
-        put(line, r.fuel(r.work[k * n + i], r.delta_v[k * n + i]));
+        put(line, s.fuel[k * n + i]);
         line += ',';
-        put(line, r.delta_v[k * n + i]);
+        put(line, s.delta_v[k * n + i]);
         line += '\n';
         out << line;
       }
     }
   });
+}
+
+void write_csv(const SimulationResult& r, const std::string& path) {
+  std::vector<double> fuel(r.work.size());
+  for (std::size_t k = 0; k < fuel.size(); ++k) fuel[k] = r.fuel(r.work[k], r.delta_v[k]);
+  const std::vector<double> velocities = r.velocities();
+  write_csv(SeriesView{r.t, r.positions, velocities, fuel, r.delta_v, r.craft}, path);
 }
 
 nlohmann::ordered_json named_json(const SearchSpace& space, const std::vector<double>& x) {
@@ -122,21 +169,55 @@ nlohmann::ordered_json generation_json(const GenerationRecord& g, const SearchSp
           {"seconds", g.seconds}};
 }
 
-nlohmann::ordered_json optimize_json(const Optimizer& opt, const std::string& first_failure) {
-  nlohmann::ordered_json history = nlohmann::ordered_json::array();
-  for (const GenerationRecord& g : opt.history()) history.push_back(generation_json(g, opt.space()));
+OptimizeReport evaluate_report(const Optimizer& opt, const Problem& problem, std::string first_failure,
+                               double seconds) {
+  OptimizeReport report;
+  report.first_failure = std::move(first_failure);
+  report.seconds = seconds;
+  report.initial = problem.evaluate(problem.space().initial);
   const Candidate& best = opt.best();
+  if (std::isfinite(best.violation)) report.optimum = problem.evaluate(best.x);
+  return report;
+}
+
+nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& problem, const OptimizeReport& report) {
+  const Scenario& scenario = problem.scenario();
+  const SearchSpace& space = opt.space();
+  nlohmann::ordered_json options = nlohmann::ordered_json::object();
+  for (const OptimizerOption& o : optimizer_options()) {
+    const std::optional<OptionValue> v = o.read(scenario.optimizer);
+    options[o.key] = !v ? nlohmann::ordered_json() : std::visit([](auto x) { return nlohmann::ordered_json(x); }, *v);
+  }
+  nlohmann::ordered_json bounds = nlohmann::ordered_json::object();
+  for (std::size_t j = 0; j < space.dimension(); ++j) bounds[space.names[j]] = {space.lower[j], space.upper[j]};
+  auto margins = [&](const Evaluation& e) {
+    return e.failed ? nlohmann::ordered_json() : margins_json(e.observables, scenario.constraints);
+  };
+  nlohmann::ordered_json history = nlohmann::ordered_json::array();
+  for (const GenerationRecord& g : opt.history()) history.push_back(generation_json(g, space));
+  const Candidate& best = opt.best();
+  const Evaluation& initial = report.initial;
   return {{"method", opt.name()},
-          {"x", named_json(opt.space(), best.x)},
+          {"seed", scenario.optimizer.seed},
+          {"options", options},
+          {"bounds", bounds},
+          {"x", named_json(space, best.x)},
           {"fun", best.fitness},
           {"feasible", best.feasible()},
           {"violation", best.violation},
+          {"margins", margins(report.optimum)},
+          {"initial_fuel", number_or_null(initial.fitness, !initial.failed)},
+          {"initial_violation", number_or_null(initial.violation, !initial.failed)},
+          {"initial_margins", margins(initial)},
+          {"initial_failure", string_or_null(initial.error)},
           {"nfev", opt.evaluations()},
           {"ngen", opt.generations()},
           {"nfail", opt.failures()},
-          {"failure", first_failure.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(first_failure)},
+          {"failure", string_or_null(report.first_failure)},
           {"converged", opt.converged()},
           {"message", opt.message()},
+          {"seconds", report.seconds},
+          {"provenance", provenance_json(scenario, problem.options())},
           {"history", history}};
 }
 

@@ -4,8 +4,11 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <limits>
 #include <string>
+#include <vector>
 
+#include "swarmc/evaluate.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/simulate.hpp"
 
@@ -17,19 +20,66 @@ namespace swarmc {
 // JSON prints them as null.
 nlohmann::ordered_json summary_json(const SimulationResult& r);
 
+// Each constraint's margin, by its [constraints] key (observables.hpp's
+// rules): observed - bound for a lower bound, bound - observed for an upper
+// one, so >= 0 holds; null when the constraint is not set.
+nlohmann::ordered_json margins_json(const Observables& o, const Constraints& c);
+
+// Where a result comes from: swarmc_version, the scenario as TOML, and the
+// tolerances and step budget it was integrated with (options over the scenario's).
+nlohmann::ordered_json provenance_json(const Scenario& scenario, const SolverOptions& options);
+
+// What `swarmc_cli simulate --summary-json` prints and
+// SimulationResult.summary() returns: summary_json, the margins of the
+// scenario's constraints, and the provenance.
+nlohmann::ordered_json simulation_json(const SimulationResult& r, const Scenario& scenario,
+                                       const SolverOptions& options);
+
+// A run's series at its T output samples for N craft: t (T), positions and
+// velocities (T x N x 3), fuel and delta_v (T x N).
+struct SeriesView {
+  const std::vector<double>& t;
+  const std::vector<double>& positions;
+  const std::vector<double>& velocities;
+  const std::vector<double>& fuel;
+  const std::vector<double>& delta_v;
+  std::size_t craft;
+};
+
 // One row per sample and craft: t, craft, x, y, z, vx, vy, vz, fuel, delta_v.
 // Written whole or not at all (output_file.hpp); throws std::runtime_error
-// when it cannot write.
+// when it cannot write, std::invalid_argument when the series' sizes disagree.
+void write_csv(const SeriesView& series, const std::string& path);
 void write_csv(const SimulationResult& r, const std::string& path);
 
 // A parameter vector as name -> value, in the space's order.
 nlohmann::ordered_json named_json(const SearchSpace& space, const std::vector<double>& x);
 // One generation's history record (the keys of OptimizeResult.history).
 nlohmann::ordered_json generation_json(const GenerationRecord& g, const SearchSpace& space);
-// method, x (name -> value), fun, feasible, violation, nfev, ngen, nfail,
-// failure (the first failed simulation's message, or null), converged,
-// message, and the history (a record a generation).
-nlohmann::ordered_json optimize_json(const Optimizer& optimizer, const std::string& first_failure);
+// What an optimisation's record holds beside the optimiser's own state.
+struct OptimizeReport {
+  std::string first_failure;  // the first failed simulation's message ("" if none)
+  Evaluation initial;         // the scenario's own parameters
+  Evaluation optimum;         // the incumbent, evaluated again for its margins (failed if there is none)
+  double seconds = std::numeric_limits<double>::quiet_NaN();  // wall time of the run
+};
+
+// The report for a finished run: the initial set and the incumbent evaluated
+// (the incumbent only when it has a finite violation).
+OptimizeReport evaluate_report(const Optimizer& optimizer, const Problem& problem, std::string first_failure,
+                               double seconds);
+
+// The one serialisation of an optimisation, for `swarmc_cli optimize --json`
+// and OptimizeResult.to_dict(): method, seed, options (every optimiser
+// option: the scenario's value or null for the method's default), bounds
+// (name -> [lower, upper]), x (name -> value), fun, feasible, violation,
+// margins (the incumbent's), initial_fuel, initial_violation, initial_margins
+// and initial_failure (the initial set's; null when it failed or succeeded),
+// nfev, ngen, nfail, failure (the first failed simulation's message, or
+// null), converged, message, seconds, provenance (provenance_json of the
+// problem's scenario), and the history (a record a generation).
+nlohmann::ordered_json optimize_json(const Optimizer& optimizer, const Problem& problem,
+                                     const OptimizeReport& report);
 
 // Pretty-printed JSON, written like the CSV.
 void write_json(const nlohmann::ordered_json& j, const std::string& path);
