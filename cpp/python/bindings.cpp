@@ -83,7 +83,32 @@ PYBIND11_MODULE(_core, m) {
       })
       .def("summary", [](const SimulationResult& r) { return to_python(summary_json(r)); })
       .def("summary_json", [](const SimulationResult& r) { return summary_json(r).dump(); })
-      .def("write_csv", &write_csv, py::arg("path"));
+      .def("write_csv", py::overload_cast<const SimulationResult&, const std::string&>(&write_csv), py::arg("path"));
+
+  // A result's report with the scenario and the options it ran with
+  // (simulation_json): as Python objects, or as JSON text.
+  m.def("simulation_report", [](const SimulationResult& r, const Scenario& s, const py::object& rtol,
+                                const py::object& atol, const py::object& max_steps, bool as_text) -> py::object {
+    const SolverOptions o = solver_options(rtol, atol, py::none(), py::str("auto"), py::str("auto"), max_steps,
+                                           py::str("auto"), py::none());
+    const nlohmann::ordered_json j = simulation_json(r, s, o);
+    return as_text ? py::object(py::str(j.dump())) : to_python(j);
+  }, py::arg("result"), py::arg("scenario"), py::arg("rtol"), py::arg("atol"), py::arg("max_steps"),
+     py::arg("as_text") = false);
+
+  // The CSV of series held in Python (a loaded result): the engine's one CSV format.
+  using Values = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  m.def("write_series_csv", [](const std::string& path, const Values& t, const Values& positions,
+                               const Values& velocities, const Values& fuel, const Values& delta_v) {
+    const std::size_t samples = static_cast<std::size_t>(t.size());
+    const std::size_t craft = samples == 0 ? 0 : static_cast<std::size_t>(fuel.size()) / samples;
+    const std::vector<double> tv = values_of(t, samples, "t");
+    const std::vector<double> x = values_of(positions, samples * craft * 3, "positions");
+    const std::vector<double> v = values_of(velocities, samples * craft * 3, "velocities");
+    const std::vector<double> f = values_of(fuel, samples * craft, "fuel");
+    const std::vector<double> dv = values_of(delta_v, samples * craft, "delta_v");
+    write_csv(SeriesView{tv, x, v, f, dv, craft}, path);
+  }, py::arg("path"), py::arg("t"), py::arg("positions"), py::arg("velocities"), py::arg("fuel"), py::arg("delta_v"));
 
   // Every argument is checked here or by the engine (convert.hpp): Python passes them through.
   m.def(
@@ -92,21 +117,46 @@ PYBIND11_MODULE(_core, m) {
          const py::object& outputs, const py::object& integrator, const py::object& linear_solver,
          const py::object& max_steps, const py::object& pair_search, const py::object& pair_tolerance) {
         const Scenario s = with_params(scenario, params);
-        SolverOptions o;
-        o.rtol = real_arg("rtol", rtol);
-        o.atol = real_arg("atol", atol);
-        outputs_arg(outputs, o);
-        o.integrator = parse_integrator(string_arg("integrator", integrator));
-        o.linear_solver = parse_linear_solver(string_arg("linear_solver", linear_solver));
-        o.max_steps = static_cast<long>(integer_arg("max_steps", max_steps, kDefaultMaxSteps));
-        o.pair_search = parse_pair_search(string_arg("pair_search", pair_search));
-        o.pair_tolerance = real_arg("pair_tolerance", pair_tolerance);
+        const SolverOptions o =
+            solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search, pair_tolerance);
         py::gil_scoped_release release;
         return std::make_pair(simulate(s, o), s);
       },
       py::arg("scenario"), py::arg("params") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("outputs") = py::none(), py::arg("integrator") = "auto", py::arg("linear_solver") = "auto",
       py::arg("max_steps") = py::none(), py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none());
+
+  // A batch: chunks (scenario, parameter names, rows) simulated in parallel
+  // with the GIL released; a (result, scenario, error) tuple a row, in order.
+  m.def(
+      "simulate_many",
+      [](const py::list& chunks, const py::object& rtol, const py::object& atol, const py::object& outputs,
+         const py::object& integrator, const py::object& linear_solver, const py::object& max_steps,
+         const py::object& pair_search, const py::object& pair_tolerance, const py::object& threads_obj) {
+        const SolverOptions o =
+            solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search, pair_tolerance);
+        const int threads = threads_arg(threads_obj);
+        std::vector<SimulationChunk> batch;
+        for (const py::handle chunk : chunks) {
+          const py::tuple c = chunk.cast<py::tuple>();
+          SimulationChunk sc{c[0].cast<Scenario>(), c[1].cast<std::vector<std::string>>(), {}};
+          sc.rows = rows_of(c[2].cast<Values>(), sc.names.size());
+          batch.push_back(std::move(sc));
+        }
+        std::vector<BatchOutcome> outcomes;
+        {
+          py::gil_scoped_release release;
+          outcomes = simulate_batch(batch, o, threads);
+        }
+        py::list out;
+        for (BatchOutcome& b : outcomes)
+          out.append(py::make_tuple(b.result ? py::cast(std::move(*b.result)) : py::none(),
+                                    b.scenario ? py::cast(std::move(*b.scenario)) : py::none(), b.error));
+        return out;
+      },
+      py::arg("chunks"), py::arg("rtol") = py::none(), py::arg("atol") = py::none(), py::arg("outputs") = py::none(),
+      py::arg("integrator") = "auto", py::arg("linear_solver") = "auto", py::arg("max_steps") = py::none(),
+      py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none(), py::arg("threads") = py::none());
 
   py::class_<Problem>(m, "Problem")
       .def(py::init([](const Scenario& s, const py::object& max_steps) {
@@ -155,6 +205,18 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("failures", &Optimizer::failures)
       .def_property_readonly("names", [](const Optimizer& o) { return o.space().names; })
       .def_property_readonly("history", &history_list);
+
+  // The run's one serialisation (report.hpp's optimize_json), the initial set
+  // and the incumbent evaluated with the GIL released.
+  m.def("optimize_record", [](const Optimizer& opt, const Problem& problem, const std::string& failure,
+                              double seconds) {
+    OptimizeReport report;
+    {
+      py::gil_scoped_release release;
+      report = evaluate_report(opt, problem, failure, seconds);
+    }
+    return to_python(optimize_json(opt, problem, report));
+  }, py::arg("optimizer"), py::arg("problem"), py::arg("failure"), py::arg("seconds"));
 
   m.def("make_optimizer", [](const Problem& p, const Scenario& s) { return make_optimizer(p.space(), s.optimizer); },
         py::arg("problem"), py::arg("scenario"));

@@ -6,8 +6,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "swarmc/parameters.hpp"
-
 #include "swarmc/evaluate.hpp"
 #include "swarmc/parameters.hpp"
 #include "swarmc/report.hpp"
@@ -174,6 +172,22 @@ void outputs_arg(const py::object& outputs, SolverOptions& options) {
   options.outputs = std::vector<double>(times.data(), times.data() + times.size());
 }
 
+SolverOptions solver_options(const py::object& rtol, const py::object& atol, const py::object& outputs,
+                             const py::object& integrator, const py::object& linear_solver,
+                             const py::object& max_steps, const py::object& pair_search,
+                             const py::object& pair_tolerance) {
+  SolverOptions o;
+  o.rtol = real_arg("rtol", rtol);
+  o.atol = real_arg("atol", atol);
+  outputs_arg(outputs, o);
+  o.integrator = parse_integrator(string_arg("integrator", integrator));
+  o.linear_solver = parse_linear_solver(string_arg("linear_solver", linear_solver));
+  o.max_steps = static_cast<long>(integer_arg("max_steps", max_steps, kDefaultMaxSteps));
+  o.pair_search = parse_pair_search(string_arg("pair_search", pair_search));
+  o.pair_tolerance = real_arg("pair_tolerance", pair_tolerance);
+  return o;
+}
+
 Scenario with_params(const Scenario& s, const py::object& params) {
   Scenario copy = s;
   if (params.is_none()) return copy;
@@ -224,9 +238,17 @@ std::vector<std::vector<double>> rows_of(const py::array_t<double, py::array::c_
   if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != cols)
     throw py::value_error("candidates: expected an array of shape (k, " + std::to_string(cols) + ")");
   std::vector<std::vector<double>> rows(static_cast<std::size_t>(a.shape(0)));
+  if (cols == 0) return rows;  // no element to index
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i].assign(a.data(i, 0), a.data(i, 0) + cols);
   return rows;
 }
 
+std::vector<double> values_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                              std::size_t size, const char* key) {
+  if (static_cast<std::size_t>(a.size()) != size)
+    throw py::value_error(std::string(key) + ": expected " + std::to_string(size) + " values, got " +
+                          std::to_string(a.size()));
+  return std::vector<double>(a.data(), a.data() + a.size());
+}
 
 }  // namespace swarmc_python

@@ -41,6 +41,11 @@ std::string string_arg(const char* key, const py::object& value);
 int threads_arg(const py::object& threads);
 // `outputs`: None, a sample count, or a 1-D sequence of times, into options.
 void outputs_arg(const py::object& outputs, swarmc::SolverOptions& options);
+// simulate()'s keyword options (None: not given) as the engine's options, each checked.
+swarmc::SolverOptions solver_options(const py::object& rtol, const py::object& atol, const py::object& outputs,
+                                     const py::object& integrator, const py::object& linear_solver,
+                                     const py::object& max_steps, const py::object& pair_search,
+                                     const py::object& pair_tolerance);
 // params {name: value} onto a scenario; messages say "params.NAME".
 swarmc::Scenario with_params(const swarmc::Scenario& s, const py::object& params);
 
@@ -49,5 +54,8 @@ py::array_t<double> matrix(const std::vector<std::vector<double>>& rows, std::si
 std::vector<std::vector<double>> rows_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                                          std::size_t cols);
 py::list history_list(const swarmc::Optimizer& o);
+// A numpy array's values, checked to hold `size` of them (`key` names it).
+std::vector<double> values_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                              std::size_t size, const char* key);
 
 }  // namespace swarmc_python

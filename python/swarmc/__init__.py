@@ -12,14 +12,20 @@ and optimise the guidance parameters for fuel::
 
     opt = swarmc.optimize(sc, "ga", seed=1)
     opt.x, opt.fun, opt.cut, opt.feasible
+
+and run many at once, in parallel::
+
+    results = swarmc.simulate_many(sc, params=[{"C_h": 0.4}, {"C_h": 0.6}])
+    table = swarmc.sweep(sc, {"C_h": [0.3, 0.5, 0.7], "swarm.count": [10, 20]})  # a pandas.DataFrame
 """
 
 from .scenario import Scenario, parameter_names
-from .simulation import SimulationResult, simulate
+from .simulation import FailedSimulation, SimulationResult, simulate
 from .optimize import METHODS, OptimizeResult, Optimizer, optimize
+from .batch import simulate_many, sweep
 
 from . import _core
 
 __version__ = _core.version
-__all__ = ["Scenario", "SimulationResult", "simulate", "parameter_names", "optimize", "OptimizeResult",
-           "Optimizer", "METHODS", "__version__"]
+__all__ = ["Scenario", "SimulationResult", "FailedSimulation", "simulate", "simulate_many", "sweep",
+           "parameter_names", "optimize", "OptimizeResult", "Optimizer", "METHODS", "__version__"]

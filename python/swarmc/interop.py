@@ -42,30 +42,38 @@ class SwarmFuelProblem:
 
     # pygmo's interface
     def fitness(self, x):
+        """[fuel, violation] of one decision vector (a failed simulation: [inf, inf])."""
         f, v, _ = self._problem.evaluate_batch(np.asarray(x, dtype=float).reshape(1, -1), 1)
         return [f[0], v[0]]
 
     def batch_fitness(self, dvs):
+        """The fitness of many decision vectors (flattened, as pygmo passes them), simulated in parallel."""
         X = np.asarray(dvs, dtype=float).reshape(-1, len(self.names))
         f, v, _ = self._problem.evaluate_batch(X, self.threads)
         return np.column_stack([f, v]).ravel()
 
     def has_batch_fitness(self):
+        """True: batch_fitness is swarmc's OpenMP evaluator."""
         return True
 
     def get_bounds(self):
+        """(lower, upper) of the free parameters, in ``names`` order."""
         return (list(self._problem.lower), list(self._problem.upper))
 
     def get_nobj(self):
+        """One objective: the total fuel."""
         return 1
 
     def get_nic(self):
+        """One inequality constraint: violation <= 0."""
         return 1
 
     def get_name(self):
+        """The problem's name as pygmo shows it."""
         return f"swarmc fuel: {self.scenario.count} craft, free {', '.join(self.names)}"
 
     def get_extra_info(self):
+        """What the objective and the constraint are."""
         return "objective: total fuel (the scenario's metric); constraint: MODEL.md section 5 violation <= 0"
 
     # pickling: the C++ problem is rebuilt from the scenario's TOML

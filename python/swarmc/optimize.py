@@ -11,6 +11,7 @@ other evaluators.
 from __future__ import annotations
 
 import functools
+import json
 import math
 import numbers
 import os
@@ -22,7 +23,7 @@ import numpy as np
 
 from . import _core
 from .scenario import Scenario
-from .simulation import SimulationResult, simulate
+from .simulation import SimulationResult, _html_table, simulate
 
 __all__ = ["optimize", "OptimizeResult", "Optimizer", "METHODS"]
 
@@ -30,65 +31,117 @@ METHODS = tuple(_core.optimizer_method_names())
 
 
 class OptimizeResult:
-    """The outcome of :func:`optimize`.
+    """The outcome of :func:`optimize` (or :meth:`Optimizer.result`).
 
-    ``x`` (dict name -> value) and ``fun`` (its total fuel, by the scenario's
-    metric), ``feasible`` and ``violation`` (MODEL.md section 5), ``nfev``
+    Every key of its record (:meth:`to_dict`, the same keys as ``swarmc_cli
+    optimize --json``: one serialisation, in the engine) is an attribute:
+    ``x`` (dict name -> value) and ``fun`` (its total fuel, by the
+    scenario's metric), ``feasible`` and ``violation`` (MODEL.md section 5),
+    ``margins`` (the optimum's margin a constraint, >= 0 holds),
+    ``initial_fuel``, ``initial_violation``, ``initial_margins`` and
+    ``initial_failure`` (the scenario's own parameters; the fuel is None and
+    the failure a message when their simulation failed), ``method``,
+    ``seed``, ``options`` (each optimiser option as the scenario set it, None
+    for the method's default), ``bounds`` (name -> [lower, upper]), ``nfev``
     (simulations), ``ngen`` (generations, the initial one included),
     ``nfail`` (simulations that failed: infeasible, never fatal) and
-    ``failure`` (the first one's message), ``converged`` and ``message`` (why
-    it stopped), ``history`` (a dict a generation: ``best`` fitness of the
-    incumbent so far, its ``best_violation`` and ``best_x``, ``mean`` and
-    ``worst`` over the generation's candidates, their number (``candidates``)
-    and how many are ``feasible``, ``failed`` simulations, ``evaluations``
+    ``failure`` (the first one's message), ``converged`` and ``message``
+    (why it stopped), ``seconds`` (wall time; NaN after ask/tell),
+    ``provenance`` (``swarmc_version``, the ``scenario`` as TOML, the
+    ``tolerances``) and ``history``: a list with one record a generation,
+    holding the ``best`` fitness of the incumbent so far, its
+    ``best_violation`` and ``best_x``, the ``mean`` and ``worst`` over the
+    generation's candidates, their number (``candidates``), how many of them
+    are ``feasible`` (a count), the ``failed`` simulations, ``evaluations``
     (simulations so far: a repeated candidate is looked up, not simulated
-    again), wall ``seconds``), ``result`` (the :class:`SimulationResult` of
-    ``x``, with the scenario's output samples; None if no simulation
-    succeeded), ``initial`` (the result of the scenario's own parameters) and
-    ``scenario`` (the scenario with ``x`` set). ``result`` and ``initial`` are
-    simulated when first read.
+    again) and wall ``seconds``.
+
+    ``scenario`` is the scenario with ``x`` set; :attr:`result` and
+    :attr:`initial` are simulated when first read. A result pickles,
+    deep-copies, and saves to JSON (:meth:`save`, :meth:`load`).
     """
 
-    def __init__(self, *, initial_scenario: Scenario, max_steps: int, initial=None, **fields: Any):
-        self.__dict__.update(fields)
-        self._initial_scenario = initial_scenario
-        self._max_steps = max_steps
+    def __init__(self, record: Mapping[str, Any], *, initial: SimulationResult | None = None,
+                 result: SimulationResult | None = None):
+        self._record = dict(record)
+        self.__dict__.update(self._record)
+        self._initial_scenario = Scenario.from_toml(self.provenance["scenario"], "<optimisation record>")
+        self._max_steps = self.provenance["tolerances"]["max_steps"]
+        self.scenario = self._initial_scenario.with_parameters(self.x) if self.x else self._initial_scenario
         if initial is not None:
             self.__dict__["initial"] = initial
+        if result is not None:
+            self.__dict__["result"] = result
 
     @functools.cached_property
     def initial(self) -> SimulationResult:
+        """The :class:`SimulationResult` of the scenario's own parameters (simulated on first use;
+        raises SimulationError when that simulation fails: see ``initial_failure``)."""
         return simulate(self._initial_scenario, max_steps=self._max_steps)
 
     @functools.cached_property
     def result(self) -> SimulationResult | None:
+        """The :class:`SimulationResult` of ``x`` with the scenario's output samples
+        (simulated on first use); None if no simulation succeeded."""
         if not math.isfinite(self.violation):
             return None
         return simulate(self.scenario, max_steps=self._max_steps)
 
     @property
     def cut(self) -> float:
-        """Fraction of the initial set's fuel saved: 1 - fun / initial fuel."""
-        return 1.0 - self.fun / self.initial.total_fuel
+        """Fraction of the initial set's fuel saved: 1 - fun / initial fuel (NaN if the initial set failed)."""
+        if self.initial_fuel is None:
+            return math.nan
+        return 1.0 - self.fun / self.initial_fuel
 
     def history_array(self, key: str) -> np.ndarray:
         """One history field over the generations, e.g. ``history_array("best")``."""
         return np.array([h[key] for h in self.history])
 
     def to_dict(self) -> dict:
-        """x, fun, feasible, violation, nfev, ngen, nfail, converged, message, method, history
-        (JSON-ready: inf and NaN become None)."""
-        keys = ("method", "x", "fun", "feasible", "violation", "nfev", "ngen", "nfail", "failure",
-                "converged", "message", "seconds")
-        d = {k: getattr(self, k) for k in keys}
-        d["history"] = [dict(h) for h in self.history]
-        return _json_safe(d)
+        """The record (the keys of ``swarmc_cli optimize --json``), JSON-ready: inf and NaN become None."""
+        return _json_safe(self._record)
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write the record as JSON; inf and NaN stay (as Python's json writes them), so that
+        :meth:`load` gives the same values back."""
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(_plain(self._record), f, indent=1, allow_nan=True)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "OptimizeResult":
+        """Read a result written by :meth:`save` (or a ``to_dict()``/``--json`` file)."""
+        with open(path, encoding="utf-8") as f:
+            record = json.load(f)
+        for key in ("fun", "violation"):  # a strict JSON file holds a failed run's inf as null
+            if record.get(key) is None:
+                record[key] = math.inf
+        return cls(record)
+
+    def __reduce__(self):
+        cached = {k: self.__dict__[k] for k in ("initial", "result") if k in self.__dict__}
+        return (_restore_optimize_result, (self._record, cached))
+
+    def _headline(self) -> list[tuple[str, str]]:
+        cut = "initial set failed" if self.initial_fuel is None else f"{self.cut:.1%}"
+        return [("method", f"{self.method} (seed {self.seed})"), ("fuel", f"{self.fun:.8g}"), ("cut", cut),
+                ("feasible", f"{self.feasible} (violation {self.violation:.3g})"),
+                ("simulations", f"{self.nfev} in {self.ngen} generations, {self.nfail} failed"),
+                ("stopped", self.message)] + [(k, f"{v:.6g}") for k, v in self.x.items()]
+
+    def _repr_html_(self) -> str:
+        return _html_table("OptimizeResult", self._headline())
 
     def __repr__(self) -> str:
         xs = ", ".join(f"{k}={v:.6g}" for k, v in self.x.items())
-        return (f"OptimizeResult(method={self.method!r}, fun={self.fun:.6g}, cut={self.cut:.1%}, "
+        cut = "initial set failed" if self.initial_fuel is None else f"{self.cut:.1%}"
+        return (f"OptimizeResult(method={self.method!r}, fun={self.fun:.6g}, cut={cut}, "
                 f"feasible={self.feasible}, nfev={self.nfev}, ngen={self.ngen}, converged={self.converged}, "
                 f"x={{{xs}}}, message={self.message!r})")
+
+
+def _restore_optimize_result(record, cached):
+    return OptimizeResult(record, **cached)
 
 
 class Optimizer:
@@ -151,14 +204,11 @@ class Optimizer:
     def result(self, *, failure: str | None = None, seconds: float = math.nan,
                initial: SimulationResult | None = None) -> OptimizeResult:
         """The run so far as an :class:`OptimizeResult` (what :func:`optimize` returns
-        for the same seed once ``done``), usable by every plot."""
-        x = self.best_x
-        return OptimizeResult(
-            method=self.method, x=x, fun=self.best_fitness, feasible=self.best_violation == 0.0,
-            violation=self.best_violation, nfev=self.evaluations, ngen=self.generations, nfail=self.failures,
-            failure=failure or None, converged=self.converged, message=self.message, history=self.history,
-            seconds=seconds, initial=initial, scenario=self.scenario.with_parameters(x) if x else self.scenario,
-            initial_scenario=self.scenario, max_steps=self._max_steps)
+        for the same seed once ``done``), usable by every plot. The initial set and
+        the incumbent are simulated once more, for the record's margins.
+        failure: the first failed simulation's message, if any; seconds: the run's wall time."""
+        record = _core.optimize_record(self._core, self._problem, failure or "", seconds)
+        return OptimizeResult(record, initial=initial)
 
     def evaluate(self, candidates: np.ndarray, threads: int | None = None) -> tuple[np.ndarray, np.ndarray, list]:
         """Simulate candidates in parallel: (fitness, violation, error messages)."""
@@ -208,7 +258,10 @@ def optimize(
     show = sys.stderr.isatty() if progress is None else progress
     bar = initial = None
     if show:
-        initial = simulate(sc, max_steps=max_steps)  # the bar shows the cut
+        try:
+            initial = simulate(sc, max_steps=max_steps)  # the bar shows the cut
+        except _core.SimulationError:
+            initial = None  # the run goes on; the record says why the initial set failed
         from tqdm.auto import tqdm
 
         bar = tqdm(total=budget, unit="sim", desc=opt.method, file=sys.stderr, leave=True)
@@ -218,7 +271,8 @@ def optimize(
             bar.update(record["evaluations"] - bar.n)
             best = record["best"]
             bar.set_postfix(gen=record["generation"], best=f"{best:.5g}",
-                            cut=f"{1 - best / initial.total_fuel:.1%}" if record["best_violation"] == 0 else "infeasible")
+                            cut=("infeasible" if record["best_violation"] != 0 else
+                                 "?" if initial is None else f"{1 - best / initial.total_fuel:.1%}"))
         if callback is not None:
             return callback(record)
         return True
@@ -238,13 +292,27 @@ def optimize(
     return opt.result(failure=failure, seconds=seconds, initial=initial)
 
 
+def _plain(v):
+    """Plain Python values: numpy arrays and tuples as lists."""
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, dict):
+        return {k: _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    return v
+
+
 def _json_safe(v):
-    """inf and NaN as None, as JSON has no such numbers."""
+    """Plain values with inf and NaN as None, as JSON has no such numbers."""
+    v = _plain(v)
     if isinstance(v, float):
         return v if math.isfinite(v) else None
     if isinstance(v, dict):
         return {k: _json_safe(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
+    if isinstance(v, list):
         return [_json_safe(x) for x in v]
     return v
 

@@ -3,16 +3,21 @@
 from __future__ import annotations
 
 import functools
+import html
 import json
 import math
-from typing import Mapping, Sequence
+import os
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
 from . import _core
 from .scenario import Scenario
 
-__all__ = ["simulate", "SimulationResult"]
+__all__ = ["simulate", "SimulationResult", "FailedSimulation"]
+
+# The series a result holds, saved and pickled with it.
+_SERIES = ("t", "positions", "velocities", "work", "delta_v", "fuel")
 
 
 class SimulationResult:
@@ -27,20 +32,31 @@ class SimulationResult:
     ``min_separation`` (inf with one craft; ``min_separation_time``,
     ``min_separation_pair``), ``min_clearance`` (inf without obstacles;
     ``min_clearance_time``, ``min_clearance_craft_obstacle``),
-    ``formation_error``, ``violation``, ``feasible``, and the solver's
-    ``stats``.
+    ``formation_error``, ``max_craft_delta_v``, ``violation``, ``feasible``,
+    ``margins`` (each constraint's margin by its ``[constraints]`` key,
+    >= 0 holds, None when not set), ``provenance`` (``swarmc_version``, the
+    ``scenario`` as TOML, the ``tolerances``) and the solver's ``stats``.
+    ``scenario`` is the :class:`Scenario` that ran (params applied).
+
+    A result pickles, deep-copies, and saves to an ``.npz`` file
+    (:meth:`save`, :meth:`load`); a loaded one behaves like a simulated one
+    without calling the engine. ``failed`` is False (see
+    :class:`FailedSimulation`).
     """
 
-    def __init__(self, core: "_core.SimulationResult", scenario: Scenario):
+    failed = False
+    error = None
+
+    def __init__(self, core: "_core.SimulationResult", scenario: Scenario, *, rtol=None, atol=None,
+                 max_steps=None):
         self._core = core
         self.scenario = scenario
-        self.t = core.t
-        self.positions = core.positions
-        self.work = core.work
-        self.delta_v = core.delta_v
-        self.fuel = core.fuel
-        # The engine's summary is the one list of result fields.
-        self.__dict__.update(core.summary())
+        self._solver = (rtol, atol, max_steps)
+        for name in _SERIES:
+            if name != "velocities":
+                setattr(self, name, getattr(core, name))
+        # The engine's report is the one list of result fields.
+        self.__dict__.update(_core.simulation_report(core, scenario._core, rtol, atol, max_steps))
 
     @functools.cached_property
     def velocities(self) -> np.ndarray:
@@ -53,12 +69,96 @@ class SimulationResult:
         return int(np.argmax(self.fuel_per_craft))
 
     def summary(self) -> dict:
-        """The JSON summary that ``swarmc_cli simulate --summary-json`` prints (None for inf)."""
-        return json.loads(self._core.summary_json())
+        """The JSON summary that ``swarmc_cli simulate --summary-json`` prints (None for inf),
+        with the margins and the provenance."""
+        return json.loads(self._summary_text())
+
+    def _summary_text(self) -> str:
+        if self._core is None:
+            return self._saved_summary
+        return _core.simulation_report(self._core, self.scenario._core, *self._solver, as_text=True)
 
     def write_csv(self, path) -> None:
         """One row per sample and craft: t, craft, x, y, z, vx, vy, vz, fuel, delta_v."""
-        self._core.write_csv(str(path))
+        if self._core is not None:
+            self._core.write_csv(os.fspath(path))
+        else:
+            _core.write_series_csv(os.fspath(path), self.t, self.positions, self.velocities, self.fuel, self.delta_v)
+
+    # --- saving and pickling ------------------------------------------------
+    def _state(self) -> dict:
+        """Everything a result holds, engine-free: series, summary attributes, the scenario's TOML."""
+        summary_keys = json.loads(self._summary_text()).keys()
+        return {
+            "series": {name: np.asarray(getattr(self, name)) for name in _SERIES},
+            "attributes": {k: self.__dict__[k] for k in summary_keys},
+            "summary": self._summary_text(),
+            "scenario": self.scenario.to_toml(),
+            "swarmc_version": _core.version,
+        }
+
+    @classmethod
+    def _from_state(cls, state: dict) -> "SimulationResult":
+        obj = cls.__new__(cls)
+        obj._core = None
+        obj._solver = (None, None, None)
+        obj.scenario = Scenario.from_toml(state["scenario"], "<saved result>")
+        obj.__dict__.update(state["attributes"])
+        obj.__dict__.update(state["series"])  # velocities too: no engine call needed
+        obj._saved_summary = state["summary"]
+        return obj
+
+    def __reduce__(self):
+        return (SimulationResult._from_state, (self._state(),))
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write an ``.npz`` file: every series, the summary arrays, the summary's
+        scalars as JSON, the scenario's TOML and swarmc_version."""
+        state = self._state()
+        arrays = {f"series.{k}": v for k, v in state["series"].items()}
+        scalars = {}
+        for key, value in state["attributes"].items():
+            if isinstance(value, np.ndarray):
+                arrays[f"summary.{key}"] = value
+            else:
+                scalars[key] = value
+        np.savez_compressed(
+            path, **arrays, scalars=np.array(json.dumps(scalars, allow_nan=True)),
+            summary=np.array(state["summary"]), scenario=np.array(state["scenario"]),
+            swarmc_version=np.array(state["swarmc_version"]))
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "SimulationResult":
+        """Read a result written by :meth:`save`."""
+        with np.load(path, allow_pickle=False) as z:
+            scalars = json.loads(str(z["scalars"]))
+            # JSON has no tuples: the summary's lists are its index pairs.
+            attributes = {k: tuple(v) if isinstance(v, list) else v for k, v in scalars.items()}
+            attributes.update({k[len("summary."):]: z[k] for k in z.files if k.startswith("summary.")})
+            series = {k[len("series."):]: z[k] for k in z.files if k.startswith("series.")}
+            return cls._from_state({"series": series, "attributes": attributes, "summary": str(z["summary"]),
+                                    "scenario": str(z["scenario"]), "swarmc_version": str(z["swarmc_version"])})
+
+    # --- display --------------------------------------------------------------
+    def _headline(self) -> list[tuple[str, str]]:
+        def metres(x):
+            return "inf" if math.isinf(x) else f"{x:.4g} m"
+
+        unit = "J" if self.fuel_metric == "work" else "kg m/s"
+        return [
+            ("craft", f"{self.positions.shape[1]}"),
+            ("samples", f"{self.t.size}"),
+            ("total fuel", f"{self.total_fuel:.8g} {unit} ({self.fuel_metric})"),
+            ("total delta-v", f"{self.total_delta_v:.6g} m/s"),
+            ("min separation", metres(self.min_separation)),
+            ("min clearance", metres(self.min_clearance)),
+            ("formation error", f"{self.formation_error:.3g} m"),
+            ("feasible", f"{self.feasible} (violation {self.violation:.3g})"),
+            ("solver", f"{self.stats['integrator']}, {self.stats['steps']} steps"),
+        ]
+
+    def _repr_html_(self) -> str:
+        return _html_table("SimulationResult", self._headline())
 
     def __repr__(self) -> str:
         sep = "inf" if math.isinf(self.min_separation) else f"{self.min_separation:.4g} m"
@@ -69,6 +169,40 @@ class SimulationResult:
             f"min_clearance={clr}, formation_error={self.formation_error:.3g} m, "
             f"feasible={self.feasible}, steps={self.stats['steps']}, integrator={self.stats['integrator']!r})"
         )
+
+
+class FailedSimulation:
+    """A simulation of a batch that failed (:func:`swarmc.simulate_many`):
+    ``error`` says why (a bad parameter value, or the integration's
+    SimulationError message), ``scenario`` is the scenario it was given
+    (before its params) and ``params`` the params; ``failed`` is True,
+    ``feasible`` False and ``total_fuel`` NaN. :meth:`raise_error` raises it."""
+
+    failed = True
+    feasible = False
+    total_fuel = math.nan
+
+    def __init__(self, error: str, scenario: Scenario, params: Mapping[str, float] | None = None):
+        self.error = error
+        self.scenario = scenario
+        self.params = dict(params or {})
+
+    def raise_error(self):
+        """Raise the failure as ``swarmc._core.SimulationError``."""
+        raise _core.SimulationError(self.error)
+
+    def __eq__(self, other):
+        return isinstance(other, FailedSimulation) and (self.error, self.scenario, self.params) == (
+            other.error, other.scenario, other.params)
+
+    def __repr__(self) -> str:
+        return f"FailedSimulation(error={self.error!r}, params={self.params!r})"
+
+
+def _html_table(title: str, rows: Sequence[tuple[str, str]]) -> str:
+    cells = "".join(f"<tr><th style='text-align:left'>{html.escape(k)}</th><td style='text-align:left'>"
+                    f"{html.escape(v)}</td></tr>" for k, v in rows)
+    return f"<table><caption style='text-align:left'><b>{html.escape(title)}</b></caption>{cells}</table>"
 
 
 def simulate(
@@ -98,6 +232,7 @@ def simulate(
     96 craft on). pair_tolerance: the cutoff's bound on the velocity error of
     any craft from the pairs it drops (default 1e-3 atol); the cutoff is
     ``L_r ln((n - 1) C_r / (L_r pair_tolerance))``, in ``stats["pair_cutoff"]``.
+    max_steps: the steps the integration may take (default 1,000,000).
 
     Raises ValueError/TypeError for bad input and RuntimeError
     (``swarmc._core.SimulationError``) when the integration fails.
@@ -106,4 +241,10 @@ def simulate(
         raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
     core, with_params = _core.simulate(scenario._core, params, rtol, atol, outputs, integrator, linear_solver,
                                        max_steps, pair_search, pair_tolerance)
-    return SimulationResult(core, Scenario._wrap(with_params))
+    return SimulationResult(core, Scenario._wrap(with_params), rtol=rtol, atol=atol, max_steps=max_steps)
+
+
+def _wrap_result(core: "_core.SimulationResult", scenario_core: "_core.Scenario", options: Mapping[str, Any]):
+    """A batch's result as a SimulationResult, recording the options it ran with."""
+    return SimulationResult(core, Scenario._wrap(scenario_core), rtol=options.get("rtol"), atol=options.get("atol"),
+                            max_steps=options.get("max_steps"))

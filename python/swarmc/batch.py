@@ -1,0 +1,237 @@
+"""Batches and sweeps: many simulations in parallel (OpenMP, the GIL released).
+
+    results = swarmc.simulate_many(sc, params=[{"C_h": 0.4}, {"C_h": 0.6}])
+    table = swarmc.sweep(sc, {"C_h": [0.3, 0.5, 0.7], "swarm.count": [10, 20]})
+
+A batch travels as chunks, each a scenario and a matrix of parameter values
+(one row a simulation), so that a chunk can be shipped elsewhere as its
+scenario's TOML and the matrix.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import sys
+from typing import Any, Iterable, Mapping, Sequence
+
+import numpy as np
+
+from . import _core
+from .optimize import _threads
+from .scenario import Scenario, parameter_names
+from .simulation import FailedSimulation, _wrap_result
+
+__all__ = ["simulate_many", "sweep", "SWEEP_OUTPUTS"]
+
+# The summary outputs of a sweep's table, beside its inputs.
+SWEEP_OUTPUTS = ("total_fuel", "total_delta_v", "min_separation", "min_clearance", "formation_error",
+                 "max_craft_delta_v", "violation", "feasible", "steps", "seconds", "error")
+
+_OPTIONS = ("rtol", "atol", "outputs", "integrator", "linear_solver", "max_steps", "pair_search", "pair_tolerance")
+
+
+def simulate_many(
+    scenario: Scenario | Sequence[Scenario],
+    params: Sequence[Mapping[str, float]] | None = None,
+    *,
+    threads: int | None = None,
+    progress: bool = False,
+    **options: Any,
+) -> list:
+    """Simulate many parameter sets (or scenarios) in parallel, in input order.
+
+    scenario: one :class:`Scenario` with ``params`` a list of
+    ``{name: value}`` dicts (one simulation each, as ``simulate(scenario,
+    params=...)``), or a list of scenarios (``params`` None, or one dict a
+    scenario). threads: OpenMP threads (default: OMP_NUM_THREADS). options:
+    :func:`swarmc.simulate`'s (rtol, atol, outputs, integrator,
+    linear_solver, max_steps, pair_search, pair_tolerance), for every run.
+    progress: a tqdm bar.
+
+    Each entry is a :class:`SimulationResult`, bit for bit what
+    :func:`swarmc.simulate` gives whatever the thread count, or, when that
+    simulation failed (an invalid parameter value, a failed integration), a
+    :class:`FailedSimulation` whose ``error`` says why: a failure never stops
+    the others. Test with ``r.failed``. Unknown parameter names, wrong types
+    and bad options raise at once.
+    """
+    scenarios, param_sets = _batch_inputs(scenario, params)
+    return _run(scenarios, param_sets, threads, progress, options)
+
+
+def sweep(
+    scenario: Scenario,
+    grid: Mapping[str, Iterable] | Sequence[Mapping[str, Any]],
+    *,
+    progress: bool = True,
+    threads: int | None = None,
+    **options: Any,
+):
+    """Run a grid (or a list of points) and tabulate inputs and outputs.
+
+    grid: ``{key: values}``, every combination in order (the last key
+    varying fastest), or a list of points ``[{key: value}, ...]``. A key is a
+    parameter name (``"C_h"``, ``"u_x"``: see :func:`parameter_names`, as
+    ``simulate(params=...)``) or a dotted scenario key (``"swarm.count"``,
+    ``"simulation.t_final"``, ``"potential.r"``: as :meth:`Scenario.replace`
+    and ``swarmc_cli --set``). options: :func:`swarmc.simulate`'s, for every
+    run; threads, progress: as :func:`simulate_many`.
+
+    Returns a pandas.DataFrame, one row a point in order: the input columns,
+    then ``total_fuel``, ``total_delta_v``, ``min_separation``,
+    ``min_clearance``, ``formation_error``, ``max_craft_delta_v``, a
+    ``<constraint>_margin`` column per constraint (>= 0 holds), ``violation``,
+    ``feasible``, ``steps``, ``seconds`` (the integration's wall time) and
+    ``error`` (None, or why that point failed: its outputs are then NaN).
+    """
+    import pandas as pd
+
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
+    points = _points(grid)
+    runs = []
+    built: dict = {}  # one scenario per set of scenario-key values, so that its runs share a chunk
+    for point in points:
+        keys = {k: v for k, v in point.items() if not _is_parameter(k)}
+        cache_key = repr(sorted(keys.items()))
+        if cache_key not in built:
+            built[cache_key] = _apply_scenario_keys(scenario, keys)
+        runs.append((built[cache_key], {k: v for k, v in point.items() if _is_parameter(k)}))
+    results = _run([sc for sc, _ in runs], [p for _, p in runs], threads, progress, options)
+    rows = [dict(point, **_outputs(r)) for point, r in zip(points, results)]
+    columns = list(dict.fromkeys(k for point in points for k in point))
+    succeeded = [r for r in results if not r.failed]
+    margin_columns = [f"{k}_margin" for k in (succeeded[0].margins if succeeded else {})]
+    ordered = columns + list(SWEEP_OUTPUTS[:-4]) + margin_columns + list(SWEEP_OUTPUTS[-4:])
+    return pd.DataFrame(rows, columns=ordered)
+
+
+# --- internals --------------------------------------------------------------
+
+def _batch_inputs(scenario, params):
+    if isinstance(scenario, Scenario):
+        if params is None:
+            params = [{}]
+        params = list(params)
+        return [scenario] * len(params), params
+    scenarios = list(scenario)
+    if not all(isinstance(s, Scenario) for s in scenarios):
+        raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario or a list of them")
+    if params is None:
+        return scenarios, [{}] * len(scenarios)
+    params = list(params)
+    if len(params) != len(scenarios):
+        raise ValueError(f"params has {len(params)} entries: expected one a scenario ({len(scenarios)})")
+    return scenarios, params
+
+
+def _chunks(scenarios, param_sets, size):
+    """(scenario, names, rows, input indices) chunks of at most `size` runs,
+    grouping runs of one scenario and one set of parameter names."""
+    groups: dict = {}
+    known = set(parameter_names())
+    for index, (sc, p) in enumerate(zip(scenarios, param_sets)):
+        if not isinstance(p, Mapping):
+            raise TypeError(f"params[{index}] = {p!r}: expected a dict of name -> value")
+        for name in p:
+            if name not in known:
+                raise ValueError(f"params[{index}].{name}: unknown parameter (known: {', '.join(parameter_names())})")
+        names = tuple(n for n in parameter_names() if n in p)
+        groups.setdefault((id(sc), names), (sc, names, []))[2].append(index)
+    for sc, names, indices in groups.values():
+        for start in range(0, len(indices), size):
+            part = indices[start:start + size]
+            rows = np.array([[_real(param_sets[i], i, n) for n in names] for i in part], dtype=float)
+            yield sc, list(names), rows.reshape(len(part), len(names)), part
+
+
+def _packed(chunks, size):
+    """Consecutive chunks in lists of about `size` runs: one engine call each."""
+    calls, runs = [], 0
+    for chunk in chunks:
+        calls.append(chunk)
+        runs += len(chunk[3])
+        if runs >= size:
+            yield calls
+            calls, runs = [], 0
+    if calls:
+        yield calls
+
+
+def _real(params, index, name):
+    value = params[name]
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"params[{index}].{name} = {value!r}: expected a number")
+    return float(value)
+
+
+def _run(scenarios, param_sets, threads, progress, options):
+    unknown = set(options) - set(_OPTIONS)
+    if unknown:
+        raise TypeError(f"unknown option(s) {', '.join(sorted(unknown))}: expected {', '.join(_OPTIONS)}")
+    nthreads = _threads(threads)
+    # Chunks a few times the thread count: the bar moves and the threads stay busy.
+    size = 4 * (nthreads or os.cpu_count() or 1)
+    out: list = [None] * len(scenarios)
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(scenarios), unit="sim", desc="simulate", file=sys.stderr)
+    try:
+        for calls in _packed(_chunks(scenarios, param_sets, size), size):
+            outcomes = _core.simulate_many([(sc._core, names, rows) for sc, names, rows, _ in calls],
+                                           threads=threads, **options)
+            indices = [i for *_, part in calls for i in part]
+            for i, (core, ran, error) in zip(indices, outcomes):
+                out[i] = (_wrap_result(core, ran, options) if core is not None
+                          else FailedSimulation(error, scenarios[i], param_sets[i]))
+            if bar is not None:
+                bar.update(len(indices))
+    finally:
+        if bar is not None:
+            bar.close()
+    return out
+
+
+def _is_parameter(key: str) -> bool:
+    return "." not in key and key in parameter_names()
+
+
+def _apply_scenario_keys(scenario: Scenario, keys: Mapping[str, Any]) -> Scenario:
+    """The scenario with dotted keys set through Scenario.replace (a key without a
+    dot that is no parameter is refused)."""
+    if not keys:
+        return scenario
+    sections: dict = {}
+    for key, value in keys.items():
+        parts = key.split(".")
+        if len(parts) < 2 or not all(parts):
+            raise ValueError(f"{key} = {value!r}: expected a parameter name ({', '.join(parameter_names())}) "
+                             "or a dotted scenario key such as swarm.count")
+        at = sections
+        for part in parts[:-1]:
+            at = at.setdefault(part, {})
+        at[parts[-1]] = value.item() if isinstance(value, np.generic) else value
+    return scenario.replace(**sections)
+
+
+def _points(grid) -> list[dict]:
+    if isinstance(grid, Mapping):
+        keys = list(grid)
+        values = [list(grid[k]) for k in keys]
+        return [dict(zip(keys, combo)) for combo in itertools.product(*values)]
+    points = [dict(p) for p in grid]
+    if not all(isinstance(p, Mapping) for p in grid):
+        raise TypeError(f"grid = {grid!r}: expected a dict key -> values or a list of points")
+    return points
+
+
+def _outputs(r) -> dict:
+    if r.failed:
+        return {k: np.nan for k in SWEEP_OUTPUTS[:-1]} | {"feasible": False, "error": r.error}
+    row = {k: getattr(r, k) for k in SWEEP_OUTPUTS[:-4]}
+    row.update({f"{k}_margin": (np.nan if v is None else v) for k, v in r.margins.items()})
+    return row | {"violation": r.violation, "feasible": r.feasible, "steps": r.stats["steps"],
+                  "seconds": r.stats["seconds"], "error": None}
