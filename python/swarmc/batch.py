@@ -24,9 +24,11 @@ from .simulation import FailedSimulation, _wrap_result
 
 __all__ = ["simulate_many", "sweep", "SWEEP_OUTPUTS"]
 
-# The summary outputs of a sweep's table, beside its inputs.
-SWEEP_OUTPUTS = ("total_fuel", "total_delta_v", "min_separation", "min_clearance", "formation_error",
-                 "max_craft_delta_v", "violation", "feasible", "steps", "seconds", "error")
+# The summary outputs of a sweep's table, beside its inputs: these observables,
+# a margin column a constraint, then the verdict and the solver's figures.
+_OBSERVED = ("total_fuel", "total_delta_v", "min_separation", "min_clearance", "formation_error", "max_craft_delta_v")
+_VERDICT = ("violation", "feasible", "steps", "seconds", "error")
+SWEEP_OUTPUTS = _OBSERVED + _VERDICT
 
 _OPTIONS = ("rtol", "atol", "outputs", "integrator", "linear_solver", "max_steps", "pair_search", "pair_tolerance")
 
@@ -81,9 +83,12 @@ def sweep(
     Returns a pandas.DataFrame, one row a point in order: the input columns,
     then ``total_fuel``, ``total_delta_v``, ``min_separation``,
     ``min_clearance``, ``formation_error``, ``max_craft_delta_v``, a
-    ``<constraint>_margin`` column per constraint (>= 0 holds), ``violation``,
-    ``feasible``, ``steps``, ``seconds`` (the integration's wall time) and
-    ``error`` (None, or why that point failed: its outputs are then NaN).
+    ``<constraint>_margin`` column a constraint (``min_separation_margin``,
+    ``min_clearance_margin``, ``formation_tolerance_margin``,
+    ``max_craft_delta_v_margin``: >= 0 holds, NaN when not set),
+    ``violation``, ``feasible``, ``steps``, ``seconds`` (the integration's
+    wall time) and ``error`` (None, or why that point failed: its outputs
+    are then NaN).
     """
     import pandas as pd
 
@@ -103,7 +108,7 @@ def sweep(
     columns = list(dict.fromkeys(k for point in points for k in point))
     succeeded = [r for r in results if not r.failed]
     margin_columns = [f"{k}_margin" for k in (succeeded[0].margins if succeeded else {})]
-    ordered = columns + list(SWEEP_OUTPUTS[:-4]) + margin_columns + list(SWEEP_OUTPUTS[-4:])
+    ordered = columns + list(_OBSERVED) + margin_columns + list(_VERDICT)
     return pd.DataFrame(rows, columns=ordered)
 
 
@@ -230,8 +235,8 @@ def _points(grid) -> list[dict]:
 
 def _outputs(r) -> dict:
     if r.failed:
-        return {k: np.nan for k in SWEEP_OUTPUTS[:-1]} | {"feasible": False, "error": r.error}
-    row = {k: getattr(r, k) for k in SWEEP_OUTPUTS[:-4]}
+        return {k: np.nan for k in SWEEP_OUTPUTS} | {"feasible": False, "error": r.error}
+    row = {k: getattr(r, k) for k in _OBSERVED}
     row.update({f"{k}_margin": (np.nan if v is None else v) for k, v in r.margins.items()})
     return row | {"violation": r.violation, "feasible": r.feasible, "steps": r.stats["steps"],
                   "seconds": r.stats["seconds"], "error": None}
