@@ -140,7 +140,8 @@ struct ScenarioEdits {
 
   void add_flags(CLI::App& cmd) {
     cmd.add_option("--set", settings, "set a scenario key, KEY=VALUE (dotted, e.g. potential.C_h=0.5); repeatable")
-        ->type_name("KEY=VALUE");
+        ->type_name("KEY=VALUE")
+        ->allow_extra_args(false);  // one assignment a flag: the FILE may follow
   }
   swarmc::Scenario load(const std::string& file) const {
     if (settings.empty() && bounds.empty()) return swarmc::load_scenario(file);
@@ -332,7 +333,7 @@ int main(int argc, char** argv) {
   opt->add_option("FILE", file, "scenario TOML file")->required();
   edits.add_flags(*opt);
   opt->add_option("--bounds", edits.bounds, "a free parameter and its range, NAME=LO:HI; repeatable, replaces the "
-                  "scenario's [optimizer.bounds]")->type_name("NAME=LO:HI");
+                  "scenario's [optimizer.bounds]")->type_name("NAME=LO:HI")->allow_extra_args(false);
   run_flags.add_flags(*opt);
   std::string methods;
   for (const std::string& name : swarmc::optimizer_method_names()) methods += (methods.empty() ? "" : ", ") + name;

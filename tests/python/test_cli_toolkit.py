@@ -36,6 +36,7 @@ def test_set_equals_params_and_replace(tmp_path):
     sc, path = short_file(tmp_path)
     s = summary(path, "--set", "potential.C_h=0.5")
     assert s["total_fuel"] == swarmc.simulate(sc, params={"C_h": 0.5}).total_fuel  # the same bits
+    assert summary("--set", "potential.C_h=0.5", path)["total_fuel"] == s["total_fuel"]  # one value a flag
     s = summary(path, "--set", "swarm.count=12", "--set", "simulation.t_final=15", "--set", "potential.r=9.5")
     ref = swarmc.simulate(sc.replace(swarm={"count": 12}, simulation={"t_final": 15.0}, potential={"r": 9.5}))
     assert s["total_fuel"] == ref.total_fuel and len(s["fuel_per_craft"]) == 12
