@@ -124,7 +124,8 @@ class OptimizeResult:
 
     def _headline(self) -> list[tuple[str, str]]:
         cut = "initial set failed" if self.initial_fuel is None else f"{self.cut:.1%}"
-        return [("method", f"{self.method} (seed {self.seed})"), ("fuel", f"{self.fun:.8g}"), ("cut", cut),
+        unit = "J" if self._initial_scenario.simulation["fuel_metric"] == "work" else "kg m/s"
+        return [("method", f"{self.method} (seed {self.seed})"), ("fuel", f"{self.fun:.8g} {unit}"), ("cut", cut),
                 ("feasible", f"{self.feasible} (violation {self.violation:.3g})"),
                 ("simulations", f"{self.nfev} in {self.ngen} generations, {self.nfail} failed"),
                 ("stopped", self.message)] + [(k, f"{v:.6g}") for k, v in self.x.items()]
