@@ -1,4 +1,6 @@
-"""Large swarms: Scenario.scaled(n) integrated to t_f = 60 s.
+"""Large swarms: Scenario.scaled(n) integrated to t_f = 60 s (the paper's horizon,
+not the scaled scenario's own, which grows with the ring: the cost per craft and
+step is measured over the same flight at every size).
 
     python3 bench/bench_scale.py [--sizes 1000 3000 10000] [--rtol 1e-8] [--outputs 61]
 
@@ -21,7 +23,7 @@ import time
 def child(n, formation, pair_search, rtol, outputs):
     import swarmc
 
-    sc = swarmc.Scenario.scaled(n, formation)
+    sc = swarmc.Scenario.scaled(n, formation).replace(simulation={"t_final": 60.0})
     t0 = time.perf_counter()
     r = swarmc.simulate(sc, rtol=rtol, atol=rtol * 1e-2, outputs=outputs, pair_search=pair_search)
     wall = time.perf_counter() - t0
@@ -74,7 +76,7 @@ def crossover(rtol, outputs, sizes=(32, 48, 64, 80, 128, 256)):
     print(f"\ncell list against all pairs on small swarms (kCellListCraft = where auto switches), best of 3:")
     print(f"{'n':>6} {'all-pairs s':>12} {'cells s':>8} {'all / cells':>12}")
     for n in sizes:
-        sc = swarmc.Scenario.scaled(n)
+        sc = swarmc.Scenario.scaled(n).replace(simulation={"t_final": 60.0})
         best = {}
         for ps in ("all-pairs", "cells"):
             times = []

@@ -69,11 +69,20 @@ class Scenario:
     def scaled(cls, n: int, formation: str = "ring") -> "Scenario":
         """The paper's setting for n craft, so that everyone measures the same thing.
 
-        ``formation="ring"``: the paper scenario with its spacing kept. The
+        ``formation="ring"``: the paper scenario with its spacings kept. The
         launch circle grows to radius 4 n / 20 m (neighbours 2 pi 4 / 20 =
-        1.26 m apart, as in the paper), the formation ring to the launch
-        radius plus the paper's 6 m, and the three obstacles keep their x and
-        their polar angle about the axis, at the paper's distance from the ring.
+        1.26 m apart, as in the paper) and the formation ring to radius
+        r = 10 max(1, n / 20) m (neighbours pi m apart, as in the paper, from
+        20 craft on; below 20 the paper's ring). The horizon and the
+        obstacles' x grow with the ring (t_final = 60 r / 10 s: the swarm
+        flies at the paper's speeds, so it needs time in proportion to the
+        distance from launch to ring, and meets the obstacles at the same
+        stage of that flight); the obstacles keep their polar angle about the
+        axis and the paper's distance from the ring. Keeping the ring's
+        spacing is what keeps the formation feasible: a ring only 6 m outside
+        the launch circle packs the craft 1.3 m apart from about 100 craft
+        on, where their repulsion buckles it in its plane beyond the 0.5 m
+        tolerance however long the swarm flies.
         ``formation="sphere"``: the dense variant. The craft start on a sphere
         (a Fibonacci lattice, about 1.26 m apart) and k = 0 makes the target
         set a sphere 6 m further out; no obstacles. ``scaled(20)`` is the paper
@@ -91,15 +100,17 @@ class Scenario:
             if n == 20:
                 return paper
             launch_r = spacing * n / (2 * math.pi)
-            ring_r = launch_r + 6.0
+            grow = max(1.0, n / 20)  # ring radius / the paper's 10 m
+            ring_r = 10.0 * grow
             obstacles = []
             for o in paper.obstacles:
                 x, y, z = o["position"]
                 rho = math.hypot(y, z)
-                grow = (rho + ring_r - 10.0) / rho
-                obstacles.append({**o, "position": [x, y * grow, z * grow]})
+                out = (rho + ring_r - 10.0) / rho
+                obstacles.append({**o, "position": [x * grow, y * out, z * out]})
             return paper.replace(swarm={"count": n, "launch": {"radius": launch_r}},
-                                 potential={"r": ring_r}, obstacles=obstacles)
+                                 potential={"r": ring_r}, obstacles=obstacles,
+                                 simulation={"t_final": paper.t_final * grow})
         # Fibonacci lattice on a sphere whose area gives each craft spacing^2.
         radius = spacing * math.sqrt(n / (4 * math.pi))
         i = np.arange(n) + 0.5

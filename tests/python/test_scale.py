@@ -13,17 +13,39 @@ def test_scaled_scenarios_keep_the_papers_spacing():
     x = sc.positions
     d = np.linalg.norm(x[1] - x[0])
     assert d == pytest.approx(2 * math.pi * 4 / 20, rel=1e-4)  # the paper's neighbour distance
-    assert sc.potential["r"] == pytest.approx(np.linalg.norm(x[0]) + 6.0)
-    # Obstacles at the paper's distance from the ring, same x and polar angle.
+    # The ring keeps the paper's spacing (20 craft on r = 10 m); the horizon and
+    # the obstacles' x grow with it; obstacles at the paper's distance from the
+    # ring, same polar angle.
+    grow = 300 / 20
+    assert 2 * math.pi * sc.potential["r"] / 300 == pytest.approx(2 * math.pi * 10 / 20)
+    assert sc.t_final == pytest.approx(60.0 * grow)
     for o, p in zip(sc.obstacles, swarmc.Scenario.paper().obstacles):
-        assert o["position"][0] == p["position"][0]
+        assert o["position"][0] == pytest.approx(p["position"][0] * grow)
         rho, rho_p = np.hypot(*o["position"][1:]), np.hypot(*p["position"][1:])
         assert rho - sc.potential["r"] == pytest.approx(rho_p - 10.0)
+        assert np.arctan2(*o["position"][1:]) == pytest.approx(np.arctan2(*p["position"][1:]))
+    # Below 20 craft: the paper's ring, horizon and obstacles, the launch spacing kept.
+    small = swarmc.Scenario.scaled(10)
+    assert small.potential["r"] == 10.0 and small.t_final == 60.0
+    assert small.obstacles == swarmc.Scenario.paper().obstacles
+    assert np.linalg.norm(small.positions[1] - small.positions[0]) == pytest.approx(
+        2 * 2.0 * math.sin(math.pi / 10))  # chord of the 2 m launch circle
     dense = swarmc.Scenario.scaled(500, "sphere")
     assert dense.count == 500 and dense.obstacles == []
     assert (dense.potential["a"], dense.potential["b"], dense.potential["c"]) == (0.0, 0.0, 0.0)
     radii = np.linalg.norm(dense.positions, axis=1)
     assert np.allclose(radii, radii[0]) and dense.potential["r"] == pytest.approx(radii[0] + 6.0)
+
+
+@pytest.mark.parametrize("n", [100, 200, 500, 1000])
+def test_scaled_ring_is_feasible(n):
+    """The paper's setting stays a feasible baseline as the swarm grows (two
+    outputs: only the summary at t_final is read)."""
+    r = swarmc.simulate(swarmc.Scenario.scaled(n), outputs=2)
+    c = r.scenario.constraints
+    assert r.formation_error <= c["formation_tolerance"]
+    assert r.min_separation >= c["min_separation"] and r.min_clearance >= c["min_clearance"]
+    assert r.feasible
 
 
 @pytest.mark.parametrize("args, exc", [((0,), ValueError), ((2.5,), TypeError), ((10, "cube"), ValueError),
@@ -35,9 +57,18 @@ def test_scaled_bad_input(args, exc):
 
 @pytest.fixture(scope="module")
 def n200():
-    # 20 s: the scaled swarm's fuel is well conditioned there (after ~30 s small
-    # perturbations grow; BENCHMARKS.md).
-    return swarmc.Scenario.scaled(200).replace(simulation={"t_final": 20.0})
+    # 200 craft settled on a dense ring (6 m outside the launch circle, the
+    # obstacles 0.5 m to 1 m inside it, as scaled(200) was before it kept the
+    # ring's spacing): a stiff test of the pair search. 20 s: the swarm's fuel
+    # is well conditioned there (after ~30 s small perturbations grow; BENCHMARKS.md).
+    sc = swarmc.Scenario.scaled(200)
+    launch_r = sc.to_dict()["swarm"]["launch"]["radius"]
+    obstacles = []
+    for o in swarmc.Scenario.paper().obstacles:
+        x, y, z = o["position"]
+        out = (math.hypot(y, z) + launch_r - 4.0) / math.hypot(y, z)
+        obstacles.append({**o, "position": [x, y * out, z * out]})
+    return sc.replace(potential={"r": launch_r + 6.0}, obstacles=obstacles, simulation={"t_final": 20.0})
 
 
 def test_cutoff_matches_all_pairs_at_n200(n200):
