@@ -1,18 +1,118 @@
 """Figures of a simulation (the paper's FIGURES 5-7) and of an optimisation
-(convergence; before and after, FIGURES 7 and 10). Each function returns a
-matplotlib Figure; pass ``ax`` to draw into an existing Axes instead."""
+(convergence; before and after, FIGURES 7 and 10), and an animation. Each
+figure function returns a matplotlib Figure; pass ``ax`` to draw into an
+existing Axes instead.
+
+Every view draws the obstacles along their paths (a dashed line over the
+output samples, the obstacle at the last sample), dots on every trajectory
+every ``MARK_EVERY`` seconds (interpolated between the output samples; a
+multiple of it on horizons that would need more than ``MAX_MARKS``), and
+says the fuel with its unit (J for the work metric, kg m/s for delta-v). The
+2-D views are projections: trajectories and obstacles are drawn whatever
+their depth, and the legend says so.
+"""
 
 from __future__ import annotations
 
+import math
+import numbers
+import os
+
 import numpy as np
+from matplotlib.colors import to_rgba_array
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
-__all__ = ["trajectories", "top_view", "side_view", "fuel", "overview", "convergence", "comparison"]
+__all__ = ["trajectories", "top_view", "side_view", "fuel", "overview", "convergence", "comparison", "animate",
+           "MARK_EVERY", "MAX_MARKS"]
+
+MARK_EVERY = 5.0  # seconds between the time markers along the trajectories (the paper's dots)
+MAX_MARKS = 24  # markers a trajectory at most: longer horizons space them by a multiple of MARK_EVERY
+_PLANES = {"top": (0, 1), "side": (0, 2)}
+_AXIS = "xyz"
 
 
-def _obstacles(result):
-    return result.scenario.obstacles
+def _unit(result) -> str:
+    """The unit of ``result.total_fuel``: J (work) or kg m/s (delta-v)."""
+    return "J" if result.fuel_metric == "work" else "kg m/s"
+
+
+def _total(result) -> str:
+    return f"total fuel {result.total_fuel:.4g} {_unit(result)}"
+
+
+def _at(result, times) -> np.ndarray:
+    """Positions (len(times), N, 3) at any times in [t_0, t_end], linear between output samples."""
+    t, x = result.t, result.positions
+    k = np.clip(np.searchsorted(t, times, side="right") - 1, 0, len(t) - 2)
+    w = ((np.asarray(times) - t[k]) / (t[k + 1] - t[k]))[:, None, None]
+    return x[k] * (1 - w) + x[k + 1] * w
+
+
+def _marker_step(result) -> float:
+    """MARK_EVERY, or its smallest multiple that leaves at most MAX_MARKS a trajectory (long horizons)."""
+    return MARK_EVERY * max(1, math.ceil(result.t[-1] / MARK_EVERY / MAX_MARKS))
+
+
+def _marker_times(result) -> np.ndarray:
+    # Multiples of the step after t = 0 (the launch has its own marker), inside the samples.
+    step = _marker_step(result)
+    times = np.arange(step, result.t[-1] * (1 + 1e-12), step)
+    return times[times >= result.t[0]]
+
+
+def _repeat_colors(lines, times: int) -> np.ndarray:
+    """The lines' colours, once per marker time: matches positions[(T, N)].ravel()."""
+    return np.tile(to_rgba_array([ln.get_color() for ln in lines]), (times, 1))
+
+
+def _obstacle_tracks(result, t):
+    """(obstacle, positions (len(t), 3), moving) for each obstacle: p_m(t) = p_m0 + w_m t."""
+    for o in result.scenario.obstacles:
+        p0, w = np.asarray(o["position"], float), np.asarray(o["velocity"], float)
+        yield o, p0 + np.outer(t, w), bool(np.any(w))
+
+
+def _extent(results, i, j, pad=0.05):
+    """Common limits of plane (i, j) over results: craft and obstacles along their paths."""
+    lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
+    for r in results:
+        pts = r.positions[..., [i, j]].reshape(-1, 2)
+        lo, hi = np.minimum(lo, pts.min(0)), np.maximum(hi, pts.max(0))
+        for o, track, _ in _obstacle_tracks(r, r.t):
+            lo = np.minimum(lo, track[:, [i, j]].min(0) - o["radius"])
+            hi = np.maximum(hi, track[:, [i, j]].max(0) + o["radius"])
+    span = (hi - lo).max() * pad
+    return (lo[0] - span, hi[0] + span), (lo[1] - span, hi[1] + span)
+
+
+def _legend_handles(result, projection: str | None):
+    """Legend entries; ``projection`` names the depth axis of a 2-D view (None: the 3-D view)."""
+    t0, t_end = result.t[0], result.t[-1]
+    handles = [
+        Line2D([], [], color="C0", lw=0.9, label="trajectory (a colour a craft)"),
+        Line2D([], [], ls="", marker="o", ms=3, color="C0", label=f"every {_marker_step(result):g} s"),
+        Line2D([], [], ls="", marker="o", ms=4, color="k", label="launch" if t0 == 0 else f"t = {t0:g} s"),
+        Line2D([], [], ls="", marker="s", ms=4, color="tab:red", label=f"final (t = {t_end:g} s)"),
+    ]
+    obstacles = list(_obstacle_tracks(result, result.t[:1]))
+    if obstacles:
+        moving = any(m for _, _, m in obstacles)
+        label = "obstacle" + (f" at t = {t_end:g} s" if moving else "") + (f", any {projection}" if projection else "")
+        handles.append(Line2D([], [], ls="", marker="o", ms=10, mfc="0.75", mec="k", label=label))
+        if moving:
+            start = f" (dotted: at t = {t0:g} s)" if projection else ""
+            handles.append(Line2D([], [], color="0.35", ls="--", lw=1, label="obstacle path" + start))
+    return handles
+
+
+def _outside_legend(ax, handles):
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1), borderaxespad=0, fontsize="small")
+
+
+def _figure_legend(fig, handles):
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize="small", frameon=False)
 
 
 def _sphere(ax, center, radius, **kw):
@@ -25,86 +125,96 @@ def _sphere(ax, center, radius, **kw):
     )
 
 
-def _new_axes(ax, projection=None, figsize=(7, 5)):
+def _new_axes(ax, projection=None, figsize=(8, 5)):
     if ax is not None:
         return ax.figure, ax
     fig = Figure(figsize=figsize, layout="constrained")
     return fig, fig.add_subplot(projection=projection)
 
 
-def trajectories(result, ax=None) -> Figure:
-    """3D trajectories of every craft, obstacles as spheres (at t = 0, with their paths if moving)."""
-    fig, ax = _new_axes(ax, projection="3d", figsize=(8, 6))
+def trajectories(result, ax=None, legend=True) -> Figure:
+    """3D trajectories of every craft; obstacles as spheres at the last sample, with their paths if moving."""
+    fig, ax = _new_axes(ax, projection="3d", figsize=(9, 6))
     x = result.positions
-    for i in range(x.shape[1]):
-        ax.plot(x[:, i, 0], x[:, i, 1], x[:, i, 2], lw=0.9)
-    ax.scatter(x[0, :, 0], x[0, :, 1], x[0, :, 2], c="k", s=8, label="launch")
-    ax.scatter(x[-1, :, 0], x[-1, :, 1], x[-1, :, 2], c="tab:red", s=8, label="final")
-    t_end = result.t[-1]
-    for o in _obstacles(result):
-        p0, w = np.asarray(o["position"]), np.asarray(o["velocity"])
-        _sphere(ax, p0, o["radius"], color="grey", alpha=0.35, linewidth=0)
-        if np.any(w):
-            p1 = p0 + w * t_end
-            ax.plot(*zip(p0, p1), color="grey", ls="--", lw=0.8)
+    lines = [ax.plot(x[:, k, 0], x[:, k, 1], x[:, k, 2], lw=0.8)[0] for k in range(x.shape[1])]
+    m = _at(result, _marker_times(result))
+    ax.scatter(m[..., 0].ravel(), m[..., 1].ravel(), m[..., 2].ravel(), c=_repeat_colors(lines, len(m)), s=4,
+               depthshade=False)
+    ax.scatter(x[0, :, 0], x[0, :, 1], x[0, :, 2], c="k", s=10, depthshade=False)
+    ax.scatter(x[-1, :, 0], x[-1, :, 1], x[-1, :, 2], c="tab:red", marker="s", s=10, depthshade=False)
+    for o, track, moving in _obstacle_tracks(result, result.t):
+        _sphere(ax, track[-1], o["radius"], color="0.6", alpha=0.35, linewidth=0)
+        if moving:
+            ax.plot(track[:, 0], track[:, 1], track[:, 2], color="0.35", ls="--", lw=1)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     ax.set_aspect("equal")
-    ax.set_title(f"Swarm trajectories, total fuel {result.total_fuel:.4g} ({result.fuel_metric})")
-    ax.legend(loc="upper left")
+    ax.set_title(f"Swarm trajectories, {_total(result)}")
+    if legend:
+        _outside_legend(ax, _legend_handles(result, None))
     return fig
 
 
-def _plane(result, ax, i, j, labels, title):
+def _plane(result, ax, view, title, legend=True, adjustable="datalim"):
+    i, j = _PLANES[view]
+    depth = _AXIS[3 - i - j]
     fig, ax = _new_axes(ax)
     x = result.positions
-    for k in range(x.shape[1]):
-        ax.plot(x[:, k, i], x[:, k, j], lw=0.9)
-    ax.plot(x[0, :, i], x[0, :, j], "k.", ms=4)
-    ax.plot(x[-1, :, i], x[-1, :, j], ".", color="tab:red", ms=4)
-    for o in _obstacles(result):
-        p = o["position"]
-        ax.add_patch(Circle((p[i], p[j]), o["radius"], fill=False, color="k", lw=1.5))
-    ax.set_xlabel(labels[0])
-    ax.set_ylabel(labels[1])
-    ax.set_aspect("equal", adjustable="datalim")
+    lines = ax.plot(x[:, :, i], x[:, :, j], lw=0.9)
+    m = _at(result, _marker_times(result))
+    ax.scatter(m[..., i].ravel(), m[..., j].ravel(), s=5, zorder=2, c=_repeat_colors(lines, len(m)))
+    ax.plot(x[0, :, i], x[0, :, j], "o", color="k", ms=3.5, zorder=3)
+    ax.plot(x[-1, :, i], x[-1, :, j], "s", color="tab:red", ms=3.5, zorder=3)
+    for o, track, moving in _obstacle_tracks(result, result.t):
+        if moving:
+            ax.plot(track[:, i], track[:, j], color="0.35", ls="--", lw=1, zorder=1)
+            ax.add_patch(Circle((track[0, i], track[0, j]), o["radius"], fill=False, color="0.35", ls=":", lw=1))
+        ax.add_patch(Circle((track[-1, i], track[-1, j]), o["radius"], facecolor="0.75", edgecolor="k",
+                            alpha=0.7, lw=1.2, zorder=1))
+    ax.set_xlabel(f"{_AXIS[i]} [m]")
+    ax.set_ylabel(f"{_AXIS[j]} [m]")
+    ax.set_aspect("equal", adjustable=adjustable)
     ax.set_title(title)
+    if legend:
+        _outside_legend(ax, _legend_handles(result, depth))
     return fig
 
 
-def top_view(result, ax=None) -> Figure:
-    """Trajectories seen from above (x-y plane), obstacles as circles."""
-    return _plane(result, ax, 0, 1, ("x [m]", "y [m]"), "Top view")
+def top_view(result, ax=None, legend=True) -> Figure:
+    """Trajectories seen from above (x-y plane), obstacles as circles whatever their z."""
+    return _plane(result, ax, "top", f"Top view (x-y), {_total(result)}", legend)
 
 
-def side_view(result, ax=None) -> Figure:
-    """Trajectories seen from the side (x-z plane), obstacles as circles."""
-    return _plane(result, ax, 0, 2, ("x [m]", "z [m]"), "Side view")
+def side_view(result, ax=None, legend=True) -> Figure:
+    """Trajectories seen from the side (x-z plane), obstacles as circles whatever their y."""
+    return _plane(result, ax, "side", f"Side view (x-z), {_total(result)}", legend)
 
 
 def fuel(result, craft=None, ax=None, label=None, color="tab:blue") -> Figure:
     """Cumulative fuel of one craft against time (default: the hungriest craft)."""
-    fig, ax = _new_axes(ax)
+    fig, ax = _new_axes(ax, figsize=(7, 4.5))
     i = result.hungriest_craft if craft is None else int(craft)
     if not 0 <= i < result.positions.shape[1]:
         raise ValueError(f"craft = {craft!r}: no such craft (0..{result.positions.shape[1] - 1})")
-    unit = "J" if result.fuel_metric == "work" else "kg m/s"
+    unit = _unit(result)
     ax.plot(result.t, result.fuel[:, i], color=color, label=label)
     ax.set_xlabel("t [s]")
-    ax.set_ylabel(f"fuel [{unit}]")
+    ax.set_ylabel(f"cumulative fuel [{unit}]")
     ax.set_title(f"Fuel of craft {i}: {result.fuel_per_craft[i]:.4g} {unit}")
     ax.grid(alpha=0.3)
     return fig
 
 
 def overview(result) -> Figure:
-    """Top view, side view and the hungriest craft's fuel in one figure."""
-    fig = Figure(figsize=(14, 4.5), layout="constrained")
+    """Top view, side view and the hungriest craft's fuel in one figure (one legend below)."""
+    fig = Figure(figsize=(15, 5), layout="constrained")
     axes = fig.subplots(1, 3)
-    top_view(result, ax=axes[0])
-    side_view(result, ax=axes[1])
+    _plane(result, axes[0], "top", "Top view (x-y)", legend=False)
+    _plane(result, axes[1], "side", "Side view (x-z)", legend=False)
     fuel(result, ax=axes[2])
+    fig.suptitle(f"{result.scenario.count} craft, {_total(result)}")
+    _figure_legend(fig, _legend_handles(result, "depth"))
     return fig
 
 
@@ -114,6 +224,7 @@ def convergence(*results, ax=None) -> Figure:
     fig, ax = _new_axes(ax)
     if not results:
         raise ValueError("convergence() needs at least one OptimizeResult")
+    unit = _unit(results[0].initial)
     for k, res in enumerate(results):
         color = f"C{k}"
         evals = res.history_array("evaluations")
@@ -121,33 +232,121 @@ def convergence(*results, ax=None) -> Figure:
         mean = res.history_array("mean")
         ax.plot(evals, mean, color=color, alpha=0.3, lw=0.8)
         ax.step(evals, best, where="post", color=color,
-                label=f"{res.method}: {res.fun:.4g} ({res.cut:.0%} cut, {res.nfev} sims)")
-    ax.axhline(results[0].initial.total_fuel, color="k", ls="--", lw=0.8, label="initial set")
-    ax.set_xlabel("simulations")
-    ax.set_ylabel(f"total fuel ({results[0].initial.fuel_metric})")
+                label=f"{res.method}: {res.fun:.4g} {unit} ({res.cut:.0%} cut, {res.nfev} sims)")
     top = results[0].initial.total_fuel
+    ax.axhline(top, color="k", ls="--", lw=0.8, label=f"initial set: {top:.4g} {unit}")
+    ax.set_xscale("log")  # a short run (paper-ga: tens of simulations) stays readable beside a long one
+    ax.set_xlabel("simulations (log scale)")
+    ax.set_ylabel(f"total fuel [{unit}]")
     ax.set_ylim(0, 1.6 * top)
-    ax.set_title("Convergence (best feasible so far; faint: generation mean)")
+    ax.set_title(f"Convergence: best feasible total fuel [{unit}] so far (faint: generation mean)")
     ax.grid(alpha=0.3)
     ax.legend()
     return fig
 
 
+def _parameter_box(ax, optimized):
+    """The free parameters before and after, as a table right of the Axes."""
+    before = optimized.initial.scenario
+    rows = [("free", "before", "after")] + [(name, f"{before.parameter(name):.4g}", f"{value:.4g}")
+                                            for name, value in optimized.x.items()]
+    widths = [max(len(r[k]) for r in rows) for k in range(3)]
+    text = "\n".join(f"{a:<{widths[0]}}  {b:>{widths[1]}}  {c:>{widths[2]}}" for a, b, c in rows)
+    ax.text(1.03, 1.0, text, family="monospace", va="top", transform=ax.transAxes,
+            bbox={"boxstyle": "round", "facecolor": "0.95", "edgecolor": "0.6"})
+
+
 def comparison(optimized) -> Figure:
     """Before and after an optimisation (the paper's FIGURES 7 and 10): the
-    top views of the initial set and of the optimum, and the fuel of the
-    initial set's hungriest craft under both."""
+    top views of the initial set and of the optimum (shared, equal axes), the
+    fuel of the initial set's hungriest craft under both, and the free
+    parameters' values."""
     before, after = optimized.initial, optimized.result
     if after is None:
         raise ValueError("comparison(): the optimisation has no successful simulation to show")
-    fig = Figure(figsize=(14, 4.5), layout="constrained")
-    axes = fig.subplots(1, 3)
-    _plane(before, axes[0], 0, 1, ("x [m]", "y [m]"), f"Before: total fuel {before.total_fuel:.4g}")
-    _plane(after, axes[1], 0, 1, ("x [m]", "y [m]"), f"After ({optimized.method}): total fuel {after.total_fuel:.4g}")
+    fig = Figure(figsize=(13, 8.5), layout="constrained")
+    axes = fig.subplot_mosaic([["before", "after"], ["fuel", "fuel"]], height_ratios=[1, 0.75])
+    axes = [axes["before"], axes["after"], axes["fuel"]]
+    axes[1].sharex(axes[0])
+    axes[1].sharey(axes[0])
+    _plane(before, axes[0], "top", f"Before: {_total(before)}", legend=False, adjustable="box")
+    _plane(after, axes[1], "top", f"After ({optimized.method}): {_total(after)}", legend=False,
+           adjustable="box")
+    xlim, ylim = _extent([before, after], *_PLANES["top"])
+    axes[0].set_xlim(xlim)
+    axes[0].set_ylim(ylim)
     i = before.hungriest_craft
     fuel(before, craft=i, ax=axes[2], label="before", color="tab:red")
     fuel(after, craft=i, ax=axes[2], label=f"after ({optimized.method})", color="tab:blue")
     axes[2].set_title(f"Craft {i} (hungriest before): "
-                      f"{before.fuel_per_craft[i]:.4g} -> {after.fuel_per_craft[i]:.4g}")
+                      f"{before.fuel_per_craft[i]:.4g} -> {after.fuel_per_craft[i]:.4g} {_unit(before)}")
     axes[2].legend()
+    _parameter_box(axes[2], optimized)
+    fig.suptitle(f"{optimized.method}: {optimized.cut:.1%} less fuel in {optimized.nfev} simulations")
+    _figure_legend(fig, _legend_handles(before, "z"))
     return fig
+
+
+def animate(result, path, fps: float = 20, frames: int | None = None, dpi: int = 100) -> str:
+    """Write the flight as a movie: top and side views, the craft with their
+    trails, the obstacles where they are, a time stamp in every frame.
+
+    One frame per output sample (``len(result.t)`` frames), or ``frames``
+    evenly spaced times on [t_0, t_end] (positions interpolated linearly).
+    An MP4 (or any suffix but .gif) through ffmpeg when matplotlib finds it;
+    a GIF through Pillow for a .gif path or without ffmpeg (the suffix then
+    becomes .gif). Returns the path written.
+    """
+    from matplotlib.animation import FFMpegWriter, PillowWriter
+
+    if frames is not None and (isinstance(frames, bool) or not isinstance(frames, numbers.Integral) or frames < 1):
+        raise ValueError(f"frames = {frames!r}: expected an int >= 1 (or None: one per output sample)")
+    times = np.asarray(result.t) if frames is None else np.linspace(result.t[0], result.t[-1], frames)
+    path = os.fspath(path)
+    root, ext = os.path.splitext(path)
+    if ext.lower() != ".gif" and FFMpegWriter.isAvailable():
+        writer = FFMpegWriter(fps=fps)
+    else:
+        path, writer = root + ".gif", PillowWriter(fps=fps)
+
+    fig = Figure(figsize=(12, 5), layout="constrained")
+    axes = fig.subplots(1, 2)
+    x = result.positions
+    n = x.shape[1]
+    tracks = list(_obstacle_tracks(result, times))
+    artists = []
+    for ax, view in zip(axes, ("top", "side")):
+        i, j = _PLANES[view]
+        ghosts = ax.plot(x[:, :, i], x[:, :, j], lw=0.6, alpha=0.2)
+        trails = [ax.plot([], [], lw=1.0, color=g.get_color())[0] for g in ghosts]
+        craft = ax.scatter(x[0, :, i], x[0, :, j], s=12, c=[g.get_color() for g in ghosts], zorder=3)
+        for o, tr, moving in tracks:
+            if moving:
+                ax.plot(tr[:, i], tr[:, j], color="0.35", ls="--", lw=0.8, alpha=0.6)
+        circles = [ax.add_patch(Circle((tr[0, i], tr[0, j]), o["radius"], facecolor="0.75", edgecolor="k",
+                                       alpha=0.7)) for o, tr, _ in tracks]
+        xlim, ylim = _extent([result], i, j)
+        ax.set(xlim=xlim, ylim=ylim, xlabel=f"{_AXIS[i]} [m]", ylabel=f"{_AXIS[j]} [m]",
+               title=f"{'Top' if view == 'top' else 'Side'} view ({_AXIS[i]}-{_AXIS[j]}; obstacles at any "
+                     f"{_AXIS[3 - i - j]})")
+        ax.set_aspect("equal", adjustable="box")
+        artists.append((i, j, trails, craft, circles))
+    stamp = fig.suptitle("")
+    now = _at(result, times)
+    with writer.saving(fig, path, dpi):
+        for f, t in enumerate(times):
+            k = np.searchsorted(result.t, t, side="right")
+            for i, j, trails, craft, circles in artists:
+                for c in range(n):
+                    trails[c].set_data(np.append(x[:k, c, i], now[f, c, i]), np.append(x[:k, c, j], now[f, c, j]))
+                craft.set_offsets(now[f][:, [i, j]])
+                for circle, (_, tr, _) in zip(circles, tracks):
+                    circle.center = (tr[f, i], tr[f, j])
+            stamp.set_text(f"t = {t:6.2f} s   ({n} craft, fuel so far {_fuel_at(result, t):.4g} "
+                           f"{_unit(result)})")
+            writer.grab_frame()
+    return path
+
+
+def _fuel_at(result, t) -> float:
+    return float(np.interp(t, result.t, result.fuel.sum(axis=1)))

@@ -1,0 +1,129 @@
+import matplotlib
+import numpy as np
+import pytest
+from matplotlib.animation import FFMpegWriter
+from matplotlib.figure import Figure
+from PIL import Image
+
+import swarmc
+from swarmc import plot
+
+VIEWS = ("trajectories", "top_view", "side_view", "fuel", "overview")
+MOVING = {"position": [40.0, -25.0, 0.0], "velocity": [0.0, 1.0, 0.0], "C": 10.0, "L": 2.0, "radius": 2.0}
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return swarmc.simulate(swarmc.Scenario.paper(), outputs=121)
+
+
+@pytest.fixture(scope="module")
+def moving():
+    sc = swarmc.Scenario.paper()
+    return swarmc.simulate(sc.replace(obstacles=sc.obstacles + [MOVING]), outputs=121)
+
+
+@pytest.fixture(scope="module")
+def optimized():
+    return swarmc.optimize(swarmc.Scenario.paper(), "ga", seed=1, progress=False, max_evaluations=48)
+
+
+def _lines(fig):
+    for ax in fig.axes:
+        for line in ax.lines:
+            data = line.get_data_3d() if hasattr(line, "get_data_3d") else line.get_data()
+            yield ax, np.asarray(data, dtype=float)
+
+
+@pytest.mark.parametrize("name", VIEWS)
+@pytest.mark.parametrize("which", ["paper", "moving"])
+def test_every_view_returns_a_figure_with_the_fuel_unit(name, which, request):
+    result = request.getfixturevalue(which)
+    fig = getattr(plot, name)(result)
+    assert isinstance(fig, Figure)
+    titles = [ax.get_title() for ax in fig.axes] + [fig.get_suptitle()]
+    assert any(" J" in t for t in titles), titles
+    fig.savefig(__import__("io").BytesIO(), format="png", dpi=40)  # lays out and draws without error
+
+
+@pytest.mark.parametrize("name", ["trajectories", "top_view", "side_view", "overview"])
+def test_the_moving_obstacle_is_drawn_along_its_path(name, moving):
+    p0, w = np.array(MOVING["position"]), np.array(MOVING["velocity"])
+    path = p0 + np.outer(moving.t, w)
+    fig = getattr(plot, name)(moving)
+    found = []
+    for ax, data in _lines(fig):
+        if data.shape[1] != len(moving.t):
+            continue
+        if data.shape[0] == 3 and np.allclose(data.T, path):
+            found.append(ax)
+        elif data.shape[0] == 2:
+            for i, j in ((0, 1), (0, 2)):
+                if np.allclose(data.T, path[:, [i, j]]):
+                    found.append(ax)
+    assert len(found) == (2 if name == "overview" else 1)
+    # And the legend names it (in the figure's legend for the composite figure).
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend()] + list(fig.legends)
+    texts = [t.get_text() for lg in legends for t in lg.get_texts()]
+    assert any("obstacle path" in t for t in texts)
+    assert any(t.startswith("launch") for t in texts) and any(t.startswith("final") for t in texts)
+
+
+def test_time_markers_every_five_seconds(paper):
+    fig = plot.top_view(paper)
+    ax = fig.axes[0]
+    marks = ax.collections[0].get_offsets()
+    times = np.arange(5.0, 60.0 + 1e-9, 5.0)
+    assert len(marks) == len(times) * paper.scenario.count
+    # Interpolated between output samples: at t = 5 s exactly on the sample there.
+    k = int(np.argmin(abs(paper.t - 5.0)))
+    np.testing.assert_allclose(marks[: paper.scenario.count], paper.positions[k][:, :2], atol=1e-12)
+
+
+def test_delta_v_metric_titles_in_kg_m_per_s():
+    sc = swarmc.Scenario.paper().replace(simulation={"fuel_metric": "delta_v"})
+    r = swarmc.simulate(sc, outputs=61)
+    assert "kg m/s" in plot.trajectories(r).axes[0].get_title()
+    assert "kg m/s" in plot.fuel(r).axes[0].get_title()
+
+
+def test_comparison_shares_equal_axes_and_shows_the_parameters(optimized):
+    fig = plot.comparison(optimized)
+    before, after = fig.axes[0], fig.axes[1]
+    assert before.get_shared_x_axes().joined(before, after)
+    assert before.get_shared_y_axes().joined(before, after)
+    assert before.get_xlim() == after.get_xlim() and before.get_ylim() == after.get_ylim()
+    assert before.get_aspect() == after.get_aspect() == 1.0
+    assert " J" in before.get_title() and " J" in after.get_title()
+    box = "\n".join(t.get_text() for ax in fig.axes for t in ax.texts)
+    for name in optimized.x:
+        assert name in box
+    assert isinstance(plot.convergence(optimized), Figure)
+
+
+def test_animate_writes_one_frame_per_output_sample(tmp_path, moving):
+    short = swarmc.simulate(moving.scenario, outputs=13)
+    path = plot.animate(short, tmp_path / "flight.gif", fps=5)
+    assert path.endswith(".gif")
+    with Image.open(path) as im:
+        assert im.n_frames == 13
+
+
+def test_animate_with_a_given_frame_count(tmp_path, paper):
+    path = plot.animate(paper, tmp_path / "flight.mp4", frames=7)
+    if FFMpegWriter.isAvailable():
+        assert path.endswith(".mp4")
+        import subprocess
+        out = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
+                              "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", path],
+                             capture_output=True, text=True, check=True).stdout
+        assert int(out) == 7
+    else:  # without ffmpeg the same frames go into a GIF
+        assert path.endswith(".gif")
+        with Image.open(path) as im:
+            assert im.n_frames == 7
+
+
+def test_animate_bad_frames(tmp_path, paper):
+    with pytest.raises(ValueError, match="frames = 0"):
+        plot.animate(paper, tmp_path / "x.gif", frames=0)
