@@ -38,7 +38,7 @@ def simulation_rows(sizes):
     print("\n1. one simulation to t_f = 60 s, rtol 1e-6, atol 1e-8, 61 outputs (best of runs)")
     print(f"{'n':>6}{'numpy+scipy s':>15}{'swarmc s':>10}{'speed-up':>10}{'fuel rel. diff':>16}")
     for n in sizes:
-        sc = swarmc.Scenario.scaled(n).replace(simulation={"outputs": 61})
+        sc = swarmc.Scenario.scaled(n).replace(simulation={"outputs": 61, "t_final": 60.0})
         t_np, (w_np, _) = best_of(lambda: simulate_numpy(sc, 1e-6, 1e-8, t_eval=sc.output_times), 1 if n > 50 else 3)
         t_sw, r = best_of(lambda: swarmc.simulate(sc, rtol=1e-6, atol=1e-8), 5)
         print(f"{n:>6}{t_np:>15.3f}{t_sw:>10.4f}{t_np / t_sw:>9.1f}x{abs(r.total_fuel - w_np) / w_np:>16.1e}",
