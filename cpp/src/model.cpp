@@ -22,9 +22,13 @@ using simd::from_axes;
 using simd::scaled_exp;
 using simd::to_axes;
 
+double exponential_reach(double strength, double length, double bound) {
+  const double ratio = std::fabs(strength) / (length * bound);
+  return ratio > 1.0 ? length * std::log(ratio) : 0.0;
+}
+
 double repulsion_cutoff(const Potential& p, double force_bound) {
-  const double ratio = p.C_r / (p.L_r * force_bound);
-  return ratio > 1.0 ? p.L_r * std::log(ratio) : 0.0;
+  return exponential_reach(p.C_r, p.L_r, force_bound);
 }
 
 void FieldKernel::Radials::resize(std::size_t count) {

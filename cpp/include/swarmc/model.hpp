@@ -110,8 +110,13 @@ void velocity_field(const Field& field, std::size_t n, const S* x, const S& t, S
   }
 }
 
-// The distance beyond which one pair's repulsion, (C_r / L_r) exp(-d / L_r),
-// is below force_bound (0 when it is below it everywhere).
+// The distance beyond which a term of magnitude (|strength| / length) exp(-d / length)
+// is below bound (0 when it is below it everywhere, as for strength 0). The
+// sign does not matter: an attracting term (strength < 0) reaches as far.
+double exponential_reach(double strength, double length, double bound);
+
+// The distance beyond which one pair's repulsion (or attraction, C_r < 0),
+// (C_r / L_r) exp(-d / L_r), is below force_bound in magnitude.
 double repulsion_cutoff(const Potential& p, double force_bound);
 
 // From this many craft on, the kernel spreads its passes over OpenMP threads
