@@ -125,12 +125,23 @@ void ApproachTracker::initial_separation(const double* x) {
   if (n_ < 2) return;
   double lo = INFINITY, hi = -INFINITY;
   for (std::size_t k = 0; k < 3 * n_; ++k) lo = std::min(lo, x[k]), hi = std::max(hi, x[k]);
-  double radius = std::max(1e-300, (hi - lo) / std::cbrt(static_cast<double>(n_)));
-  for (bool found = false; !found; radius *= 2.0)
+  // The smallest start whose square is still a normal number: a radius whose
+  // square underflows to 0 would find nothing, not even coincident craft.
+  double radius = std::max(1e-150, (hi - lo) / std::cbrt(static_cast<double>(n_)));
+  // Doubling finds the closest pair while radius^2 is finite; beyond that the
+  // squared distances overflow too, and only a direct search can compare them.
+  for (; std::isfinite(radius * radius); radius *= 2.0) {
+    bool found = false;
     cells_.for_pairs_within(x, n_, radius, [&](std::uint32_t i, std::uint32_t j, double d) {
       found = true;
       record(separation, d, 0.0, i, j);
     });
+    if (found) return;
+  }
+  for (std::size_t i = 0; i < n_; ++i)
+    for (std::size_t j = i + 1; j < n_; ++j)
+      record(separation, std::hypot(x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]),
+             0.0, i, j);
 }
 
 double ApproachTracker::max_speed(const double* v) const {
