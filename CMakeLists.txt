@@ -96,6 +96,7 @@ add_library(swarmc STATIC
   cpp/src/cvodes_system.cpp
   cpp/src/step_polynomial.cpp
   cpp/src/approach_tracker.cpp
+  cpp/src/encounter_guard.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
   cpp/src/optimize/genetic_operators.cpp

@@ -7,6 +7,7 @@
 
 #include "approach_tracker.hpp"
 #include "cvodes_system.hpp"
+#include "encounter_guard.hpp"
 #include "step_polynomial.hpp"
 #include "stopwatch.hpp"
 
@@ -77,7 +78,8 @@ class Integration {
         settings_(resolve(options, scenario)),
         res_(prepared_result(scenario, settings_)),
         system_(scenario.field, n_, res_.pair_cutoff, scenario.mass, res_.stats),
-        tracker_(scenario, n_) {
+        tracker_(scenario, n_),
+        guard_(scenario.field, settings_.pair_tolerance) {
     set_up_cvodes(sun_, system_, settings_, scenario);
     launch_ = launch_impulse(system_, scenario, state());
   }
@@ -115,7 +117,9 @@ class Integration {
     const double* v = N_VGetArrayPointer(sun_.dky1);
     StepPolynomial poly(sun_.cvode, sun_.dky, 3 * n_, system_);
     double t = 0.0;
+    const double* v_now = launch_.velocity.data();
     while (t < t_final_) {
+      guard_encounters(t, v_now);
       take_step(t);
       const auto t_observe = Clock::now();
       double h = 0.0;
@@ -129,8 +133,22 @@ class Integration {
       check(CVodeGetDky(sun_.cvode, t, 1, sun_.dky1), "CVodeGetDky", system_);
       poly.begin_step(t);  // it uses sun_.dky as scratch, so v stays valid
       tracker_.observe(t - h, t, state(), v, &poly);
+      v_now = v;
       res_.stats.observe_seconds += seconds_since(t_observe);
     }
+  }
+
+  // The next step from t ends no later than the encounter guard allows
+  // (through the stop time: CVODES applies it to the very next step, where a
+  // maximum step would only bound the one after). Nothing without moving obstacles.
+  void guard_encounters(double t, const double* v) {
+    if (!guard_.active()) return;
+    // A stop time within CVODES's roundoff of t would return at once, without a step.
+    const double shortest = 1e-12 * (std::fabs(t) + t_final_);
+    const double stop = std::min(t_final_, t + std::max(guard_.step_bound(t, state(), v, n_), shortest));
+    if (stop == stop_time_) return;
+    check(CVodeSetStopTime(sun_.cvode, stop), "CVodeSetStopTime", system_);
+    stop_time_ = stop;
   }
 
   // One CVODES step from t, within the step budget.
@@ -189,6 +207,8 @@ class Integration {
   Sundials sun_;
   LaunchImpulse launch_;
   ApproachTracker tracker_;
+  EncounterGuard guard_;
+  double stop_time_ = t_final_;  // CVODES's stop time (set_up_cvodes: t_final)
   std::size_t next_sample_ = 0;  // the first output sample not yet recorded
 };
 
