@@ -101,8 +101,19 @@ PYBIND11_MODULE(_core, m) {
         o.max_steps = static_cast<long>(integer_arg("max_steps", max_steps, kDefaultMaxSteps));
         o.pair_search = parse_pair_search(string_arg("pair_search", pair_search));
         o.pair_tolerance = real_arg("pair_tolerance", pair_tolerance);
-        py::gil_scoped_release release;
-        return std::make_pair(simulate(s, o), s);
+        // Ctrl-C: the Python signal handlers run in PyErr_CheckSignals, on
+        // the main thread and with the GIL, so the hook takes it briefly; the
+        // error they set (KeyboardInterrupt) is raised once the run unwinds.
+        o.interrupted = [] {
+          py::gil_scoped_acquire gil;
+          return PyErr_CheckSignals() != 0;
+        };
+        try {
+          py::gil_scoped_release release;
+          return std::make_pair(simulate(s, o), s);
+        } catch (const SimulationInterrupted&) {
+          throw py::error_already_set();
+        }
       },
       py::arg("scenario"), py::arg("params") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("outputs") = py::none(), py::arg("integrator") = "auto", py::arg("linear_solver") = "auto",

@@ -79,7 +79,8 @@ class Integration {
         res_(prepared_result(scenario, settings_)),
         system_(scenario.field, n_, res_.pair_cutoff, scenario.mass, res_.stats),
         tracker_(scenario, n_),
-        guard_(scenario.field, settings_.pair_tolerance) {
+        guard_(scenario.field, settings_.pair_tolerance),
+        interrupted_(options.interrupted) {
     set_up_cvodes(sun_, system_, settings_, scenario);
     launch_ = launch_impulse(system_, scenario, state());
   }
@@ -151,8 +152,18 @@ class Integration {
     stop_time_ = stop;
   }
 
+  // Asks the interruption hook, at most every kInterruptCheckSeconds.
+  void check_interrupted(double t) {
+    if (!interrupted_) return;
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_interrupt_check_).count() < kInterruptCheckSeconds) return;
+    last_interrupt_check_ = now;
+    if (interrupted_()) throw SimulationInterrupted("simulation interrupted at t = " + show_number(t));
+  }
+
   // One CVODES step from t, within the step budget.
   void take_step(double& t) {
+    check_interrupted(t);
     const int flag = CVode(sun_.cvode, t_final_, sun_.y, &t, CV_ONE_STEP);
     if (flag < 0)
       throw SimulationError("integration failed at t = " + show_number(t) + " (CVODES flag " +
@@ -209,6 +220,8 @@ class Integration {
   ApproachTracker tracker_;
   EncounterGuard guard_;
   double stop_time_ = t_final_;  // CVODES's stop time (set_up_cvodes: t_final)
+  std::function<bool()> interrupted_;
+  Clock::time_point last_interrupt_check_ = Clock::now();
   std::size_t next_sample_ = 0;  // the first output sample not yet recorded
 };
 

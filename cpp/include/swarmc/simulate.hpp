@@ -19,6 +19,13 @@ class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// SolverOptions::interrupted said stop. Not a SimulationError: an interrupted
+// run is not a failed one (an optimiser must not score it).
+class SimulationInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct SolverStats {
   std::string integrator, linear_solver, pair_search;
   double pair_cutoff = std::numeric_limits<double>::infinity();

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,7 +54,14 @@ struct SolverOptions {
   long max_steps = kDefaultMaxSteps;           // then "too much work"
   PairSearch pair_search = PairSearch::Auto;   // Auto: cells from kCellListCraft craft on
   std::optional<double> pair_tolerance;        // velocity bound of the cutoff; default 1e-3 atol
+  // Asked between steps, at most every kInterruptCheckSeconds of wall time:
+  // true stops the run with SimulationInterrupted. Unset: never asked. It is
+  // called on the simulating thread (the Python bindings take the GIL in it).
+  std::function<bool()> interrupted;
 };
+
+// How often (wall time) a run asks SolverOptions::interrupted.
+constexpr double kInterruptCheckSeconds = 0.02;
 
 // Throws std::invalid_argument ("key = value: why") unless the settings a run
 // of the scenario with these options would use are valid: rtol in (0, 1),
