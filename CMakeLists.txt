@@ -144,6 +144,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_scenario_keys.cpp
     tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp
+    tests/cpp/test_encounters.cpp
     tests/cpp/test_optimize.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
