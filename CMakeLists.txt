@@ -96,6 +96,7 @@ add_library(swarmc STATIC
   cpp/src/cvodes_system.cpp
   cpp/src/step_polynomial.cpp
   cpp/src/approach_tracker.cpp
+  cpp/src/encounter_guard.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
   cpp/src/optimize/genetic_operators.cpp
@@ -143,6 +144,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_scenario_keys.cpp
     tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp
+    tests/cpp/test_encounters.cpp
     tests/cpp/test_optimize.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

@@ -117,10 +117,21 @@ PYBIND11_MODULE(_core, m) {
          const py::object& outputs, const py::object& integrator, const py::object& linear_solver,
          const py::object& max_steps, const py::object& pair_search, const py::object& pair_tolerance) {
         const Scenario s = with_params(scenario, params);
-        const SolverOptions o =
+        SolverOptions o =
             solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search, pair_tolerance);
-        py::gil_scoped_release release;
-        return std::make_pair(simulate(s, o), s);
+        // Ctrl-C: the Python signal handlers run in PyErr_CheckSignals, on
+        // the main thread and with the GIL, so the hook takes it briefly; the
+        // error they set (KeyboardInterrupt) is raised once the run unwinds.
+        o.interrupted = [] {
+          py::gil_scoped_acquire gil;
+          return PyErr_CheckSignals() != 0;
+        };
+        try {
+          py::gil_scoped_release release;
+          return std::make_pair(simulate(s, o), s);
+        } catch (const SimulationInterrupted&) {
+          throw py::error_already_set();
+        }
       },
       py::arg("scenario"), py::arg("params") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("outputs") = py::none(), py::arg("integrator") = "auto", py::arg("linear_solver") = "auto",

@@ -7,6 +7,7 @@
 
 #include "approach_tracker.hpp"
 #include "cvodes_system.hpp"
+#include "encounter_guard.hpp"
 #include "step_polynomial.hpp"
 #include "stopwatch.hpp"
 
@@ -77,7 +78,9 @@ class Integration {
         settings_(resolve(options, scenario)),
         res_(prepared_result(scenario, settings_)),
         system_(scenario.field, n_, res_.pair_cutoff, scenario.mass, res_.stats),
-        tracker_(scenario, n_) {
+        tracker_(scenario, n_),
+        guard_(scenario.field, settings_.pair_tolerance),
+        interrupted_(options.interrupted) {
     set_up_cvodes(sun_, system_, settings_, scenario);
     launch_ = launch_impulse(system_, scenario, state());
   }
@@ -115,7 +118,9 @@ class Integration {
     const double* v = N_VGetArrayPointer(sun_.dky1);
     StepPolynomial poly(sun_.cvode, sun_.dky, 3 * n_, system_);
     double t = 0.0;
+    const double* v_now = launch_.velocity.data();
     while (t < t_final_) {
+      guard_encounters(t, v_now);
       take_step(t);
       const auto t_observe = Clock::now();
       double h = 0.0;
@@ -129,12 +134,36 @@ class Integration {
       check(CVodeGetDky(sun_.cvode, t, 1, sun_.dky1), "CVodeGetDky", system_);
       poly.begin_step(t);  // it uses sun_.dky as scratch, so v stays valid
       tracker_.observe(t - h, t, state(), v, &poly);
+      v_now = v;
       res_.stats.observe_seconds += seconds_since(t_observe);
     }
   }
 
+  // The next step from t ends no later than the encounter guard allows
+  // (through the stop time: CVODES applies it to the very next step, where a
+  // maximum step would only bound the one after). Nothing without moving obstacles.
+  void guard_encounters(double t, const double* v) {
+    if (!guard_.active()) return;
+    // A stop time within CVODES's roundoff of t would return at once, without a step.
+    const double shortest = 1e-12 * (std::fabs(t) + t_final_);
+    const double stop = std::min(t_final_, t + std::max(guard_.step_bound(t, state(), v, n_), shortest));
+    if (stop == stop_time_) return;
+    check(CVodeSetStopTime(sun_.cvode, stop), "CVodeSetStopTime", system_);
+    stop_time_ = stop;
+  }
+
+  // Asks the interruption hook, at most every kInterruptCheckSeconds.
+  void check_interrupted(double t) {
+    if (!interrupted_) return;
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_interrupt_check_).count() < kInterruptCheckSeconds) return;
+    last_interrupt_check_ = now;
+    if (interrupted_()) throw SimulationInterrupted("simulation interrupted at t = " + show_number(t));
+  }
+
   // One CVODES step from t, within the step budget.
   void take_step(double& t) {
+    check_interrupted(t);
     const int flag = CVode(sun_.cvode, t_final_, sun_.y, &t, CV_ONE_STEP);
     if (flag < 0)
       throw SimulationError("integration failed at t = " + show_number(t) + " (CVODES flag " +
@@ -189,6 +218,10 @@ class Integration {
   Sundials sun_;
   LaunchImpulse launch_;
   ApproachTracker tracker_;
+  EncounterGuard guard_;
+  double stop_time_ = t_final_;  // CVODES's stop time (set_up_cvodes: t_final)
+  std::function<bool()> interrupted_;
+  Clock::time_point last_interrupt_check_ = Clock::now();
   std::size_t next_sample_ = 0;  // the first output sample not yet recorded
 };
 
