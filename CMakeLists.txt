@@ -91,6 +91,8 @@ add_library(swarmc STATIC
   cpp/src/launch_positions.cpp
   cpp/src/output_times.cpp
   cpp/src/scenario.cpp
+  cpp/src/scenario_file.cpp
+  cpp/src/run_budget.cpp
   cpp/src/solver_options.cpp
   cpp/src/observables.cpp
   cpp/src/cvodes_system.cpp
@@ -140,6 +142,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_sundials_kernels.cpp
     tests/cpp/test_scenario.cpp
     tests/cpp/test_bad_inputs.cpp
+    tests/cpp/test_limits.cpp
     tests/cpp/test_scenario_keys.cpp
     tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp

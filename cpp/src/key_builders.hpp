@@ -4,6 +4,7 @@
 // Internal to the scenario sources.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -15,23 +16,21 @@
 
 namespace swarmc::tomlio {
 
-// The values a float key takes beyond finiteness (which the reader requires).
-enum class Domain { Any, Finite, Positive, NonNegative };
-
-inline void check_domain(Domain domain, const std::string& key, double x) {
-  switch (domain) {
-    case Domain::Any: break;
-    case Domain::Finite: require_finite(key, x); break;
-    case Domain::Positive: require_positive(key, x); break;
-    case Domain::NonNegative: require_non_negative(key, x); break;
-  }
-}
+// The domains of the float keys, by what the number is (the limits: scenario.hpp).
+using Sign = NumberDomain::Sign;
+inline NumberDomain unbounded(Sign sign = Sign::Any) { return {sign}; }
+inline NumberDomain coordinate(Sign sign = Sign::Any) { return {sign, kMaxCoordinate}; }
+inline NumberDomain speed() { return {Sign::Any, kMaxSpeed}; }
+inline NumberDomain field_parameter() { return {Sign::Any, kMaxFieldParameter}; }
+inline NumberDomain length_scale() { return {Sign::Positive, kMaxFieldParameter, kMinLengthScale}; }
 
 // The rejected examples of a domain, for the docs and the completeness test.
-inline std::vector<std::string> domain_counterexamples(Domain domain) {
+inline std::vector<std::string> domain_counterexamples(const NumberDomain& domain) {
   std::vector<std::string> v = {"nan"};
-  if (domain == Domain::Positive) v.push_back("0.0");
-  if (domain == Domain::NonNegative) v.push_back("-1.0");
+  if (domain.sign == Sign::Positive) v.push_back("0.0");
+  if (domain.sign == Sign::NonNegative) v.push_back("-1.0");
+  if (std::isfinite(domain.most)) v.push_back(show(domain.most * 10.0));
+  if (domain.least > 0.0) v.push_back(show(domain.least / 10.0));
   return v;
 }
 
@@ -79,20 +78,23 @@ KeyEntry<Owner> value_key(std::string path, std::string type, std::string help, 
 
 template <class Owner, class Field>
 KeyEntry<Owner> number_key(std::string path, std::string help, std::string example, Field field,
-                           Domain domain = Domain::Any) {
+                           NumberDomain domain) {
   KeyEntry<Owner> k = value_key<Owner>(std::move(path), "float", std::move(help), std::move(example), field,
                                        read_number, show_float);
   k.invalid_examples = domain_counterexamples(domain);
-  if (domain != Domain::Any)
-    k.check = [field, domain](const Owner& o, const std::string& key) { check_domain(domain, key, field(o)); };
+  k.check = [field, domain](const Owner& o, const std::string& key) { require_in(domain, key, field(o)); };
   return k;
 }
 
+// A 3-vector; `domain` bounds each component.
 template <class Owner, class Field>
-KeyEntry<Owner> vec3_key(std::string path, std::string help, std::string example, Field field) {
+KeyEntry<Owner> vec3_key(std::string path, std::string help, std::string example, Field field,
+                         NumberDomain domain) {
   KeyEntry<Owner> k = value_key<Owner>(std::move(path), "array of 3 floats", std::move(help), std::move(example),
                                        field, read_vec3, show_vec3);
   k.invalid_examples = {"[nan, 0.0, 0.0]"};
+  if (std::isfinite(domain.most)) k.invalid_examples.push_back("[0.0, " + show(domain.most * 10.0) + ", 0.0]");
+  k.check = [field, domain](const Owner& o, const std::string& key) { require_in(domain, key, field(o)); };
   return k;
 }
 

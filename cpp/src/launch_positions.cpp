@@ -6,7 +6,8 @@
 namespace swarmc {
 
 std::vector<Vec3> launch_positions(const Launch& launch, std::size_t n) {
-  const Vec3 nh = launch.normal.normalized();
+  // Scaled before squaring: a tiny or a huge normal keeps its direction.
+  const Vec3 nh = launch.normal.stableNormalized();
   Vec3 e1 = Vec3::UnitZ().cross(nh);
   e1 = e1.norm() > 1e-12 ? Vec3(e1.normalized()) : Vec3(Vec3::UnitX());
   const Vec3 e2 = nh.cross(e1);

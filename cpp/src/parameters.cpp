@@ -2,41 +2,38 @@
 
 #include <cmath>
 
-#include "toml_reader.hpp"
+#include "key_builders.hpp"
 
 namespace swarmc {
 
 namespace {
 using Bounds = std::pair<double, double>;
+using tomlio::field_parameter;
+using tomlio::length_scale;
+using tomlio::speed;
 }  // namespace
 
 const std::vector<ParameterInfo>& parameter_table() {
   static const std::vector<ParameterInfo> table = {
-      {"a", "potential.a", [](Scenario& s) -> double& { return s.field.potential.a; }, false, Bounds{-1, 1}},
-      {"b", "potential.b", [](Scenario& s) -> double& { return s.field.potential.b; }, false, Bounds{-1, 1}},
-      {"c", "potential.c", [](Scenario& s) -> double& { return s.field.potential.c; }, false, Bounds{-1, 1}},
-      {"C_h", "potential.C_h", [](Scenario& s) -> double& { return s.field.potential.C_h; }, false, Bounds{0.1, 3}},
-      {"C_e", "potential.C_e", [](Scenario& s) -> double& { return s.field.potential.C_e; }, false, Bounds{0, 3}},
-      {"L_e", "potential.L_e", [](Scenario& s) -> double& { return s.field.potential.L_e; }, true, Bounds{0.1, 3}},
-      {"r", "potential.r", [](Scenario& s) -> double& { return s.field.potential.r; }, false, Bounds{5, 15}},
-      {"mu", "potential.mu", [](Scenario& s) -> double& { return s.field.potential.mu; }, false, std::nullopt},
-      {"C_r", "potential.C_r", [](Scenario& s) -> double& { return s.field.potential.C_r; }, false, std::nullopt},
-      {"L_r", "potential.L_r", [](Scenario& s) -> double& { return s.field.potential.L_r; }, true, std::nullopt},
-      {"u_x", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[0]; }, false, std::nullopt},
-      {"u_y", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[1]; }, false, std::nullopt},
-      {"u_z", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[2]; }, false, std::nullopt},
+      {"a", "potential.a", [](Scenario& s) -> double& { return s.field.potential.a; }, field_parameter(), Bounds{-1, 1}},
+      {"b", "potential.b", [](Scenario& s) -> double& { return s.field.potential.b; }, field_parameter(), Bounds{-1, 1}},
+      {"c", "potential.c", [](Scenario& s) -> double& { return s.field.potential.c; }, field_parameter(), Bounds{-1, 1}},
+      {"C_h", "potential.C_h", [](Scenario& s) -> double& { return s.field.potential.C_h; }, field_parameter(), Bounds{0.1, 3}},
+      {"C_e", "potential.C_e", [](Scenario& s) -> double& { return s.field.potential.C_e; }, field_parameter(), Bounds{0, 3}},
+      {"L_e", "potential.L_e", [](Scenario& s) -> double& { return s.field.potential.L_e; }, length_scale(), Bounds{0.1, 3}},
+      {"r", "potential.r", [](Scenario& s) -> double& { return s.field.potential.r; }, field_parameter(), Bounds{5, 15}},
+      {"mu", "potential.mu", [](Scenario& s) -> double& { return s.field.potential.mu; }, field_parameter(), std::nullopt},
+      {"C_r", "potential.C_r", [](Scenario& s) -> double& { return s.field.potential.C_r; }, field_parameter(), std::nullopt},
+      {"L_r", "potential.L_r", [](Scenario& s) -> double& { return s.field.potential.L_r; }, length_scale(), std::nullopt},
+      {"u_x", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[0]; }, speed(), std::nullopt},
+      {"u_y", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[1]; }, speed(), std::nullopt},
+      {"u_z", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[2]; }, speed(), std::nullopt},
   };
   return table;
 }
 
 // The accessor only hands out a reference; reading through it leaves the scenario as it was.
 double ParameterInfo::get(const Scenario& s) const { return field(const_cast<Scenario&>(s)); }
-
-const char* ParameterInfo::domain_violation(double x) const {
-  if (!std::isfinite(x)) return "must be finite";
-  if (positive && !(x > 0.0)) return "must be positive";
-  return nullptr;
-}
 
 const ParameterInfo* find_parameter(const std::string& name) {
   for (const ParameterInfo& p : parameter_table())
@@ -57,9 +54,9 @@ const ParameterInfo& parameter_info(const std::string& name) {
 }
 
 void check_parameter_value(const ParameterInfo& p, double value, const std::string& key, const std::string& shown) {
-  const char* why = p.domain_violation(value);
-  if (!why) return;
-  tomlio::fail(key, shown, std::isfinite(value) ? p.name + " " + why : std::string(why));
+  const std::string why = p.domain_violation(value);
+  if (why.empty()) return;
+  tomlio::fail(key, shown, std::isfinite(value) ? p.name + " " + why : why);
 }
 
 const std::vector<std::string>& parameter_names() {

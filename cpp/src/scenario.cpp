@@ -3,7 +3,6 @@
 #include "swarmc/scenario.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -135,8 +134,8 @@ Scenario scenario_from_table(const toml::table& table) {
   read_keys(table, s);
   if (!s.explicit_positions) {
     // Validate the circle before placing craft on it.
-    if (s.launch.normal.norm() == 0.0 || !s.launch.normal.allFinite())
-      tomlio::fail("swarm.launch.normal", tomlio::show(s.launch.normal), "must be a non-zero vector");
+    for (const ScenarioKey& k : scenario_keys())
+      if (k.check && k.path.rfind("swarm.launch.", 0) == 0) k.check(s, k.path);
     s.positions = launch_positions(s.launch, s.positions.size());
   }
   s.validate();
@@ -157,11 +156,7 @@ Scenario parse_scenario(std::string_view text, std::string_view source) {
 }
 
 Scenario load_scenario(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open the scenario file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return parse_scenario(buf.str(), path);
+  return parse_scenario(read_scenario_file(path), path);
 }
 
 std::string to_toml(const Scenario& s) {

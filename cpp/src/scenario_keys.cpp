@@ -18,13 +18,9 @@ void check_parameters_at(const Scenario& s, const std::string& key) {
   for (const ParameterInfo& p : parameter_table()) {
     if (p.key != key) continue;
     const double x = p.get(s);
-    if (const char* why = p.domain_violation(x)) fail(key, show(x), why);
+    const std::string why = p.domain_violation(x);
+    if (!why.empty()) fail(key, show(x), why);
   }
-}
-
-template <class Owner, class Field>
-std::function<void(const Owner&, const std::string&)> finite_vec3(Field field) {
-  return [field](const Owner& o, const std::string& key) { require_finite(key, field(o)); };
 }
 
 // One [potential] entry per parameter the table keeps there.
@@ -34,7 +30,7 @@ void add_potential_keys(std::vector<ScenarioKey>& keys) {
     if (p.key.rfind("potential.", 0) != 0) continue;
     ScenarioKey k = key_entry<Scenario>(p.key, "float", "potential parameter " + p.name + " (MODEL.md section 2)",
                                         show(p.get(defaults) + 0.5));
-    k.invalid_examples = domain_counterexamples(p.positive ? Domain::Positive : Domain::Finite);
+    k.invalid_examples = domain_counterexamples(p.domain);
     const auto field = p.field;
     k.read = [field](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
       if (n) field(s) = read_number(*n, key);
@@ -51,7 +47,7 @@ ScenarioKey max_craft_delta_v_key() {
       "constraints.max_craft_delta_v", "largest delta-v any one craft may spend [m/s] (default: no limit)", "2.5",
       [](auto& s) -> auto& { return s.constraints.max_craft_delta_v; });
   k.check = [](const Scenario& s, const std::string& key) {
-    if (s.constraints.max_craft_delta_v) require_non_negative(key, *s.constraints.max_craft_delta_v);
+    if (s.constraints.max_craft_delta_v) require_in(unbounded(Sign::NonNegative), key, *s.constraints.max_craft_delta_v);
   };
   k.invalid_examples.push_back("-1.0");
   return k;
@@ -60,62 +56,67 @@ ScenarioKey max_craft_delta_v_key() {
 std::vector<ScenarioKey> make_scenario_keys() {
   std::vector<ScenarioKey> keys = {
       number_key<Scenario>("swarm.mass", "mass of each craft", "2.0", [](auto& s) -> auto& { return s.mass; },
-                           Domain::Positive),
+                           NumberDomain{Sign::Positive, kMaxMass}),
       number_key<Scenario>("swarm.radius", "radius of each craft", "0.25",
-                           [](auto& s) -> auto& { return s.craft_radius; }, Domain::NonNegative),
+                           [](auto& s) -> auto& { return s.craft_radius; }, coordinate(Sign::NonNegative)),
       swarm_count_key(),
       only_when(vec3_key<Scenario>("swarm.launch.center", "centre of the launch circle", "[1.0, 2.0, 3.0]",
-                                   [](auto& s) -> auto& { return s.launch.center; }),
+                                   [](auto& s) -> auto& { return s.launch.center; }, coordinate()),
                 on_launch_circle),
       only_when(number_key<Scenario>("swarm.launch.radius", "radius of the launch circle", "3.0",
-                                     [](auto& s) -> auto& { return s.launch.radius; }, Domain::NonNegative),
+                                     [](auto& s) -> auto& { return s.launch.radius; }, coordinate(Sign::NonNegative)),
                 on_launch_circle),
   };
-  ScenarioKey normal = vec3_key<Scenario>("swarm.launch.normal", "normal of the launch circle's plane",
-                                          "[0.0, 0.0, 1.0]", [](auto& s) -> auto& { return s.launch.normal; });
+  // A direction: any non-zero length within the coordinates' bound (it is normalised without overflow).
+  ScenarioKey normal =
+      vec3_key<Scenario>("swarm.launch.normal", "normal of the launch circle's plane", "[0.0, 0.0, 1.0]",
+                         [](auto& s) -> auto& { return s.launch.normal; }, coordinate());
   normal.invalid_examples.push_back("[0.0, 0.0, 0.0]");
-  normal.check = [](const Scenario& s, const std::string& key) {
-    if (s.launch.normal.norm() == 0.0) fail(key, show(s.launch.normal), "must not be zero");
+  normal.check = [check = std::move(normal.check)](const Scenario& s, const std::string& key) {
+    check(s, key);
+    if (s.launch.normal == Vec3::Zero()) fail(key, show(s.launch.normal), "must not be zero");
   };
   keys.push_back(only_when(std::move(normal), on_launch_circle));
   keys.push_back(swarm_positions_key());
 
   add_potential_keys(keys);
 
-  ScenarioKey center = vec3_key<Scenario>("motion.center", "c_0, the virtual leader at t = 0", "[1.0, 0.0, 0.0]",
-                                          [](auto& s) -> auto& { return s.field.center; });
-  center.check = finite_vec3<Scenario>([](auto& s) -> auto& { return s.field.center; });
-  keys.push_back(std::move(center));
-  ScenarioKey velocity = vec3_key<Scenario>("motion.velocity", "u_c, the swarm's travel velocity",
-                                            "[0.5, 0.0, 0.0]", [](auto& s) -> auto& { return s.field.velocity; });
+  keys.push_back(vec3_key<Scenario>("motion.center", "c_0, the virtual leader at t = 0", "[1.0, 0.0, 0.0]",
+                                    [](auto& s) -> auto& { return s.field.center; }, coordinate()));
+  ScenarioKey velocity =
+      vec3_key<Scenario>("motion.velocity", "u_c, the swarm's travel velocity", "[0.5, 0.0, 0.0]",
+                         [](auto& s) -> auto& { return s.field.velocity; }, speed());
   velocity.check = check_parameters_at;  // its components are the parameters u_x, u_y, u_z
   keys.push_back(std::move(velocity));
 
   keys.push_back(obstacles_key());
 
   ScenarioKey rtol = number_key<Scenario>("simulation.rtol", "relative tolerance of the integrator", "1e-06",
-                                          [](auto& s) -> auto& { return s.simulation.rtol; }, Domain::Positive);
+                                          [](auto& s) -> auto& { return s.simulation.rtol; },
+                                          NumberDomain{Sign::Positive, 1.0, kMinRelativeTolerance});
   rtol.invalid_examples.push_back("1.0");
-  rtol.check = [](const Scenario& s, const std::string& key) {
-    require_positive(key, s.simulation.rtol);
+  rtol.check = [check = std::move(rtol.check)](const Scenario& s, const std::string& key) {
+    check(s, key);
     if (s.simulation.rtol >= 1.0) fail(key, show(s.simulation.rtol), "must be below 1");
   };
   keys.insert(keys.end(), {
       number_key<Scenario>("simulation.t_final", "the horizon t_f", "30.0",
-                           [](auto& s) -> auto& { return s.simulation.t_final; }, Domain::Positive),
+                           [](auto& s) -> auto& { return s.simulation.t_final; },
+                           NumberDomain{Sign::Positive, kMaxFinalTime, kMinFinalTime}),
       std::move(rtol),
       number_key<Scenario>("simulation.atol", "absolute tolerance of the integrator", "1e-09",
-                           [](auto& s) -> auto& { return s.simulation.atol; }, Domain::Positive),
+                           [](auto& s) -> auto& { return s.simulation.atol; },
+                           NumberDomain{Sign::Positive, unbounded().most, kMinAbsoluteTolerance}),
       simulation_outputs_key(),
       fuel_metric_key(),
       boolean_key<Scenario>("simulation.launch_from_rest", "craft start at rest instead of on the field", "true",
                             [](auto& s) -> auto& { return s.simulation.launch_from_rest; }),
       min_separation_key(),
       number_key<Scenario>("constraints.min_clearance", "smallest allowed clearance from the obstacles", "0.25",
-                           [](auto& s) -> auto& { return s.constraints.min_clearance; }, Domain::Finite),
+                           [](auto& s) -> auto& { return s.constraints.min_clearance; }, unbounded()),
       number_key<Scenario>("constraints.formation_tolerance", "largest allowed final formation error", "0.25",
                            [](auto& s) -> auto& { return s.constraints.formation_tolerance; },
-                           Domain::NonNegative),
+                           unbounded(Sign::NonNegative)),
       max_craft_delta_v_key(),
   });
 
@@ -161,20 +162,18 @@ std::vector<ScenarioKey> make_scenario_keys() {
 
 std::vector<ObstacleKey> make_obstacle_keys() {
   ObstacleKey position = vec3_key<Obstacle>("position", "position at t = 0", "[6.0, 1.0, 2.0]",
-                                            [](auto& o) -> auto& { return o.position; });
+                                            [](auto& o) -> auto& { return o.position; }, coordinate());
   position.presence = Presence::Required;
-  position.check = finite_vec3<Obstacle>([](auto& o) -> auto& { return o.position; });
-  ObstacleKey velocity = vec3_key<Obstacle>("velocity", "constant velocity (default static)", "[-0.1, 0.0, 0.0]",
-                                            [](auto& o) -> auto& { return o.velocity; });
-  velocity.check = finite_vec3<Obstacle>([](auto& o) -> auto& { return o.velocity; });
   return {
       std::move(position),
-      std::move(velocity),
-      number_key<Obstacle>("C", "repulsion strength", "3.0", [](auto& o) -> auto& { return o.C; }, Domain::Finite),
+      vec3_key<Obstacle>("velocity", "constant velocity (default static)", "[-0.1, 0.0, 0.0]",
+                         [](auto& o) -> auto& { return o.velocity; }, speed()),
+      number_key<Obstacle>("C", "repulsion strength", "3.0", [](auto& o) -> auto& { return o.C; },
+                           field_parameter()),
       number_key<Obstacle>("L", "repulsion length scale", "0.5", [](auto& o) -> auto& { return o.L; },
-                           Domain::Positive),
+                           length_scale()),
       number_key<Obstacle>("radius", "radius, for the clearance observable", "0.75",
-                           [](auto& o) -> auto& { return o.radius; }, Domain::NonNegative),
+                           [](auto& o) -> auto& { return o.radius; }, coordinate(Sign::NonNegative)),
   };
 }
 

@@ -12,6 +12,7 @@ namespace swarmc::tomlio {
 
 namespace {
 std::string indexed(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
+std::string too_many_craft() { return "too many craft (at most " + std::to_string(kMaxCraft) + ")"; }
 }  // namespace
 
 ScenarioKey swarm_count_key() {
@@ -22,7 +23,7 @@ ScenarioKey swarm_count_key() {
     if (!n) return;
     const std::int64_t count = read_integer(*n, key);
     if (count < 1) fail(key, std::to_string(count), "must be at least 1");
-    if (count > 1'000'000) fail(key, std::to_string(count), "too many craft (at most 1000000)");
+    if (count > kMaxCraft) fail(key, std::to_string(count), too_many_craft());
     s.positions.assign(static_cast<std::size_t>(count), Vec3::Zero());
     s.explicit_positions = false;
   };
@@ -47,6 +48,8 @@ ScenarioKey swarm_positions_key() {
     const toml::array* a = n->as_array();
     if (!a) type_fail(key, *n, "expected an array of [x, y, z]");
     if (a->empty()) fail(key, show(*n), "needs at least one craft");
+    if (a->size() > static_cast<std::size_t>(kMaxCraft))
+      fail(key, "[... " + std::to_string(a->size()) + " craft]", too_many_craft());
     s.positions.clear();
     for (std::size_t i = 0; i < a->size(); ++i) s.positions.push_back(read_vec3(*a->get(i), indexed(key, i)));
     s.explicit_positions = true;
@@ -59,7 +62,9 @@ ScenarioKey swarm_positions_key() {
   };
   k.check = [](const Scenario& s, const std::string& key) {
     const std::vector<Vec3>& positions = s.positions;
-    for (std::size_t i = 0; i < positions.size(); ++i) require_finite(indexed(key, i), positions[i]);
+    // Placed on the launch circle, they are as bounded as its centre and radius.
+    const NumberDomain domain = s.explicit_positions ? coordinate() : unbounded();
+    for (std::size_t i = 0; i < positions.size(); ++i) require_in(domain, indexed(key, i), positions[i]);
     // Coincident craft: sort and compare neighbours, O(n log n).
     std::vector<std::size_t> order(positions.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -191,7 +196,7 @@ ScenarioKey fuel_metric_key() {
 ScenarioKey min_separation_key() {
   ScenarioKey k = number_key<Scenario>(
       "constraints.min_separation", "smallest allowed distance between craft centres (default: twice swarm.radius)",
-      "0.5", [](auto& s) -> auto& { return s.constraints.min_separation; }, Domain::NonNegative);
+      "0.5", [](auto& s) -> auto& { return s.constraints.min_separation; }, unbounded(Sign::NonNegative));
   // Its default is not the paper's constant but follows the craft radius.
   k.read = [](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
     s.constraints.min_separation = n ? read_number(*n, key) : 2.0 * s.craft_radius;

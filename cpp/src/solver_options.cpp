@@ -1,5 +1,7 @@
 #include "swarmc/solver_options.hpp"
 
+#include "swarmc/run_budget.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -95,16 +97,9 @@ void validate(const SolverOptions& options, const Scenario& scenario) {
     if (count > kMaxOutputSamples)
       fail("outputs", std::to_string(count), "too many samples (at most " + std::to_string(kMaxOutputSamples) + ")");
   }
-  // Positions at the outputs are T x N x 3 doubles: refuse what cannot be held, before holding it.
-  const std::size_t samples = options.outputs        ? options.outputs->size()
-                              : options.output_count ? static_cast<std::size_t>(*options.output_count)
-                              : scenario.simulation.output_times.empty()
-                                  ? static_cast<std::size_t>(scenario.simulation.output_count)
-                                  : scenario.simulation.output_times.size();
-  if (static_cast<double>(samples) * static_cast<double>(3 * scenario.count()) > 1e9)
-    fail("outputs", std::to_string(samples) + " samples x " + std::to_string(scenario.count()) + " craft",
-         "too many (at most 1e9 / (3 N) samples)");
   const RunSettings r = with_defaults(options, scenario);
+  // The run's memory (outputs, pairs, Jacobian): refuse what cannot be held, before holding it.
+  check_run_budget(scenario, r, options.outputs || options.output_count ? "outputs" : "simulation.outputs");
   if (!(r.rtol > 0.0) || !(r.rtol < 1.0) || !std::isfinite(r.rtol))
     fail("rtol", show_number(r.rtol), "must be in (0, 1)");
   if (!(r.atol > 0.0) || !std::isfinite(r.atol)) fail("atol", show_number(r.atol), "must be positive");

@@ -14,14 +14,46 @@ std::string show_number(double x) {
   return s;
 }
 
+std::string abbreviated(std::string_view text, std::size_t max_chars) {
+  if (text.size() <= max_chars) return std::string(text);
+  return std::string(text.substr(0, max_chars > 3 ? max_chars - 3 : 0)) + "...";
+}
+
+std::string NumberDomain::violation(double x) const {
+  if (!std::isfinite(x)) return "must be finite";
+  if (sign == Sign::Positive && !(x > 0.0)) return "must be positive";
+  if (sign == Sign::NonNegative && !(x >= 0.0)) return "must not be negative";
+  if (std::abs(x) > most) return "must be at most " + show_number(most) + " in magnitude";
+  if (sign == Sign::Positive && x < least) return "must be at least " + show_number(least);
+  return "";
+}
+
+std::string NumberDomain::violation(const Vec3& v) const {
+  for (int a = 0; a < 3; ++a) {
+    std::string why = violation(v[a]);
+    if (!why.empty()) return why + (std::isfinite(v[a]) ? " (each component)" : "");
+  }
+  return "";
+}
+
 namespace tomlio {
 
 void fail(const std::string& key, const std::string& value, const std::string& why) {
-  throw ScenarioError(key + " = " + value + ": " + why);
+  throw ScenarioError(abbreviated(key) + " = " + abbreviated(value) + ": " + why);
 }
 
 void type_fail(const std::string& key, const toml::node& node, const std::string& why) {
-  throw ScenarioTypeError(key + " = " + show(node) + ": " + why);
+  throw ScenarioTypeError(abbreviated(key) + " = " + show(node) + ": " + why);
+}
+
+void require_in(const NumberDomain& domain, const std::string& key, double x) {
+  const std::string why = domain.violation(x);
+  if (!why.empty()) fail(key, show(x), why);
+}
+
+void require_in(const NumberDomain& domain, const std::string& key, const Vec3& v) {
+  const std::string why = domain.violation(v);
+  if (!why.empty()) fail(key, show(v), why);
 }
 
 std::string show(double x) { return show_number(x); }
@@ -57,8 +89,7 @@ std::string show(const toml::node& node) {
     node.visit([&](auto&& v) { os << v; });
     s = os.str();
   }
-  if (s.size() > 80) s = s.substr(0, 77) + "...";
-  return s;
+  return abbreviated(s);
 }
 
 double read_number(const toml::node& node, const std::string& key) {
@@ -95,22 +126,6 @@ Vec3 read_vec3(const toml::node& node, const std::string& key) {
   Vec3 v;
   for (int i = 0; i < 3; ++i) v[i] = read_number(*a->get(i), key);
   return v;
-}
-
-void require_positive(const std::string& key, double x) {
-  if (!(x > 0.0)) fail(key, show(x), "must be positive");
-}
-
-void require_non_negative(const std::string& key, double x) {
-  if (!(x >= 0.0)) fail(key, show(x), "must not be negative");
-}
-
-void require_finite(const std::string& key, double x) {
-  if (!std::isfinite(x)) fail(key, show(x), "must be finite");
-}
-
-void require_finite(const std::string& key, const Vec3& x) {
-  if (!x.allFinite()) fail(key, show(x), "must be finite");
 }
 
 const toml::node* TableReader::get(const std::string& name) {

@@ -27,10 +27,9 @@ bool read_boolean(const toml::node& node, const std::string& key);
 std::string read_string(const toml::node& node, const std::string& key);
 Vec3 read_vec3(const toml::node& node, const std::string& key);
 
-void require_positive(const std::string& key, double x);
-void require_non_negative(const std::string& key, double x);
-void require_finite(const std::string& key, double x);
-void require_finite(const std::string& key, const Vec3& x);
+// Throw "key = value: why" unless the value (each component of v) lies in the domain.
+void require_in(const NumberDomain& domain, const std::string& key, double x);
+void require_in(const NumberDomain& domain, const std::string& key, const Vec3& v);
 
 // Reads the keys of one table, remembering which were read so that the rest
 // can be reported as unknown.

@@ -50,7 +50,7 @@ TEST_CASE("every parameter is get/set-able and its key is in the messages", "[sc
     Scenario bad = Scenario::paper();
     p.field(bad) = NAN;
     CHECK_THROWS_WITH(bad.validate(), p.key + " = nan: must be finite");
-    if (p.positive) {
+    if (p.domain.sign == NumberDomain::Sign::Positive) {
       p.field(bad) = 0.0;
       CHECK_THROWS_WITH(bad.validate(), p.key + " = 0.0: must be positive");
       CHECK_THROWS_WITH(set_parameter(s, p.name, 0.0), "parameter " + p.name + " = 0.0: " + p.name + " must be positive");

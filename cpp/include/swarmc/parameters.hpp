@@ -19,12 +19,12 @@ struct ParameterInfo {
   // of the travel velocity are all "motion.velocity".
   std::string key;
   double& (*field)(Scenario&);
-  bool positive = false;  // the domain: finite, and also positive (length scales)
+  NumberDomain domain;  // finite, bounded in magnitude, and positive for length scales
   std::optional<std::pair<double, double>> default_bound;  // the paper's seven have one
 
   double get(const Scenario& s) const;
-  // Why x lies outside the domain ("must be finite", "must be positive"), or nullptr.
-  const char* domain_violation(double x) const;
+  // Why x lies outside the domain ("must be finite", "must be positive", ...), or "".
+  std::string domain_violation(double x) const { return domain.violation(x); }
 };
 
 // In the canonical order (that of parameter_names() and optimizer.bounds).

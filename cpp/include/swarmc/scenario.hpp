@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -38,8 +39,34 @@ struct Launch {
   Vec3 normal = Vec3(1.0, 0.0, 0.0);
 };
 
-// The most output samples a scenario or a run may ask for.
-constexpr std::int64_t kMaxOutputSamples = 100'000'000;
+// The input limits, each named once (README "Limits"). The magnitudes keep
+// every product the field and its derivatives form finite with a wide margin:
+// coordinates up to 1e9 m, plus a centre travelling at 1e6 m/s for 1e9 s,
+// times an axis of 1e6, squared, stay far below the largest double (1.8e308).
+constexpr std::int64_t kMaxCraft = 1'000'000;        // swarm.count and the swarm.positions list
+constexpr std::int64_t kMaxOutputSamples = 100'000'000;  // a scenario's or a run's output samples
+constexpr double kMaxCoordinate = 1e9;              // [m] positions, centres, radii, distances (each component)
+constexpr double kMaxSpeed = 1e6;                   // [m/s] the travel velocity, obstacle velocities (each component)
+constexpr double kMaxFieldParameter = 1e6;          // potential parameters, obstacle strengths and length scales
+constexpr double kMinLengthScale = 1e-6;            // [m] L_e, L_r, an obstacle's L: 1/L stays below 1e6
+constexpr double kMaxMass = 1e9;                    // [kg]
+constexpr double kMinFinalTime = 1e-6, kMaxFinalTime = 1e9;  // [s] simulation.t_final
+constexpr double kMinRelativeTolerance = 1e-15;     // CVODES refuses rtol below its unit roundoff
+constexpr double kMinAbsoluteTolerance = 1e-300;
+constexpr std::uintmax_t kMaxScenarioFileBytes = std::uintmax_t{256} << 20;  // 256 MiB
+
+// The values a number may take: finite, of a sign, and of a bounded magnitude.
+struct NumberDomain {
+  enum class Sign { Any, Positive, NonNegative };
+  Sign sign = Sign::Any;
+  double most = std::numeric_limits<double>::infinity();  // the largest magnitude
+  double least = 0;  // the smallest magnitude of a positive value (0: any)
+
+  // Why x lies outside ("must be finite", "must be at most 1e+06 in magnitude", ...), or "".
+  std::string violation(double x) const;
+  // The same for each component of v.
+  std::string violation(const Vec3& v) const;
+};
 
 struct SimulationSettings {
   double t_final = 60.0;
@@ -105,12 +132,18 @@ void validate_output_times(const std::vector<double>& times, double t_final, con
 
 // Parses scenario TOML text; `source` names it in error messages.
 Scenario parse_scenario(std::string_view text, std::string_view source = "<string>");
+// The text of a scenario file; throws ScenarioError naming the path for
+// anything but a regular file of at most kMaxScenarioFileBytes.
+std::string read_scenario_file(const std::string& path);
 Scenario load_scenario(const std::string& path);
 // Full TOML text of a scenario; parse_scenario(to_toml(s)) gives s back.
 std::string to_toml(const Scenario& s);
 
 // A number as TOML writes it: shortest round-trip digits, and a ".0" on integral values.
 std::string show_number(double x);
+// Text for a message: itself when short, else its first characters and "..."
+// (keys, values and paths in messages go through it, so none is echoed whole).
+std::string abbreviated(std::string_view text, std::size_t max_chars = 80);
 
 // Parameters that can be overridden by name and optimised (their table: parameters.hpp).
 const std::vector<std::string>& parameter_names();
