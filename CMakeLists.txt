@@ -151,7 +151,11 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
   target_compile_definitions(swarmc_tests PRIVATE
     SWARMC_PAPER_TOML="${CMAKE_CURRENT_SOURCE_DIR}/python/swarmc/scenarios/paper.toml"
-    SWARMC_BAD_INPUTS_JSON="${CMAKE_CURRENT_SOURCE_DIR}/tests/data/bad_inputs.json")
+    SWARMC_BAD_INPUTS_JSON="${CMAKE_CURRENT_SOURCE_DIR}/tests/data/bad_inputs.json"
+    SWARMC_CLI="$<TARGET_FILE:swarmc_cli>"
+    SWARMC_PEAK_RSS="$<TARGET_FILE:swarmc_peak_rss>")
+  add_executable(swarmc_peak_rss tests/cpp/peak_rss.cpp)
+  add_dependencies(swarmc_tests swarmc_cli swarmc_peak_rss)
   catch_discover_tests(swarmc_tests)
   # A caller built for the baseline instruction set (the last -march wins).
   add_executable(swarmc_portable_caller tests/cpp/portable_caller.cpp)

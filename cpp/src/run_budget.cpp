@@ -95,7 +95,8 @@ RunFootprint run_footprint(const Scenario& scenario, const RunSettings& settings
   f.outputs = 2 * samples * (5 * n + 1) * kDouble + samples * kDouble;
   const double per_pair = kPairBytes + (bdf ? kPairBytes : settings.pair_search == PairSearch::AllPairs ? kPairListBytes : 0);
   f.pairs = per_pair * estimated_pairs(scenario, settings, kRunMemoryBudget / per_pair);
-  if (bdf && settings.linear_solver == LinearSolver::Dense) f.jacobian = 2 * 9 * n * n * kDouble + 3 * n * 8;
+  // The matrix, CVODES's saved copy and the LU factors (with their pivots).
+  if (bdf && settings.linear_solver == LinearSolver::Dense) f.jacobian = 3 * 9 * n * n * kDouble + 3 * n * 8;
   return f;
 }
 

@@ -22,7 +22,7 @@ struct RunFootprint {
   double state = 0;     // CVODES's vectors, the field kernels' per-craft buffers, trackers, final values
   double outputs = 0;   // the output arrays (T x N x (3 + 2) doubles) and their copies in Python
   double pairs = 0;     // inter-craft pair lists and per-pair arrays of the field kernels
-  double jacobian = 0;  // BDF's dense 3N x 3N Jacobian and CVODES's saved copy
+  double jacobian = 0;  // BDF's dense 3N x 3N Jacobian, CVODES's saved copy and the LU factors
   double total() const { return state + outputs + pairs + jacobian; }
 };
 
