@@ -14,20 +14,21 @@ using tomlio::speed;
 }  // namespace
 
 const std::vector<ParameterInfo>& parameter_table() {
+  const NumberDomain value = field_parameter(), length = length_scale(), velocity = speed();
   static const std::vector<ParameterInfo> table = {
-      {"a", "potential.a", [](Scenario& s) -> double& { return s.field.potential.a; }, field_parameter(), Bounds{-1, 1}},
-      {"b", "potential.b", [](Scenario& s) -> double& { return s.field.potential.b; }, field_parameter(), Bounds{-1, 1}},
-      {"c", "potential.c", [](Scenario& s) -> double& { return s.field.potential.c; }, field_parameter(), Bounds{-1, 1}},
-      {"C_h", "potential.C_h", [](Scenario& s) -> double& { return s.field.potential.C_h; }, field_parameter(), Bounds{0.1, 3}},
-      {"C_e", "potential.C_e", [](Scenario& s) -> double& { return s.field.potential.C_e; }, field_parameter(), Bounds{0, 3}},
-      {"L_e", "potential.L_e", [](Scenario& s) -> double& { return s.field.potential.L_e; }, length_scale(), Bounds{0.1, 3}},
-      {"r", "potential.r", [](Scenario& s) -> double& { return s.field.potential.r; }, field_parameter(), Bounds{5, 15}},
-      {"mu", "potential.mu", [](Scenario& s) -> double& { return s.field.potential.mu; }, field_parameter(), std::nullopt},
-      {"C_r", "potential.C_r", [](Scenario& s) -> double& { return s.field.potential.C_r; }, field_parameter(), std::nullopt},
-      {"L_r", "potential.L_r", [](Scenario& s) -> double& { return s.field.potential.L_r; }, length_scale(), std::nullopt},
-      {"u_x", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[0]; }, speed(), std::nullopt},
-      {"u_y", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[1]; }, speed(), std::nullopt},
-      {"u_z", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[2]; }, speed(), std::nullopt},
+      {"a", "potential.a", [](Scenario& s) -> double& { return s.field.potential.a; }, value, Bounds{-1, 1}},
+      {"b", "potential.b", [](Scenario& s) -> double& { return s.field.potential.b; }, value, Bounds{-1, 1}},
+      {"c", "potential.c", [](Scenario& s) -> double& { return s.field.potential.c; }, value, Bounds{-1, 1}},
+      {"C_h", "potential.C_h", [](Scenario& s) -> double& { return s.field.potential.C_h; }, value, Bounds{0.1, 3}},
+      {"C_e", "potential.C_e", [](Scenario& s) -> double& { return s.field.potential.C_e; }, value, Bounds{0, 3}},
+      {"L_e", "potential.L_e", [](Scenario& s) -> double& { return s.field.potential.L_e; }, length, Bounds{0.1, 3}},
+      {"r", "potential.r", [](Scenario& s) -> double& { return s.field.potential.r; }, value, Bounds{5, 15}},
+      {"mu", "potential.mu", [](Scenario& s) -> double& { return s.field.potential.mu; }, value, std::nullopt},
+      {"C_r", "potential.C_r", [](Scenario& s) -> double& { return s.field.potential.C_r; }, value, std::nullopt},
+      {"L_r", "potential.L_r", [](Scenario& s) -> double& { return s.field.potential.L_r; }, length, std::nullopt},
+      {"u_x", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[0]; }, velocity, std::nullopt},
+      {"u_y", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[1]; }, velocity, std::nullopt},
+      {"u_z", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[2]; }, velocity, std::nullopt},
   };
   return table;
 }

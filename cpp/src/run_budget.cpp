@@ -86,14 +86,17 @@ RunFootprint run_footprint(const Scenario& scenario, const RunSettings& settings
   const double samples = static_cast<double>(settings.outputs.size());
   const bool bdf = settings.integrator == Integrator::BDF;
   RunFootprint f;
-  const double state_vectors = bdf ? kBdfStateVectors + (settings.linear_solver == LinearSolver::SPGMR ? kSpgmrVectors : 0)
-                                   : kAdamsStateVectors;
+  const bool spgmr = bdf && settings.linear_solver == LinearSolver::SPGMR;
+  const double state_vectors = bdf ? kBdfStateVectors + (spgmr ? kSpgmrVectors : 0) : kAdamsStateVectors;
   const double quad_vectors = bdf ? kBdfQuadVectors : kAdamsQuadVectors;
-  f.state = n * (state_vectors * 3 * kDouble + quad_vectors * 2 * kDouble + per_craft_bytes(scenario.field.obstacles.size()));
+  f.state = n * (state_vectors * 3 * kDouble + quad_vectors * 2 * kDouble +
+                 per_craft_bytes(scenario.field.obstacles.size()));
   // Positions, work and delta-v at each sample, and the times: once in the
   // result, once more as the Python arrays copied from it.
   f.outputs = 2 * samples * (5 * n + 1) * kDouble + samples * kDouble;
-  const double per_pair = kPairBytes + (bdf ? kPairBytes : settings.pair_search == PairSearch::AllPairs ? kPairListBytes : 0);
+  // The Jacobian kernel evaluates pairs under BDF; under Adams it only lists them, and only all of them.
+  const double second_kernel = bdf ? kPairBytes : settings.pair_search == PairSearch::AllPairs ? kPairListBytes : 0;
+  const double per_pair = kPairBytes + second_kernel;
   f.pairs = per_pair * estimated_pairs(scenario, settings, kRunMemoryBudget / per_pair);
   // The matrix, CVODES's saved copy and the LU factors (with their pivots).
   if (bdf && settings.linear_solver == LinearSolver::Dense) f.jacobian = 3 * 9 * n * n * kDouble + 3 * n * 8;

@@ -47,7 +47,8 @@ ScenarioKey max_craft_delta_v_key() {
       "constraints.max_craft_delta_v", "largest delta-v any one craft may spend [m/s] (default: no limit)", "2.5",
       [](auto& s) -> auto& { return s.constraints.max_craft_delta_v; });
   k.check = [](const Scenario& s, const std::string& key) {
-    if (s.constraints.max_craft_delta_v) require_in(unbounded(Sign::NonNegative), key, *s.constraints.max_craft_delta_v);
+    const auto& budget = s.constraints.max_craft_delta_v;
+    if (budget) require_in(unbounded(Sign::NonNegative), key, *budget);
   };
   k.invalid_examples.push_back("-1.0");
   return k;

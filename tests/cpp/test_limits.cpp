@@ -16,10 +16,11 @@ using namespace swarmc;
 
 namespace {
 
-// A scratch path under the build directory's temporary folder, removed at the end.
+// A scratch path in /tmp, removed at the end.
 struct TempPath {
   std::string path;
-  explicit TempPath(const std::string& name) : path("/tmp/swarmc_test_limits_" + std::to_string(getpid()) + "_" + name) {}
+  explicit TempPath(const std::string& name)
+      : path("/tmp/swarmc_test_limits_" + std::to_string(getpid()) + "_" + name) {}
   ~TempPath() { std::remove(path.c_str()); }
 };
 
@@ -75,7 +76,8 @@ TEST_CASE("a positions list beyond the craft limit is refused before it is read"
   text.reserve(static_cast<std::size_t>(8 * (kMaxCraft + 2)));
   for (std::int64_t i = 0; i <= kMaxCraft; ++i) text += "[0,0,0],";
   text += "]\n";
-  CHECK_THAT(error_of(text), Catch::Contains("swarm.positions = [... 1000001 craft]: too many craft (at most 1000000)"));
+  CHECK_THAT(error_of(text),
+             Catch::Contains("swarm.positions = [... 1000001 craft]: too many craft (at most 1000000)"));
 }
 
 TEST_CASE("scenario files: regular files only, of a bounded size", "[limits]") {
@@ -120,7 +122,8 @@ TEST_CASE("a run beyond the memory budget is refused naming the key that drives 
   CHECK(budget_error(spread).empty());
 
   const Scenario wide = parse_scenario(
-      "[swarm]\ncount = 20000\n[swarm.launch]\nradius = 100000.0\n[potential]\nr = 100000.0\n[simulation]\noutputs = 2\n");
+      "[swarm]\ncount = 20000\n[swarm.launch]\nradius = 100000.0\n[potential]\nr = 100000.0\n"
+      "[simulation]\noutputs = 2\n");
   SolverOptions all_pairs;
   all_pairs.pair_search = PairSearch::AllPairs;
   CHECK_THAT(budget_error(wide, all_pairs), Catch::StartsWith("pair_search = \"all-pairs\" with 20000 craft"));
@@ -165,13 +168,17 @@ TEST_CASE("the memory estimate follows what a run takes", "[limits][memory]") {
     SolverOptions options;
     std::vector<std::string> args;
   } runs[] = {
-      {"[simulation]\noutputs = 400000\nt_final = 1.0\n", {}, {}},  // outputs
-      {"[swarm]\ncount = 5000\n[swarm.launch]\nradius = 500.0\n[potential]\nr = 500.0\n[simulation]\noutputs = 2\nt_final = 0.01\n",
-       {}, {}},  // pairs, by cells
-      {"[swarm]\ncount = 3000\n[swarm.launch]\nradius = 100000.0\n[potential]\nr = 100000.0\n[simulation]\noutputs = 2\nt_final = 0.01\n",
+      // The outputs; the pairs by cells; all pairs; BDF's dense Jacobian.
+      {"[simulation]\noutputs = 400000\nt_final = 1.0\n", {}, {}},
+      {"[swarm]\ncount = 5000\n[swarm.launch]\nradius = 500.0\n[potential]\nr = 500.0\n"
+       "[simulation]\noutputs = 2\nt_final = 0.01\n",
+       {}, {}},
+      {"[swarm]\ncount = 3000\n[swarm.launch]\nradius = 100000.0\n[potential]\nr = 100000.0\n"
+       "[simulation]\noutputs = 2\nt_final = 0.01\n",
        all_pairs, {"--pair-search", "all-pairs"}},
-      {"[swarm]\ncount = 700\n[swarm.launch]\nradius = 1000.0\n[potential]\nr = 1000.0\n[simulation]\noutputs = 2\nt_final = 0.01\n",
-       bdf_dense, {"--integrator", "bdf", "--linear-solver", "dense"}},  // the Jacobian
+      {"[swarm]\ncount = 700\n[swarm.launch]\nradius = 1000.0\n[potential]\nr = 1000.0\n"
+       "[simulation]\noutputs = 2\nt_final = 0.01\n",
+       bdf_dense, {"--integrator", "bdf", "--linear-solver", "dense"}},
   };
   for (const auto& run : runs) {
     const auto [estimate, peak] = measure(run.text, run.options, run.args);
