@@ -57,13 +57,29 @@ double pairs_within(const std::vector<double>& x, std::size_t n, double radius, 
 // Pairs among n craft spread evenly over the formation (MODEL.md section 2:
 // |y| -> r, and sigma -> 0 when k != 0), within `reach`.
 double formation_pairs(const Potential& p, double n, double reach) {
-  const double all = n * (n - 1) / 2;
+  const double all = n * std::max(n - 1, 0.0) / 2;
   const double r = std::max(p.r, 0.0);
   if (!(reach < 2 * r)) return all;
   const double half_angle = std::asin(reach / (2 * r));  // a chord of length reach
   const bool ring = p.a != 0.0 || p.b != 0.0 || p.c != 0.0;
   const double share = ring ? 2 * half_angle / std::acos(-1.0) : std::pow(reach / (2 * r), 2);
   return all * std::min(1.0, share);
+}
+
+// The craft that can reach the formation shell (|y| = r) by t_final, moving
+// relative to the centre at most at the speed of the terms that gather the
+// swarm (the hyperbolic and exponential terms, the obstacles; the craft's
+// mutual repulsion spreads it instead), plus the neighbour list's reach.
+double craft_reaching_formation(const Scenario& s, double reach) {
+  const Potential& p = s.field.potential;
+  const double k = Vec3(p.a, p.b, p.c).stableNorm();
+  double speed = std::abs(p.C_h) * (k + 1) + std::abs(2 * p.mu * p.C_e) * std::exp(-0.5) / std::sqrt(2 * p.L_e);
+  for (const Obstacle& o : s.field.obstacles) speed += std::abs(o.C) / o.L;
+  const double travel = speed * s.simulation.t_final + reach;
+  double count = 0;
+  for (const Vec3& x : s.positions)
+    if (std::abs((x - s.field.center).norm() - p.r) <= travel) ++count;
+  return count;
 }
 
 }  // namespace
@@ -78,7 +94,8 @@ double estimated_pairs(const Scenario& scenario, const RunSettings& settings, do
   for (std::size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) x[3 * i + a] = scenario.positions[i][a];
   const double at_launch = pairs_within(x, n, reach, enough);
-  return std::min(all, std::max(at_launch, formation_pairs(scenario.field.potential, static_cast<double>(n), reach)));
+  const double gathered = craft_reaching_formation(scenario, reach);
+  return std::min(all, std::max(at_launch, formation_pairs(scenario.field.potential, gathered, reach)));
 }
 
 RunFootprint run_footprint(const Scenario& scenario, const RunSettings& settings) {

@@ -29,7 +29,8 @@ struct RunFootprint {
 // The inter-craft pairs the field kernel keeps: all of them, or (cells) the
 // most within the neighbour list's reach at launch and in the formation the
 // field draws the swarm to (a ring of radius r about the axis k, a sphere
-// when k = 0). Counting stops once more than `enough` pairs are found.
+// when k = 0), among the craft that can reach it by t_final. Counting stops
+// once more than `enough` pairs are found.
 double estimated_pairs(const Scenario& scenario, const RunSettings& settings, double enough);
 
 RunFootprint run_footprint(const Scenario& scenario, const RunSettings& settings);
