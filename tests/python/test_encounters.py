@@ -78,8 +78,8 @@ def test_craft_too_far_apart_for_squared_distances_return():
     # Used to hang in the closest-pair search at launch; now refused or failed, promptly.
     code = textwrap.dedent("""
         import swarmc
-        s = swarmc.Scenario(swarm={"positions": [[1e200, 0, 0], [0, 0, 0]]}, simulation={"t_final": 1.0})
-        try:
+        try:  # refused by the coordinate bound (swarm.positions), or failing in CVODES: either way at once
+            s = swarmc.Scenario(swarm={"positions": [[1e200, 0, 0], [0, 0, 0]]}, simulation={"t_final": 1.0})
             swarmc.simulate(s)
         except (ValueError, RuntimeError) as e:
             print("refused:", e)
