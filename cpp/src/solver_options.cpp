@@ -102,7 +102,11 @@ void validate(const SolverOptions& options, const Scenario& scenario) {
   check_run_budget(scenario, r, options.outputs || options.output_count ? "outputs" : "simulation.outputs");
   if (!(r.rtol > 0.0) || !(r.rtol < 1.0) || !std::isfinite(r.rtol))
     fail("rtol", show_number(r.rtol), "must be in (0, 1)");
+  if (r.rtol < kMinRelativeTolerance)
+    fail("rtol", show_number(r.rtol), "must be at least " + show_number(kMinRelativeTolerance));
   if (!(r.atol > 0.0) || !std::isfinite(r.atol)) fail("atol", show_number(r.atol), "must be positive");
+  if (r.atol < kMinAbsoluteTolerance)
+    fail("atol", show_number(r.atol), "must be at least " + show_number(kMinAbsoluteTolerance));
   if (options.outputs) validate_output_times(*options.outputs, scenario.simulation.t_final, "outputs");
   if (r.max_steps < 1) fail("max_steps", std::to_string(r.max_steps), "must be at least 1");
   if (!(r.pair_tolerance > 0.0) || !std::isfinite(r.pair_tolerance))

@@ -91,6 +91,8 @@ def test_ask_tell_becomes_the_same_result_as_optimize():
 @pytest.mark.parametrize("kwargs,exc,text", [
     ({"rtol": -1}, ValueError, "rtol = -1.0: must be in (0, 1)"),
     ({"rtol": "x"}, TypeError, "rtol = 'x': expected a number"),
+    ({"rtol": 1e-300}, ValueError, "rtol = 1e-300: must be at least 1e-15"),
+    ({"atol": 5e-324}, ValueError, "atol = 5e-324: must be at least 1e-300"),
     ({"params": {"C_h": 10**400}}, ValueError, "params.C_h = 1000"),
     ({"params": {"C_h": None}}, TypeError, "params.C_h = None: expected a number"),
     ({"params": [1]}, TypeError, "params = [1]: expected a dict"),
