@@ -158,6 +158,11 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     SWARMC_PEAK_RSS="$<TARGET_FILE:swarmc_peak_rss>")
   add_executable(swarmc_peak_rss tests/cpp/peak_rss.cpp)
   add_dependencies(swarmc_tests swarmc_cli swarmc_peak_rss)
+  if(SWARMC_SANITIZE)
+    # The sanitizers' shadow memory and quarantine are not what a run allocates:
+    # the memory-estimate test measures the plain build only.
+    target_compile_definitions(swarmc_tests PRIVATE SWARMC_SANITIZED)
+  endif()
   catch_discover_tests(swarmc_tests)
   # A caller built for the baseline instruction set (the last -march wins).
   add_executable(swarmc_portable_caller tests/cpp/portable_caller.cpp)

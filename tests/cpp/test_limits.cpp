@@ -144,6 +144,7 @@ double peak_rss_of_cli(const std::string& file, const std::vector<std::string>& 
   return bytes;
 }
 
+#ifndef SWARMC_SANITIZED  // measures the real allocator (CMakeLists.txt)
 TEST_CASE("the memory estimate follows what a run takes", "[limits][memory]") {
   TempPath file("run.toml");
   const auto measure = [&](const std::string& text, const SolverOptions& options,
@@ -191,3 +192,5 @@ TEST_CASE("the memory estimate follows what a run takes", "[limits][memory]") {
     CHECK(grown < 1.5 * estimate);
   }
 }
+#endif
+
