@@ -293,6 +293,8 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
     }
     if (!outputs.json.empty()) swarmc::write_json(swarmc::optimize_json(*opt, *problem, report), outputs.json);
     if (g_interrupted) return kInterruptedExit;
+  } catch (const swarmc::SimulationInterrupted&) {
+    return fail(kInterruptedExit, "interrupted");
   } catch (const std::invalid_argument& e) {
     return fail(2, e.what());
   } catch (const std::exception& e) {
@@ -373,6 +375,7 @@ int main(int argc, char** argv) {
     return fail(2, e.what());
   }
   try {
+    options.interrupted = [] { return g_interrupted != 0; };  // Ctrl-C stops the integration itself
     const swarmc::SimulationResult r = swarmc::simulate(scenario, options);
     if (g_interrupted) return fail(kInterruptedExit, "interrupted");
     if (!csv.empty()) swarmc::write_csv(r, csv);
@@ -380,6 +383,8 @@ int main(int argc, char** argv) {
       std::cout << swarmc::simulation_json(r, scenario, options).dump() << "\n";
     else
       print_summary(r);
+  } catch (const swarmc::SimulationInterrupted&) {
+    return fail(kInterruptedExit, "interrupted");
   } catch (const std::invalid_argument& e) {
     return fail(2, e.what());
   } catch (const std::exception& e) {

@@ -88,3 +88,20 @@ def test_ctrl_c_stops_an_optimisation_with_the_best_so_far(tmp_path):
     r = json.loads(out.read_text())
     assert r["message"].startswith("interrupted after generation") and r["nfev"] >= 2 and r["fun"] > 0
     assert [f for f in os.listdir(tmp_path)] == ["r.json"]
+
+
+def test_ctrl_c_stops_a_long_simulation_without_output(tmp_path):
+    sc = swarmc.Scenario.paper().replace(potential={"C_h": 1e6}, simulation={"t_final": 600.0, "outputs": 3})
+    path = tmp_path / "stiff.toml"
+    sc.save(path)
+    csv = tmp_path / "out.csv"
+    proc = subprocess.Popen(["swarmc_cli", "simulate", str(path), "--csv", str(csv)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    assert proc.poll() is None  # still integrating
+    sent = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=30)
+    assert proc.returncode == 130 and stderr.strip() == "swarmc_cli: error: interrupted"
+    assert time.perf_counter() - sent < 2.0
+    assert os.listdir(tmp_path) == ["stiff.toml"]
