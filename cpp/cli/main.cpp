@@ -145,13 +145,7 @@ struct ScenarioEdits {
   }
   swarmc::Scenario load(const std::string& file) const {
     if (settings.empty() && bounds.empty()) return swarmc::load_scenario(file);
-    toml::table table;
-    try {
-      table = toml::parse_file(file);
-    } catch (const toml::parse_error&) {
-      swarmc::load_scenario(file);  // throws the file's own message
-      throw;
-    }
+    toml::table table = swarmc::load_scenario_table(file);
     for (const std::string& s : settings) set_dotted_key(table, s);
     if (!bounds.empty()) {
       toml::table given;
@@ -223,13 +217,13 @@ struct OptimizeOutputs {
 };
 
 int optimize(const std::string& file, const ScenarioEdits& edits, const OptimizeOverrides& overrides,
-             const RunFlags& run_flags, long long threads, const OptimizeOutputs& outputs, bool quiet) {
+             const RunFlags& run_flags, std::optional<long long> threads, const OptimizeOutputs& outputs, bool quiet) {
   swarmc::Scenario scenario;
   swarmc::SolverOptions options;
   std::unique_ptr<swarmc::Problem> problem;
   std::unique_ptr<swarmc::Optimizer> opt;
   try {
-    swarmc::checked_threads(threads, "--threads");
+    if (threads) swarmc::checked_threads(*threads, "--threads");
     outputs.check();
     scenario = edits.load(file);
     overrides.apply(scenario.optimizer);
@@ -267,7 +261,7 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
       return true;
     };
     swarmc::OptimizeReport report;
-    report.first_failure = swarmc::run(*opt, *problem, line, static_cast<int>(threads));
+    report.first_failure = swarmc::run(*opt, *problem, line, static_cast<int>(threads.value_or(0)));
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report.initial = initial;
     const swarmc::Candidate& best = opt->best();
@@ -329,7 +323,7 @@ int main(int argc, char** argv) {
   sim->add_option("--pair-tolerance", pair_tolerance, "velocity bound of the repulsion cutoff (default 1e-3 atol)");
   OptimizeOverrides over;
   OptimizeOutputs outputs;
-  long long threads = 0;
+  std::optional<long long> threads;
   bool quiet = false;
   CLI::App* opt = app.add_subcommand("optimize", "optimise the scenario's free parameters for fuel");
   opt->add_option("FILE", file, "scenario TOML file")->required();

@@ -11,6 +11,7 @@
 #include "swarmc/optimize/methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/optimize/registry.hpp"
+#include "swarmc/output_file.hpp"
 #include "swarmc/report.hpp"
 #include "swarmc/scenario.hpp"
 #include "swarmc/scenario_toml.hpp"
@@ -33,6 +34,12 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
   m.attr("MAX_THREADS") = kMaxThreads;
   m.def("check_threads", &threads_arg, py::arg("threads"));
+  // Python's saves go through the engine's writer: checked first, written whole or not at all.
+  m.def("write_file", [](const std::string& path, const py::bytes& data) {
+    check_output_path("path", path);
+    const std::string bytes = data;
+    write_file_atomically(path, "output", [&](std::ostream& out) { out << bytes; });
+  }, py::arg("path"), py::arg("data"));
 
   py::class_<Scenario>(m, "Scenario")
       .def_static("paper", &Scenario::paper)
@@ -151,7 +158,7 @@ PYBIND11_MODULE(_core, m) {
         for (const py::handle chunk : chunks) {
           const py::tuple c = chunk.cast<py::tuple>();
           SimulationChunk sc{c[0].cast<Scenario>(), c[1].cast<std::vector<std::string>>(), {}};
-          sc.rows = rows_of(c[2].cast<Values>(), sc.names.size());
+          sc.rows = rows_of(c[2].cast<Values>(), sc.names.size(), "params");
           batch.push_back(std::move(sc));
         }
         std::vector<BatchOutcome> outcomes;
@@ -183,7 +190,7 @@ PYBIND11_MODULE(_core, m) {
       .def("evaluate_batch", [](const Problem& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& xs,
                                 const py::object& threads_obj) {
         const int threads = threads_arg(threads_obj);
-        const std::vector<std::vector<double>> rows = rows_of(xs, p.space().dimension());
+        const std::vector<std::vector<double>> rows = rows_of(xs, p.space().dimension(), "candidates");
         std::vector<Evaluation> evals;
         {
           py::gil_scoped_release release;

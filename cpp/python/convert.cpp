@@ -210,15 +210,12 @@ Scenario with_params(const Scenario& s, const py::object& params) {
 // A thread count from Python: None is OpenMP's default (0); the range is the engine's.
 int threads_arg(const py::object& threads) {
   if (threads.is_none()) return 0;
-  long long n = -1;  // out of range, shown as given
+  long long n = -1;  // out of range (as shown)
   try {
     n = integer_arg("threads", threads, 0);
   } catch (const std::invalid_argument&) {
   }
-  if (n < 1 || n > kMaxThreads)
-    throw std::invalid_argument("threads = " + shown(threads) + ": must be in [1, " +
-                                std::to_string(kMaxThreads) + "]");
-  return static_cast<int>(n);
+  return checked_threads(n, "threads", shown(threads));
 }
 
 py::list history_list(const Optimizer& o) {
@@ -234,9 +231,9 @@ py::array_t<double> matrix(const std::vector<std::vector<double>>& rows, std::si
 }
 
 std::vector<std::vector<double>> rows_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
-                                         std::size_t cols) {
+                                         std::size_t cols, const std::string& key) {
   if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != cols)
-    throw py::value_error("candidates: expected an array of shape (k, " + std::to_string(cols) + ")");
+    throw py::value_error(key + ": expected an array of shape (k, " + std::to_string(cols) + ")");
   std::vector<std::vector<double>> rows(static_cast<std::size_t>(a.shape(0)));
   if (cols == 0) return rows;  // no element to index
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i].assign(a.data(i, 0), a.data(i, 0) + cols);

@@ -52,7 +52,7 @@ swarmc::Scenario with_params(const swarmc::Scenario& s, const py::object& params
 py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t> shape);
 py::array_t<double> matrix(const std::vector<std::vector<double>>& rows, std::size_t cols);
 std::vector<std::vector<double>> rows_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
-                                         std::size_t cols);
+                                         std::size_t cols, const std::string& key);
 py::list history_list(const swarmc::Optimizer& o);
 // A numpy array's values, checked to hold `size` of them (`key` names it).
 std::vector<double> values_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,

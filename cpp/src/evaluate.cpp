@@ -13,7 +13,7 @@ namespace {
 // body(k) for k in [0, n) over `threads` OpenMP threads (0: OpenMP's default).
 // Dynamic schedule: simulation costs differ widely between jobs.
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
-  checked_threads(threads);
+  if (threads != 0) checked_threads(threads);
   const long count = static_cast<long>(n);
   const int team = threads > 0 ? threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(team)
@@ -28,6 +28,7 @@ Problem::Problem(Scenario scenario, SolverOptions options)
   // The optimiser needs only the totals and the margins, not samples.
   options_.outputs = std::vector<double>{};
   options_.output_count.reset();
+  validate(options_, scenario_);  // bad options are refused here, not by every candidate
   for (const Bound& b : scenario_.optimizer.bounds) {
     const double x0 = get_parameter(scenario_, b.name);
     if (!(x0 >= b.lower && x0 <= b.upper))
@@ -64,10 +65,10 @@ Evaluation Problem::evaluate(const std::vector<double>& x) const {
   return e;
 }
 
-int checked_threads(long long threads, const std::string& key) {
-  if (threads < 0 || threads > kMaxThreads)
-    throw std::invalid_argument(key + " = " + std::to_string(threads) + ": must be in [1, " +
-                                std::to_string(kMaxThreads) + "]");
+int checked_threads(long long threads, const std::string& key, const std::string& shown) {
+  if (threads < 1 || threads > kMaxThreads)
+    throw std::invalid_argument(key + " = " + (shown.empty() ? std::to_string(threads) : shown) +
+                                ": must be in [1, " + std::to_string(kMaxThreads) + "]");
   return static_cast<int>(threads);
 }
 

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -65,9 +66,21 @@ void write_file_atomically(const std::string& path, const std::string& what,
     return;
   }
   const std::string target = resolved(path);
-  std::string tmp = target + ".XXXXXX";
-  const int fd = mkstemp(tmp.data());
+  // A unique temporary beside the target, created with the mode a new file
+  // gets (0666 less the umask, applied by the kernel: no process-wide umask
+  // change), or the existing target's mode.
+  struct stat existing;
+  const mode_t mode = stat(target.c_str(), &existing) == 0 ? (existing.st_mode & 07777) : 0666;
+  static std::atomic<unsigned> serial{0};
+  std::string tmp;
+  int fd = -1;
+  for (int attempt = 0; fd < 0 && attempt < 100; ++attempt) {
+    tmp = target + ".tmp." + std::to_string(getpid()) + "." + std::to_string(serial++);
+    fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL, mode);
+    if (fd < 0 && errno != EEXIST) break;
+  }
   if (fd < 0) throw std::runtime_error(path + ": cannot write the " + what + " file (" + std::strerror(errno) + ")");
+  if (mode != 0666) fchmod(fd, mode);  // keep the existing file's permissions exactly
   close(fd);
   auto discard = [&] { std::remove(tmp.c_str()); };
   try {
@@ -80,10 +93,6 @@ void write_file_atomically(const std::string& path, const std::string& what,
     discard();
     throw;
   }
-  // mkstemp makes the file private (0600); give it the permissions a new file gets.
-  const mode_t mask = umask(0);
-  umask(mask);
-  chmod(tmp.c_str(), 0666 & ~mask);
   if (std::rename(tmp.c_str(), target.c_str()) != 0) {
     discard();
     throw std::runtime_error(path + ": cannot write the " + what + " file");

@@ -142,22 +142,26 @@ Scenario scenario_from_table(const toml::table& table) {
   return s;
 }
 
-Scenario parse_scenario(std::string_view text, std::string_view source) {
-  toml::table table;
+toml::table parse_scenario_table(std::string_view text, std::string_view source) {
   try {
-    table = toml::parse(text, source);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << source << ":" << e.source().begin.line << ":" << e.source().begin.column
        << ": TOML syntax error: " << e.description();
     throw ScenarioError(os.str());
   }
-  return scenario_from_table(table);
 }
 
-Scenario load_scenario(const std::string& path) {
-  return parse_scenario(read_scenario_file(path), path);
+Scenario parse_scenario(std::string_view text, std::string_view source) {
+  return scenario_from_table(parse_scenario_table(text, source));
 }
+
+toml::table load_scenario_table(const std::string& path) {
+  return parse_scenario_table(read_scenario_file(path), path);
+}
+
+Scenario load_scenario(const std::string& path) { return scenario_from_table(load_scenario_table(path)); }
 
 std::string to_toml(const Scenario& s) {
   TomlWriter writer;

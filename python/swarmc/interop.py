@@ -18,7 +18,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from . import _core
-from .optimize import _configured, _int, _threads
+from .optimize import _configured, _threads
 from .scenario import Scenario
 
 __all__ = ["pygmo_problem", "SwarmFuelProblem"]

@@ -13,7 +13,6 @@ from __future__ import annotations
 import functools
 import json
 import math
-import numbers
 import os
 import sys
 import time
@@ -105,8 +104,8 @@ class OptimizeResult:
     def save(self, path: str | os.PathLike) -> None:
         """Write the record as JSON; inf and NaN stay (as Python's json writes them), so that
         :meth:`load` gives the same values back."""
-        with open(path, "w", encoding="utf-8") as f:
-            json.dump(_plain(self._record), f, indent=1, allow_nan=True)
+        text = json.dumps(_plain(self._record), indent=1, allow_nan=True)
+        _core.write_file(os.fspath(path), text.encode())  # whole or not at all
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "OptimizeResult":
@@ -337,12 +336,6 @@ def _configured(scenario, method, seed, bounds, options) -> Scenario:
     for key, value in options.items():
         table[key] = value  # unknown keys and bad values are rejected by the scenario parser
     return Scenario.from_dict(d)
-
-
-def _int(name: str, value) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise TypeError(f"{name} = {value!r}: expected an int")
-    return int(value)
 
 
 def _threads(threads):

@@ -20,7 +20,7 @@ import statistics
 import sys
 import time
 
-from . import plot
+from . import _core, plot
 from .optimize import optimize
 from .scenario import Scenario
 from .simulation import simulate
@@ -114,9 +114,8 @@ def main(argv=None) -> int:
     }
     for name, fig in figures.items():
         fig.savefig(os.path.join(args.out, name), dpi=120)
-    with open(os.path.join(args.out, "results.json"), "w", encoding="utf-8") as f:
-        json.dump({m: r.to_dict() for m, r in runs.items()} | {"initial_fuel": initial.total_fuel,
-                                                                "paper_ga_over_seeds": seeds}, f, indent=1)
+    results = {m: r.to_dict() for m, r in runs.items()} | {"paper_ga_over_seeds": seeds}
+    _core.write_file(os.path.join(args.out, "results.json"), json.dumps(results, indent=1).encode())
     print(f"figures and results.json written to {args.out}/")
     return 0
 

@@ -155,8 +155,7 @@ class Scenario:
 
     def save(self, path: str | os.PathLike) -> None:
         """Write the scenario as TOML."""
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(self.to_toml())
+        _core.write_file(os.fspath(path), self.to_toml().encode())  # whole or not at all
 
     def replace(self, **sections: Any) -> "Scenario":
         """A copy with sections merged in, e.g. ``replace(potential={"C_h": 0.5})``.

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import io
 import html
 import json
 import math
@@ -122,10 +123,12 @@ class SimulationResult:
                 arrays[f"summary.{key}"] = value
             else:
                 scalars[key] = value
+        buffer = io.BytesIO()
         np.savez_compressed(
-            path, **arrays, scalars=np.array(json.dumps(scalars, allow_nan=True)),
+            buffer, **arrays, scalars=np.array(json.dumps(scalars, allow_nan=True)),
             summary=np.array(state["summary"]), scenario=np.array(state["scenario"]),
             swarmc_version=np.array(state["swarmc_version"]))
+        _core.write_file(os.fspath(path), buffer.getvalue())  # whole or not at all
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "SimulationResult":

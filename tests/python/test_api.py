@@ -2,6 +2,7 @@
 the engine's summary, callbacks by truth value, ask/tell into a result."""
 
 import copy
+import os
 import math
 import pickle
 import subprocess
@@ -137,3 +138,26 @@ def test_outputs_count_gives_the_engines_grid():
     r = swarmc.simulate(sc, outputs=7)
     assert r.t[-1] == 0.3 and r.t.tolist() == swarmc.Scenario.paper().replace(
         simulation={"t_final": 0.3, "outputs": 7}).output_times.tolist()
+
+
+def test_optimiser_solver_options_are_checked_before_the_run():
+    with pytest.raises(ValueError, match="max_steps = 0: must be at least 1"):
+        swarmc.optimize(short_scenario(), "ga", max_steps=0, progress=False)
+    with pytest.raises(ValueError, match="max_steps = -5"):
+        swarmc.Optimizer(short_scenario(), "ga", max_steps=-5)
+
+
+def test_cli_edits_read_the_file_with_the_files_checks(tmp_path):
+    p = subprocess.run(["swarmc_cli", "simulate", "/dev/zero", "--set", "potential.C_h=0.5"],
+                       capture_output=True, text=True, timeout=30)
+    assert p.returncode == 2 and "/dev/zero: not a scenario file" in p.stderr
+
+
+def test_python_saves_are_whole_or_absent(tmp_path):
+    sc = swarmc.Scenario.paper().replace(simulation={"t_final": 2.0, "outputs": 3})
+    with pytest.raises(ValueError, match="is a directory"):
+        sc.save(tmp_path)
+    r = swarmc.simulate(sc)
+    r.save(tmp_path / "r.npz")
+    assert sorted(os.listdir(tmp_path)) == ["r.npz"]
+    np.testing.assert_array_equal(swarmc.SimulationResult.load(tmp_path / "r.npz").positions, r.positions)

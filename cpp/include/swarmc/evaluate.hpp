@@ -57,9 +57,10 @@ class Problem {
 // The most OpenMP threads a batch may ask for: beyond it libgomp may fail to
 // create them, and no machine this runs on has as many cores.
 constexpr long long kMaxThreads = 1024;
-// Throws std::invalid_argument unless 0 (OpenMP's default) or 1..kMaxThreads;
-// `key` names the option in the message.
-int checked_threads(long long threads, const std::string& key = "threads");
+// A thread count a caller asks for: throws std::invalid_argument
+// ("KEY = VALUE: must be in [1, kMaxThreads]") outside 1..kMaxThreads; `shown`
+// is the value as the caller wrote it, when that is not a long long.
+int checked_threads(long long threads, const std::string& key = "threads", const std::string& shown = "");
 
 // Evaluates every candidate, in parallel over `threads` OpenMP threads
 // (0: OpenMP's default, OMP_NUM_THREADS). Results are in the candidates'
