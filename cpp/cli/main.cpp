@@ -48,7 +48,12 @@ int fail(int code, const std::string& message) {
 }
 
 void print_summary(const swarmc::SimulationResult& r) {
-  auto num = [](double x) { return std::isfinite(x) ? std::to_string(x) : std::string("inf (nothing to measure)"); };
+  auto num = [](double x) {
+    if (!std::isfinite(x)) return std::string("inf (nothing to measure)");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", x);
+    return std::string(buf);
+  };
   std::printf("craft            %zu\n", r.craft);
   std::printf("total fuel       %.10g %s\n", r.total_fuel,
               r.fuel_metric == swarmc::FuelMetric::Work ? "J (work)" : "kg m/s (m * delta-v)");
@@ -270,10 +275,10 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
     std::printf("simulations %ld in %ld generations, %ld failed%s%s\n", opt->evaluations(), opt->generations(),
                 opt->failures(), first_failure.empty() ? "" : " (first: ", first_failure.empty() ? "" : (first_failure + ")").c_str());
     if (std::isfinite(best.violation) && !g_interrupted) {
-      report.optimum = problem->evaluate(best.x);
       {
         const swarmc::Scenario optimum = problem->scenario_at(best.x);
         const swarmc::SimulationResult r = swarmc::simulate(optimum, options);
+        report.optimum = {r.total_fuel, r.violation, false, "", r};  // what evaluate() would give, once
         for (std::size_t j = 0; j < best.x.size(); ++j)
           std::printf("  %-4s = %.10g\n", problem->space().names[j].c_str(), best.x[j]);
         std::printf("fuel %.10g -> %.10g (cut %.1f%%), %s\n", f0, best.fitness, 100.0 * (1.0 - best.fitness / f0),

@@ -10,7 +10,7 @@ namespace swarmc {
 namespace {
 
 [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& why) {
-  throw std::invalid_argument(key + " = " + value + ": " + why);
+  throw std::invalid_argument(key + " = " + abbreviated(value) + ": " + why);
 }
 
 // "a", "b" or "c"

@@ -161,3 +161,12 @@ def test_python_saves_are_whole_or_absent(tmp_path):
     r.save(tmp_path / "r.npz")
     assert sorted(os.listdir(tmp_path)) == ["r.npz"]
     np.testing.assert_array_equal(swarmc.SimulationResult.load(tmp_path / "r.npz").positions, r.positions)
+
+
+def test_long_choice_values_are_abbreviated_in_messages():
+    with pytest.raises(ValueError) as info:
+        swarmc.simulate(swarmc.Scenario.paper(), integrator="x" * 10_000)
+    assert str(info.value).startswith('integrator = "xxx') and len(str(info.value)) < 200
+    with pytest.raises(ValueError) as info:
+        swarmc.Scenario.paper().replace(optimizer={"method": "y" * 10_000})
+    assert "optimizer.method" in str(info.value) and len(str(info.value)) < 200

@@ -10,7 +10,7 @@ namespace {
 constexpr double kNone = std::numeric_limits<double>::infinity();
 
 [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& why) {
-  throw ScenarioError("optimizer." + key + " = " + value + ": " + why);
+  throw ScenarioError("optimizer." + key + " = " + abbreviated(value) + ": " + why);
 }
 
 // The option table's accessors of an OptimizerSettings field, optional or always set.
