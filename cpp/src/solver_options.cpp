@@ -88,7 +88,9 @@ double pair_cutoff(const Potential& p, std::size_t n, double velocity_bound) {
   return n < 2 ? 0.0 : repulsion_cutoff(p, velocity_bound / static_cast<double>(n - 1));
 }
 
-void validate(const SolverOptions& options, const Scenario& scenario) {
+namespace {
+// The run's settings, built once and checked (validate and resolve both ask).
+RunSettings checked(const SolverOptions& options, const Scenario& scenario) {
   if (options.outputs && options.output_count)
     throw std::invalid_argument("outputs: give a sample count or a list of times, not both");
   if (options.output_count) {
@@ -111,11 +113,12 @@ void validate(const SolverOptions& options, const Scenario& scenario) {
   if (r.max_steps < 1) fail("max_steps", std::to_string(r.max_steps), "must be at least 1");
   if (!(r.pair_tolerance > 0.0) || !std::isfinite(r.pair_tolerance))
     fail("pair_tolerance", show_number(r.pair_tolerance), "must be positive");
+  return r;
 }
+}  // namespace
 
-RunSettings resolve(const SolverOptions& options, const Scenario& scenario) {
-  validate(options, scenario);
-  return with_defaults(options, scenario);
-}
+void validate(const SolverOptions& options, const Scenario& scenario) { checked(options, scenario); }
+
+RunSettings resolve(const SolverOptions& options, const Scenario& scenario) { return checked(options, scenario); }
 
 }  // namespace swarmc

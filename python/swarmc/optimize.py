@@ -22,7 +22,7 @@ import numpy as np
 
 from . import _core
 from .scenario import Scenario
-from .simulation import SimulationResult, _html_table, simulate
+from .simulation import SimulationResult, _html_table, fuel_unit, simulate
 
 __all__ = ["optimize", "OptimizeResult", "Optimizer", "METHODS"]
 
@@ -123,7 +123,7 @@ class OptimizeResult:
 
     def _headline(self) -> list[tuple[str, str]]:
         cut = "initial set failed" if self.initial_fuel is None else f"{self.cut:.1%}"
-        unit = "J" if self._initial_scenario.simulation["fuel_metric"] == "work" else "kg m/s"
+        unit = fuel_unit(self._initial_scenario.simulation["fuel_metric"])
         return [("method", f"{self.method} (seed {self.seed})"), ("fuel", f"{self.fun:.8g} {unit}"), ("cut", cut),
                 ("feasible", f"{self.feasible} (violation {self.violation:.3g})"),
                 ("simulations", f"{self.nfev} in {self.ngen} generations, {self.nfail} failed"),

@@ -24,6 +24,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
+from .simulation import fuel_unit
+
 __all__ = ["trajectories", "top_view", "side_view", "fuel", "overview", "convergence", "comparison", "animate",
            "MARK_EVERY", "MAX_MARKS"]
 
@@ -35,7 +37,7 @@ _AXIS = "xyz"
 
 def _unit(result) -> str:
     """The unit of ``result.total_fuel``: J (work) or kg m/s (delta-v)."""
-    return "J" if result.fuel_metric == "work" else "kg m/s"
+    return fuel_unit(result.fuel_metric)
 
 
 def _total(result) -> str:

@@ -21,6 +21,11 @@ __all__ = ["simulate", "SimulationResult", "FailedSimulation"]
 _SERIES = ("t", "positions", "velocities", "work", "delta_v", "fuel")
 
 
+def fuel_unit(fuel_metric: str) -> str:
+    """The unit of a total fuel: J for the work metric, kg m/s for delta-v."""
+    return "J" if fuel_metric == "work" else "kg m/s"
+
+
 class SimulationResult:
     """What one simulation measured; arrays are numpy.
 
@@ -89,11 +94,11 @@ class SimulationResult:
     # --- saving and pickling ------------------------------------------------
     def _state(self) -> dict:
         """Everything a result holds, engine-free: series, summary attributes, the scenario's TOML."""
-        summary_keys = json.loads(self._summary_text()).keys()
+        summary = self._summary_text()
         return {
             "series": {name: np.asarray(getattr(self, name)) for name in _SERIES},
-            "attributes": {k: self.__dict__[k] for k in summary_keys},
-            "summary": self._summary_text(),
+            "attributes": {k: self.__dict__[k] for k in json.loads(summary)},
+            "summary": summary,
             "scenario": self.scenario.to_toml(),
             "swarmc_version": _core.version,
         }
@@ -147,7 +152,7 @@ class SimulationResult:
         def metres(x):
             return "inf" if math.isinf(x) else f"{x:.4g} m"
 
-        unit = "J" if self.fuel_metric == "work" else "kg m/s"
+        unit = fuel_unit(self.fuel_metric)
         return [
             ("craft", f"{self.positions.shape[1]}"),
             ("samples", f"{self.t.size}"),
