@@ -119,7 +119,8 @@ target_link_libraries(swarmc
 # One version: the project's, also swarmc.__version__ (a test holds pyproject.toml to it).
 target_compile_definitions(swarmc PUBLIC SWARMC_VERSION="${PROJECT_VERSION}")
 
-add_executable(swarmc_cli cpp/cli/main.cpp)
+add_executable(swarmc_cli cpp/cli/main.cpp cpp/cli/common.cpp cpp/cli/simulate_command.cpp
+  cpp/cli/optimize_command.cpp)
 target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
 
 if(SWARMC_BUILD_PYTHON)

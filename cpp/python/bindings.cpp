@@ -17,6 +17,7 @@
 #include "swarmc/scenario_toml.hpp"
 #include "swarmc/simulate.hpp"
 
+#include "bind.hpp"
 #include "convert.hpp"
 
 namespace py = pybind11;
@@ -259,4 +260,6 @@ PYBIND11_MODULE(_core, m) {
     py::gil_scoped_release release;
     return run(opt, problem, on_generation, threads);
   }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = py::none());
+
+  // Topics with a file of their own (bind.hpp).
 }

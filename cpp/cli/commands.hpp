@@ -1,0 +1,18 @@
+// The swarmc_cli subcommands, one file each. A command adds itself to the
+// app with its flags and returns what runs it once the command line parsed.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace swarmc_cli {
+
+struct Command {
+  CLI::App* app;             // the subcommand, to ask whether it was parsed
+  std::function<int()> run;  // its exit code
+};
+
+Command add_simulate_command(CLI::App& app);
+Command add_optimize_command(CLI::App& app);
+
+}  // namespace swarmc_cli

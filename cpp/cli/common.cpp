@@ -1,0 +1,160 @@
+// The shared parts of the swarmc_cli commands (common.hpp).
+#include "common.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "swarmc/scenario_toml.hpp"
+
+namespace swarmc_cli {
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void on_signal(int) { g_interrupted = 1; }
+
+// `--set KEY=VALUE`: a dotted key of the scenario file set to VALUE, read as
+// a TOML value (anything else is taken as a string, so that the scenario's
+// own check names the key and the value); missing tables are created.
+void set_dotted_key(toml::table& table, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string key = assignment.substr(0, eq);
+  if (eq == std::string::npos || key.empty())
+    throw std::invalid_argument("--set " + assignment + ": expected KEY=VALUE, e.g. potential.C_h=0.5");
+  const std::string text = assignment.substr(eq + 1);
+  toml::table* at = &table;
+  std::size_t start = 0;
+  for (auto dot = key.find('.'); dot != std::string::npos; start = dot + 1, dot = key.find('.', start)) {
+    const std::string part = key.substr(0, dot);
+    toml::node* next = at->get(key.substr(start, dot - start));
+    if (next == nullptr) next = &at->insert_or_assign(key.substr(start, dot - start), toml::table{}).first->second;
+    if (!next->is_table()) throw std::invalid_argument("--set " + assignment + ": " + part + " is not a table");
+    at = next->as_table();
+  }
+  const std::string name = key.substr(start);
+  if (name.empty()) throw std::invalid_argument("--set " + assignment + ": the key ends in a dot");
+  try {
+    toml::table parsed = toml::parse("value = " + text);
+    if (parsed.size() == 1 && parsed.get("value") != nullptr) {
+      at->insert_or_assign(name, std::move(*parsed.get("value")));
+      return;
+    }
+  } catch (const toml::parse_error&) {
+  }
+  at->insert_or_assign(name, text);
+}
+
+// `--bounds NAME=LO:HI` as the [optimizer.bounds] entry NAME = [LO, HI].
+std::pair<std::string, toml::array> bound_entry(const std::string& text) {
+  const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  double lo = 0, hi = 0;
+  if (eq != std::string::npos && colon != std::string::npos && eq > 0) {
+    const char* first = text.data() + eq + 1;
+    const char* mid = text.data() + colon;
+    const char* last = text.data() + text.size();
+    const auto a = std::from_chars(first, mid, lo);
+    const auto b = std::from_chars(mid + 1, last, hi);
+    if (a.ec == std::errc() && a.ptr == mid && b.ec == std::errc() && b.ptr == last)
+      return {text.substr(0, eq), toml::array{lo, hi}};
+  }
+  throw std::invalid_argument("--bounds " + text + ": expected NAME=LO:HI, e.g. C_h=0.1:2");
+}
+
+}  // namespace
+
+void install_signal_handlers() {
+  struct sigaction sa = {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool interrupted() { return g_interrupted != 0; }
+
+int fail(int code, const std::string& message) {
+  std::string line = message;
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  std::cerr << "swarmc_cli: error: " << line << "\n";
+  return code;
+}
+
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const swarmc::SimulationInterrupted&) {
+    return fail(kInterruptedExit, "interrupted");
+  } catch (const std::invalid_argument& e) {
+    return fail(kBadInputExit, e.what());
+  } catch (const std::exception& e) {
+    return fail(kFailedExit, e.what());
+  }
+}
+
+void print_summary(const swarmc::SimulationResult& r) {
+  auto num = [](double x) {
+    if (!std::isfinite(x)) return std::string("inf (nothing to measure)");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", x);
+    return std::string(buf);
+  };
+  std::printf("craft            %zu\n", r.craft);
+  std::printf("total fuel       %.10g %s\n", r.total_fuel,
+              r.fuel_metric == swarmc::FuelMetric::Work ? "J (work)" : "kg m/s (m * delta-v)");
+  std::printf("total work       %.10g J\n", r.total_work);
+  std::printf("total delta-v    %.10g m/s\n", r.total_delta_v);
+  std::printf("min separation   %s m", num(r.min_separation.value).c_str());
+  if (r.min_separation.i >= 0)
+    std::printf("  (craft %d and %d at t = %.4g s)", r.min_separation.i, r.min_separation.j, r.min_separation.time);
+  std::printf("\nmin clearance    %s m", num(r.min_clearance.value).c_str());
+  if (r.min_clearance.i >= 0)
+    std::printf("  (craft %d, obstacle %d at t = %.4g s)", r.min_clearance.i, r.min_clearance.j, r.min_clearance.time);
+  std::printf("\nformation error  %.6g m\n", r.formation_error);
+  std::printf("feasible         %s (violation %.3g)\n", r.feasible ? "yes" : "no", r.violation);
+  const swarmc::SolverStats& s = r.stats;
+  std::printf("solver           %s, %s: %ld steps, %ld rhs, %ld quadrature, %ld Jacobian evaluations, %.3f s\n",
+              s.integrator.c_str(), s.linear_solver.c_str(), s.steps, s.rhs_evals, s.quad_evals, s.jac_evals,
+              s.total_seconds);
+}
+
+void ScenarioEdits::add_flags(CLI::App& cmd) {
+  cmd.add_option("--set", settings, "set a scenario key, KEY=VALUE (dotted, e.g. potential.C_h=0.5); repeatable")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);  // one assignment a flag: the FILE may follow
+}
+
+void ScenarioEdits::add_bounds_flag(CLI::App& cmd) {
+  cmd.add_option("--bounds", bounds, "a free parameter and its range, NAME=LO:HI; repeatable, replaces the "
+                 "scenario's [optimizer.bounds]")->type_name("NAME=LO:HI")->allow_extra_args(false);
+}
+
+swarmc::Scenario ScenarioEdits::load(const std::string& file) const {
+  if (settings.empty() && bounds.empty()) return swarmc::load_scenario(file);
+  toml::table table = swarmc::load_scenario_table(file);
+  for (const std::string& s : settings) set_dotted_key(table, s);
+  if (!bounds.empty()) {
+    toml::table given;
+    for (const std::string& b : bounds) {
+      auto [name, range] = bound_entry(b);
+      given.insert_or_assign(name, std::move(range));
+    }
+    set_dotted_key(table, "optimizer.bounds={}");  // makes [optimizer] where there is none
+    table["optimizer"].as_table()->insert_or_assign("bounds", std::move(given));
+  }
+  return swarmc::scenario_from_table(table);
+}
+
+void RunFlags::add_flags(CLI::App& cmd) {
+  cmd.add_option("--outputs", outputs, "output samples on [0, t_final] (default: the scenario's)");
+  cmd.add_option("--max-steps", max_steps, "steps a simulation may take (default 1000000)");
+}
+
+void RunFlags::apply(swarmc::SolverOptions& o) const {
+  o.output_count = outputs;
+  o.max_steps = max_steps;
+}
+
+}  // namespace swarmc_cli

@@ -1,0 +1,57 @@
+// What every swarmc_cli command shares: the exit codes and the one-line
+// error, Ctrl-C handling, the scenario file with --set/--bounds edits, the
+// integration flags and the human summary of a simulation.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmc/scenario.hpp"
+#include "swarmc/simulate.hpp"
+#include "swarmc/solver_options.hpp"
+
+namespace swarmc_cli {
+
+// Exit codes: bad input 2, a failed run 1, Ctrl-C/SIGTERM 130.
+constexpr int kBadInputExit = 2;
+constexpr int kFailedExit = 1;
+constexpr int kInterruptedExit = 130;
+
+// Ctrl-C and SIGTERM only raise a flag: a command stops at its next check and
+// writes what it has; no output file is left half-written.
+void install_signal_handlers();
+bool interrupted();
+
+// Prints "swarmc_cli: error: MESSAGE" as one line on stderr; returns code.
+int fail(int code, const std::string& message);
+// Runs a command's body, mapping what it throws to an exit code and one line:
+// invalid input (std::invalid_argument) 2, an interruption 130, anything else 1.
+int guarded(const std::function<int()>& body);
+
+void print_summary(const swarmc::SimulationResult& r);
+
+// The scenario file with the command line's edits: --set assignments in
+// order, then --bounds replacing [optimizer.bounds]. They edit the parsed
+// TOML, so the scenario's checks and messages are the file's.
+struct ScenarioEdits {
+  std::vector<std::string> settings, bounds;
+
+  void add_flags(CLI::App& cmd);         // --set
+  void add_bounds_flag(CLI::App& cmd);   // --bounds
+  swarmc::Scenario load(const std::string& file) const;
+};
+
+// The run's integration flags shared by every command.
+struct RunFlags {
+  std::optional<std::int64_t> outputs;
+  long max_steps = swarmc::kDefaultMaxSteps;
+
+  void add_flags(CLI::App& cmd);
+  void apply(swarmc::SolverOptions& o) const;
+};
+
+}  // namespace swarmc_cli

@@ -1,0 +1,182 @@
+// swarmc_cli optimize: the scenario's free parameters optimised for fuel.
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "swarmc/evaluate.hpp"
+#include "swarmc/optimize/methods.hpp"
+#include "swarmc/optimize/optimizer.hpp"
+#include "swarmc/optimize/registry.hpp"
+#include "swarmc/output_file.hpp"
+#include "swarmc/report.hpp"
+
+namespace swarmc_cli {
+namespace {
+
+// A flag's text as an option value of its type: the whole text, in range.
+swarmc::OptionValue option_value(const std::string& flag, const swarmc::OptimizerOption& o, const std::string& text) {
+  const char* end = text.data() + text.size();
+  if (o.type == swarmc::OptionType::integer) {
+    std::int64_t v = 0;
+    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (ec == std::errc::result_out_of_range) throw std::invalid_argument(flag + " = " + text + ": out of range");
+    if (ec != std::errc() || ptr != end) throw std::invalid_argument(flag + " = " + text + ": expected an integer");
+    return v;
+  }
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v))
+    throw std::invalid_argument(flag + " = " + text + ": expected a finite number");
+  return v;
+}
+
+// The [optimizer] options the command line overrides: one flag per entry of
+// the option table (optimize/methods.hpp), and --method.
+struct OptimizeOverrides {
+  std::optional<std::string> method;
+  std::vector<std::pair<std::string, const swarmc::OptimizerOption*>> given;  // flag text, option
+
+  void add_flags(CLI::App& cmd) {
+    for (const swarmc::OptimizerOption& o : swarmc::optimizer_options()) {
+      std::string flag = "--" + o.key;
+      std::replace(flag.begin(), flag.end(), '_', '-');
+      if (o.key == "max_generations") flag += ",--generations";
+      cmd.add_option_function<std::string>(flag, [this, &o](const std::string& text) { given.emplace_back(text, &o); },
+                                           o.help);
+    }
+  }
+  void apply(swarmc::OptimizerSettings& settings) const {
+    if (method) settings.method = *method;
+    for (const auto& [text, option] : given) {
+      std::string flag = "--" + option->key;
+      std::replace(flag.begin(), flag.end(), '_', '-');
+      option->write(settings, option_value(flag, *option, text));
+    }
+  }
+};
+
+// Where the optimize command writes: each path checked before any work.
+struct OptimizeOutputs {
+  std::string json, csv, scenario;
+
+  void add_flags(CLI::App& cmd) {
+    cmd.add_option("--json", json, "write the result (x, fun, provenance, margins, history, ...) here");
+    cmd.add_option("--csv", csv, "write the optimum's trajectories, one row per sample and craft, here");
+    cmd.add_option("--save-scenario", scenario, "write the optimum as a scenario file here");
+  }
+  void check() const {
+    if (!json.empty()) swarmc::check_output_path("--json", json);
+    if (!csv.empty()) swarmc::check_output_path("--csv", csv);
+    if (!scenario.empty()) swarmc::check_output_path("--save-scenario", scenario);
+  }
+};
+
+int optimize(const std::string& file, const ScenarioEdits& edits, const OptimizeOverrides& overrides,
+             const RunFlags& run_flags, std::optional<long long> threads, const OptimizeOutputs& outputs, bool quiet) {
+  swarmc::Scenario scenario;
+  swarmc::SolverOptions options;
+  std::unique_ptr<swarmc::Problem> problem;
+  std::unique_ptr<swarmc::Optimizer> opt;
+  try {
+    if (threads) swarmc::checked_threads(*threads, "--threads");
+    outputs.check();
+    scenario = edits.load(file);
+    overrides.apply(scenario.optimizer);
+    scenario.validate();
+    run_flags.apply(options);
+    swarmc::validate(options, scenario);
+    problem = std::make_unique<swarmc::Problem>(scenario, options);
+    opt = swarmc::make_optimizer(problem->space(), scenario.optimizer);
+  } catch (const std::exception& e) {
+    return fail(kBadInputExit, e.what());
+  }
+  return guarded([&] {
+    const auto start = std::chrono::steady_clock::now();
+    const swarmc::Evaluation initial = problem->evaluate(problem->space().initial);
+    if (initial.failed) throw swarmc::SimulationError("the initial set: " + initial.error);
+    const double f0 = initial.fitness;
+    std::printf("%s on %s: %zu free parameters, budget %lld simulations; initial fuel %.10g (%s)\n", opt->name(),
+                file.c_str(), problem->space().dimension(), static_cast<long long>(scenario.optimizer.max_evaluations),
+                f0, initial.violation == 0.0 ? "feasible" : "infeasible");
+    auto line = [&](const swarmc::Optimizer&, const swarmc::GenerationRecord& g) {
+      if (interrupted()) {
+        opt->stop("interrupted after generation " + std::to_string(g.generation));
+        return false;
+      }
+      if (!quiet) {
+        std::printf("gen %4ld  sims %5ld  best %.8g", g.generation, g.evaluations, g.best);
+        if (g.best_violation == 0.0)
+          std::printf(" (cut %5.1f%%)", 100.0 * (1.0 - g.best / f0));
+        else
+          std::printf(" (infeasible, violation %.3g)", g.best_violation);
+        std::printf("  mean %.6g  feasible %ld/%ld  failed %ld  %.2f s\n", g.mean, g.feasible, g.candidates,
+                    g.failed, g.seconds);
+        std::fflush(stdout);
+      }
+      return true;
+    };
+    swarmc::OptimizeReport report;
+    report.first_failure = swarmc::run(*opt, *problem, line, static_cast<int>(threads.value_or(0)));
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.initial = initial;
+    const swarmc::Candidate& best = opt->best();
+    const std::string& first_failure = report.first_failure;
+    std::printf("%s: %s\n", opt->name(), opt->message().c_str());
+    std::printf("simulations %ld in %ld generations, %ld failed%s%s\n", opt->evaluations(), opt->generations(),
+                opt->failures(), first_failure.empty() ? "" : " (first: ", first_failure.empty() ? "" : (first_failure + ")").c_str());
+    if (std::isfinite(best.violation) && !interrupted()) {
+      {
+        const swarmc::Scenario optimum = problem->scenario_at(best.x);
+        const swarmc::SimulationResult r = swarmc::simulate(optimum, options);
+        report.optimum = {r.total_fuel, r.violation, false, "", r};  // what evaluate() would give, once
+        for (std::size_t j = 0; j < best.x.size(); ++j)
+          std::printf("  %-4s = %.10g\n", problem->space().names[j].c_str(), best.x[j]);
+        std::printf("fuel %.10g -> %.10g (cut %.1f%%), %s\n", f0, best.fitness, 100.0 * (1.0 - best.fitness / f0),
+                    best.feasible() ? "feasible" : "INFEASIBLE");
+        print_summary(r);
+        if (!outputs.csv.empty()) swarmc::write_csv(r, outputs.csv);
+        if (!outputs.scenario.empty())
+          swarmc::write_file_atomically(outputs.scenario, "scenario",
+                                        [&](std::ostream& out) { out << swarmc::to_toml(optimum); });
+      }
+    }
+    if (!outputs.json.empty()) swarmc::write_json(swarmc::optimize_json(*opt, *problem, report), outputs.json);
+    if (interrupted()) return kInterruptedExit;
+    return 0;
+  });
+}
+
+}  // namespace
+
+Command add_optimize_command(CLI::App& app) {
+  struct Flags {
+    std::string file;
+    ScenarioEdits edits;
+    RunFlags run;
+    OptimizeOverrides overrides;
+    OptimizeOutputs outputs;
+    std::optional<long long> threads;
+    bool quiet = false;
+  };
+  auto f = std::make_shared<Flags>();
+  CLI::App* opt = app.add_subcommand("optimize", "optimise the scenario's free parameters for fuel");
+  opt->add_option("FILE", f->file, "scenario TOML file")->required();
+  f->edits.add_flags(*opt);
+  f->edits.add_bounds_flag(*opt);
+  f->run.add_flags(*opt);
+  std::string methods;
+  for (const std::string& name : swarmc::optimizer_method_names()) methods += (methods.empty() ? "" : ", ") + name;
+  opt->add_option("--method", f->overrides.method, "the optimiser: " + methods + " (default: the scenario's)");
+  f->overrides.add_flags(*opt);
+  opt->add_option("--threads", f->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+  f->outputs.add_flags(*opt);
+  opt->add_flag("--quiet", f->quiet, "no line per generation");
+  return {opt, [f] { return optimize(f->file, f->edits, f->overrides, f->run, f->threads, f->outputs, f->quiet); }};
+}
+
+}  // namespace swarmc_cli
