@@ -164,7 +164,14 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     # the memory-estimate test measures the plain build only.
     target_compile_definitions(swarmc_tests PRIVATE SWARMC_SANITIZED)
   endif()
-  catch_discover_tests(swarmc_tests)
+  if(SWARMC_SANITIZE)
+    # The sanitizers look for memory and undefined-behaviour errors: the long
+    # numerical checks ([slow]) run the same code paths as the short ones for
+    # more steps, so they are left to the Release run.
+    catch_discover_tests(swarmc_tests TEST_SPEC "~[slow]")
+  else()
+    catch_discover_tests(swarmc_tests)
+  endif()
   # A caller built for the baseline instruction set (the last -march wins).
   add_executable(swarmc_portable_caller tests/cpp/portable_caller.cpp)
   target_link_libraries(swarmc_portable_caller PRIVATE swarmc)

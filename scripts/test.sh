@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test: set up, then the C++ tests under ctest (a plain build and one
-# with AddressSanitizer + UndefinedBehaviorSanitizer), then pytest.
+# with AddressSanitizer + UndefinedBehaviorSanitizer, which leaves the long
+# numerical checks tagged [slow] to the plain build), then pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh

@@ -203,7 +203,7 @@ TEST_CASE("both GAs minimise an analytic constrained function through ask/tell",
     CHECK(pga->history()[g].best <= pga->history()[g - 1].best);
 }
 
-TEST_CASE("a seed gives the same history on 1 and 2 threads", "[optimize][simulate]") {
+TEST_CASE("a seed gives the same history on 1 and 2 threads", "[optimize][simulate][slow]") {
   for (const std::string method : {"paper-ga", "ga"}) {
     Scenario s = short_paper(method);
     s.optimizer.max_evaluations = 40;

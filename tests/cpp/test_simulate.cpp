@@ -27,7 +27,7 @@ SolverOptions tolerances(double rtol, double atol, Integrator m = Integrator::Au
 
 }  // namespace
 
-TEST_CASE("work equals m times the total variation of |v|^2/2", "[simulate]") {
+TEST_CASE("work equals m times the total variation of |v|^2/2", "[simulate][slow]") {
   Scenario s = small_paper(30.0);
   s.simulation.output_count = 30001;  // dense samples: |v|^2 is piecewise monotone between them
   s.mass = 1.7;
@@ -48,7 +48,7 @@ TEST_CASE("work equals m times the total variation of |v|^2/2", "[simulate]") {
   }
 }
 
-TEST_CASE("total fuel converges as rtol tightens, and BDF agrees with Adams", "[simulate]") {
+TEST_CASE("total fuel converges as rtol tightens, and BDF agrees with Adams", "[simulate][slow]") {
   const Scenario s = small_paper();
   const double reference = simulate(s, tolerances(1e-12, 1e-14)).total_fuel;
   // The global error is C rtol with C of tens to hundreds here, and where in
