@@ -17,7 +17,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from . import _core
+from . import _core, executors
 from .optimize import _threads
 from .scenario import Scenario, parameter_names
 from .simulation import FailedSimulation, _wrap_result
@@ -39,6 +39,8 @@ def simulate_many(
     *,
     threads: int | None = None,
     progress: bool = False,
+    executor: Any = None,
+    chunk_size: int | None = None,
     **options: Any,
 ) -> list:
     """Simulate many parameter sets (or scenarios) in parallel, in input order.
@@ -49,7 +51,12 @@ def simulate_many(
     scenario). threads: OpenMP threads (default: OMP_NUM_THREADS). options:
     :func:`swarmc.simulate`'s (rtol, atol, outputs, integrator,
     linear_solver, max_steps, pair_search, pair_tolerance), for every run.
-    progress: a tqdm bar.
+    progress: a tqdm bar. executor: a ``concurrent.futures.Executor`` or a
+    ``dask.distributed.Client`` that runs the batch in chunks of
+    ``chunk_size`` simulations (default
+    :data:`swarmc.executors.DEFAULT_CHUNK_SIZE`), ``threads`` OpenMP threads
+    each on its worker (see :mod:`swarmc.executors`); the results are the
+    same bits as without (the series travel back with them).
 
     Each entry is a :class:`SimulationResult`, bit for bit what
     :func:`swarmc.simulate` gives whatever the thread count, or, when that
@@ -59,7 +66,7 @@ def simulate_many(
     and bad options raise at once.
     """
     scenarios, param_sets = _batch_inputs(scenario, params)
-    return _run(scenarios, param_sets, threads, progress, options)
+    return _run(scenarios, param_sets, threads, progress, options, executor, chunk_size)
 
 
 def sweep(
@@ -68,6 +75,8 @@ def sweep(
     *,
     progress: bool = True,
     threads: int | None = None,
+    executor: Any = None,
+    chunk_size: int | None = None,
     **options: Any,
 ):
     """Run a grid (or a list of points) and tabulate inputs and outputs.
@@ -78,7 +87,8 @@ def sweep(
     ``simulate(params=...)``) or a dotted scenario key (``"swarm.count"``,
     ``"simulation.t_final"``, ``"potential.r"``: as :meth:`Scenario.replace`
     and ``swarmc_cli --set``). options: :func:`swarmc.simulate`'s, for every
-    run; threads, progress: as :func:`simulate_many`.
+    run; threads, progress, executor, chunk_size: as :func:`simulate_many`
+    (on an executor only each point's outputs travel back).
 
     Returns a pandas.DataFrame, one row a point in order: the input columns,
     then ``total_fuel``, ``total_delta_v``, ``min_separation``,
@@ -103,11 +113,12 @@ def sweep(
         if cache_key not in built:
             built[cache_key] = _apply_scenario_keys(scenario, keys)
         runs.append((built[cache_key], {k: v for k, v in point.items() if _is_parameter(k)}))
-    results = _run([sc for sc, _ in runs], [p for _, p in runs], threads, progress, options)
-    rows = [dict(point, **_outputs(r)) for point, r in zip(points, results)]
+    outputs = _run([sc for sc, _ in runs], [p for _, p in runs], threads, progress, options, executor, chunk_size,
+                   kind="summarise")
+    rows = [dict(point, **row) for point, row in zip(points, outputs)]
     columns = list(dict.fromkeys(k for point in points for k in point))
-    succeeded = [r for r in results if not r.failed]
-    margin_columns = [f"{k}_margin" for k in (succeeded[0].margins if succeeded else {})]
+    succeeded = [row for row in outputs if row["error"] is None]
+    margin_columns = [k for k in (succeeded[0] if succeeded else {}) if k.endswith("_margin")]
     ordered = columns + list(_OBSERVED) + margin_columns + list(_VERDICT)
     return pd.DataFrame(rows, columns=ordered)
 
@@ -171,19 +182,20 @@ def _real(params, index, name):
     return float(value)
 
 
-def _run(scenarios, param_sets, threads, progress, options):
+def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk_size=None, kind="simulate"):
+    """Every run's SimulationResult or FailedSimulation, in order (kind "simulate"),
+    or its sweep row (kind "summarise"), locally or on the executor."""
     unknown = set(options) - set(_OPTIONS)
     if unknown:
         raise TypeError(f"unknown option(s) {', '.join(sorted(unknown))}: expected {', '.join(_OPTIONS)}")
     nthreads = _threads(threads)
+    if executor is not None:
+        return _run_on(executors.Pool(executor), scenarios, param_sets, nthreads, progress, options,
+                       executors.checked_chunk_size(chunk_size), kind)
     # Chunks a few times the thread count: the bar moves and the threads stay busy.
     size = 4 * (nthreads or os.cpu_count() or 1)
     out: list = [None] * len(scenarios)
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=len(scenarios), unit="sim", desc="simulate", file=sys.stderr)
+    bar = _bar(progress, len(scenarios))
     try:
         for calls in _packed(_chunks(scenarios, param_sets, size), size):
             outcomes = _core.simulate_many([(sc._core, names, rows) for sc, names, rows, _ in calls],
@@ -197,7 +209,37 @@ def _run(scenarios, param_sets, threads, progress, options):
     finally:
         if bar is not None:
             bar.close()
+    return out if kind == "simulate" else [_outputs(r) for r in out]
+
+
+def _run_on(pool, scenarios, param_sets, threads, progress, options, size, kind):
+    """_run on an executor: every chunk submitted at once, outcomes placed by index."""
+    chunks = list(_chunks(scenarios, param_sets, size))
+    outcomes = pool.outcomes(executors.simulation_chunks(kind, chunks, options, threads))
+    out: list = [None] * len(scenarios)
+    bar = _bar(progress, len(scenarios))
+    try:
+        for (*_, part), outcome in zip(chunks, outcomes):
+            if kind == "summarise":
+                for i, row in zip(part, outcome["rows"]):
+                    out[i] = row
+            else:
+                for i, result, error in zip(part, outcome["results"], outcome["errors"]):
+                    out[i] = result if result is not None else FailedSimulation(error, scenarios[i], param_sets[i])
+            if bar is not None:
+                bar.update(len(part))
+    finally:
+        if bar is not None:
+            bar.close()
     return out
+
+
+def _bar(progress, total):
+    if not progress:
+        return None
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, unit="sim", desc="simulate", file=sys.stderr)
 
 
 def _is_parameter(key: str) -> bool:

@@ -20,7 +20,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from . import _core
+from . import _core, executors
 from .scenario import Scenario
 from .simulation import SimulationResult, _html_table, fuel_unit, simulate
 
@@ -229,6 +229,8 @@ def optimize(
     progress: bool | None = None,
     threads: int | None = None,
     max_steps: int | None = None,
+    executor: Any = None,
+    chunk_size: int | None = None,
     **options: Any,
 ) -> OptimizeResult:
     """Minimise the swarm's total fuel over the free potential parameters.
@@ -246,6 +248,14 @@ def optimize(
     when stderr is a terminal). threads: OpenMP threads (default:
     OMP_NUM_THREADS). Ctrl-C stops between generations and returns the best
     so far (``message`` says so).
+
+    executor: a ``concurrent.futures.Executor`` or a ``dask.distributed.Client``
+    that evaluates each generation in chunks of ``chunk_size`` candidates
+    (default :data:`swarmc.executors.DEFAULT_CHUNK_SIZE`), ``threads`` OpenMP
+    threads each on its worker; the same seed gives the same history as
+    without. A chunk that raises fails its candidates; a lost scheduler
+    raises :class:`swarmc.executors.SchedulerLost` with the best so far as
+    its ``result`` (see :mod:`swarmc.executors`).
     """
     opt = Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, **options)
     if callback is not None and not callable(callback):
@@ -279,7 +289,14 @@ def optimize(
 
     t0 = time.perf_counter()
     try:
-        failure = _core.run(opt._core, opt._problem, on_generation, nthreads)
+        if executor is None:
+            failure = _core.run(opt._core, opt._problem, on_generation, nthreads)
+        else:
+            failure = executors.drive(opt, executor, on_generation, threads=nthreads, chunk_size=chunk_size,
+                                      max_steps=max_steps)
+    except executors.SchedulerLost as lost:
+        lost.result = opt.result(seconds=time.perf_counter() - t0, initial=initial)
+        raise
     except KeyboardInterrupt:
         # Ctrl-C landed in Python code (the bar, the callback): stop here all the same.
         opt.stop(f"interrupted (Ctrl-C) after generation {opt.generations - 1}")

@@ -1,0 +1,175 @@
+"""Executors: the same bits locally, on thread and process pools and on a real
+Dask LocalCluster (2 worker processes, one thread each); a worker killed
+mid-run, a chunk that raises, a lost scheduler."""
+
+import concurrent.futures
+import multiprocessing
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import swarmc
+from swarmc import executors
+
+distributed = pytest.importorskip("distributed")
+
+# A small budget on the paper scenario: four generations of 16 (the GA's default population).
+RUN = dict(method="ga", seed=3, max_evaluations=64, progress=False)
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    c = distributed.Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+@pytest.fixture(scope="module")
+def local():
+    return swarmc.optimize(swarmc.Scenario.paper(), **RUN)
+
+
+def same_run(a, b):
+    assert a.x == b.x and a.fun == b.fun and a.nfev == b.nfev and a.ngen == b.ngen and a.message == b.message
+    strip = [{k: v for k, v in h.items() if k != "seconds"} for h in a.history]
+    assert strip == [{k: v for k, v in h.items() if k != "seconds"} for h in b.history]
+
+
+# --- hooks the workers run (this module is importable there: its directory is on sys.path) ---
+
+def slow_chunks(chunk):
+    time.sleep(0.15)
+
+
+def fail_rows_with_large_c_h(chunk):
+    column = list(chunk.names).index("C_h")
+    if np.any(chunk.rows[:, column] > 1.0):
+        raise RuntimeError("injected fault")
+
+
+def install(hook):
+    executors.fault_hook = hook
+
+
+def test_same_history_on_every_executor(local, client):
+    sc = swarmc.Scenario.paper()
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        same_run(local, swarmc.optimize(sc, **RUN, executor=pool, threads=1, chunk_size=3))
+    spawn = multiprocessing.get_context("spawn")  # libgomp is not fork-safe
+    with concurrent.futures.ProcessPoolExecutor(2, mp_context=spawn) as pool:
+        same_run(local, swarmc.optimize(sc, **RUN, executor=pool, chunk_size=5))
+    on_dask = swarmc.optimize(sc, **RUN, executor=client)
+    same_run(local, on_dask)
+    assert on_dask.result.total_fuel == local.fun
+    assert local.ngen == 4 and local.nfev > 48  # the comparison covers whole generations
+
+
+def test_simulate_many_and_sweep_on_dask(client):
+    sc = swarmc.Scenario.paper()
+    params = [{"C_h": c} for c in (0.3, 0.5, 0.7)] + [{"L_e": 0.0}]  # the last is out of its domain
+    here = swarmc.simulate_many(sc, params=params)
+    there = swarmc.simulate_many(sc, params=params, executor=client, chunk_size=2)
+    for a, b in zip(here[:3], there[:3]):
+        assert a.total_fuel == b.total_fuel and np.array_equal(a.positions, b.positions)
+        assert a.stats["steps"] == b.stats["steps"] and a.scenario.to_toml() == b.scenario.to_toml()
+    assert there[3].failed and there[3].error == here[3].error and there[3].params == {"L_e": 0.0}
+    grid = {"C_h": [0.4, 0.6], "swarm.count": [6, 8]}
+    a = swarmc.sweep(sc, grid, progress=False).drop(columns="seconds")
+    b = swarmc.sweep(sc, grid, progress=False, executor=client, chunk_size=1).drop(columns="seconds")
+    assert list(a.columns) == list(b.columns)
+    assert a.equals(b)
+
+
+def test_a_killed_worker_leaves_the_result_unchanged(local, client):
+    client.run(install, slow_chunks)  # every chunk takes 0.15 s: the kill lands mid-generation
+    try:
+        pid = next(iter(client.run(os.getpid).values()))
+        killer = threading.Timer(0.5, os.kill, (pid, signal.SIGKILL))
+        killer.start()
+        res = swarmc.optimize(swarmc.Scenario.paper(), **RUN, executor=client, chunk_size=4)
+        killer.join()
+    finally:
+        client.run(install, None)
+    same_run(local, res)
+    with pytest.raises(ProcessLookupError):
+        os.kill(pid, 0)
+
+
+def test_a_chunk_that_raises_fails_its_candidates_only(client):
+    sc = swarmc.Scenario.paper()
+    install(fail_rows_with_large_c_h)
+    try:
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            res = swarmc.optimize(sc, **RUN, executor=pool, chunk_size=1)
+    finally:
+        install(None)
+    assert res.ngen == 4 and res.nfail > 0
+    assert res.failure == "chunk failed on the executor: RuntimeError: injected fault"
+    assert res.x["C_h"] <= 1.0  # the failed candidates are infeasible: never the incumbent
+    assert sum(h["failed"] for h in res.history) == res.nfail
+    # On Dask: the same failure, from the worker processes.
+    client.run(install, fail_rows_with_large_c_h)
+    try:
+        on_dask = swarmc.optimize(sc, **RUN, executor=client, chunk_size=1)
+    finally:
+        client.run(install, None)
+    same_run(res, on_dask)
+    assert on_dask.nfail == res.nfail
+
+
+def test_a_lost_scheduler_ends_the_run_with_the_best_so_far():
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "scheduler.json")
+        scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--port", "0",
+                                      "--no-dashboard", "--scheduler-file", path],
+                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--nthreads", "1",
+                                   "--no-dashboard", "--scheduler-file", path],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            c = distributed.Client(scheduler_file=path, timeout=5)
+            c.wait_for_workers(1, timeout=20)
+            address = c.scheduler.address
+
+            def kill_after_first(record):
+                if record["generation"] == 1:
+                    scheduler.kill()
+                    scheduler.wait()
+                    deadline = time.monotonic() + 10
+                    while c.status == "running" and time.monotonic() < deadline:
+                        time.sleep(0.05)  # the client notices the closed connection
+
+            with pytest.raises(executors.SchedulerLost) as lost:
+                swarmc.optimize(swarmc.Scenario.paper(), **RUN, executor=c, callback=kill_after_first)
+            err = lost.value
+            assert address in str(err) and err.address == address
+            assert err.result.ngen == 2 and err.result.nfev == 32
+            assert err.result.message.startswith(f"the Dask scheduler at {address} was lost")
+            assert err.result.fun == min(h["best"] for h in err.result.history)
+            c.close(timeout=2)
+        finally:
+            for p in (worker, scheduler):
+                p.kill()
+                p.wait()
+
+
+def test_bad_executor_and_chunk_size():
+    sc = swarmc.Scenario.paper()
+    with pytest.raises(TypeError, match="executor = 3: expected a concurrent.futures.Executor"):
+        swarmc.optimize(sc, **RUN, executor=3)
+    with pytest.raises(ValueError, match="chunk_size = 0: expected a positive integer"):
+        with concurrent.futures.ThreadPoolExecutor(1) as pool:
+            swarmc.simulate_many(sc, params=[{}], executor=pool, chunk_size=0)
+    chunk = executors.Chunk("evaluate", sc.to_toml(), ("C_h",), np.zeros((1, 1)), np.zeros((1, 1), dtype=int))
+    with pytest.raises(NotImplementedError, match="sample indices"):
+        executors.run_chunk(chunk)
+    assert "rows=1" in repr(chunk)
