@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "swarmc/evaluate.hpp"
@@ -176,6 +177,7 @@ Command add_optimize_command(CLI::App& app) {
   opt->add_option("--threads", f->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
   f->outputs.add_flags(*opt);
   opt->add_flag("--quiet", f->quiet, "no line per generation");
+  add_scheduler_flag(*opt);
   return {opt, [f] { return optimize(f->file, f->edits, f->overrides, f->run, f->threads, f->outputs, f->quiet); }};
 }
 

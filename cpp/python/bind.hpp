@@ -6,4 +6,6 @@
 
 namespace swarmc_python {
 
+void bind_output(pybind11::module_& m);  // check_output_path
+
 }  // namespace swarmc_python

@@ -173,3 +173,19 @@ def test_bad_executor_and_chunk_size():
     with pytest.raises(NotImplementedError, match="sample indices"):
         executors.run_chunk(chunk)
     assert "rows=1" in repr(chunk)
+
+
+def test_cli_hands_a_scheduler_run_to_python(client, local, tmp_path):
+    """swarmc_cli optimize --scheduler runs on the cluster with the CLI's flags: the local run's optimum."""
+    out = tmp_path / "opt.json"
+    paper = os.path.join(os.path.dirname(swarmc.__file__), "scenarios", "paper.toml")
+    run = subprocess.run(["swarmc_cli", "optimize", paper, "--method", "ga", "--seed", "3", "--max-evaluations", "64",
+                          "--scheduler", client.scheduler.address, "--json", str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.count("\ngen ") == local.ngen and f"Dask scheduler {client.scheduler.address}" in run.stdout
+    got = swarmc.OptimizeResult.load(out)
+    assert got.x == local.x and got.fun == local.fun and got.nfev == local.nfev
+    bad = subprocess.run(["swarmc_cli", "optimize", paper, "--population", "x", "--scheduler", "tcp://nowhere:1"],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and bad.stderr.startswith("swarmc_cli: error: ") and bad.stderr.count("\n") == 1
