@@ -88,6 +88,7 @@ add_library(swarmc STATIC
   cpp/src/fuel_metric.cpp
   cpp/src/scenario_keys.cpp
   cpp/src/shaped_keys.cpp
+  cpp/src/uncertainty_keys.cpp
   cpp/src/launch_positions.cpp
   cpp/src/output_times.cpp
   cpp/src/scenario.cpp
@@ -101,6 +102,8 @@ add_library(swarmc STATIC
   cpp/src/encounter_guard.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
+  cpp/src/uncertainty.cpp
+  cpp/src/statistics.cpp
   cpp/src/optimize/genetic_operators.cpp
   cpp/src/optimize/methods.cpp
   cpp/src/optimize/optimizer.cpp
@@ -149,7 +152,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_encounters.cpp
-    tests/cpp/test_optimize.cpp)
+    tests/cpp/test_optimize.cpp
+    tests/cpp/test_uncertainty.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
   target_compile_definitions(swarmc_tests PRIVATE

@@ -121,6 +121,8 @@ std::vector<ScenarioKey> make_scenario_keys() {
       max_craft_delta_v_key(),
   });
 
+  add_uncertainty_keys(keys);
+
   ScenarioKey method = string_key<Scenario>("optimizer.method", "the optimiser (MODEL.md section 5)",
                                             "\"paper-ga\"", [](auto& s) -> auto& { return s.optimizer.method; });
   method.invalid_examples = {"\"annealing\"", "1"};

@@ -14,5 +14,7 @@ ScenarioKey simulation_outputs_key();
 ScenarioKey fuel_metric_key();
 ScenarioKey min_separation_key();
 ScenarioKey optimizer_bounds_key();
+// The keys of the optional [uncertainty] table (uncertainty_keys.cpp).
+void add_uncertainty_keys(std::vector<ScenarioKey>& keys);
 
 }  // namespace swarmc::tomlio

@@ -3,6 +3,7 @@
 // is evaluated in parallel with OpenMP, one CVODES instance per simulation.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -76,6 +77,11 @@ struct SimulationChunk {
   Scenario scenario;
   std::vector<std::string> names;
   std::vector<std::vector<double>> rows;
+  // Empty: each row runs the scenario itself. Else one entry per row: the row
+  // runs sample samples[r] (sample_scenario, uncertainty.hpp) of the scenario
+  // with the row's parameters set, under sample_seed (default: the table's).
+  std::vector<std::int64_t> samples;
+  std::optional<std::int64_t> sample_seed;
 };
 
 // One simulation of a batch: its result and the scenario it ran, or why it
@@ -89,7 +95,8 @@ struct BatchOutcome {
 // Every row of every chunk, in parallel over `threads` OpenMP threads (0:
 // OpenMP's default); outcomes in the chunks' and rows' order, each the same
 // bits whatever the thread count. Throws std::invalid_argument for a bad
-// thread count or a row whose length differs from its chunk's names.
+// thread count, a row whose length differs from its chunk's names, or a
+// chunk's samples that are not one per row or need an [uncertainty] it lacks.
 std::vector<BatchOutcome> simulate_batch(const std::vector<SimulationChunk>& chunks, const SolverOptions& options,
                                          int threads = 0);
 

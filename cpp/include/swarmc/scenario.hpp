@@ -45,6 +45,7 @@ struct Launch {
 // times an axis of 1e6, squared, stay far below the largest double (1.8e308).
 constexpr std::int64_t kMaxCraft = 1'000'000;        // swarm.count and the swarm.positions list
 constexpr std::int64_t kMaxOutputSamples = 100'000'000;  // a scenario's or a run's output samples
+constexpr std::int64_t kMaxSamples = 10'000'000;     // uncertainty.samples: an ensemble's size
 constexpr double kMaxCoordinate = 1e9;              // [m] positions, centres, radii, distances (each component)
 constexpr double kMaxSpeed = 1e6;                   // [m/s] the travel velocity, obstacle velocities (each component)
 constexpr double kMaxFieldParameter = 1e6;          // potential parameters, obstacle strengths and length scales
@@ -100,6 +101,14 @@ struct OptimizerSettings {
   std::vector<Bound> bounds;  // the free parameters, in parameter_names() order
 };
 
+// The [uncertainty] table (MODEL.md section 7): an ensemble's size and seed,
+// and the standard deviations of the dispersions (per axis, N(0, sigma^2)).
+struct Uncertainty {
+  std::int64_t samples = 64;
+  std::int64_t seed = 1;
+  double launch_position = 0, obstacle_position = 0, obstacle_velocity = 0;  // [m], [m], [m/s]
+};
+
 struct Scenario {
   double mass = 1.0;
   double craft_radius = 0.5;
@@ -110,6 +119,7 @@ struct Scenario {
   SimulationSettings simulation;
   Constraints constraints;
   OptimizerSettings optimizer;
+  std::optional<Uncertainty> uncertainty;  // none: a deterministic scenario (no [uncertainty] table)
 
   std::size_t count() const { return positions.size(); }
   // The output times: the explicit list, or output_count even samples.
