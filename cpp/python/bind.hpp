@@ -6,4 +6,7 @@
 
 namespace swarmc_python {
 
+// Samples of [uncertainty], the ensemble statistics and ensembles (bind_ensemble.cpp).
+void bind_ensemble(pybind11::module_& m);
+
 }  // namespace swarmc_python

@@ -262,4 +262,5 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = py::none());
 
   // Topics with a file of their own (bind.hpp).
+  bind_ensemble(m);
 }

@@ -221,6 +221,50 @@ nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& proble
           {"history", history}};
 }
 
+nlohmann::ordered_json ensemble_json(const EnsembleResult& e) {
+  using json = nlohmann::ordered_json;
+  json params = json::object();
+  for (const auto& [name, value] : e.params) params[name] = value;
+  json per_sample = json::object();
+  for (const char* key : {"fuel", "delta_v", "violation", "feasible", "min_separation", "min_clearance",
+                          "formation_error", "error"})
+    per_sample[key] = json::array();
+  json margins = json::object();
+  for (const ConstraintRule& rule : constraint_rules()) margins[rule.name] = json::array();
+  for (const EnsembleSample& s : e.samples) {
+    per_sample["fuel"].push_back(s.fuel);
+    per_sample["delta_v"].push_back(s.delta_v);
+    per_sample["violation"].push_back(s.violation);
+    per_sample["feasible"].push_back(s.feasible);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    per_sample["min_separation"].push_back(s.failed ? nan : s.observables.min_separation.value);
+    per_sample["min_clearance"].push_back(s.failed ? nan : s.observables.min_clearance.value);
+    per_sample["formation_error"].push_back(s.failed ? nan : s.observables.formation_error);
+    per_sample["error"].push_back(s.failed ? json(s.error) : json());
+    const json m = s.failed ? json() : margins_json(s.observables, e.scenario.constraints);
+    for (const ConstraintRule& rule : constraint_rules())
+      margins[rule.name].push_back(m.is_null() || m[rule.name].is_null() ? json(nan) : m[rule.name]);
+  }
+  json j = {{"samples", e.samples.size()}, {"seed", e.seed()}, {"params", params}};
+  for (auto& [key, value] : per_sample.items()) j[key] = value;
+  j["margins"] = margins;
+  const std::vector<double> fuel = e.fuel();
+  const Proportion p = e.p_violation();
+  json violations = json::object();
+  for (const auto& [name, count] : e.violations_by_constraint()) violations[name] = count;
+  j.update({{"mean", mean(fuel)},
+            {"std", standard_deviation(fuel)},
+            {"quantile_90", quantile(fuel, 0.9)},
+            {"cvar_90", cvar(fuel, 0.9)},
+            {"p_violation", p.p},
+            {"p_violation_interval", {p.lower, p.upper}},
+            {"violations", violations},
+            {"failed", e.failed()},
+            {"seconds", e.seconds},
+            {"provenance", provenance_json(e.scenario, e.options)}});
+  return j;
+}
+
 void write_json(const nlohmann::ordered_json& j, const std::string& path) {
   write_file_atomically(path, "JSON", [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }

@@ -17,15 +17,22 @@ and run many at once, in parallel::
 
     results = swarmc.simulate_many(sc, params=[{"C_h": 0.4}, {"C_h": 0.6}])
     table = swarmc.sweep(sc, {"C_h": [0.3, 0.5, 0.7], "swarm.count": [10, 20]})  # a pandas.DataFrame
+
+and sample a scenario's dispersions (its [uncertainty] table)::
+
+    e = swarmc.ensemble(sc.replace(uncertainty={"launch_position": 0.02, "obstacle_position": 0.5}))
+    e.mean, e.quantile(0.9), e.cvar(0.9), e.p_violation, e.p_violation_interval
 """
 
 from .scenario import Scenario, parameter_names
 from .simulation import FailedSimulation, SimulationResult, simulate
 from .optimize import METHODS, OptimizeResult, Optimizer, optimize
 from .batch import simulate_many, sweep
+from .ensemble import EnsembleResult, ensemble
 
 from . import _core
 
 __version__ = _core.version
 __all__ = ["Scenario", "SimulationResult", "FailedSimulation", "simulate", "simulate_many", "sweep",
-           "parameter_names", "optimize", "OptimizeResult", "Optimizer", "METHODS", "__version__"]
+           "parameter_names", "optimize", "OptimizeResult", "Optimizer", "METHODS", "ensemble", "EnsembleResult",
+           "__version__"]

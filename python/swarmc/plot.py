@@ -24,10 +24,11 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
+from .plot_ensemble import ensemble, ensemble_trajectories  # figures of an ensemble
 from .simulation import fuel_unit
 
 __all__ = ["trajectories", "top_view", "side_view", "fuel", "overview", "convergence", "comparison", "animate",
-           "MARK_EVERY", "MAX_MARKS"]
+           "ensemble", "ensemble_trajectories", "MARK_EVERY", "MAX_MARKS"]
 
 MARK_EVERY = 5.0  # seconds between the time markers along the trajectories (the paper's dots)
 MAX_MARKS = 24  # markers a trajectory at most: longer horizons space them by a multiple of MARK_EVERY

@@ -218,6 +218,11 @@ class Scenario:
         return self.to_dict().get("obstacles", [])
 
     @property
+    def uncertainty(self) -> dict | None:
+        """The [uncertainty] table (samples, seed and the three sigmas), or None for a deterministic scenario."""
+        return self.to_dict().get("uncertainty")
+
+    @property
     def simulation(self) -> dict:
         """The [simulation] table: t_final, rtol, atol, outputs, fuel_metric, launch_from_rest."""
         return self.to_dict()["simulation"]

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "swarmc/ensemble.hpp"
 #include "swarmc/evaluate.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/simulate.hpp"
@@ -80,6 +81,17 @@ OptimizeReport evaluate_report(const Optimizer& optimizer, const Problem& proble
 // problem's scenario), and the history (a record a generation).
 nlohmann::ordered_json optimize_json(const Optimizer& optimizer, const Problem& problem,
                                      const OptimizeReport& report);
+
+// The one serialisation of an ensemble, for `swarmc_cli ensemble --json` and
+// EnsembleResult.to_dict(): samples, seed, params (name -> value); per sample
+// (arrays of S) fuel, delta_v, violation, feasible, min_separation,
+// min_clearance, formation_error, margins (constraint -> array, null when not
+// set), error (null or why the sample failed); the statistics over the
+// finite fuels mean, std, quantile_90, cvar_90; p_violation with
+// p_violation_interval (95 % Wilson), violations (constraint -> count),
+// failed (count); seconds, and provenance (provenance_json of the scenario
+// that ran: its parameters set, its [uncertainty] the ensemble's).
+nlohmann::ordered_json ensemble_json(const EnsembleResult& e);
 
 // Pretty-printed JSON, written like the CSV.
 void write_json(const nlohmann::ordered_json& j, const std::string& path);

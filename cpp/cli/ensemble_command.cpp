@@ -1,0 +1,93 @@
+// swarmc_cli ensemble: samples of a scenario's [uncertainty] simulated and
+// summarised (MODEL.md section 7), or one sample exported as a scenario file.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "swarmc/ensemble.hpp"
+#include "swarmc/evaluate.hpp"
+#include "swarmc/output_file.hpp"
+#include "swarmc/report.hpp"
+#include "swarmc/uncertainty.hpp"
+
+namespace swarmc_cli {
+namespace {
+
+struct EnsembleFlags {
+  std::string file, json, out;
+  std::optional<std::int64_t> samples, seed, export_sample;
+  std::optional<long long> threads;
+  long max_steps = swarmc::kDefaultMaxSteps;
+  ScenarioEdits edits;
+};
+
+void print_ensemble(const swarmc::EnsembleResult& e) {
+  const std::vector<double> fuel = e.fuel();
+  const swarmc::Proportion p = e.p_violation();
+  std::printf("samples          %zu (seed %lld), %lld failed, %.3f s\n", e.samples.size(),
+              static_cast<long long>(e.seed()), static_cast<long long>(e.failed()), e.seconds);
+  std::printf("fuel mean        %.10g\n", swarmc::mean(fuel));
+  std::printf("fuel std         %.6g\n", swarmc::standard_deviation(fuel));
+  std::printf("fuel quantile_90 %.10g\n", swarmc::quantile(fuel, 0.9));
+  std::printf("fuel CVaR_0.9    %.10g\n", swarmc::cvar(fuel, 0.9));
+  std::printf("P(violation)     %.4g  (95 %% Wilson interval %.4g to %.4g; %lld of %zu)\n", p.p, p.lower, p.upper,
+              static_cast<long long>(e.violating()), e.samples.size());
+  for (const auto& [name, count] : e.violations_by_constraint())
+    std::printf("  %-20s %lld violating\n", name.c_str(), static_cast<long long>(count));
+}
+
+int run(const EnsembleFlags& f) {
+  swarmc::Scenario scenario;
+  swarmc::SolverOptions options;
+  try {
+    if (f.threads) swarmc::checked_threads(*f.threads, "--threads");
+    if (f.export_sample && f.out.empty()) throw std::invalid_argument("--export-sample needs --out SAMPLE.toml");
+    if (!f.out.empty() && !f.export_sample) throw std::invalid_argument("--out needs --export-sample S");
+    if (!f.json.empty()) swarmc::check_output_path("--json", f.json);
+    if (!f.out.empty()) swarmc::check_output_path("--out", f.out);
+    scenario = f.edits.load(f.file);
+    if (!scenario.uncertainty) throw swarmc::ScenarioError(f.file + ": no [uncertainty] table to sample");
+    if (f.samples) scenario.uncertainty->samples = *f.samples;
+    if (f.seed) scenario.uncertainty->seed = *f.seed;
+    scenario.validate();
+    options.max_steps = f.max_steps;
+  } catch (const std::exception& e) {
+    return fail(kBadInputExit, e.what());
+  }
+  return guarded([&] {
+    if (f.export_sample) {
+      const swarmc::Scenario sample = swarmc::sample_scenario(scenario, *f.export_sample);
+      swarmc::write_file_atomically(f.out, "scenario", [&](std::ostream& out) { out << swarmc::to_toml(sample); });
+      return 0;
+    }
+    const swarmc::EnsembleProgress stop_on_interrupt = [](std::int64_t, std::int64_t) {
+      if (interrupted()) throw swarmc::SimulationInterrupted("interrupted");
+    };
+    const swarmc::EnsembleResult e = swarmc::run_ensemble(scenario, std::nullopt, std::nullopt, {}, options,
+                                                          static_cast<int>(f.threads.value_or(0)), stop_on_interrupt);
+    if (!f.json.empty()) swarmc::write_json(swarmc::ensemble_json(e), f.json);
+    print_ensemble(e);
+    return 0;
+  });
+}
+
+}  // namespace
+
+Command add_ensemble_command(CLI::App& app) {
+  auto f = std::make_shared<EnsembleFlags>();
+  CLI::App* cmd = app.add_subcommand("ensemble", "simulate samples of the scenario's [uncertainty] and summarise");
+  cmd->add_option("FILE", f->file, "scenario TOML file with an [uncertainty] table")->required();
+  f->edits.add_flags(*cmd);
+  cmd->add_option("--samples", f->samples, "ensemble size (default: uncertainty.samples)");
+  cmd->add_option("--seed", f->seed, "ensemble seed (default: uncertainty.seed)");
+  cmd->add_option("--threads", f->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+  cmd->add_option("--max-steps", f->max_steps, "integrator step limit per sample");
+  cmd->add_option("--json", f->json, "write the ensemble (per-sample arrays, statistics, provenance) here");
+  cmd->add_option("--export-sample", f->export_sample, "write sample S as a scenario file (with --out) instead");
+  cmd->add_option("--out", f->out, "where --export-sample writes");
+  return {cmd, [f] { return run(*f); }};
+}
+
+}  // namespace swarmc_cli
