@@ -5,8 +5,9 @@ S sequential simulate() calls of the same samples, in the same run.
 
 The paper scenario with issue 13's dispersions (launch 0.02 m, obstacle
 positions 0.5 m, obstacle velocities 0.02 m/s). The sequential baseline
-simulates the pre-built sample scenarios without output samples (as the
-ensemble integrates), so both do the same integrations; the rounds
+simulates the pre-built sample scenarios with two output samples (the
+least simulate() takes; output samples do not change the steps), so both do
+the same integrations (asserted bit for bit); the rounds
 alternate the three ways and the medians are reported. Perfect 2-core
 scaling is a ratio of 2.0 for the 2-thread ensemble.
 """
@@ -32,7 +33,7 @@ def main():
     times = {"sequential simulate()": [], "ensemble, 1 thread": [], "ensemble, 2 threads": []}
     for _ in range(args.rounds):
         t0 = time.perf_counter()
-        fuel = [swarmc.simulate(s, outputs=[]).total_fuel for s in samples]
+        fuel = [swarmc.simulate(s, outputs=2).total_fuel for s in samples]
         times["sequential simulate()"].append(time.perf_counter() - t0)
         assert fuel == first.fuel.tolist()  # the same integrations, bit for bit
         for threads in (1, 2):

@@ -56,7 +56,7 @@ def ensemble(e, alpha: float = 0.9) -> Figure:
 
 def ensemble_trajectories(e, k: int = 20, threads: int | None = None) -> Figure:
     """The first k samples' trajectories (re-simulated with output samples; thin)
-    over the nominal scenario's (bold), in 3D; obstacles at t = 0 in each sample."""
+    over the nominal scenario's (black, dashed), in 3D; obstacles at t = 0 in each sample."""
     from .batch import simulate_many
     from .simulation import simulate
 
@@ -70,16 +70,16 @@ def ensemble_trajectories(e, k: int = 20, threads: int | None = None) -> Figure:
     for r in runs:
         x = r.positions
         for c in range(x.shape[1]):
-            ax.plot(x[:, c, 0], x[:, c, 1], x[:, c, 2], color="tab:blue", lw=0.4, alpha=0.25)
+            ax.plot(x[:, c, 0], x[:, c, 1], x[:, c, 2], color="tab:blue", lw=0.7, alpha=0.45)
         for o in r.scenario.obstacles:
-            ax.scatter(*o["position"], color="0.5", s=4, alpha=0.5)
+            ax.scatter(*o["position"], color="0.4", s=12, alpha=0.6)
     x = nominal.positions
     for c in range(x.shape[1]):
-        ax.plot(x[:, c, 0], x[:, c, 1], x[:, c, 2], color="k", lw=1.2)
+        ax.plot(x[:, c, 0], x[:, c, 1], x[:, c, 2], color="k", lw=0.8, ls="--")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     ax.set_aspect("equal")
-    ax.set_title(f"{len(runs)} samples (blue) over the nominal (black), nominal fuel "
+    ax.set_title(f"{len(runs)} samples (blue) over the nominal (black, dashed), nominal fuel "
                  f"{nominal.total_fuel:.4g} {_fuel_unit(e)}")
     return fig

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <random>
 
+#include "swarmc/ensemble.hpp"
 #include "swarmc/evaluate.hpp"
 #include "swarmc/statistics.hpp"
 #include "swarmc/uncertainty.hpp"
@@ -276,4 +277,37 @@ TEST_CASE("a batch of samples gives simulate(sample_scenario) bit for bit, at an
   SimulationChunk deterministic = plain;
   deterministic.scenario.uncertainty.reset();
   CHECK_THROWS_AS(simulate_batch({deterministic}, {}, 1), std::invalid_argument);
+}
+
+TEST_CASE("an ensemble's rows are its samples' simulations and its statistics theirs", "[uncertainty][ensemble]") {
+  Scenario s = small_dispersed();
+  const EnsembleResult first = run_ensemble(s, 12, std::nullopt, {{"C_h", 0.9}}, {}, 2);
+  // The median formation error as the tolerance: some samples violate it, some do not.
+  std::vector<double> errors;
+  for (const EnsembleSample& row : first.samples) errors.push_back(row.observables.formation_error);
+  s.constraints.formation_tolerance = quantile(errors, 0.5);
+  std::int64_t calls = 0;
+  const EnsembleResult e = run_ensemble(s, 12, std::nullopt, {{"C_h", 0.9}}, {}, 1,
+                                        [&](std::int64_t done, std::int64_t total) {
+                                          ++calls;
+                                          CHECK(done <= total);
+                                        });
+  CHECK(calls >= 1);
+  REQUIRE(e.samples.size() == 12);
+  CHECK(get_parameter(e.scenario, "C_h") == 0.9);
+  CHECK(e.scenario.uncertainty->samples == 12);
+  std::int64_t formation = 0;
+  for (std::size_t k = 0; k < e.samples.size(); ++k) {
+    const SimulationResult r = simulate(sample_scenario(e.scenario, static_cast<std::int64_t>(k)));
+    CHECK(e.samples[k].fuel == r.total_fuel);
+    CHECK(e.samples[k].observables.formation_error == r.formation_error);
+    CHECK(e.samples[k].feasible == r.feasible);
+    if (r.formation_error > s.constraints.formation_tolerance) ++formation;
+  }
+  CHECK(formation > 0);
+  CHECK(formation < 12);
+  CHECK(e.violations_by_constraint()[2] == std::make_pair(std::string("formation_tolerance"), formation));
+  CHECK(e.p_violation().p == static_cast<double>(e.violating()) / 12.0);
+  CHECK_THROWS_AS(run_ensemble(Scenario::paper(), 4, std::nullopt, {}, {}), ScenarioError);
+  CHECK_THROWS_WITH(run_ensemble(s, 0, std::nullopt, {}, {}), Catch::StartsWith("uncertainty.samples = 0"));
 }
