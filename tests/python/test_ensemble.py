@@ -161,3 +161,12 @@ def test_ensemble_figures_render(tmp_path, tight):
     hist = plot.ensemble(tight).axes[0]
     marked = sorted(line.get_xdata()[0] for line in hist.lines)
     assert marked == pytest.approx(sorted([tight.mean, tight.quantile(0.9), tight.cvar(0.9)]))
+
+
+def test_failed_samples_are_reported_and_count_as_violating(dispersed):
+    e = swarmc.ensemble(dispersed, samples=3, max_steps=5, progress=False)
+    assert e.failed == 3 and all(err and "steps" in err for err in e.errors), e.errors
+    assert np.isnan(e.fuel).all() and np.isinf(e.violation).all() and not e.feasible.any()
+    assert e.p_violation == 1.0 and np.isnan(e.mean) and np.isnan(e.quantile(0.5))
+    assert sum(e.violations.values()) == 0  # by constraint: the samples that ran
+    assert pickle.loads(pickle.dumps(e)).errors == e.errors
