@@ -88,6 +88,7 @@ add_library(swarmc STATIC
   cpp/src/fuel_metric.cpp
   cpp/src/scenario_keys.cpp
   cpp/src/shaped_keys.cpp
+  cpp/src/uncertainty_keys.cpp
   cpp/src/launch_positions.cpp
   cpp/src/output_times.cpp
   cpp/src/scenario.cpp
@@ -101,6 +102,9 @@ add_library(swarmc STATIC
   cpp/src/encounter_guard.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
+  cpp/src/uncertainty.cpp
+  cpp/src/statistics.cpp
+  cpp/src/ensemble.cpp
   cpp/src/optimize/genetic_operators.cpp
   cpp/src/optimize/methods.cpp
   cpp/src/optimize/optimizer.cpp
@@ -120,13 +124,14 @@ target_link_libraries(swarmc
 target_compile_definitions(swarmc PUBLIC SWARMC_VERSION="${PROJECT_VERSION}")
 
 add_executable(swarmc_cli cpp/cli/main.cpp cpp/cli/common.cpp cpp/cli/simulate_command.cpp
-  cpp/cli/optimize_command.cpp cpp/cli/cluster.cpp)
+  cpp/cli/optimize_command.cpp cpp/cli/cluster.cpp cpp/cli/ensemble_command.cpp)
 target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
 
 if(SWARMC_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_output.cpp)
+  pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_output.cpp
+    cpp/python/bind_ensemble.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   # --scheduler hands a command to the package, run by the interpreter it was built for.
@@ -151,7 +156,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_encounters.cpp
-    tests/cpp/test_optimize.cpp)
+    tests/cpp/test_optimize.cpp
+    tests/cpp/test_uncertainty.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
   target_compile_definitions(swarmc_tests PRIVATE

@@ -7,5 +7,7 @@
 namespace swarmc_python {
 
 void bind_output(pybind11::module_& m);  // check_output_path
+// Samples of [uncertainty], the ensemble statistics and ensembles (bind_ensemble.cpp).
+void bind_ensemble(pybind11::module_& m);
 
 }  // namespace swarmc_python

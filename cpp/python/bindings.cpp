@@ -263,4 +263,5 @@ PYBIND11_MODULE(_core, m) {
 
   // Topics with a file of their own (bind.hpp).
   bind_output(m);
+  bind_ensemble(m);
 }
