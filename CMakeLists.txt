@@ -60,7 +60,7 @@ endfunction()
 # The field kernel: its loops vectorise only if sqrt need not set errno
 # (nothing reads it). model.cpp does not compile without the flag.
 add_library(swarmc_field_kernel OBJECT
-  cpp/src/model.cpp)
+  cpp/src/model.cpp cpp/src/obstacle_terms.cpp)
 swarmc_engine_part(swarmc_field_kernel)
 target_compile_options(swarmc_field_kernel PRIVATE -fno-math-errno)
 # Its exponentials use glibc's vector math library where there is one.
@@ -87,6 +87,8 @@ add_library(swarmc STATIC
   cpp/src/parameters.cpp
   cpp/src/fuel_metric.cpp
   cpp/src/scenario_keys.cpp
+  cpp/src/obstacle_field.cpp
+  cpp/src/obstacle_index.cpp
   cpp/src/shaped_keys.cpp
   cpp/src/launch_positions.cpp
   cpp/src/output_times.cpp
@@ -120,13 +122,13 @@ target_link_libraries(swarmc
 target_compile_definitions(swarmc PUBLIC SWARMC_VERSION="${PROJECT_VERSION}")
 
 add_executable(swarmc_cli cpp/cli/main.cpp cpp/cli/common.cpp cpp/cli/simulate_command.cpp
-  cpp/cli/optimize_command.cpp)
+  cpp/cli/optimize_command.cpp cpp/cli/expand_command.cpp)
 target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
 
 if(SWARMC_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp)
+  pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_fields.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   install(TARGETS swarmc_cli RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
@@ -149,6 +151,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_encounters.cpp
+    tests/cpp/test_obstacle_fields.cpp
     tests/cpp/test_optimize.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

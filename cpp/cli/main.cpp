@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = {
       add_simulate_command(app),
       add_optimize_command(app),
+      add_expand_command(app),
   };
   try {
     app.parse(argc, argv);

@@ -11,8 +11,8 @@ namespace swarmc_cli {
 
 Command add_simulate_command(CLI::App& app) {
   struct Flags {
-    std::string file, csv, integrator = "auto", linear_solver = "auto", pair_search = "auto";
-    std::optional<double> pair_tolerance, rtol, atol;
+    std::string file, csv, integrator = "auto", linear_solver = "auto", pair_search = "auto", obstacle_search = "auto";
+    std::optional<double> pair_tolerance, obstacle_tolerance, rtol, atol;
     bool summary_json = false;
     ScenarioEdits edits;
     RunFlags run;
@@ -30,6 +30,9 @@ Command add_simulate_command(CLI::App& app) {
   sim->add_option("--atol", f->atol, "absolute tolerance (default: the scenario's)");
   sim->add_option("--pair-search", f->pair_search, "inter-craft pairs: auto, all-pairs or cells");
   sim->add_option("--pair-tolerance", f->pair_tolerance, "velocity bound of the repulsion cutoff (default 1e-3 atol)");
+  sim->add_option("--obstacle-search", f->obstacle_search, "obstacle terms: auto, all or cells");
+  sim->add_option("--obstacle-tolerance", f->obstacle_tolerance,
+                  "velocity bound of the obstacle cutoffs (default 1e-3 atol)");
   return {sim, [f] {
             swarmc::SolverOptions options;
             swarmc::Scenario scenario;
@@ -38,6 +41,8 @@ Command add_simulate_command(CLI::App& app) {
               options.linear_solver = swarmc::parse_linear_solver(f->linear_solver);
               options.pair_search = swarmc::parse_pair_search(f->pair_search);
               options.pair_tolerance = f->pair_tolerance;
+              options.obstacle_search = swarmc::parse_obstacle_search(f->obstacle_search);
+              options.obstacle_tolerance = f->obstacle_tolerance;
               options.rtol = f->rtol;
               options.atol = f->atol;
               f->run.apply(options);

@@ -6,4 +6,6 @@
 
 namespace swarmc_python {
 
+void bind_fields(pybind11::module_& m);  // bind_fields.cpp: Scenario.expanded, the power-law draw
+
 }  // namespace swarmc_python

@@ -123,10 +123,11 @@ PYBIND11_MODULE(_core, m) {
       "simulate",
       [](const Scenario& scenario, const py::object& params, const py::object& rtol, const py::object& atol,
          const py::object& outputs, const py::object& integrator, const py::object& linear_solver,
-         const py::object& max_steps, const py::object& pair_search, const py::object& pair_tolerance) {
+         const py::object& max_steps, const py::object& pair_search, const py::object& pair_tolerance,
+         const py::object& obstacle_search, const py::object& obstacle_tolerance) {
         const Scenario s = with_params(scenario, params);
-        SolverOptions o =
-            solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search, pair_tolerance);
+        SolverOptions o = solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search,
+                                         pair_tolerance, obstacle_search, obstacle_tolerance);
         // Ctrl-C: the Python signal handlers run in PyErr_CheckSignals, on
         // the main thread and with the GIL, so the hook takes it briefly; the
         // error they set (KeyboardInterrupt) is raised once the run unwinds.
@@ -143,7 +144,8 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("scenario"), py::arg("params") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("outputs") = py::none(), py::arg("integrator") = "auto", py::arg("linear_solver") = "auto",
-      py::arg("max_steps") = py::none(), py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none());
+      py::arg("max_steps") = py::none(), py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none(),
+      py::arg("obstacle_search") = "auto", py::arg("obstacle_tolerance") = py::none());
 
   // A batch: chunks (scenario, parameter names, rows) simulated in parallel
   // with the GIL released; a (result, scenario, error) tuple a row, in order.
@@ -151,9 +153,10 @@ PYBIND11_MODULE(_core, m) {
       "simulate_many",
       [](const py::list& chunks, const py::object& rtol, const py::object& atol, const py::object& outputs,
          const py::object& integrator, const py::object& linear_solver, const py::object& max_steps,
-         const py::object& pair_search, const py::object& pair_tolerance, const py::object& threads_obj) {
-        const SolverOptions o =
-            solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search, pair_tolerance);
+         const py::object& pair_search, const py::object& pair_tolerance, const py::object& obstacle_search,
+         const py::object& obstacle_tolerance, const py::object& threads_obj) {
+        const SolverOptions o = solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search,
+                                               pair_tolerance, obstacle_search, obstacle_tolerance);
         const int threads = threads_arg(threads_obj);
         std::vector<SimulationChunk> batch;
         for (const py::handle chunk : chunks) {
@@ -175,7 +178,8 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("chunks"), py::arg("rtol") = py::none(), py::arg("atol") = py::none(), py::arg("outputs") = py::none(),
       py::arg("integrator") = "auto", py::arg("linear_solver") = "auto", py::arg("max_steps") = py::none(),
-      py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none(), py::arg("threads") = py::none());
+      py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none(), py::arg("obstacle_search") = "auto",
+      py::arg("obstacle_tolerance") = py::none(), py::arg("threads") = py::none());
 
   py::class_<Problem>(m, "Problem")
       .def(py::init([](const Scenario& s, const py::object& max_steps) {
@@ -262,4 +266,5 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = py::none());
 
   // Topics with a file of their own (bind.hpp).
+  bind_fields(m);
 }

@@ -175,7 +175,8 @@ void outputs_arg(const py::object& outputs, SolverOptions& options) {
 SolverOptions solver_options(const py::object& rtol, const py::object& atol, const py::object& outputs,
                              const py::object& integrator, const py::object& linear_solver,
                              const py::object& max_steps, const py::object& pair_search,
-                             const py::object& pair_tolerance) {
+                             const py::object& pair_tolerance, const py::object& obstacle_search,
+                             const py::object& obstacle_tolerance) {
   SolverOptions o;
   o.rtol = real_arg("rtol", rtol);
   o.atol = real_arg("atol", atol);
@@ -185,6 +186,8 @@ SolverOptions solver_options(const py::object& rtol, const py::object& atol, con
   o.max_steps = static_cast<long>(integer_arg("max_steps", max_steps, kDefaultMaxSteps));
   o.pair_search = parse_pair_search(string_arg("pair_search", pair_search));
   o.pair_tolerance = real_arg("pair_tolerance", pair_tolerance);
+  o.obstacle_search = parse_obstacle_search(string_arg("obstacle_search", obstacle_search));
+  o.obstacle_tolerance = real_arg("obstacle_tolerance", obstacle_tolerance);
   return o;
 }
 

@@ -45,7 +45,8 @@ void outputs_arg(const py::object& outputs, swarmc::SolverOptions& options);
 swarmc::SolverOptions solver_options(const py::object& rtol, const py::object& atol, const py::object& outputs,
                                      const py::object& integrator, const py::object& linear_solver,
                                      const py::object& max_steps, const py::object& pair_search,
-                                     const py::object& pair_tolerance);
+                                     const py::object& pair_tolerance, const py::object& obstacle_search,
+                                     const py::object& obstacle_tolerance);
 // params {name: value} onto a scenario; messages say "params.NAME".
 swarmc::Scenario with_params(const swarmc::Scenario& s, const py::object& params);
 

@@ -60,6 +60,23 @@ void refine(double lo, double hi, RateAt&& rate_at) {
 
 }  // namespace
 
+ApproachTracker::ApproachTracker(const Scenario& s, std::size_t n, bool index_obstacles)
+    : n_(n), obstacles_(s.field.obstacles), rho_(s.craft_radius), x_prev_(3 * n), v_prev_(3 * n) {
+  if (!index_obstacles || obstacles_.empty()) {
+    obstacle_rate_.resize(n * obstacles_.size());
+    return;
+  }
+  std::vector<Vec3> positions, velocities;
+  std::vector<double> reach;
+  for (const Obstacle& o : obstacles_) {
+    positions.push_back(o.position);
+    velocities.push_back(o.velocity);
+    reach.push_back(o.radius + rho_);
+    obstacle_speed_ = std::max(obstacle_speed_, o.velocity.norm());
+  }
+  obstacle_index_.emplace(std::move(positions), std::move(velocities), std::move(reach));
+}
+
 void ApproachTracker::observe(double t_begin, double t, const double* x, const double* v, StepPolynomial* poly) {
   const bool first = t == t_begin;
   const double speed = max_speed(v);
@@ -67,10 +84,12 @@ void ApproachTracker::observe(double t_begin, double t, const double* x, const d
     initial_separation(x);
   else if (n_ > 1)
     observe_pairs(t_begin, t, x, v, speed, poly);
+  if (obstacle_index_) observe_indexed_obstacles(t_begin, t, x, v, speed, first, poly);
   std::copy(x, x + 3 * n_, x_prev_.begin());
   std::copy(v, v + 3 * n_, v_prev_.begin());
-  observe_obstacles(t_begin, t, x, v, speed, first, poly);
+  if (!obstacle_index_) observe_obstacles(t_begin, t, x, v, speed, first, poly);
   speed_prev_ = speed;
+  t_prev_ = t;
 }
 
 void ApproachTracker::observe_pairs(double t_begin, double t, const double* x, const double* v, double speed,
@@ -111,14 +130,44 @@ void ApproachTracker::observe_obstacles(double t_begin, double t, const double* 
       double& previous = obstacle_rate_[m * n_ + i];
       if (!first && previous < 0.0 && rate >= 0.0 &&
           may_beat(clearance, obstacle_clearance(x, i, m, t), speed + w_speed, speed_prev_ + w_speed, t - t_begin))
-        refine(t_begin, t, [&](double s) {
-          double xi[3], vi[3];
-          poly->craft(i, s, xi, vi);
-          return obstacle_rate(xi, vi, 0, m, o.position_at(s), s, i);
-        });
+        refine_obstacle(t_begin, t, i, m, poly);
       previous = rate;
     }
   }
+}
+
+void ApproachTracker::refine_obstacle(double t_begin, double t, std::size_t i, std::size_t m, StepPolynomial* poly) {
+  const Obstacle& o = obstacles_[m];
+  refine(t_begin, t, [&](double s) {
+    double xi[3], vi[3];
+    poly->craft(i, s, xi, vi);
+    return obstacle_rate(xi, vi, 0, m, o.position_at(s), s, i);
+  });
+}
+
+void ApproachTracker::observe_indexed_obstacles(double t_begin, double t, const double* x, const double* v,
+                                                double speed, bool first, StepPolynomial* poly) {
+  if (first) {  // at launch every craft-obstacle pair once; afterwards only those that can beat the best
+    for (std::size_t m = 0; m < obstacles_.size(); ++m)
+      for (std::size_t i = 0; i < n_; ++i) obstacle_rate(x, v, i, m, obstacles_[m].position_at(t), t, i);
+    return;
+  }
+  // A clearance below the best within the step: at most 2 h (craft speed + obstacle speed) below it at the end.
+  const double h = t - t_prev_;
+  const double margin = std::max(clearance.value, 0.0) + 2.0 * h * (std::max(speed, speed_prev_) + obstacle_speed_);
+  ObstacleIndex& index = *obstacle_index_;
+  index.update(t, x, n_, margin, std::max(margin, 1.0));
+  for (std::size_t i = 0; i < n_; ++i)
+    for (std::size_t e = index.begin()[i]; e < index.begin()[i + 1]; ++e) {
+      const std::size_t m = index.obstacle()[e];
+      const Obstacle& o = obstacles_[m];
+      const double before = obstacle_rate(x_prev_.data(), v_prev_.data(), i, m, o.position_at(t_prev_), t_prev_, i);
+      const double rate = obstacle_rate(x, v, i, m, o.position_at(t), t, i);
+      const double w_speed = o.velocity.norm();
+      if (before < 0.0 && rate >= 0.0 &&
+          may_beat(clearance, obstacle_clearance(x, i, m, t), speed + w_speed, speed_prev_ + w_speed, t - t_begin))
+        refine_obstacle(t_begin, t, i, m, poly);
+    }
 }
 
 void ApproachTracker::initial_separation(const double* x) {

@@ -2,9 +2,11 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "swarmc/neighbors.hpp"
+#include "swarmc/obstacle_index.hpp"
 #include "swarmc/observables.hpp"
 #include "swarmc/scenario.hpp"
 
@@ -19,12 +21,12 @@ class StepPolynomial;
 // distance of a pair falls at most h times its relative speed, itself bounded
 // by twice the larger speed at the step's two ends (with a factor 2 of safety),
 // so a neighbour list (rebuilt only when the craft have moved) gives the
-// candidates in O(N) a step.
+// candidates in O(N) a step. With index_obstacles the same bound selects the
+// craft-obstacle candidates from an ObstacleIndex (every obstacle whose
+// clearance can fall below the best within the step), instead of visiting all.
 class ApproachTracker {
  public:
-  ApproachTracker(const Scenario& s, std::size_t n)
-      : n_(n), obstacles_(s.field.obstacles), rho_(s.craft_radius), x_prev_(3 * n), v_prev_(3 * n),
-        obstacle_rate_(n * obstacles_.size()) {}
+  ApproachTracker(const Scenario& s, std::size_t n, bool index_obstacles = false);
 
   Approach separation, clearance;
 
@@ -36,6 +38,11 @@ class ApproachTracker {
   void observe_pairs(double t_begin, double t, const double* x, const double* v, double speed, StepPolynomial* poly);
   void observe_obstacles(double t_begin, double t, const double* x, const double* v, double speed, bool first,
                          StepPolynomial* poly);
+  // The same through the index; it reads the previous step's end (x_prev_, v_prev_ at t_prev_).
+  void observe_indexed_obstacles(double t_begin, double t, const double* x, const double* v, double speed, bool first,
+                                 StepPolynomial* poly);
+  // Locates a closest approach of craft i to obstacle m inside [t_begin, t] on the step's polynomial.
+  void refine_obstacle(double t_begin, double t, std::size_t i, std::size_t m, StepPolynomial* poly);
   // The closest pair at launch: pairs within a radius that grows until one is found.
   void initial_separation(const double* x);
   double max_speed(const double* v) const;
@@ -52,7 +59,10 @@ class ApproachTracker {
   NeighborList near_;   // candidate pairs step by step
   std::vector<double> x_prev_, v_prev_;  // the state at the end of the previous step
   double speed_prev_ = 0.0;
-  std::vector<double> obstacle_rate_;
+  std::vector<double> obstacle_rate_;     // all obstacles: each craft-obstacle rate at the previous step
+  std::optional<ObstacleIndex> obstacle_index_;  // or the candidates through the index
+  double obstacle_speed_ = 0.0;           // the fastest obstacle's speed
+  double t_prev_ = 0.0;                   // the previous step's end
 };
 
 }  // namespace swarmc

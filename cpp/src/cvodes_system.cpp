@@ -127,9 +127,9 @@ void attach_fixed_point(Sundials& sun, OdeSystem& system) {
 }  // namespace
 
 OdeSystem::OdeSystem(const Field& field, std::size_t craft, double cutoff, double craft_mass,
-                     SolverStats& solver_stats)
-    : rhs(field, craft, cutoff),
-      jac(field, craft, cutoff),
+                     SolverStats& solver_stats, const std::vector<double>& obstacle_cutoffs)
+    : rhs(field, craft, cutoff, obstacle_cutoffs),
+      jac(field, craft, cutoff, obstacle_cutoffs),
       n(craft),
       mass(craft_mass),
       v(3 * craft),

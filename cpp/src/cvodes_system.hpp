@@ -19,7 +19,8 @@ namespace swarmc {
 // side, the quadrature and the outputs; the Jacobian kernel keeps its point
 // between the Jacobian-times-vector setup and the products.
 struct OdeSystem {
-  OdeSystem(const Field& field, std::size_t craft, double cutoff, double craft_mass, SolverStats& solver_stats);
+  OdeSystem(const Field& field, std::size_t craft, double cutoff, double craft_mass, SolverStats& solver_stats,
+            const std::vector<double>& obstacle_cutoffs = {});
 
   FieldKernel rhs, jac;
   std::size_t n;

@@ -28,7 +28,8 @@ Problem::Problem(Scenario scenario, SolverOptions options)
   // The optimiser needs only the totals and the margins, not samples.
   options_.outputs = std::vector<double>{};
   options_.output_count.reset();
-  validate(options_, scenario_);  // bad options are refused here, not by every candidate
+  expanded_ = scenario_.expanded();
+  validate(options_, expanded_);  // bad options are refused here, not by every candidate
   for (const Bound& b : scenario_.optimizer.bounds) {
     const double x0 = get_parameter(scenario_, b.name);
     if (!(x0 >= b.lower && x0 <= b.upper))
@@ -42,11 +43,13 @@ Problem::Problem(Scenario scenario, SolverOptions options)
   }
 }
 
-Scenario Problem::scenario_at(const std::vector<double>& x) const {
+Scenario Problem::scenario_at(const std::vector<double>& x) const { return at(scenario_, x); }
+
+Scenario Problem::at(const Scenario& base, const std::vector<double>& x) const {
   if (x.size() != space_.dimension())
     throw std::invalid_argument("x has " + std::to_string(x.size()) + " values: expected " +
                                 std::to_string(space_.dimension()) + " (one per free parameter)");
-  Scenario s = scenario_;
+  Scenario s = base;
   for (std::size_t j = 0; j < x.size(); ++j) set_parameter(s, space_.names[j], x[j]);
   return s;
 }
@@ -54,7 +57,7 @@ Scenario Problem::scenario_at(const std::vector<double>& x) const {
 Evaluation Problem::evaluate(const std::vector<double>& x) const {
   Evaluation e;
   try {
-    const SimulationResult r = simulate(scenario_at(x), options_);
+    const SimulationResult r = simulate(at(expanded_, x), options_);
     e.fitness = r.total_fuel;
     e.violation = r.violation;
     e.observables = r;

@@ -36,7 +36,8 @@ void FieldKernel::Radials::resize(std::size_t count) {
   data.assign(5 * stride, 0.0);
 }
 
-FieldKernel::FieldKernel(const Field& field, std::size_t n, double pair_cutoff)
+FieldKernel::FieldKernel(const Field& field, std::size_t n, double pair_cutoff,
+                         const std::vector<double>& obstacle_cutoffs)
     : field_(field),
       n_(n),
       stride_(round_up8(n)),
@@ -47,7 +48,7 @@ FieldKernel::FieldKernel(const Field& field, std::size_t n, double pair_cutoff)
       parallel_(n >= kParallelCraft) {
   exp_.resize(n);
   hyp_.resize(n);
-  obstacle_.resize(stride_ * field.obstacles.size());
+  set_up_obstacles(obstacle_cutoffs);
   if (std::isinf(pair_cutoff_)) {
     // All pairs, in a fixed order (i < j, row by row).
     for (std::size_t i = 0; i < n; ++i)
@@ -96,8 +97,10 @@ void FieldKernel::evaluate(double t, const double* x, double* v) {
   for (std::size_t c : block_within_) pairs_within_ += c;
   gather_pairs(force_.data(), out_.data());
 
+  if (obstacle_index_) indexed_obstacles<Keep>(t, x);
   for_blocks(parallel_, n_, kBlock, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t o = 0; o < field_.obstacles.size(); ++o) obstacle_block<Keep>(o, t, lo, hi);
+    if (!obstacle_index_)
+      for (std::size_t o = 0; o < field_.obstacles.size(); ++o) obstacle_block<Keep>(o, t, lo, hi);
     from_axes(out_.data(), stride_, lo, hi, v);
   });
 }
@@ -338,7 +341,8 @@ void FieldKernel::derivative(const double* dx, double dt, double* result) const 
   });
   gather_pairs(force_.data(), out);
   for_blocks(parallel_, n_, kBlock, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t o = 0; o < field_.obstacles.size(); ++o) {
+    if (obstacle_index_) indexed_obstacle_derivative(ds, dt, out, lo, hi);
+    for (std::size_t o = 0; !obstacle_index_ && o < field_.obstacles.size(); ++o) {
       const Vec3& wo = field_.obstacles[o].velocity;
       const std::size_t base = o * stride_;
 #pragma omp simd
@@ -384,8 +388,10 @@ void FieldKernel::jacobian(double* J, std::size_t ld) const {
     add_block(i, j, pair_, k, I, -1.0);
     add_block(j, i, pair_, k, I, -1.0);
   }
-  for (std::size_t o = 0; o < field_.obstacles.size(); ++o)
+  for (std::size_t o = 0; !obstacle_index_ && o < field_.obstacles.size(); ++o)
     for (std::size_t i = 0; i < n_; ++i) add_block(i, i, obstacle_, o * stride_ + i, I, 1.0);
+  for (std::size_t k = 0; obstacle_index_ && k < obstacle_index_->size(); ++k)
+    add_block(obstacle_index_->craft()[k], obstacle_index_->craft()[k], near_obstacle_, k, I, 1.0);
 }
 
 }  // namespace swarmc

@@ -71,6 +71,8 @@ nlohmann::ordered_json summary_json(const SimulationResult& r) {
             {"pair_search", s.pair_search},
             {"pair_cutoff", s.pair_cutoff},
             {"pairs", s.pairs},
+            {"obstacle_search", s.obstacle_search},
+            {"obstacle_terms", s.obstacle_terms},
             {"steps", s.steps},
             {"rhs_evals", s.rhs_evals},
             {"quad_evals", s.quad_evals},

@@ -40,6 +40,12 @@ double per_craft_bytes(std::size_t obstacles) {
   return 2 * (17 + 5 * m) * kDouble + 28 + 3 * kDouble + 6 * kDouble + (6 + m) * kDouble + 28 + 13 * kDouble;
 }
 
+// Per obstacle under the index: its copies in the two kernels' and the
+// tracker's indexes (position, velocity, reach, grid slot) and the kernels'
+// constants; the terms it lists are taken to be a few per craft and
+// obstacle nearby, not counted.
+constexpr double kIndexedObstacleBytes = 3 * (7 * kDouble + 16) + 2 * 3 * kDouble;
+
 // Counts pairs within `radius` at x, stopping once more than `enough` are found.
 double pairs_within(const std::vector<double>& x, std::size_t n, double radius, double enough) {
   struct Enough {};
@@ -104,10 +110,12 @@ RunFootprint run_footprint(const Scenario& scenario, const RunSettings& settings
   const bool bdf = settings.integrator == Integrator::BDF;
   RunFootprint f;
   const bool spgmr = bdf && settings.linear_solver == LinearSolver::SPGMR;
+  const bool indexed = settings.obstacle_search == ObstacleSearch::Cells;
   const double state_vectors = bdf ? kBdfStateVectors + (spgmr ? kSpgmrVectors : 0) : kAdamsStateVectors;
   const double quad_vectors = bdf ? kBdfQuadVectors : kAdamsQuadVectors;
   f.state = n * (state_vectors * 3 * kDouble + quad_vectors * 2 * kDouble +
-                 per_craft_bytes(scenario.field.obstacles.size()));
+                 per_craft_bytes(indexed ? 0 : scenario.obstacle_count())) +
+            (indexed ? kIndexedObstacleBytes * static_cast<double>(scenario.obstacle_count()) : 0.0);
   // Positions, work and delta-v at each sample, and the times: once in the
   // result, once more as the Python arrays copied from it.
   f.outputs = 2 * samples * (5 * n + 1) * kDouble + samples * kDouble;

@@ -84,47 +84,83 @@ ScenarioKey swarm_positions_key() {
   return k;
 }
 
-ScenarioKey obstacles_key() {
-  ScenarioKey k = key_entry<Scenario>("obstacles", "array of tables",
-                                      "obstacles, one [[obstacles]] table each (none when missing)",
-                                      "[{ position = [5.0, 1.0, 2.0], C = 3.0 }]");
+namespace {
+// An [[path]] array of tables, one Element each, read, written and checked by
+// its own key table; `elements` gives the scenario's vector of them.
+template <class Element, class Elements>
+ScenarioKey array_of_tables_key(const std::string& path, const std::string& element_name, std::string help,
+                                std::string example,
+                                const std::vector<KeyEntry<Element>>& (*element_keys)(), Elements elements) {
+  ScenarioKey k = key_entry<Scenario>(path, "array of tables", std::move(help), std::move(example));
   k.shape = KeyShape::ArrayOfTables;
-  // The paper's craft 0 starts at (0, 4, 0).
-  k.invalid_examples = {"[{ position = [0.0, 4.0, 0.0] }]", "[{ L = 1.0 }]", "3"};
-  k.read = [](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
-    s.field.obstacles.clear();
+  k.read = [elements, element_keys, element_name](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
+    auto& out = elements(s);
+    out.clear();
     if (!n) return;
     const toml::array* a = n->as_array();
-    if (!a) type_fail(key, *n, "expected an array of tables ([[obstacles]])");
+    if (!a) type_fail(key, *n, "expected an array of tables ([[" + key + "]])");
     for (std::size_t i = 0; i < a->size(); ++i) {
-      const std::string path = indexed(key, i);
+      const std::string element_path = indexed(key, i);
       const toml::table* t = a->get(i)->as_table();
-      if (!t) type_fail(path, *a->get(i), "expected a table");
-      TableReader r(*t, path);
-      Obstacle o;
-      for (const ObstacleKey& ok : obstacle_keys()) ok.read(r.get(ok.path), t, r.key(ok.path), o);
+      if (!t) type_fail(element_path, *a->get(i), "expected a table");
+      TableReader r(*t, element_path);
+      Element e;
+      for (const KeyEntry<Element>& ek : element_keys()) ek.read(r.get(ek.path), t, r.key(ek.path), e);
       r.reject_unknown();
-      for (const ObstacleKey& ok : obstacle_keys())
-        if (ok.presence == Presence::Required && !t->contains(ok.path))
-          fail(r.key(ok.path), "(missing)", "an obstacle needs a " + ok.path);
-      s.field.obstacles.push_back(o);
+      for (const KeyEntry<Element>& ek : element_keys())
+        if (ek.presence == Presence::Required && !t->contains(ek.path))
+          fail(r.key(ek.path), "(missing)", element_name + " needs a " + ek.path);
+      out.push_back(e);
     }
   };
-  k.write = [](const Scenario& s, std::ostream& os) {
-    for (const Obstacle& o : s.field.obstacles) {
-      os << "\n[[obstacles]]\n";
-      for (const ObstacleKey& ok : obstacle_keys()) ok.write(o, os);
+  k.write = [path, elements, element_keys](const Scenario& s, std::ostream& os) {
+    for (const Element& e : elements(s)) {
+      os << "\n[[" << path << "]]\n";
+      for (const KeyEntry<Element>& ek : element_keys()) ek.write(e, os);
     }
   };
-  k.check = [](const Scenario& s, const std::string& key) {
+  k.check = [elements, element_keys](const Scenario& s, const std::string& key) {
+    const auto& all = elements(s);
+    for (std::size_t m = 0; m < all.size(); ++m)
+      for (const KeyEntry<Element>& ek : element_keys())
+        if (ek.check) ek.check(all[m], indexed(key, m) + "." + ek.path);
+  };
+  return k;
+}
+}  // namespace
+
+ScenarioKey obstacles_key() {
+  ScenarioKey k = array_of_tables_key<Obstacle>("obstacles", "an obstacle", "obstacles, one [[obstacles]] table each (none when missing)",
+                                                "[{ position = [5.0, 1.0, 2.0], C = 3.0 }]", &obstacle_keys,
+                                                [](auto& s) -> auto& { return s.field.obstacles; });
+  // The paper's craft 0 starts at (0, 4, 0).
+  k.invalid_examples = {"[{ position = [0.0, 4.0, 0.0] }]", "[{ L = 1.0 }]", "3"};
+  k.check = [check = std::move(k.check)](const Scenario& s, const std::string& key) {
+    check(s, key);
     for (std::size_t m = 0; m < s.field.obstacles.size(); ++m) {
       const Obstacle& o = s.field.obstacles[m];
-      const std::string path = indexed(key, m);
-      for (const ObstacleKey& ok : obstacle_keys())
-        if (ok.check) ok.check(o, path + "." + ok.path);
       for (std::size_t i = 0; i < s.positions.size(); ++i)
         if (s.positions[i] == o.position)
-          fail(path + ".position", show(o.position), "craft " + std::to_string(i) + " starts at the obstacle's centre");
+          fail(indexed(key, m) + ".position", show(o.position),
+               "craft " + std::to_string(i) + " starts at the obstacle's centre");
+    }
+  };
+  return k;
+}
+
+ScenarioKey obstacle_fields_key() {
+  ScenarioKey k = array_of_tables_key<ObstacleFieldSpec>(
+      "obstacle_fields", "an obstacle field", "drawn fields of particles, one [[obstacle_fields]] table each (MODEL.md section 8)",
+      "[{ count = 4, seed = 2 }]", &obstacle_field_keys, [](auto& s) -> auto& { return s.obstacle_fields; });
+  k.invalid_examples = {"[{ seed = 1 }]", "[{ count = 2, box_max = [8.0, 30.0, 30.0] }]", "3"};
+  k.check = [check = std::move(k.check)](const Scenario& s, const std::string& key) {
+    check(s, key);
+    auto total = static_cast<std::int64_t>(s.field.obstacles.size());
+    for (std::size_t f = 0; f < s.obstacle_fields.size(); ++f) {
+      total += s.obstacle_fields[f].count;
+      if (total > kMaxObstacles)
+        fail(indexed(key, f) + ".count", std::to_string(s.obstacle_fields[f].count),
+             "too many obstacles in all (at most " + std::to_string(kMaxObstacles) + ")");
     }
   };
   return k;

@@ -10,6 +10,7 @@ namespace swarmc::tomlio {
 ScenarioKey swarm_count_key();
 ScenarioKey swarm_positions_key();
 ScenarioKey obstacles_key();
+ScenarioKey obstacle_fields_key();
 ScenarioKey simulation_outputs_key();
 ScenarioKey fuel_metric_key();
 ScenarioKey min_separation_key();

@@ -60,6 +60,9 @@ SimulationResult prepared_result(const Scenario& scenario, const RunSettings& se
   res.stats.linear_solver = bdf ? to_string(settings.linear_solver) : "none (fixed-point)";
   res.stats.pair_search = to_string(settings.pair_search);
   res.stats.pair_cutoff = res.pair_cutoff;
+  if (settings.obstacle_search == ObstacleSearch::Cells)
+    res.obstacle_cutoffs = obstacle_cutoffs(scenario.field.obstacles, settings.obstacle_tolerance);
+  res.stats.obstacle_search = to_string(settings.obstacle_search);
   const std::size_t samples = settings.outputs.size();
   res.t = settings.outputs;
   res.positions.assign(samples * 3 * n, 0.0);
@@ -77,8 +80,8 @@ class Integration {
         t_final_(scenario.simulation.t_final),
         settings_(resolve(options, scenario)),
         res_(prepared_result(scenario, settings_)),
-        system_(scenario.field, n_, res_.pair_cutoff, scenario.mass, res_.stats),
-        tracker_(scenario, n_),
+        system_(scenario.field, n_, res_.pair_cutoff, scenario.mass, res_.stats, res_.obstacle_cutoffs),
+        tracker_(scenario, n_, settings_.obstacle_search == ObstacleSearch::Cells),
         guard_(scenario.field, settings_.pair_tolerance),
         interrupted_(options.interrupted) {
     set_up_cvodes(sun_, system_, settings_, scenario);
@@ -206,6 +209,7 @@ class Integration {
 
   void solver_stats() {
     res_.stats.pairs = static_cast<long>(system_.rhs.pairs());
+    res_.stats.obstacle_terms = static_cast<long>(system_.rhs.obstacle_terms());
     read_counters(sun_, settings_.integrator, res_.stats);
   }
 
@@ -228,7 +232,7 @@ class Integration {
 }  // namespace
 
 std::vector<double> SimulationResult::velocities() const {
-  FieldKernel kernel(field, craft, pair_cutoff);
+  FieldKernel kernel(field, craft, pair_cutoff, obstacle_cutoffs);
   const std::size_t dim = 3 * craft;
   std::vector<double> v(positions.size());
   for (std::size_t k = 0; k < t.size(); ++k) kernel.velocity(t[k], &positions[k * dim], &v[k * dim]);
@@ -236,6 +240,7 @@ std::vector<double> SimulationResult::velocities() const {
 }
 
 SimulationResult simulate(const Scenario& scenario, const SolverOptions& options) {
+  if (!scenario.obstacle_fields.empty()) return simulate(scenario.expanded(), options);
   const auto t_start = Clock::now();
   SimulationResult res = Integration(scenario, options).result();
   res.stats.total_seconds = seconds_since(t_start);

@@ -51,6 +51,10 @@ RunSettings with_defaults(const SolverOptions& o, const Scenario& s) {
   const bool cells = o.pair_search == PairSearch::Cells || (o.pair_search == PairSearch::Auto && n >= kCellListCraft);
   r.pair_search = cells ? PairSearch::Cells : PairSearch::AllPairs;
   r.pair_tolerance = o.pair_tolerance.value_or(1e-3 * r.atol);
+  const bool indexed = o.obstacle_search == ObstacleSearch::Cells ||
+                       (o.obstacle_search == ObstacleSearch::Auto && s.obstacle_count() >= kObstacleIndexCount);
+  r.obstacle_search = indexed ? ObstacleSearch::Cells : ObstacleSearch::All;
+  r.obstacle_tolerance = o.obstacle_tolerance.value_or(1e-3 * r.atol);
   r.max_steps = o.max_steps;
   return r;
 }
@@ -72,7 +76,13 @@ const std::vector<std::string>& pair_search_names() {
 
 const char* to_string(Integrator integrator) { return name_of(integrator_names(), integrator); }
 const char* to_string(LinearSolver solver) { return name_of(linear_solver_names(), solver); }
+const std::vector<std::string>& obstacle_search_names() {
+  static const std::vector<std::string> names = {"auto", "all", "cells"};
+  return names;
+}
+
 const char* to_string(PairSearch search) { return name_of(pair_search_names(), search); }
+const char* to_string(ObstacleSearch search) { return name_of(obstacle_search_names(), search); }
 
 Integrator parse_integrator(const std::string& name) {
   return parse_choice<Integrator>(integrator_names(), "integrator", name);
@@ -82,6 +92,17 @@ LinearSolver parse_linear_solver(const std::string& name) {
 }
 PairSearch parse_pair_search(const std::string& name) {
   return parse_choice<PairSearch>(pair_search_names(), "pair_search", name);
+}
+
+ObstacleSearch parse_obstacle_search(const std::string& name) {
+  return parse_choice<ObstacleSearch>(obstacle_search_names(), "obstacle_search", name);
+}
+
+std::vector<double> obstacle_cutoffs(const std::vector<Obstacle>& obstacles, double velocity_bound) {
+  std::vector<double> cutoffs;
+  const double per_term = velocity_bound / static_cast<double>(std::max<std::size_t>(obstacles.size(), 1));
+  for (const Obstacle& o : obstacles) cutoffs.push_back(exponential_reach(o.C, o.L, per_term));
+  return cutoffs;
 }
 
 double pair_cutoff(const Potential& p, std::size_t n, double velocity_bound) {
@@ -113,6 +134,8 @@ RunSettings checked(const SolverOptions& options, const Scenario& scenario) {
   if (r.max_steps < 1) fail("max_steps", std::to_string(r.max_steps), "must be at least 1");
   if (!(r.pair_tolerance > 0.0) || !std::isfinite(r.pair_tolerance))
     fail("pair_tolerance", show_number(r.pair_tolerance), "must be positive");
+  if (!(r.obstacle_tolerance > 0.0) || !std::isfinite(r.obstacle_tolerance))
+    fail("obstacle_tolerance", show_number(r.obstacle_tolerance), "must be positive");
   return r;
 }
 }  // namespace

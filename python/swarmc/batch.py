@@ -30,7 +30,8 @@ _OBSERVED = ("total_fuel", "total_delta_v", "min_separation", "min_clearance", "
 _VERDICT = ("violation", "feasible", "steps", "seconds", "error")
 SWEEP_OUTPUTS = _OBSERVED + _VERDICT
 
-_OPTIONS = ("rtol", "atol", "outputs", "integrator", "linear_solver", "max_steps", "pair_search", "pair_tolerance")
+_OPTIONS = ("rtol", "atol", "outputs", "integrator", "linear_solver", "max_steps", "pair_search", "pair_tolerance",
+            "obstacle_search", "obstacle_tolerance")
 
 
 def simulate_many(
@@ -48,7 +49,8 @@ def simulate_many(
     params=...)``), or a list of scenarios (``params`` None, or one dict a
     scenario). threads: OpenMP threads (default: OMP_NUM_THREADS). options:
     :func:`swarmc.simulate`'s (rtol, atol, outputs, integrator,
-    linear_solver, max_steps, pair_search, pair_tolerance), for every run.
+    linear_solver, max_steps, pair_search, pair_tolerance, obstacle_search,
+    obstacle_tolerance), for every run.
     progress: a tqdm bar.
 
     Each entry is a :class:`SimulationResult`, bit for bit what

@@ -173,6 +173,15 @@ class Scenario:
                 base["swarm"].pop("positions", None)
         return Scenario.from_dict(_merge(base, sections))
 
+    def expand(self) -> "Scenario":
+        """The scenario with every ``[[obstacle_fields]]`` drawn as explicit obstacles.
+
+        Its own obstacles come first, then each field's particles in draw
+        order; the copy has no fields and simulates to the same bits as this
+        scenario. Raises ``ValueError`` when a field cannot be drawn.
+        """
+        return Scenario._wrap(self._core.expanded())
+
     def with_parameters(self, params: Mapping[str, float]) -> "Scenario":
         """A copy with potential parameters (or u_x, u_y, u_z) set by name."""
         return Scenario._wrap(self._core.with_parameters(params))
@@ -218,6 +227,11 @@ class Scenario:
         return self.to_dict().get("obstacles", [])
 
     @property
+    def obstacle_fields(self) -> list[dict]:
+        """The ``[[obstacle_fields]]`` tables as dicts (count, box_min, box_max, radius_min, ...)."""
+        return self.to_dict().get("obstacle_fields", [])
+
+    @property
     def simulation(self) -> dict:
         """The [simulation] table: t_final, rtol, atol, outputs, fuel_metric, launch_from_rest."""
         return self.to_dict()["simulation"]
@@ -257,7 +271,8 @@ class Scenario:
         sim = self.simulation
         return (
             f"Scenario({self.count} craft, {len(self.obstacles)} obstacles, "
-            f"t_final={sim['t_final']:g} s, k=({p['a']:g}, {p['b']:g}, {p['c']:g}), "
+            + "".join(f"a field of {f['count']} particles, " for f in self.obstacle_fields)
+            + f"t_final={sim['t_final']:g} s, k=({p['a']:g}, {p['b']:g}, {p['c']:g}), "
             f"C_h={p['C_h']:g}, C_e={p['C_e']:g}, L_e={p['L_e']:g}, r={p['r']:g}, "
             f"fuel_metric={sim['fuel_metric']!r}, rtol={sim['rtol']:g})"
         )

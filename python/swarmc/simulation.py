@@ -225,6 +225,8 @@ def simulate(
     max_steps: int | None = None,
     pair_search: str = "auto",
     pair_tolerance: float | None = None,
+    obstacle_search: str = "auto",
+    obstacle_tolerance: float | None = None,
 ) -> SimulationResult:
     """Integrate a scenario and measure its fuel and observables.
 
@@ -240,6 +242,13 @@ def simulate(
     96 craft on). pair_tolerance: the cutoff's bound on the velocity error of
     any craft from the pairs it drops (default 1e-3 atol); the cutoff is
     ``L_r ln((n - 1) C_r / (L_r pair_tolerance))``, in ``stats["pair_cutoff"]``.
+    obstacle_search: ``"all"`` (every obstacle's term for every craft),
+    ``"cells"`` (an index that follows the obstacles: for each craft only those
+    within their cutoff), or ``"auto"`` (cells from 200 obstacles on).
+    obstacle_tolerance: the cutoffs' bound on the velocity error of any craft
+    from the obstacle terms they drop (default 1e-3 atol): obstacle m's cutoff
+    is ``L_m ln(M C_m / (L_m obstacle_tolerance))`` among M obstacles.
+    Clearance is measured against every obstacle either way.
     max_steps: the steps the integration may take (default 1,000,000).
 
     Raises ValueError/TypeError for bad input and RuntimeError
@@ -248,7 +257,7 @@ def simulate(
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
     core, with_params = _core.simulate(scenario._core, params, rtol, atol, outputs, integrator, linear_solver,
-                                       max_steps, pair_search, pair_tolerance)
+                                       max_steps, pair_search, pair_tolerance, obstacle_search, obstacle_tolerance)
     return SimulationResult(core, Scenario._wrap(with_params), rtol=rtol, atol=atol, max_steps=max_steps)
 
 

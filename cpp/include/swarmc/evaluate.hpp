@@ -44,12 +44,17 @@ class Problem {
   // How every candidate is integrated (no output samples).
   const SolverOptions& options() const { return options_; }
   // The scenario with the free parameters set to x (throws on a bad x).
+  // Its obstacle fields stay fields; candidates are integrated on the fields
+  // drawn once, when the problem is made (the draw does not depend on x).
   Scenario scenario_at(const std::vector<double>& x) const;
   // Never throws: a failure is reported in the Evaluation.
   Evaluation evaluate(const std::vector<double>& x) const;
 
  private:
+  // With the free parameters set to x, on `base`.
+  Scenario at(const Scenario& base, const std::vector<double>& x) const;
   Scenario scenario_;
+  Scenario expanded_;  // scenario_.expanded(), what candidates integrate
   SolverOptions options_;
   SearchSpace space_;
 };

@@ -11,11 +11,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "swarmc/aligned_buffer.hpp"
 #include "swarmc/dual.hpp"
 #include "swarmc/neighbors.hpp"
+#include "swarmc/obstacle_index.hpp"
 
 namespace swarmc {
 
@@ -131,14 +133,21 @@ constexpr std::size_t kParallelCraft = 2000;
 // Inter-craft pairs: all of them (pair_cutoff = inf), or only those closer than
 // pair_cutoff, from a neighbour list over a cell list, rebuilt when the craft
 // have moved. Either way the derivatives are exact for the pairs that are computed.
+//
+// Obstacles: all of them (no obstacle_cutoffs), or for each craft those
+// within obstacle_cutoffs[m], from an ObstacleIndex; the derivatives and the
+// Jacobian use the same terms.
 class FieldKernel {
  public:
-  FieldKernel(const Field& field, std::size_t n, double pair_cutoff = std::numeric_limits<double>::infinity());
+  FieldKernel(const Field& field, std::size_t n, double pair_cutoff = std::numeric_limits<double>::infinity(),
+              const std::vector<double>& obstacle_cutoffs = {});
 
   std::size_t craft() const { return n_; }
   double pair_cutoff() const { return pair_cutoff_; }
   // Pairs within the cutoff at the last evaluation.
   std::size_t pairs() const { return pairs_within_; }
+  // Craft-obstacle terms listed by the index at the last evaluation (0 without one).
+  std::size_t obstacle_terms() const { return obstacle_index_ ? obstacle_index_->size() : 0; }
   const Field& field() const { return field_; }
 
   // v = f(x, t); remembers the point for the calls below.
@@ -180,6 +189,12 @@ class FieldKernel {
   std::size_t pair_block(std::size_t lo, std::size_t hi);
   template <bool Keep>
   void obstacle_block(std::size_t o, double t, std::size_t lo, std::size_t hi);
+  // The indexed obstacle terms (obstacle_terms.cpp): added into out_ for
+  // every craft, and their derivative along ds (by axis) for craft [lo, hi).
+  void set_up_obstacles(const std::vector<double>& cutoffs);
+  template <bool Keep>
+  void indexed_obstacles(double t, const double* x);
+  void indexed_obstacle_derivative(const double* ds, double dt, double* out, std::size_t lo, std::size_t hi) const;
   // Lists each craft's pair ends (pair_begin_, pair_end_) for gather_pairs.
   void index_pairs();
   // out_i += sum of +g_k over the pairs k = (i, j) and of -g_k over k = (j, i),
@@ -203,6 +218,10 @@ class FieldKernel {
   mutable AlignedBuffer xs_, out_;
   mutable AlignedBuffer force_;                      // scratch: one 3-vector per pair, padded to 4 (the 4th lane is summed and dropped)
   bool parallel_;                                    // OpenMP over craft and pairs
+  std::optional<ObstacleIndex> obstacle_index_;      // none: every obstacle, every craft
+  std::vector<double> obstacle_constants_;           // with the index: cutoff, C / L, 1 / L per obstacle
+  double obstacle_skin_ = 0.0;                       // the index's skin
+  Radials near_obstacle_;                            // per index entry (craft, obstacle)
 };
 
 }  // namespace swarmc

@@ -2,6 +2,7 @@
 // the constraints and the optimiser's settings. Defaults are the paper's.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "swarmc/model.hpp"
+#include "swarmc/obstacle_field.hpp"
 
 namespace swarmc {
 
@@ -44,6 +46,7 @@ struct Launch {
 // coordinates up to 1e9 m, plus a centre travelling at 1e6 m/s for 1e9 s,
 // times an axis of 1e6, squared, stay far below the largest double (1.8e308).
 constexpr std::int64_t kMaxCraft = 1'000'000;        // swarm.count and the swarm.positions list
+constexpr std::int64_t kMaxObstacles = 1'000'000;    // obstacles in all: [[obstacles]] plus every field's count
 constexpr std::int64_t kMaxOutputSamples = 100'000'000;  // a scenario's or a run's output samples
 constexpr double kMaxCoordinate = 1e9;              // [m] positions, centres, radii, distances (each component)
 constexpr double kMaxSpeed = 1e6;                   // [m/s] the travel velocity, obstacle velocities (each component)
@@ -106,16 +109,28 @@ struct Scenario {
   bool explicit_positions = false;  // true: positions given; false: count + launch circle
   Launch launch;
   std::vector<Vec3> positions;  // initial positions, always filled
-  Field field;
+  Field field;  // field.obstacles: the explicit [[obstacles]]
+  std::vector<ObstacleFieldSpec> obstacle_fields;  // drawn particles, added by expanded()
   SimulationSettings simulation;
   Constraints constraints;
   OptimizerSettings optimizer;
 
   std::size_t count() const { return positions.size(); }
+  // The obstacles a run integrates: the explicit ones and every field's particles.
+  std::size_t obstacle_count() const {
+    std::size_t m = field.obstacles.size();
+    for (const ObstacleFieldSpec& f : obstacle_fields) m += static_cast<std::size_t>(std::max<std::int64_t>(f.count, 0));
+    return m;
+  }
   // The output times: the explicit list, or output_count even samples.
   std::vector<double> output_times() const;
   // Throws ScenarioError naming the first invalid key and its value.
   void validate() const;
+  // This scenario with every field's particles drawn and appended to
+  // field.obstacles (its own obstacles first, then each field's in draw
+  // order) and no fields left; itself when it has none. Throws ScenarioError
+  // when a field cannot be drawn (obstacle_field.hpp).
+  Scenario expanded() const;
 
   static Scenario paper();
 };

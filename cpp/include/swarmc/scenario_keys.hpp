@@ -60,10 +60,13 @@ struct KeyEntry {
 
 using ScenarioKey = KeyEntry<Scenario>;
 using ObstacleKey = KeyEntry<Obstacle>;
+using ObstacleFieldKey = KeyEntry<ObstacleFieldSpec>;
 
 // Every scenario key, in the order they are read, written and validated.
 const std::vector<ScenarioKey>& scenario_keys();
 // The keys of one [[obstacles]] table.
 const std::vector<ObstacleKey>& obstacle_keys();
+// The keys of one [[obstacle_fields]] table.
+const std::vector<ObstacleFieldKey>& obstacle_field_keys();
 
 }  // namespace swarmc

@@ -27,9 +27,10 @@ class SimulationInterrupted : public std::runtime_error {
 };
 
 struct SolverStats {
-  std::string integrator, linear_solver, pair_search;
+  std::string integrator, linear_solver, pair_search, obstacle_search;
   double pair_cutoff = std::numeric_limits<double>::infinity();
   long pairs = 0;  // inter-craft pairs computed at the last evaluation
+  long obstacle_terms = 0;  // craft-obstacle terms the index listed at the last evaluation (0: all computed)
   long steps = 0, rhs_evals = 0, quad_evals = 0, jac_evals = 0, jtimes_evals = 0;
   long linear_iterations = 0, nonlinear_iterations = 0;
   long error_test_failures = 0, convergence_failures = 0;
@@ -58,6 +59,7 @@ struct SimulationResult : Observables {
   SolverStats stats;
   Field field;  // the field that was integrated
   double pair_cutoff = std::numeric_limits<double>::infinity();  // and its repulsion cutoff
+  std::vector<double> obstacle_cutoffs;  // and each obstacle's cutoff (empty: every obstacle counted)
 
   // The commanded velocities f(x, t) at the output samples, T x N x 3.
   // Computed on demand: the integration itself never needs them.
