@@ -11,6 +11,7 @@
 #include "swarmc/scenario.hpp"
 #include "swarmc/scenario_keys.hpp"
 #include "swarmc/simulate.hpp"
+#include "swarmc/solver_options.hpp"
 #include "test_scenario_error_of.hpp"
 
 using namespace swarmc;
@@ -164,4 +165,55 @@ seed = 4
   CHECK(a.min_clearance.value == b.min_clearance.value);
   CHECK(a.positions == b.positions);
   CHECK(a.stats.steps == b.stats.steps);
+}
+
+TEST_CASE("indexed obstacle terms: within the tolerance of all of them; exact derivative and Jacobian of the same set",
+          "[fields][model]") {
+  const Scenario paper = Scenario::paper();
+  ObstacleFieldSpec f = spec_of(300, 3.0, 9);
+  f.box_min = Vec3(-8.0, -8.0, -8.0);
+  f.box_max = Vec3(8.0, 8.0, 8.0);
+  f.velocity_sigma = 0.3;  // moving: the explicit time dependence counts
+  Field field = paper.field;
+  field.obstacles = draw_obstacle_field(f, paper.positions, paper.craft_radius);
+  const std::size_t n = paper.count(), dim = 3 * n;
+  const double tolerance = 0.1, t = 0.7;
+  const std::vector<double> cutoffs = obstacle_cutoffs(field.obstacles, tolerance);
+  REQUIRE(cutoffs[0] == Approx(std::log(300 * 2.0 / tolerance)));  // L ln(M C / (L tol)), L = 1
+  FieldKernel every(field, n), indexed(field, n, INFINITY, cutoffs);
+  std::vector<double> x(dim), v_all(dim), v(dim);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) x[3 * i + a] = paper.positions[i][a];
+  every.velocity(t, x.data(), v_all.data());
+  indexed.velocity(t, x.data(), v.data());
+  CHECK(indexed.obstacle_terms() > 0);
+  CHECK(indexed.obstacle_terms() < 300 * n);  // some are cut ...
+  double worst = 0.0, largest_cut = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    worst = std::max(worst, (Eigen::Map<const Vec3>(&v[3 * i]) - Eigen::Map<const Vec3>(&v_all[3 * i])).norm());
+    for (const Obstacle& o : field.obstacles) {
+      const double d = (paper.positions[i] - o.position_at(t)).norm();
+      if (d >= cutoffs[0]) largest_cut = std::max(largest_cut, o.C / o.L * std::exp(-d / o.L));
+    }
+  }
+  CHECK(largest_cut > 0.0);         // ... with terms that matter,
+  CHECK(worst <= tolerance);        // within the bound,
+  CHECK(worst > 1e-3 * tolerance);  // and not exactly all of them.
+  // The Jacobian times w is the derivative along w (dt = 0).
+  std::vector<double> J(dim * dim), w(dim), jw(dim, 0.0), dw(dim);
+  for (std::size_t k = 0; k < dim; ++k) w[k] = std::sin(1.0 + 0.37 * static_cast<double>(k));
+  indexed.jacobian(J.data(), dim);
+  for (std::size_t c = 0; c < dim; ++c)
+    for (std::size_t r = 0; r < dim; ++r) jw[r] += J[c * dim + r] * w[c];
+  indexed.derivative(w.data(), 0.0, dw.data());
+  for (std::size_t k = 0; k < dim; ++k) CHECK(jw[k] == Approx(dw[k]).margin(1e-12));
+  // The acceleration along the flow against central differences of the same field.
+  std::vector<double> a(dim), xp(dim), xm(dim), vp(dim), vm(dim);
+  indexed.derivative(v.data(), 1.0, a.data());
+  const double h = 1e-6;
+  for (std::size_t k = 0; k < dim; ++k) xp[k] = x[k] + h * v[k], xm[k] = x[k] - h * v[k];
+  FieldKernel probe(field, n, INFINITY, cutoffs);
+  probe.velocity(t + h, xp.data(), vp.data());
+  probe.velocity(t - h, xm.data(), vm.data());
+  for (std::size_t k = 0; k < dim; ++k) CHECK(a[k] == Approx((vp[k] - vm[k]) / (2 * h)).margin(1e-6));
 }
