@@ -98,7 +98,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("simulation_report", [](const SimulationResult& r, const Scenario& s, const py::object& rtol,
                                 const py::object& atol, const py::object& max_steps, bool as_text) -> py::object {
     const SolverOptions o = solver_options(rtol, atol, py::none(), py::str("auto"), py::str("auto"), max_steps,
-                                           py::str("auto"), py::none());
+                                           py::str("auto"), py::none(), py::str("auto"), py::none());
     const nlohmann::ordered_json j = simulation_json(r, s, o);
     return as_text ? py::object(py::str(j.dump())) : to_python(j);
   }, py::arg("result"), py::arg("scenario"), py::arg("rtol"), py::arg("atol"), py::arg("max_steps"),
