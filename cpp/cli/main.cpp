@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
       add_simulate_command(app),
       add_optimize_command(app),
       add_ensemble_command(app),
+      add_expand_command(app),
   };
   try {
     app.parse(argc, argv);

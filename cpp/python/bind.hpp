@@ -9,5 +9,6 @@ namespace swarmc_python {
 void bind_output(pybind11::module_& m);  // check_output_path
 // Samples of [uncertainty], the ensemble statistics and ensembles (bind_ensemble.cpp).
 void bind_ensemble(pybind11::module_& m);
+void bind_fields(pybind11::module_& m);  // bind_fields.cpp: Scenario.expanded, the power-law draw
 
 }  // namespace swarmc_python
