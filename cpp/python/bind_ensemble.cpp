@@ -55,9 +55,10 @@ void bind_ensemble(py::module_& m) {
       [](const Scenario& scenario, const py::object& samples, const py::object& seed, const py::object& params,
          const py::object& rtol, const py::object& atol, const py::object& integrator,
          const py::object& linear_solver, const py::object& max_steps, const py::object& pair_search,
-         const py::object& pair_tolerance, const py::object& threads_obj, const py::object& progress) {
+         const py::object& pair_tolerance, const py::object& obstacle_search, const py::object& obstacle_tolerance,
+         const py::object& threads_obj, const py::object& progress) {
         const SolverOptions o = solver_options(rtol, atol, py::none(), integrator, linear_solver, max_steps,
-                                               pair_search, pair_tolerance);
+                                               pair_search, pair_tolerance, obstacle_search, obstacle_tolerance);
         const int threads = threads_arg(threads_obj);
         std::vector<std::pair<std::string, double>> named;
         if (!params.is_none()) {
@@ -82,7 +83,8 @@ void bind_ensemble(py::module_& m) {
       py::arg("scenario"), py::arg("samples") = py::none(), py::arg("seed") = py::none(),
       py::arg("params") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("integrator") = "auto", py::arg("linear_solver") = "auto", py::arg("max_steps") = py::none(),
-      py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none(), py::arg("threads") = py::none(),
+      py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none(),
+      py::arg("obstacle_search") = "auto", py::arg("obstacle_tolerance") = py::none(), py::arg("threads") = py::none(),
       py::arg("progress") = py::none());
 }
 

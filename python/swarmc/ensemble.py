@@ -20,14 +20,15 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from . import _core
+from . import _core, batch
 from .optimize import _threads
 from .scenario import Scenario
 
 __all__ = ["ensemble", "EnsembleResult"]
 
 _PER_SAMPLE = ("fuel", "delta_v", "violation", "min_separation", "min_clearance", "formation_error")
-_OPTIONS = ("rtol", "atol", "integrator", "linear_solver", "max_steps", "pair_search", "pair_tolerance")
+# simulate()'s options but outputs: an ensemble keeps no series.
+_OPTIONS = tuple(k for k in batch._OPTIONS if k != "outputs")
 
 
 def ensemble(
