@@ -86,6 +86,7 @@ add_library(swarmc STATIC
   cpp/src/toml_reader.cpp
   cpp/src/parameters.cpp
   cpp/src/fuel_metric.cpp
+  cpp/src/collision_model.cpp
   cpp/src/scenario_keys.cpp
   cpp/src/shaped_keys.cpp
   cpp/src/launch_positions.cpp
@@ -99,6 +100,8 @@ add_library(swarmc STATIC
   cpp/src/step_polynomial.cpp
   cpp/src/approach_tracker.cpp
   cpp/src/encounter_guard.cpp
+  cpp/src/contact_watch.cpp
+  cpp/src/craft_loss.cpp
   cpp/src/simulate.cpp
   cpp/src/evaluate.cpp
   cpp/src/optimize/genetic_operators.cpp
@@ -149,6 +152,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_encounters.cpp
+    tests/cpp/test_craft_loss.cpp
     tests/cpp/test_optimize.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

@@ -113,6 +113,10 @@ void print_summary(const swarmc::SimulationResult& r) {
   if (r.min_clearance.i >= 0)
     std::printf("  (craft %d, obstacle %d at t = %.4g s)", r.min_clearance.i, r.min_clearance.j, r.min_clearance.time);
   std::printf("\nformation error  %.6g m\n", r.formation_error);
+  for (const swarmc::Loss& loss : r.lost)
+    std::printf("lost: craft %zu at t = %.10g s at (%.6g, %.6g, %.6g) (%s %zu)\n", loss.craft, loss.time,
+                loss.position[0], loss.position[1], loss.position[2], swarmc::to_string(loss.cause), loss.other);
+  if (r.collision_model == swarmc::CollisionModel::Lose) std::printf("survivors        %zu\n", r.survivors);
   std::printf("feasible         %s (violation %.3g)\n", r.feasible ? "yes" : "no", r.violation);
   const swarmc::SolverStats& s = r.stats;
   std::printf("solver           %s, %s: %ld steps, %ld rhs, %ld quadrature, %ld Jacobian evaluations, %.3f s\n",

@@ -107,7 +107,8 @@ PYBIND11_MODULE(_core, m) {
   // The CSV of series held in Python (a loaded result): the engine's one CSV format.
   using Values = py::array_t<double, py::array::c_style | py::array::forcecast>;
   m.def("write_series_csv", [](const std::string& path, const Values& t, const Values& positions,
-                               const Values& velocities, const Values& fuel, const Values& delta_v) {
+                               const Values& velocities, const Values& fuel, const Values& delta_v,
+                               const std::optional<Values>& loss_times) {
     const std::size_t samples = static_cast<std::size_t>(t.size());
     const std::size_t craft = samples == 0 ? 0 : static_cast<std::size_t>(fuel.size()) / samples;
     const std::vector<double> tv = values_of(t, samples, "t");
@@ -115,8 +116,10 @@ PYBIND11_MODULE(_core, m) {
     const std::vector<double> v = values_of(velocities, samples * craft * 3, "velocities");
     const std::vector<double> f = values_of(fuel, samples * craft, "fuel");
     const std::vector<double> dv = values_of(delta_v, samples * craft, "delta_v");
-    write_csv(SeriesView{tv, x, v, f, dv, craft}, path);
-  }, py::arg("path"), py::arg("t"), py::arg("positions"), py::arg("velocities"), py::arg("fuel"), py::arg("delta_v"));
+    const std::vector<double> lost_at = loss_times ? values_of(*loss_times, craft, "loss_times") : std::vector<double>();
+    write_csv(SeriesView{tv, x, v, f, dv, craft, loss_times ? &lost_at : nullptr}, path);
+  }, py::arg("path"), py::arg("t"), py::arg("positions"), py::arg("velocities"), py::arg("fuel"), py::arg("delta_v"),
+     py::arg("loss_times") = py::none());
 
   // Every argument is checked here or by the engine (convert.hpp): Python passes them through.
   m.def(

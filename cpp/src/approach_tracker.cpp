@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "step_geometry.hpp"
 #include "step_polynomial.hpp"
 
 namespace swarmc {
@@ -15,56 +16,17 @@ bool may_beat(const Approach& best, double value_end, double speed_end, double s
   return value_end - 2.0 * h * std::max(speed_end, speed_begin) < best.value;
 }
 
-double pair_distance_squared(const double* x, std::size_t i, std::size_t j) {
-  const double w[3] = {x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
-  return w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-}
-double pair_distance(const double* x, std::size_t i, std::size_t j) {
-  return std::sqrt(pair_distance_squared(x, i, j));
-}
-double pair_speed(const double* v, std::size_t i, std::size_t j) { return pair_distance(v, i, j); }
-
-// d/dt |x_ij|^2 / 2 = x_ij . v_ij.
-double pair_rate(const double* x, const double* v, std::size_t i, std::size_t j) {
-  double r = 0.0;
-  for (int a = 0; a < 3; ++a) r += (x[3 * i + a] - x[3 * j + a]) * (v[3 * i + a] - v[3 * j + a]);
-  return r;
-}
-
 void record(Approach& best, double value, double t, std::size_t i, std::size_t j) {
   if (value < best.value) best = {value, t, static_cast<int>(i), static_cast<int>(j)};
-}
-
-// The rate's sign change in [lo, hi] (rate(lo) < 0 <= rate(hi)) by the
-// Illinois variant of regula falsi; rate_at records each point it visits.
-template <class RateAt>
-void refine(double lo, double hi, RateAt&& rate_at) {
-  double f_lo = rate_at(lo), f_hi = rate_at(hi);
-  int side = 0;
-  for (int it = 0; it < 100 && f_lo < 0.0 && f_hi > 0.0 && hi - lo > 1e-13 * std::max(1.0, std::fabs(hi));
-       ++it) {
-    double mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-    if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
-    const double f = rate_at(mid);
-    if (f < 0.0) {
-      lo = mid, f_lo = f;
-      if (side == -1) f_hi *= 0.5;
-      side = -1;
-    } else {
-      hi = mid, f_hi = f;
-      if (side == 1) f_lo *= 0.5;
-      side = 1;
-    }
-  }
 }
 
 }  // namespace
 
 void ApproachTracker::observe(double t_begin, double t, const double* x, const double* v, StepPolynomial* poly) {
   const bool first = t == t_begin;
-  const double speed = max_speed(v);
+  const double speed = max_craft_speed(v, n_);
   if (first)
-    initial_separation(x);
+    initial_separation(t, x);
   else if (n_ > 1)
     observe_pairs(t_begin, t, x, v, speed, poly);
   std::copy(x, x + 3 * n_, x_prev_.begin());
@@ -121,7 +83,7 @@ void ApproachTracker::observe_obstacles(double t_begin, double t, const double* 
   }
 }
 
-void ApproachTracker::initial_separation(const double* x) {
+void ApproachTracker::initial_separation(double t, const double* x) {
   if (n_ < 2) return;
   double lo = INFINITY, hi = -INFINITY;
   for (std::size_t k = 0; k < 3 * n_; ++k) lo = std::min(lo, x[k]), hi = std::max(hi, x[k]);
@@ -134,21 +96,14 @@ void ApproachTracker::initial_separation(const double* x) {
     bool found = false;
     cells_.for_pairs_within(x, n_, radius, [&](std::uint32_t i, std::uint32_t j, double d) {
       found = true;
-      record(separation, d, 0.0, i, j);
+      record(separation, d, t, i, j);
     });
     if (found) return;
   }
   for (std::size_t i = 0; i < n_; ++i)
     for (std::size_t j = i + 1; j < n_; ++j)
       record(separation, std::hypot(x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]),
-             0.0, i, j);
-}
-
-double ApproachTracker::max_speed(const double* v) const {
-  double s2 = 0.0;
-  for (std::size_t i = 0; i < n_; ++i)
-    s2 = std::max(s2, v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]);
-  return std::sqrt(s2);
+             t, i, j);
 }
 
 double ApproachTracker::obstacle_clearance(const double* x, std::size_t i, std::size_t m, double t) const {

@@ -29,16 +29,16 @@ class ApproachTracker {
   Approach separation, clearance;
 
   // Positions x and velocities v at time t, the end of the step that began at
-  // t_begin (the first call: t = t_begin = 0); poly is the step's interpolant.
+  // t_begin (the first call: t = t_begin, the launch or a restart after a
+  // loss); poly is the step's interpolant.
   void observe(double t_begin, double t, const double* x, const double* v, StepPolynomial* poly);
 
  private:
   void observe_pairs(double t_begin, double t, const double* x, const double* v, double speed, StepPolynomial* poly);
   void observe_obstacles(double t_begin, double t, const double* x, const double* v, double speed, bool first,
                          StepPolynomial* poly);
-  // The closest pair at launch: pairs within a radius that grows until one is found.
-  void initial_separation(const double* x);
-  double max_speed(const double* v) const;
+  // The closest pair at the first observation (time t): pairs within a radius that grows until one is found.
+  void initial_separation(double t, const double* x);
   double obstacle_clearance(const double* x, std::size_t i, std::size_t m, double t) const;
   // Records the clearance of craft i of x and v (recorded as craft `who`) from
   // obstacle m, at p at time t, and returns x_im . (v_i - w_m).

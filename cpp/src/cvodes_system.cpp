@@ -6,8 +6,10 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "contact_watch.hpp"
 #include "stopwatch.hpp"
 #include "swarmc/sundials_kernels.hpp"
 
@@ -76,13 +78,17 @@ int jtimes_fn(N_Vector w, N_Vector Jw, sunrealtype, N_Vector, N_Vector, void* da
   return 0;
 }
 
+int root_fn(sunrealtype t, N_Vector y, sunrealtype* g, void* data) {
+  static_cast<OdeSystem*>(data)->watch->gaps(t, N_VGetArrayPointer(y), g);
+  return 0;
+}
+
 void error_fn(int, const char* module, const char* function, char* msg, void* data) {
   static_cast<OdeSystem*>(data)->error = std::string(module) + " " + function + ": " + msg;
 }
 
-// The context and the vectors: y at the scenario's positions, the quadratures at 0.
-void create_vectors(Sundials& sun, const Scenario& scenario) {
-  const std::size_t n = scenario.count();
+// The context and the vectors: y and the quadratures at the start.
+void create_vectors(Sundials& sun, std::size_t n, const StartState& start) {
   if (SUNContext_Create(nullptr, &sun.ctx) != 0) throw SimulationError("SUNContext_Create failed");
   const auto len = static_cast<sunindextype>(3 * n);
   // Serial vectors with our compiled arithmetic (sundials_kernels.hpp), fused operations included.
@@ -91,10 +97,8 @@ void create_vectors(Sundials& sun, const Scenario& scenario) {
   sun.dky1 = new_serial_vector(len, sun.ctx);
   sun.q = new_serial_vector(static_cast<sunindextype>(2 * n), sun.ctx);
   if (!sun.y || !sun.dky || !sun.dky1 || !sun.q) throw SimulationError("N_VNew_Serial failed");
-  double* y = N_VGetArrayPointer(sun.y);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a) y[3 * i + a] = scenario.positions[i][a];
-  N_VConst(0.0, sun.q);
+  std::copy(start.x, start.x + 3 * n, N_VGetArrayPointer(sun.y));
+  std::copy(start.q, start.q + 2 * n, N_VGetArrayPointer(sun.q));
 }
 
 // BDF's Newton iterations: a dense LU on the exact Jacobian, or GMRES on its exact products.
@@ -152,36 +156,40 @@ Sundials::~Sundials() {
   if (ctx) SUNContext_Free(&ctx);
 }
 
-void set_up_cvodes(Sundials& sun, OdeSystem& system, const RunSettings& settings, const Scenario& scenario) {
-  create_vectors(sun, scenario);
+void set_up_cvodes(Sundials& sun, OdeSystem& system, const RunSettings& settings, double t_final,
+                   const StartState& start) {
+  create_vectors(sun, system.n, start);
   const bool bdf = settings.integrator == Integrator::BDF;
   sun.cvode = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, sun.ctx);
   if (!sun.cvode) throw SimulationError("CVodeCreate failed");
   CVodeSetErrHandlerFn(sun.cvode, error_fn, &system);
-  check(CVodeInit(sun.cvode, rhs_fn, 0.0, sun.y), "CVodeInit", system);
+  check(CVodeInit(sun.cvode, rhs_fn, start.t, sun.y), "CVodeInit", system);
   check(CVodeSetUserData(sun.cvode, &system), "CVodeSetUserData", system);
   check(CVodeSStolerances(sun.cvode, settings.rtol, settings.atol), "CVodeSStolerances", system);
-  check(CVodeSetStopTime(sun.cvode, scenario.simulation.t_final), "CVodeSetStopTime", system);
+  check(CVodeSetStopTime(sun.cvode, t_final), "CVodeSetStopTime", system);
   check(CVodeQuadInit(sun.cvode, quad_fn, sun.q), "CVodeQuadInit", system);
   check(CVodeQuadSStolerances(sun.cvode, settings.rtol, settings.atol), "CVodeQuadSStolerances", system);
   check(CVodeSetQuadErrCon(sun.cvode, SUNTRUE), "CVodeSetQuadErrCon", system);
+  if (system.watch) {
+    check(CVodeRootInit(sun.cvode, ContactWatch::kRootFunctions, root_fn), "CVodeRootInit", system);
+  }
   if (bdf)
     attach_newton(sun, system, settings.linear_solver);
   else
     attach_fixed_point(sun, system);
 }
 
-void read_counters(const Sundials& sun, Integrator integrator, SolverStats& st) {
+void add_counters(const Sundials& sun, Integrator integrator, SolverStats& st) {
   long v = 0;
-  CVodeGetNumRhsEvals(sun.cvode, &v); st.rhs_evals = v;
-  CVodeGetQuadNumRhsEvals(sun.cvode, &v); st.quad_evals = v;
-  CVodeGetNumErrTestFails(sun.cvode, &v); st.error_test_failures = v;
-  CVodeGetNumNonlinSolvIters(sun.cvode, &v); st.nonlinear_iterations = v;
-  CVodeGetNumNonlinSolvConvFails(sun.cvode, &v); st.convergence_failures = v;
+  CVodeGetNumRhsEvals(sun.cvode, &v); st.rhs_evals += v;
+  CVodeGetQuadNumRhsEvals(sun.cvode, &v); st.quad_evals += v;
+  CVodeGetNumErrTestFails(sun.cvode, &v); st.error_test_failures += v;
+  CVodeGetNumNonlinSolvIters(sun.cvode, &v); st.nonlinear_iterations += v;
+  CVodeGetNumNonlinSolvConvFails(sun.cvode, &v); st.convergence_failures += v;
   if (integrator == Integrator::BDF) {
-    CVodeGetNumJacEvals(sun.cvode, &v); st.jac_evals = v;
-    CVodeGetNumJtimesEvals(sun.cvode, &v); st.jtimes_evals = v;
-    CVodeGetNumLinIters(sun.cvode, &v); st.linear_iterations = v;
+    CVodeGetNumJacEvals(sun.cvode, &v); st.jac_evals += v;
+    CVodeGetNumJtimesEvals(sun.cvode, &v); st.jtimes_evals += v;
+    CVodeGetNumLinIters(sun.cvode, &v); st.linear_iterations += v;
   }
 }
 

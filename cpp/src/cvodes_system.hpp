@@ -15,6 +15,8 @@
 
 namespace swarmc {
 
+class ContactWatch;
+
 // Everything the CVODES callbacks need. The rhs kernel serves the right-hand
 // side, the quadrature and the outputs; the Jacobian kernel keeps its point
 // between the Jacobian-times-vector setup and the products.
@@ -26,6 +28,7 @@ struct OdeSystem {
   double mass;
   std::vector<double> v, a;  // scratch for the quadrature
   SolverStats* stats;
+  ContactWatch* watch = nullptr;  // collisions model "lose": the contacts as CVODES roots
   std::string error;  // the last CVODES error message
 };
 
@@ -48,11 +51,20 @@ struct Sundials {
   ~Sundials();
 };
 
-// CVODES ready to integrate the system from the scenario's positions at t = 0
-// to t_final, the fuel integrals as quadratures from 0.
-void set_up_cvodes(Sundials& sun, OdeSystem& system, const RunSettings& settings, const Scenario& scenario);
+// Where an integration starts: time t, positions x (system.n x 3) and the
+// fuel quadratures q (n works, then n delta-vs).
+struct StartState {
+  double t;
+  const double* x;
+  const double* q;
+};
 
-// CVODES's counters into stats (the linear solver's for BDF only).
-void read_counters(const Sundials& sun, Integrator integrator, SolverStats& stats);
+// CVODES ready to integrate the system from `start` to t_final, the fuel
+// integrals as quadratures, and the contacts as roots when system.watch is set.
+void set_up_cvodes(Sundials& sun, OdeSystem& system, const RunSettings& settings, double t_final,
+                   const StartState& start);
+
+// CVODES's counters added to stats (the linear solver's for BDF only).
+void add_counters(const Sundials& sun, Integrator integrator, SolverStats& stats);
 
 }  // namespace swarmc

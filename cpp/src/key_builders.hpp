@@ -116,6 +116,26 @@ KeyEntry<Owner> string_key(std::string path, std::string help, std::string examp
                           show_quoted);
 }
 
+// One of a table of names (`names`, "one of ..." in the help): `parse` gives
+// std::nullopt for an unknown name, `name_of` a value's name.
+template <class Owner, class Field, class Parse, class NameOf>
+KeyEntry<Owner> choice_key(std::string path, const std::string& what, const std::vector<std::string>& all,
+                           std::string example, Field field, Parse parse, NameOf name_of) {
+  std::string names;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == all.size() ? " or " : ", ") + show_quoted(all[i]);
+  KeyEntry<Owner> k = key_entry<Owner>(std::move(path), "string", what + ": one of " + names, std::move(example));
+  k.read = [names, field, parse](const toml::node* n, const toml::table*, const std::string& key, Owner& o) {
+    if (!n) return;
+    const std::string name = read_string(*n, key);
+    const auto value = parse(name);
+    if (!value) fail(key, show_quoted(name), "expected " + names);
+    field(o) = *value;
+  };
+  k.write = value_writer<Owner>(k.name(), field, [name_of](auto value) { return show_quoted(name_of(value)); });
+  return k;
+}
+
 // A key that may be unset (`field` gives a std::optional): written only when set.
 template <class Owner, class Field, class Read, class Show>
 KeyEntry<Owner> optional_value_key(std::string path, std::string type, std::string help, std::string example,

@@ -42,6 +42,8 @@ const std::vector<ConstraintRule>& constraint_rules() {
        [](const Observables& o) { return o.formation_error; }, true},
       {"max_craft_delta_v", [](const Constraints& c) { return c.max_craft_delta_v; },
        [](const Observables& o) { return o.max_craft_delta_v; }, true},
+      {"max_lost", [](const Constraints& c) -> std::optional<double> { return static_cast<double>(c.max_lost); },
+       [](const Observables& o) { return static_cast<double>(o.craft_lost); }, true},
   };
   return rules;
 }

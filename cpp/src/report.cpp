@@ -40,6 +40,18 @@ void put(std::string& line, double x) {
   line.append(buf, res.ptr);
 }
 
+// The losses, one object each: craft, time, cause, other, position.
+nlohmann::ordered_json losses_json(const std::vector<Loss>& lost) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const Loss& loss : lost)
+    list.push_back({{"craft", loss.craft},
+                    {"time", loss.time},
+                    {"cause", to_string(loss.cause)},
+                    {"other", loss.other},
+                    {"position", {loss.position[0], loss.position[1], loss.position[2]}}});
+  return list;
+}
+
 }  // namespace
 
 nlohmann::ordered_json summary_json(const SimulationResult& r) {
@@ -63,6 +75,9 @@ nlohmann::ordered_json summary_json(const SimulationResult& r) {
           {"min_clearance_craft_obstacle", pair_json(r.min_clearance)},
           {"formation_error", r.formation_error},
           {"max_craft_delta_v", r.max_craft_delta_v},
+          {"collision_model", to_string(r.collision_model)},
+          {"lost", losses_json(r.lost)},
+          {"survivors", r.survivors},
           {"violation", r.violation},
           {"feasible", r.feasible},
           {"stats",
@@ -117,11 +132,11 @@ nlohmann::ordered_json simulation_json(const SimulationResult& r, const Scenario
 void write_csv(const SeriesView& s, const std::string& path) {
   const std::size_t n = s.craft, samples = s.t.size();
   if (s.positions.size() != samples * n * 3 || s.velocities.size() != samples * n * 3 ||
-      s.fuel.size() != samples * n || s.delta_v.size() != samples * n)
+      s.fuel.size() != samples * n || s.delta_v.size() != samples * n || (s.loss_times && s.loss_times->size() != n))
     throw std::invalid_argument("CSV " + path + ": the series' sizes do not match " + std::to_string(samples) +
                                 " samples of " + std::to_string(n) + " craft");
   write_file_atomically(path, "CSV", [&](std::ostream& out) {
-    out << "t,craft,x,y,z,vx,vy,vz,fuel,delta_v\n";
+    out << "t,craft,x,y,z,vx,vy,vz,fuel,delta_v" << (s.loss_times ? ",lost\n" : "\n");
     std::string line;
     for (std::size_t k = 0; k < samples; ++k) {
       for (std::size_t i = 0; i < n; ++i) {
@@ -135,6 +150,7 @@ void write_csv(const SeriesView& s, const std::string& path) {
         put(line, s.fuel[k * n + i]);
         line += ',';
         put(line, s.delta_v[k * n + i]);
+        if (s.loss_times) line += s.t[k] >= (*s.loss_times)[i] ? ",1" : ",0";
         line += '\n';
         out << line;
       }
@@ -146,7 +162,9 @@ void write_csv(const SimulationResult& r, const std::string& path) {
   std::vector<double> fuel(r.work.size());
   for (std::size_t k = 0; k < fuel.size(); ++k) fuel[k] = r.fuel(r.work[k], r.delta_v[k]);
   const std::vector<double> velocities = r.velocities();
-  write_csv(SeriesView{r.t, r.positions, velocities, fuel, r.delta_v, r.craft}, path);
+  const std::vector<double> loss_times = r.loss_times();
+  const bool lose = r.collision_model == CollisionModel::Lose;
+  write_csv(SeriesView{r.t, r.positions, velocities, fuel, r.delta_v, r.craft, lose ? &loss_times : nullptr}, path);
 }
 
 nlohmann::ordered_json named_json(const SearchSpace& space, const std::vector<double>& x) {

@@ -54,6 +54,18 @@ ScenarioKey max_craft_delta_v_key() {
   return k;
 }
 
+// Losses allowed under collisions model "lose"; 0 (the default) makes any loss infeasible.
+ScenarioKey max_lost_key() {
+  ScenarioKey k = integer_key<Scenario>("constraints.max_lost",
+                                        "most craft that may be lost (collisions model \"lose\")", "2",
+                                        [](auto& s) -> auto& { return s.constraints.max_lost; });
+  k.check = [](const Scenario& s, const std::string& key) {
+    if (s.constraints.max_lost < 0) fail(key, show_integer(s.constraints.max_lost), "must not be negative");
+  };
+  k.invalid_examples = {"-1", "1.5"};
+  return k;
+}
+
 std::vector<ScenarioKey> make_scenario_keys() {
   std::vector<ScenarioKey> keys = {
       number_key<Scenario>("swarm.mass", "mass of each craft", "2.0", [](auto& s) -> auto& { return s.mass; },
@@ -112,6 +124,7 @@ std::vector<ScenarioKey> make_scenario_keys() {
       fuel_metric_key(),
       boolean_key<Scenario>("simulation.launch_from_rest", "craft start at rest instead of on the field", "true",
                             [](auto& s) -> auto& { return s.simulation.launch_from_rest; }),
+      collision_model_key(),
       min_separation_key(),
       number_key<Scenario>("constraints.min_clearance", "smallest allowed clearance from the obstacles", "0.25",
                            [](auto& s) -> auto& { return s.constraints.min_clearance; }, unbounded()),
@@ -119,6 +132,7 @@ std::vector<ScenarioKey> make_scenario_keys() {
                            [](auto& s) -> auto& { return s.constraints.formation_tolerance; },
                            unbounded(Sign::NonNegative)),
       max_craft_delta_v_key(),
+      max_lost_key(),
   });
 
   ScenarioKey method = string_key<Scenario>("optimizer.method", "the optimiser (MODEL.md section 5)",

@@ -173,23 +173,20 @@ ScenarioKey simulation_outputs_key() {
 }
 
 ScenarioKey fuel_metric_key() {
-  std::string names;
-  const std::vector<std::string> all = fuel_metric_names();
-  for (std::size_t i = 0; i < all.size(); ++i)
-    names += (i == 0 ? "" : i + 1 == all.size() ? " or " : ", ") + show_quoted(all[i]);
-  ScenarioKey k = key_entry<Scenario>("simulation.fuel_metric", "string", "the fuel measure: one of " + names,
-                                      show_quoted(to_string(FuelMetric::DeltaV)));
+  ScenarioKey k = choice_key<Scenario>(
+      "simulation.fuel_metric", "the fuel measure", fuel_metric_names(), show_quoted(to_string(FuelMetric::DeltaV)),
+      [](auto& s) -> auto& { return s.simulation.fuel_metric; }, parse_fuel_metric,
+      [](FuelMetric m) { return std::string(to_string(m)); });
   k.invalid_examples = {"\"joules\"", "3"};
-  k.read = [names](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {
-    if (!n) return;
-    const std::string name = read_string(*n, key);
-    const std::optional<FuelMetric> metric = parse_fuel_metric(name);
-    if (!metric) fail(key, show_quoted(name), "expected " + names);
-    s.simulation.fuel_metric = *metric;
-  };
-  k.write = [](const Scenario& s, std::ostream& os) {
-    os << "fuel_metric = " << show_quoted(to_string(s.simulation.fuel_metric)) << "\n";
-  };
+  return k;
+}
+
+ScenarioKey collision_model_key() {
+  ScenarioKey k = choice_key<Scenario>(
+      "collisions.model", "what a contact does (MODEL.md section 9)", collision_model_names(),
+      show_quoted(to_string(CollisionModel::Lose)), [](auto& s) -> auto& { return s.collision_model; },
+      parse_collision_model, [](CollisionModel m) { return std::string(to_string(m)); });
+  k.invalid_examples = {"\"bounce\"", "1"};
   return k;
 }
 

@@ -12,6 +12,7 @@ ScenarioKey swarm_positions_key();
 ScenarioKey obstacles_key();
 ScenarioKey simulation_outputs_key();
 ScenarioKey fuel_metric_key();
+ScenarioKey collision_model_key();
 ScenarioKey min_separation_key();
 ScenarioKey optimizer_bounds_key();
 

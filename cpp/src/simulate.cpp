@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 
-#include "approach_tracker.hpp"
-#include "cvodes_system.hpp"
 #include "encounter_guard.hpp"
-#include "step_polynomial.hpp"
+#include "flight.hpp"
 #include "stopwatch.hpp"
 
 namespace swarmc {
@@ -36,15 +36,6 @@ LaunchImpulse launch_impulse(OdeSystem& system, const Scenario& scenario, const 
   return launch;
 }
 
-// Each craft's fuel so far: the quadratures q (N works, then N delta-vs) plus the launch's.
-void add_launch(const double* q, const LaunchImpulse& launch, double* work, double* delta_v) {
-  const std::size_t n = launch.work.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    work[i] = q[i] + launch.work[i];
-    delta_v[i] = q[n + i] + launch.delta_v[i];
-  }
-}
-
 // A result with the run's description filled in and room for its samples.
 SimulationResult prepared_result(const Scenario& scenario, const RunSettings& settings) {
   const std::size_t n = scenario.count();
@@ -53,6 +44,7 @@ SimulationResult prepared_result(const Scenario& scenario, const RunSettings& se
   res.mass = scenario.mass;
   res.fuel_metric = scenario.simulation.fuel_metric;
   res.field = scenario.field;
+  res.collision_model = scenario.collision_model;
   const bool bdf = settings.integrator == Integrator::BDF;
   const bool cells = settings.pair_search == PairSearch::Cells;
   res.pair_cutoff = cells ? pair_cutoff(scenario.field.potential, n, settings.pair_tolerance) : INFINITY;
@@ -68,7 +60,7 @@ SimulationResult prepared_result(const Scenario& scenario, const RunSettings& se
   return res;
 }
 
-// One integration, step by step; the result is taken once, at the end.
+// One integration, step by step, flight after flight; the result is taken once, at the end.
 class Integration {
  public:
   Integration(const Scenario& scenario, const SolverOptions& options)
@@ -77,12 +69,20 @@ class Integration {
         t_final_(scenario.simulation.t_final),
         settings_(resolve(options, scenario)),
         res_(prepared_result(scenario, settings_)),
-        system_(scenario.field, n_, res_.pair_cutoff, scenario.mass, res_.stats),
-        tracker_(scenario, n_),
         guard_(scenario.field, settings_.pair_tolerance),
-        interrupted_(options.interrupted) {
-    set_up_cvodes(sun_, system_, settings_, scenario);
-    launch_ = launch_impulse(system_, scenario, state());
+        interrupted_(options.interrupted),
+        lost_x_(3 * n_),
+        lost_work_(n_),
+        lost_delta_v_(n_),
+        is_lost_(n_, false) {
+    std::vector<double> x0(3 * n_);
+    for (std::size_t i = 0; i < n_; ++i)
+      for (int a = 0; a < 3; ++a) x0[3 * i + static_cast<std::size_t>(a)] = scenario.positions[i][a];
+    const std::vector<double> q0(2 * n_, 0.0);
+    std::vector<std::size_t> all(n_);
+    for (std::size_t i = 0; i < n_; ++i) all[i] = i;
+    flight_ = std::make_unique<Flight>(scenario, settings_, res_, std::move(all), StartState{0.0, x0.data(), q0.data()});
+    launch_ = launch_impulse(flight_->system, scenario, flight_->state());
   }
 
   SimulationResult result() {
@@ -90,66 +90,174 @@ class Integration {
     step_to_end();
     final_values();
     measure();
-    solver_stats();
     return std::move(res_);
   }
 
  private:
-  double* state() { return N_VGetArrayPointer(sun_.y); }
-
-  // Output sample k: positions x and quadratures q.
-  void record_sample(std::size_t k, const double* x, const double* q) {
-    std::copy(x, x + 3 * n_, res_.positions.begin() + static_cast<std::ptrdiff_t>(k * 3 * n_));
-    add_launch(q, launch_, &res_.work[k * n_], &res_.delta_v[k * n_]);
+  // Output sample k: the flying craft's positions x and quadratures q, the lost ones where they were lost.
+  void record_sample(std::size_t k, const Flight* f, const double* x, const double* q) {
+    double* positions = &res_.positions[k * 3 * n_];
+    double* work = &res_.work[k * n_];
+    double* delta_v = &res_.delta_v[k * n_];
+    for (const Loss& loss : res_.lost) {
+      const std::size_t g = loss.craft;
+      std::copy(&lost_x_[3 * g], &lost_x_[3 * g] + 3, positions + 3 * g);
+      work[g] = lost_work_[g];
+      delta_v[g] = lost_delta_v_[g];
+    }
+    if (!f) return;
+    for (std::size_t i = 0; i < f->n; ++i) {
+      const std::size_t g = f->craft[i];
+      std::copy(x + 3 * i, x + 3 * i + 3, positions + 3 * g);
+      work[g] = q[i] + launch_.work[g];
+      delta_v[g] = q[f->n + i] + launch_.delta_v[g];
+    }
   }
 
-  // The samples at t <= 0, and the approaches at launch.
+  // The samples at t <= 0, the approaches at launch, and the craft in contact there.
   void launch_samples() {
+    Flight& f = *flight_;
     const std::vector<double> no_fuel(2 * n_, 0.0);
     while (next_sample_ < settings_.outputs.size() && settings_.outputs[next_sample_] <= 0.0)
-      record_sample(next_sample_++, state(), no_fuel.data());
-    tracker_.observe(0.0, 0.0, state(), launch_.velocity.data(), nullptr);
+      record_sample(next_sample_++, &f, f.state(), no_fuel.data());
+    f.tracker.observe(0.0, 0.0, f.state(), launch_.velocity.data(), nullptr);
+    if (!f.watch) return;
+    f.watch->start(f.state(), launch_.velocity.data());
+    const std::vector<Contact> contacts = f.watch->contacts(0.0, f.state(), false);
+    if (!contacts.empty()) lose(contacts, 0.0, f.state());
   }
 
   // CVODES's steps to t_final: the samples each step passes, interpolated, and
-  // the approaches tracked through it.
+  // the approaches tracked through it; under "lose", up to the first contact,
+  // where the survivors fly on.
   void step_to_end() {
-    const double* x = N_VGetArrayPointer(sun_.dky);
-    const double* v = N_VGetArrayPointer(sun_.dky1);
-    StepPolynomial poly(sun_.cvode, sun_.dky, 3 * n_, system_);
     double t = 0.0;
     const double* v_now = launch_.velocity.data();
-    while (t < t_final_) {
-      guard_encounters(t, v_now);
-      take_step(t);
+    if (flight_ && !res_.lost.empty()) t = res_.lost.back().time, v_now = restart_velocity_.data();
+    while (flight_ && t < t_final_) {
+      Flight& f = *flight_;
+      const double* x = N_VGetArrayPointer(f.sun.dky);
+      const double* v = N_VGetArrayPointer(f.sun.dky1);
+      guard_encounters(f, t, v_now);
+      const int flag = take_step(f, t);
       const auto t_observe = Clock::now();
       double h = 0.0;
-      CVodeGetLastStep(sun_.cvode, &h);
-      const std::vector<double>& times = settings_.outputs;
-      for (; next_sample_ < times.size() && times[next_sample_] <= t; ++next_sample_) {
-        check(CVodeGetDky(sun_.cvode, times[next_sample_], 0, sun_.dky), "CVodeGetDky", system_);
-        check(CVodeGetQuadDky(sun_.cvode, times[next_sample_], 0, sun_.q), "CVodeGetQuadDky", system_);
-        record_sample(next_sample_, x, N_VGetArrayPointer(sun_.q));
+      CVodeGetLastStep(f.sun.cvode, &h);
+      double t_begin = t - h;
+      if (flag == CV_ROOT_RETURN) {  // t is the root; the step went on to CVODES's current time
+        double t_step = t;
+        CVodeGetCurrentTime(f.sun.cvode, &t_step);
+        t_begin = t_step - h;
       }
-      check(CVodeGetDky(sun_.cvode, t, 1, sun_.dky1), "CVodeGetDky", system_);
-      poly.begin_step(t);  // it uses sun_.dky as scratch, so v stays valid
-      tracker_.observe(t - h, t, state(), v, &poly);
+      // Where the step's observation ends: t, or the first contact inside it.
+      double t_end = t;
+      if (f.watch) {
+        check(CVodeGetDky(f.sun.cvode, t, 1, f.sun.dky1), "CVodeGetDky", f.system);
+        f.poly->begin_step(t);
+        t_end = f.watch->first_dip(t_begin, t, f.state(), v, *f.poly);
+      }
+      const std::vector<double>& times = settings_.outputs;
+      for (; next_sample_ < times.size() && times[next_sample_] <= t_end; ++next_sample_) {
+        check(CVodeGetDky(f.sun.cvode, times[next_sample_], 0, f.sun.dky), "CVodeGetDky", f.system);
+        check(CVodeGetQuadDky(f.sun.cvode, times[next_sample_], 0, f.sun.q), "CVodeGetQuadDky", f.system);
+        record_sample(next_sample_, &f, x, N_VGetArrayPointer(f.sun.q));
+      }
+      const double* x_end = f.state();
+      if (t_end < t) {
+        check(CVodeGetDky(f.sun.cvode, t_end, 0, f.sun.dky), "CVodeGetDky", f.system);
+        std::copy(x, x + 3 * f.n, f.x_end.begin());
+        x_end = f.x_end.data();
+      }
+      check(CVodeGetDky(f.sun.cvode, t_end, 1, f.sun.dky1), "CVodeGetDky", f.system);
+      f.poly->begin_step(t);  // it uses sun.dky as scratch, so v stays valid
+      f.tracker.observe(t_begin, t_end, x_end, v, &*f.poly);
       v_now = v;
       res_.stats.observe_seconds += seconds_since(t_observe);
+      if (f.watch && (flag == CV_ROOT_RETURN || t_end < t)) {
+        lose(f.watch->contacts(t_end, x_end, true), t_end, x_end);
+        t = t_end;
+        v_now = restart_velocity_.data();
+      }
     }
+    // Every craft lost: the samples left show where they were lost.
+    for (; next_sample_ < settings_.outputs.size(); ++next_sample_) record_sample(next_sample_, nullptr, nullptr, nullptr);
+  }
+
+  // The contacts' craft are lost at t (x: the flight's state then); the
+  // others fly on from there as a new flight, their fuel carried over.
+  void lose(const std::vector<Contact>& contacts, double t, const double* x) {
+    Flight& f = *flight_;
+    std::vector<double> q(2 * f.n, 0.0);
+    if (t > 0.0) {
+      check(CVodeGetQuadDky(f.sun.cvode, t, 0, f.sun.q), "CVodeGetQuadDky", f.system);
+      std::copy(N_VGetArrayPointer(f.sun.q), N_VGetArrayPointer(f.sun.q) + 2 * f.n, q.begin());
+    }
+    std::vector<bool> gone(f.n, false);
+    for (const Contact& c : contacts) {
+      if (gone[c.craft]) continue;  // its closest contact is listed first
+      gone[c.craft] = true;
+      const std::size_t g = f.craft[c.craft];
+      const std::size_t other = c.cause == LossCause::Craft ? f.craft[c.other] : c.other;
+      const double* xi = x + 3 * c.craft;
+      res_.lost.push_back({g, t, c.cause, other, Vec3(xi[0], xi[1], xi[2])});
+      std::copy(xi, xi + 3, &lost_x_[3 * g]);
+      lost_work_[g] = q[c.craft] + launch_.work[g];
+      lost_delta_v_[g] = q[f.n + c.craft] + launch_.delta_v[g];
+      is_lost_[g] = true;
+    }
+    end_flight(f, t);
+    std::vector<std::size_t> ids;
+    std::vector<double> x0, q0, dv0;
+    for (std::size_t i = 0; i < f.n; ++i) {
+      if (gone[i]) continue;
+      ids.push_back(f.craft[i]);
+      x0.insert(x0.end(), x + 3 * i, x + 3 * i + 3);
+      q0.push_back(q[i]);
+      dv0.push_back(q[f.n + i]);
+    }
+    q0.insert(q0.end(), dv0.begin(), dv0.end());
+    flight_.reset();
+    if (ids.empty()) return;
+    flight_ = std::make_unique<Flight>(scenario_, settings_, res_, std::move(ids), StartState{t, x0.data(), q0.data()});
+    Flight& next = *flight_;
+    restart_velocity_.resize(3 * next.n);
+    next.system.rhs.velocity(t, next.state(), restart_velocity_.data());
+    next.tracker.observe(t, t, next.state(), restart_velocity_.data(), nullptr);
+    next.watch->start(next.state(), restart_velocity_.data());
+  }
+
+  // A flight's closest approaches and counters into the run's. A lost pair's
+  // approach at its loss counts as the contact itself (separation 2 rho,
+  // clearance 0): the root lies within the integrator's tolerance of it, on either side.
+  void end_flight(Flight& f, double t_end) {
+    Approach s = f.tracker.separation, c = f.tracker.clearance;
+    const auto lost_then = [&](int i) { return i >= 0 && is_lost_[static_cast<std::size_t>(i)] && s.time == t_end; };
+    if (s.i >= 0) {
+      s.i = static_cast<int>(f.craft[static_cast<std::size_t>(s.i)]);
+      s.j = static_cast<int>(f.craft[static_cast<std::size_t>(s.j)]);
+      if (lost_then(s.i) && lost_then(s.j)) s.value = std::max(s.value, 2.0 * scenario_.craft_radius);
+    }
+    if (c.i >= 0) {
+      c.i = static_cast<int>(f.craft[static_cast<std::size_t>(c.i)]);
+      if (is_lost_[static_cast<std::size_t>(c.i)] && c.time == t_end) c.value = std::max(c.value, 0.0);
+    }
+    if (s.value < separation_.value) separation_ = s;
+    if (c.value < clearance_.value) clearance_ = c;
+    res_.stats.pairs = static_cast<long>(f.system.rhs.pairs());
+    add_counters(f.sun, settings_.integrator, res_.stats);
   }
 
   // The next step from t ends no later than the encounter guard allows
   // (through the stop time: CVODES applies it to the very next step, where a
   // maximum step would only bound the one after). Nothing without moving obstacles.
-  void guard_encounters(double t, const double* v) {
+  void guard_encounters(Flight& f, double t, const double* v) {
     if (!guard_.active()) return;
     // A stop time within CVODES's roundoff of t would return at once, without a step.
     const double shortest = 1e-12 * (std::fabs(t) + t_final_);
-    const double stop = std::min(t_final_, t + std::max(guard_.step_bound(t, state(), v, n_), shortest));
-    if (stop == stop_time_) return;
-    check(CVodeSetStopTime(sun_.cvode, stop), "CVodeSetStopTime", system_);
-    stop_time_ = stop;
+    const double stop = std::min(t_final_, t + std::max(guard_.step_bound(t, f.state(), v, f.n), shortest));
+    if (stop == f.stop_time) return;
+    check(CVodeSetStopTime(f.sun.cvode, stop), "CVodeSetStopTime", f.system);
+    f.stop_time = stop;
   }
 
   // Asks the interruption hook, at most every kInterruptCheckSeconds.
@@ -161,29 +269,38 @@ class Integration {
     if (interrupted_()) throw SimulationInterrupted("simulation interrupted at t = " + show_number(t));
   }
 
-  // One CVODES step from t, within the step budget.
-  void take_step(double& t) {
+  // One CVODES step from t, within the step budget; CVODES's flag (CV_ROOT_RETURN: t is a contact).
+  int take_step(Flight& f, double& t) {
     check_interrupted(t);
-    const int flag = CVode(sun_.cvode, t_final_, sun_.y, &t, CV_ONE_STEP);
+    const int flag = CVode(f.sun.cvode, t_final_, f.sun.y, &t, CV_ONE_STEP);
     if (flag < 0)
       throw SimulationError("integration failed at t = " + show_number(t) + " (CVODES flag " +
-                            std::to_string(flag) + ")" + (system_.error.empty() ? "" : ": " + system_.error));
+                            std::to_string(flag) + ")" + (f.system.error.empty() ? "" : ": " + f.system.error));
     if (++res_.stats.steps > settings_.max_steps)
       throw SimulationError("too much work: more than " + std::to_string(settings_.max_steps) +
                             " steps before t = " + show_number(t));
+    return flag;
   }
 
-  // The state, velocities and fuel at t_final.
+  // The state, velocities and fuel at t_final: the survivors' from the last
+  // flight, the lost craft's where they were lost (velocity 0).
   void final_values() {
-    double tq = 0.0;
-    check(CVodeGetQuad(sun_.cvode, &tq, sun_.q), "CVodeGetQuad", system_);
-    const double* y = state();
-    res_.final_positions.assign(y, y + 3 * n_);
-    res_.final_velocities.resize(3 * n_);
-    system_.rhs.velocity(t_final_, y, res_.final_velocities.data());
+    res_.final_positions.assign(3 * n_, 0.0);
+    res_.final_velocities.assign(3 * n_, 0.0);
     res_.final_work.resize(n_);
     res_.final_delta_v.resize(n_);
-    add_launch(N_VGetArrayPointer(sun_.q), launch_, res_.final_work.data(), res_.final_delta_v.data());
+    std::vector<double> q, v;
+    if (flight_) {
+      Flight& f = *flight_;
+      double tq = 0.0;
+      check(CVodeGetQuad(f.sun.cvode, &tq, f.sun.q), "CVodeGetQuad", f.system);
+      q.assign(N_VGetArrayPointer(f.sun.q), N_VGetArrayPointer(f.sun.q) + 2 * f.n);
+      v.resize(3 * f.n);
+      f.system.rhs.velocity(t_final_, f.state(), v.data());
+      for (std::size_t i = 0; i < f.n; ++i)
+        std::copy(v.begin() + 3 * i, v.begin() + 3 * i + 3, res_.final_velocities.begin() + 3 * f.craft[i]);
+    }
+    final_state(q);
     for (std::size_t i = 0; i < n_; ++i) {
       res_.total_work += res_.final_work[i];
       res_.total_delta_v += res_.final_delta_v[i];
@@ -194,46 +311,56 @@ class Integration {
       throw SimulationError("non-finite state or fuel at t_final");
   }
 
-  // The observables and the constraints on them.
-  void measure() {
-    res_.min_separation = tracker_.separation;
-    res_.min_clearance = tracker_.clearance;
-    res_.formation_error = formation_error(scenario_.field, t_final_, state(), n_);
-    res_.max_craft_delta_v = *std::max_element(res_.final_delta_v.begin(), res_.final_delta_v.end());
-    res_.violation = constraint_violation(scenario_.constraints, res_);
-    res_.feasible = res_.violation == 0.0;
+  // Positions and fuel at t_final (q: the last flight's quadratures).
+  void final_state(const std::vector<double>& q) {
+    for (std::size_t g = 0; g < n_; ++g) {
+      if (!is_lost_[g]) continue;
+      std::copy(&lost_x_[3 * g], &lost_x_[3 * g] + 3, res_.final_positions.begin() + 3 * g);
+      res_.final_work[g] = lost_work_[g];
+      res_.final_delta_v[g] = lost_delta_v_[g];
+    }
+    if (!flight_) return;
+    Flight& f = *flight_;
+    const double* y = f.state();
+    for (std::size_t i = 0; i < f.n; ++i) {
+      const std::size_t g = f.craft[i];
+      std::copy(y + 3 * i, y + 3 * i + 3, res_.final_positions.begin() + 3 * g);
+      res_.final_work[g] = q[i] + launch_.work[g];
+      res_.final_delta_v[g] = q[f.n + i] + launch_.delta_v[g];
+    }
   }
 
-  void solver_stats() {
-    res_.stats.pairs = static_cast<long>(system_.rhs.pairs());
-    read_counters(sun_, settings_.integrator, res_.stats);
+  // The observables and the constraints on them; the formation error over the
+  // survivors (0 when none is left: the losses already count against max_lost).
+  void measure() {
+    if (flight_) end_flight(*flight_, INFINITY);
+    res_.min_separation = separation_;
+    res_.min_clearance = clearance_;
+    res_.formation_error = flight_ ? formation_error(scenario_.field, t_final_, flight_->state(), flight_->n) : 0.0;
+    res_.max_craft_delta_v = *std::max_element(res_.final_delta_v.begin(), res_.final_delta_v.end());
+    res_.craft_lost = res_.lost.size();
+    res_.survivors = n_ - res_.lost.size();
+    res_.violation = constraint_violation(scenario_.constraints, res_);
+    res_.feasible = res_.violation == 0.0;
   }
 
   const Scenario& scenario_;
   const std::size_t n_;
   const double t_final_;
   const RunSettings settings_;
-  SimulationResult res_;
-  OdeSystem system_;  // points at res_.stats
-  Sundials sun_;
+  SimulationResult res_;  // flights' systems point at its stats
+  std::unique_ptr<Flight> flight_;  // none once every craft is lost
   LaunchImpulse launch_;
-  ApproachTracker tracker_;
   EncounterGuard guard_;
-  double stop_time_ = t_final_;  // CVODES's stop time (set_up_cvodes: t_final)
   std::function<bool()> interrupted_;
   Clock::time_point last_interrupt_check_ = Clock::now();
   std::size_t next_sample_ = 0;  // the first output sample not yet recorded
+  Approach separation_, clearance_;  // over the flights so far
+  std::vector<double> lost_x_, lost_work_, lost_delta_v_;  // each lost craft's at its loss
+  std::vector<bool> is_lost_;
+  std::vector<double> restart_velocity_;  // the survivors' velocities at the last restart
 };
-
 }  // namespace
-
-std::vector<double> SimulationResult::velocities() const {
-  FieldKernel kernel(field, craft, pair_cutoff);
-  const std::size_t dim = 3 * craft;
-  std::vector<double> v(positions.size());
-  for (std::size_t k = 0; k < t.size(); ++k) kernel.velocity(t[k], &positions[k * dim], &v[k * dim]);
-  return v;
-}
 
 SimulationResult simulate(const Scenario& scenario, const SolverOptions& options) {
   const auto t_start = Clock::now();

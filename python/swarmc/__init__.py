@@ -20,12 +20,12 @@ and run many at once, in parallel::
 """
 
 from .scenario import Scenario, parameter_names
-from .simulation import FailedSimulation, SimulationResult, simulate
+from .simulation import FailedSimulation, Loss, SimulationResult, simulate
 from .optimize import METHODS, OptimizeResult, Optimizer, optimize
 from .batch import simulate_many, sweep
 
 from . import _core
 
 __version__ = _core.version
-__all__ = ["Scenario", "SimulationResult", "FailedSimulation", "simulate", "simulate_many", "sweep",
+__all__ = ["Scenario", "SimulationResult", "FailedSimulation", "Loss", "simulate", "simulate_many", "sweep",
            "parameter_names", "optimize", "OptimizeResult", "Optimizer", "METHODS", "__version__"]

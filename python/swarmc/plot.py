@@ -98,6 +98,10 @@ def _legend_handles(result, projection: str | None):
         Line2D([], [], ls="", marker="o", ms=4, color="k", label="launch" if t0 == 0 else f"t = {t0:g} s"),
         Line2D([], [], ls="", marker="s", ms=4, color="tab:red", label=f"final (t = {t_end:g} s)"),
     ]
+    lost = getattr(result, "lost", [])
+    if lost:
+        handles.append(Line2D([], [], ls="", marker="X", ms=8, color="crimson", mec="k",
+                              label=f"lost ({len(lost)}): where a craft touched"))
     obstacles = list(_obstacle_tracks(result, result.t[:1]))
     if obstacles:
         moving = any(m for _, _, m in obstacles)
@@ -107,6 +111,11 @@ def _legend_handles(result, projection: str | None):
             start = f" (dotted: at t = {t0:g} s)" if projection else ""
             handles.append(Line2D([], [], color="0.35", ls="--", lw=1, label="obstacle path" + start))
     return handles
+
+
+def _loss_points(result) -> np.ndarray:
+    """Where each craft was lost, (k, 3) (none under collisions model "none")."""
+    return np.array([loss.position for loss in getattr(result, "lost", [])], float).reshape(-1, 3)
 
 
 def _outside_legend(ax, handles):
@@ -144,6 +153,10 @@ def trajectories(result, ax=None, legend=True) -> Figure:
                depthshade=False)
     ax.scatter(x[0, :, 0], x[0, :, 1], x[0, :, 2], c="k", s=10, depthshade=False)
     ax.scatter(x[-1, :, 0], x[-1, :, 1], x[-1, :, 2], c="tab:red", marker="s", s=10, depthshade=False)
+    lost = _loss_points(result)
+    if len(lost):
+        ax.scatter(lost[:, 0], lost[:, 1], lost[:, 2], c="crimson", marker="X", s=60, edgecolors="k",
+                   depthshade=False, zorder=4)
     for o, track, moving in _obstacle_tracks(result, result.t):
         _sphere(ax, track[-1], o["radius"], color="0.6", alpha=0.35, linewidth=0)
         if moving:
@@ -168,6 +181,9 @@ def _plane(result, ax, view, title, legend=True, adjustable="datalim"):
     ax.scatter(m[..., i].ravel(), m[..., j].ravel(), s=5, zorder=2, c=_repeat_colors(lines, len(m)))
     ax.plot(x[0, :, i], x[0, :, j], "o", color="k", ms=3.5, zorder=3)
     ax.plot(x[-1, :, i], x[-1, :, j], "s", color="tab:red", ms=3.5, zorder=3)
+    lost = _loss_points(result)
+    if len(lost):
+        ax.plot(lost[:, i], lost[:, j], "X", color="crimson", mec="k", ms=8, zorder=4)
     for o, track, moving in _obstacle_tracks(result, result.t):
         if moving:
             ax.plot(track[:, i], track[:, j], color="0.35", ls="--", lw=1, zorder=1)

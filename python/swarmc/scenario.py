@@ -233,6 +233,11 @@ class Scenario:
         return self._core.output_times
 
     @property
+    def collisions(self) -> dict:
+        """The [collisions] table: model ("none", the paper's, or "lose": craft in contact are lost)."""
+        return self.to_dict()["collisions"]
+
+    @property
     def constraints(self) -> dict:
         """The [constraints] table: min_separation, min_clearance, formation_tolerance (and any optional ones set)."""
         return self.to_dict()["constraints"]

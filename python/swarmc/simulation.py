@@ -8,14 +8,14 @@ import html
 import json
 import math
 import os
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping, NamedTuple, Sequence
 
 import numpy as np
 
 from . import _core
 from .scenario import Scenario
 
-__all__ = ["simulate", "SimulationResult", "FailedSimulation"]
+__all__ = ["simulate", "SimulationResult", "FailedSimulation", "Loss"]
 
 # The series a result holds, saved and pickled with it.
 _SERIES = ("t", "positions", "velocities", "work", "delta_v", "fuel")
@@ -24,6 +24,36 @@ _SERIES = ("t", "positions", "velocities", "work", "delta_v", "fuel")
 def fuel_unit(fuel_metric: str) -> str:
     """The unit of a total fuel: J for the work metric, kg m/s for delta-v."""
     return "J" if fuel_metric == "work" else "kg m/s"
+
+
+class Loss(NamedTuple):
+    """A craft lost under collisions model ``"lose"`` (MODEL.md section 9):
+    ``craft`` touched obstacle ``other`` (``cause == "obstacle"``) or craft
+    ``other`` (``cause == "craft"``) at ``time`` [s], at ``position`` (3,)."""
+
+    craft: int
+    time: float
+    cause: str
+    other: int
+    position: np.ndarray
+
+    @classmethod
+    def of(cls, value) -> "Loss":
+        """A Loss from itself, or from its summary dict (``craft``, ``time``, ``cause``, ``other``, ``position``)."""
+        if isinstance(value, Loss):
+            return value
+        return cls(int(value["craft"]), float(value["time"]), str(value["cause"]), int(value["other"]),
+                   np.asarray(value["position"], dtype=float))
+
+    def to_dict(self) -> dict:
+        """The summary's form: plain numbers and a list for the position."""
+        return {"craft": self.craft, "time": self.time, "cause": self.cause, "other": self.other,
+                "position": [float(x) for x in self.position]}
+
+    def __repr__(self) -> str:
+        x, y, z = (float(c) for c in self.position)
+        return (f"Loss(craft={self.craft}, time={self.time:.9g} s, cause={self.cause!r}, other={self.other}, "
+                f"position=({x:.6g}, {y:.6g}, {z:.6g}))")
 
 
 class SimulationResult:
@@ -38,7 +68,10 @@ class SimulationResult:
     ``min_separation`` (inf with one craft; ``min_separation_time``,
     ``min_separation_pair``), ``min_clearance`` (inf without obstacles;
     ``min_clearance_time``, ``min_clearance_craft_obstacle``),
-    ``formation_error``, ``max_craft_delta_v``, ``violation``, ``feasible``,
+    ``formation_error`` (over the survivors), ``max_craft_delta_v``,
+    ``collision_model``, ``lost`` (a list of :class:`Loss`, in the order of
+    the losses; empty under model ``"none"``), ``survivors`` (the craft still
+    flying at t_final), ``violation``, ``feasible``,
     ``margins`` (each constraint's margin by its ``[constraints]`` key,
     >= 0 holds, None when not set), ``provenance`` (``swarmc_version``, the
     ``scenario`` as TOML, the ``tolerances``) and the solver's ``stats``.
@@ -63,11 +96,20 @@ class SimulationResult:
                 setattr(self, name, getattr(core, name))
         # The engine's report is the one list of result fields.
         self.__dict__.update(_core.simulation_report(core, scenario._core, rtol, atol, max_steps))
+        self.lost = [Loss.of(d) for d in self.lost]
 
     @functools.cached_property
     def velocities(self) -> np.ndarray:
-        """Commanded velocities f(x, t) at the output samples, (T, N, 3) (computed on first use)."""
+        """Commanded velocities f(x, t) at the output samples, (T, N, 3) (computed on first use);
+        a lost craft's are 0 from its loss on."""
         return self._core.velocities()
+
+    def loss_times(self) -> np.ndarray:
+        """Each craft's loss time, (N,); inf for a survivor."""
+        times = np.full(self.positions.shape[1], np.inf)
+        for loss in self.lost:
+            times[loss.craft] = loss.time
+        return times
 
     @property
     def hungriest_craft(self) -> int:
@@ -85,11 +127,14 @@ class SimulationResult:
         return _core.simulation_report(self._core, self.scenario._core, *self._solver, as_text=True)
 
     def write_csv(self, path) -> None:
-        """One row per sample and craft: t, craft, x, y, z, vx, vy, vz, fuel, delta_v."""
+        """One row per sample and craft: t, craft, x, y, z, vx, vy, vz, fuel, delta_v, and under
+        collisions model ``"lose"`` a column ``lost`` (1 from the craft's loss on, else 0)."""
         if self._core is not None:
             self._core.write_csv(os.fspath(path))
         else:
-            _core.write_series_csv(os.fspath(path), self.t, self.positions, self.velocities, self.fuel, self.delta_v)
+            loss_times = self.loss_times() if self.collision_model == "lose" else None
+            _core.write_series_csv(os.fspath(path), self.t, self.positions, self.velocities, self.fuel, self.delta_v,
+                                   loss_times)
 
     # --- saving and pickling ------------------------------------------------
     def _state(self) -> dict:
@@ -111,6 +156,7 @@ class SimulationResult:
         obj.scenario = Scenario.from_toml(state["scenario"], "<saved result>")
         obj.__dict__.update(state["attributes"])
         obj.__dict__.update(state["series"])  # velocities too: no engine call needed
+        obj.lost = [Loss.of(d) for d in obj.__dict__.get("lost", [])]
         obj._saved_summary = state["summary"]
         return obj
 
@@ -124,7 +170,9 @@ class SimulationResult:
         arrays = {f"series.{k}": v for k, v in state["series"].items()}
         scalars = {}
         for key, value in state["attributes"].items():
-            if isinstance(value, np.ndarray):
+            if key == "lost":
+                scalars[key] = [loss.to_dict() for loss in value]
+            elif isinstance(value, np.ndarray):
                 arrays[f"summary.{key}"] = value
             else:
                 scalars[key] = value
@@ -161,6 +209,8 @@ class SimulationResult:
             ("min separation", metres(self.min_separation)),
             ("min clearance", metres(self.min_clearance)),
             ("formation error", f"{self.formation_error:.3g} m"),
+            *[("lost", f"craft {loss.craft} at t = {loss.time:.6g} s ({loss.cause} {loss.other})")
+              for loss in self.lost],
             ("feasible", f"{self.feasible} (violation {self.violation:.3g})"),
             ("solver", f"{self.stats['integrator']}, {self.stats['steps']} steps"),
         ]
@@ -175,7 +225,8 @@ class SimulationResult:
             f"SimulationResult(N={self.positions.shape[1]}, T={self.t.size}, "
             f"total_fuel={self.total_fuel:.8g} ({self.fuel_metric}), min_separation={sep}, "
             f"min_clearance={clr}, formation_error={self.formation_error:.3g} m, "
-            f"feasible={self.feasible}, steps={self.stats['steps']}, integrator={self.stats['integrator']!r})"
+            + (f"lost={len(self.lost)}, survivors={self.survivors}, " if self.lost else "")
+            + f"feasible={self.feasible}, steps={self.stats['steps']}, integrator={self.stats['integrator']!r})"
         )
 
 

@@ -24,6 +24,7 @@ struct Observables {
   Approach min_separation, min_clearance;
   double formation_error = 0;
   double max_craft_delta_v = 0;  // the largest delta-v any one craft spent [m/s]
+  std::size_t craft_lost = 0;    // craft lost to contacts (collisions model "lose")
 };
 
 // Distance from a craft's relative position y to the formation's target set (ring or sphere).

@@ -36,7 +36,8 @@ nlohmann::ordered_json simulation_json(const SimulationResult& r, const Scenario
                                        const SolverOptions& options);
 
 // A run's series at its T output samples for N craft: t (T), positions and
-// velocities (T x N x 3), fuel and delta_v (T x N).
+// velocities (T x N x 3), fuel and delta_v (T x N); under collisions model
+// "lose", each craft's loss time (N, infinity for a survivor).
 struct SeriesView {
   const std::vector<double>& t;
   const std::vector<double>& positions;
@@ -44,9 +45,11 @@ struct SeriesView {
   const std::vector<double>& fuel;
   const std::vector<double>& delta_v;
   std::size_t craft;
+  const std::vector<double>* loss_times = nullptr;
 };
 
-// One row per sample and craft: t, craft, x, y, z, vx, vy, vz, fuel, delta_v.
+// One row per sample and craft: t, craft, x, y, z, vx, vy, vz, fuel, delta_v,
+// and with loss times a column `lost`: 1 from the craft's loss on, else 0.
 // Written whole or not at all (output_file.hpp); throws std::runtime_error
 // when it cannot write, std::invalid_argument when the series' sizes disagree.
 void write_csv(const SeriesView& series, const std::string& path);

@@ -33,6 +33,13 @@ std::optional<FuelMetric> parse_fuel_metric(std::string_view name);
 // Every metric's name, in declaration order.
 std::vector<std::string> fuel_metric_names();
 
+// What a contact does (MODEL.md section 9): nothing (the paper's), or the craft
+// touching an obstacle or another craft is lost. Names: collision_model.cpp.
+enum class CollisionModel { None, Lose };
+const char* to_string(CollisionModel model);
+std::optional<CollisionModel> parse_collision_model(std::string_view name);
+std::vector<std::string> collision_model_names();
+
 struct Launch {
   Vec3 center = Vec3::Zero();
   double radius = 4.0;
@@ -83,6 +90,7 @@ struct Constraints {
   double min_clearance = 0.0;
   double formation_tolerance = 0.5;
   std::optional<double> max_craft_delta_v;  // each craft's delta-v budget [m/s]; none: no limit
+  std::int64_t max_lost = 0;  // craft that may be lost (collisions model "lose")
 };
 
 struct Bound {
@@ -108,6 +116,7 @@ struct Scenario {
   std::vector<Vec3> positions;  // initial positions, always filled
   Field field;
   SimulationSettings simulation;
+  CollisionModel collision_model = CollisionModel::None;
   Constraints constraints;
   OptimizerSettings optimizer;
 

@@ -36,6 +36,19 @@ struct SolverStats {
   double rhs_seconds = 0, quad_seconds = 0, jac_seconds = 0, observe_seconds = 0, total_seconds = 0;
 };
 
+// Why a craft was lost (collisions model "lose", MODEL.md section 9).
+enum class LossCause { Obstacle, Craft };
+const char* to_string(LossCause cause);  // "obstacle", "craft"
+
+// A craft lost at `time` touching obstacle `other` or craft `other`, at `position`.
+struct Loss {
+  std::size_t craft = 0;
+  double time = 0;
+  LossCause cause = LossCause::Obstacle;
+  std::size_t other = 0;
+  Vec3 position = Vec3::Zero();
+};
+
 // A run's samples, final values and fuel, and its observables (the base:
 // min_separation, min_clearance, formation_error).
 struct SimulationResult : Observables {
@@ -58,8 +71,17 @@ struct SimulationResult : Observables {
   SolverStats stats;
   Field field;  // the field that was integrated
   double pair_cutoff = std::numeric_limits<double>::infinity();  // and its repulsion cutoff
+  CollisionModel collision_model = CollisionModel::None;
+  // The craft lost, in the order of their losses (craft order within one
+  // instant), and the craft still flying at t_final. A lost craft's samples
+  // stay where it was lost, its fuel at its value then, its velocity 0.
+  std::vector<Loss> lost;
+  std::size_t survivors = 0;
+  // Each craft's loss time; infinity for a survivor.
+  std::vector<double> loss_times() const;
 
-  // The commanded velocities f(x, t) at the output samples, T x N x 3.
+  // The commanded velocities f(x, t) at the output samples, T x N x 3, of the
+  // craft flying at each sample (0 for a craft lost at or before it).
   // Computed on demand: the integration itself never needs them.
   std::vector<double> velocities() const;
 };
