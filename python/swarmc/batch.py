@@ -85,7 +85,7 @@ def sweep(
     ``min_clearance``, ``formation_error``, ``max_craft_delta_v``, a
     ``<constraint>_margin`` column a constraint (``min_separation_margin``,
     ``min_clearance_margin``, ``formation_tolerance_margin``,
-    ``max_craft_delta_v_margin``: >= 0 holds, NaN when not set),
+    ``max_craft_delta_v_margin``, ``max_lost_margin``: >= 0 holds, NaN when not set),
     ``violation``, ``feasible``, ``steps``, ``seconds`` (the integration's
     wall time) and ``error`` (None, or why that point failed: its outputs
     are then NaN).

@@ -238,7 +238,8 @@ TEST_CASE("each constraint adds how far its observable is past its bound", "[sim
   std::vector<std::string> names;
   for (const ConstraintRule& rule : constraint_rules()) names.push_back(rule.name);
   CHECK(names ==
-        std::vector<std::string>{"min_separation", "min_clearance", "formation_tolerance", "max_craft_delta_v"});
+        std::vector<std::string>{"min_separation", "min_clearance", "formation_tolerance", "max_craft_delta_v",
+                                 "max_lost"});
   // A budget that is not set never adds; once set, it adds what the hungriest craft spent beyond it.
   o.max_craft_delta_v = 1.5;
   CHECK(constraint_violation(c, o) == 0.25 + 0.5 + 0.125);

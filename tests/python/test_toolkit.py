@@ -161,7 +161,8 @@ def test_simulation_provenance():
     assert p["swarmc_version"] == swarmc.__version__
     assert p["tolerances"] == {"rtol": 1e-7, "atol": 1e-8, "max_steps": 50_000}
     assert swarmc.Scenario.from_toml(p["scenario"]) == sc
-    assert set(s["margins"]) == {"min_separation", "min_clearance", "formation_tolerance", "max_craft_delta_v"}
+    assert set(s["margins"]) == {"min_separation", "min_clearance", "formation_tolerance", "max_craft_delta_v",
+                                 "max_lost"}
     assert s["margins"]["min_separation"] == r.min_separation - sc.constraints["min_separation"]
     assert s["margins"]["formation_tolerance"] == 5.0 - r.formation_error
 
