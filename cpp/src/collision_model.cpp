@@ -1,5 +1,4 @@
-#include <utility>
-
+#include "name_table.hpp"
 #include "swarmc/scenario.hpp"
 
 namespace swarmc {
@@ -12,22 +11,10 @@ constexpr std::pair<CollisionModel, const char*> kCollisionModelNames[] = {
 };
 }  // namespace
 
-const char* to_string(CollisionModel model) {
-  for (const auto& [m, name] : kCollisionModelNames)
-    if (m == model) return name;
-  throw std::invalid_argument("collision model " + std::to_string(static_cast<int>(model)) + ": no such model");
-}
-
+const char* to_string(CollisionModel model) { return name_in(kCollisionModelNames, model, "collision model"); }
 std::optional<CollisionModel> parse_collision_model(std::string_view name) {
-  for (const auto& [m, known] : kCollisionModelNames)
-    if (name == known) return m;
-  return std::nullopt;
+  return value_in(kCollisionModelNames, name);
 }
-
-std::vector<std::string> collision_model_names() {
-  std::vector<std::string> names;
-  for (const auto& entry : kCollisionModelNames) names.emplace_back(entry.second);
-  return names;
-}
+std::vector<std::string> collision_model_names() { return names_in(kCollisionModelNames); }
 
 }  // namespace swarmc

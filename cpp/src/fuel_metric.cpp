@@ -1,5 +1,4 @@
-#include <utility>
-
+#include "name_table.hpp"
 #include "swarmc/scenario.hpp"
 
 namespace swarmc {
@@ -12,22 +11,8 @@ constexpr std::pair<FuelMetric, const char*> kFuelMetricNames[] = {
 };
 }  // namespace
 
-const char* to_string(FuelMetric metric) {
-  for (const auto& [m, name] : kFuelMetricNames)
-    if (m == metric) return name;
-  throw std::invalid_argument("fuel metric " + std::to_string(static_cast<int>(metric)) + ": no such metric");
-}
-
-std::optional<FuelMetric> parse_fuel_metric(std::string_view name) {
-  for (const auto& [m, known] : kFuelMetricNames)
-    if (name == known) return m;
-  return std::nullopt;
-}
-
-std::vector<std::string> fuel_metric_names() {
-  std::vector<std::string> names;
-  for (const auto& entry : kFuelMetricNames) names.emplace_back(entry.second);
-  return names;
-}
+const char* to_string(FuelMetric metric) { return name_in(kFuelMetricNames, metric, "fuel metric"); }
+std::optional<FuelMetric> parse_fuel_metric(std::string_view name) { return value_in(kFuelMetricNames, name); }
+std::vector<std::string> fuel_metric_names() { return names_in(kFuelMetricNames); }
 
 }  // namespace swarmc

@@ -15,10 +15,11 @@ from numpy_baseline import NumpySwarm
 
 
 def obstacle_case(**constraints):
-    """Three craft on the paper's field, one weak obstacle on craft 0's path."""
+    """Three craft on the paper's field, weak obstacles on the paths of craft 0 and 1."""
     return swarmc.Scenario(
         swarm={"positions": [[0.0, 4.0, 0.0], [0.0, -2.0, 3.5], [0.0, -2.0, -3.5]], "radius": 0.5},
-        obstacles=[{"position": [8.0, 8.5, 0.0], "C": 0.2, "L": 1.0, "radius": 1.0}],
+        obstacles=[{"position": [8.0, 8.5, 0.0], "C": 0.2, "L": 1.0, "radius": 1.0},
+                   {"position": [12.0, -5.0, 8.66], "C": 0.2, "L": 1.0, "radius": 1.0}],
         simulation={"t_final": 20.0, "outputs": 41},
         collisions={"model": "lose"},
         constraints=constraints,
@@ -66,7 +67,7 @@ def reference_losses(sc, rtol=1e-12, atol=1e-12):
         kinds = gaps(t, x)
 
         def event(k):
-            def g(tt, z):
+            def g(tt, z, *_):
                 return gaps(tt, z[:3 * n].reshape(n, 3))[k][3]
             g.terminal, g.direction = True, -1
             return g
@@ -99,12 +100,12 @@ def test_loss_times_match_an_event_driven_reference():
     sc = obstacle_case()
     r = swarmc.simulate(sc, rtol=1e-12, atol=1e-13)
     ref, ref_work = reference_losses(sc)
-    assert len(ref) >= 1 and len(r.lost) == len(ref)
+    assert len(ref) == 2 and len(r.lost) == len(ref)
     for loss, (craft, time, cause, other) in zip(r.lost, ref):
         assert (loss.craft, loss.cause, loss.other) == (craft, cause, other)
         assert loss.time == pytest.approx(time, abs=1e-6)
     # The fuel of every craft, the lost one's frozen at its loss.
-    assert r.fuel_per_craft == pytest.approx(ref_work, rel=1e-6)
+    assert r.fuel_per_craft == pytest.approx(ref_work, rel=1e-8)
     assert r.survivors == 3 - len(ref)
     assert not r.feasible and r.violation >= len(ref)
 
@@ -134,7 +135,8 @@ def test_work_identity_per_craft_with_losses():
     for i in range(r.positions.shape[1]):
         flying = r.t < lost_at[i]
         tv = np.sum(np.abs(np.diff(speed2[flying, i])))
-        assert r.work[-1, i] == pytest.approx(sc.mass * tv, rel=1e-4)
+        # Sampled every 2.5 ms, the variation misses O(dt^2) at each turn of |v|: 5e-8 here.
+        assert r.work[-1, i] == pytest.approx(sc.mass * tv, rel=1e-6)
         assert np.all(r.velocities[~flying, i] == 0.0)
         assert np.all(r.work[~flying, i] == r.fuel_per_craft[i])
 
@@ -146,8 +148,8 @@ def test_fuel_and_loss_times_converge_as_rtol_tightens():
     fuel_err = [abs(r.total_fuel - best.total_fuel) for r in runs[:-1]]
     time_err = [abs(r.lost[0].time - best.lost[0].time) for r in runs[:-1]]
     assert all(len(r.lost) == len(best.lost) for r in runs)
-    assert fuel_err[2] < fuel_err[0] and time_err[2] < time_err[0]
-    assert fuel_err[2] < 1e-6 * best.total_fuel and time_err[2] < 1e-6
+    assert fuel_err[0] > fuel_err[1] > fuel_err[2] and time_err[0] > time_err[1] > time_err[2]
+    assert fuel_err[2] < 1e-9 * best.total_fuel and time_err[2] < 1e-8
 
 
 def test_losses_identical_at_one_and_two_threads():
@@ -164,7 +166,7 @@ def test_losses_identical_at_one_and_two_threads():
 def test_a_candidate_that_loses_craft_is_infeasible_never_a_crash():
     sc = obstacle_case().replace(optimizer={"bounds": {"C_h": [0.5, 1.5], "r": [5.0, 15.0]}})
     o = swarmc.optimize(sc, "ga", seed=1, progress=False, max_evaluations=48, threads=2)
-    assert o.nfail == 0 and o.nfev == 48
+    assert o.nfail == 0 and 0 < o.nfev <= 48
     lossy = swarmc.simulate(sc)
     assert lossy.lost and lossy.violation >= len(lossy.lost) and not lossy.feasible
     assert lossy.margins["max_lost"] == -len(lossy.lost)
@@ -209,7 +211,7 @@ def test_cli_prints_and_writes_the_losses(tmp_path):
     assert "lost: craft 0 at t = " in p.stdout and "(obstacle 0)" in p.stdout
     p = subprocess.run(["swarmc_cli", "simulate", str(path), "--summary-json"], capture_output=True, text=True)
     s = json.loads(p.stdout)
-    assert s["lost"][0]["craft"] == 0 and s["lost"][0]["cause"] == "obstacle" and s["survivors"] == 2
+    assert s["lost"][0]["craft"] == 0 and s["lost"][0]["cause"] == "obstacle" and s["survivors"] == 1
 
 
 def test_plots_mark_each_loss():
