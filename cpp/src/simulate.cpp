@@ -168,8 +168,9 @@ class Integration {
         std::copy(x, x + 3 * f.n, f.x_end.begin());
         x_end = f.x_end.data();
       }
-      check(CVodeGetDky(f.sun.cvode, t_end, 1, f.sun.dky1), "CVodeGetDky", f.system);
-      f.poly->begin_step(t);  // it uses sun.dky as scratch, so v stays valid
+      // Under "lose" v and the polynomial were taken at t above (the samples leave dky1 alone).
+      if (!f.watch || t_end < t) check(CVodeGetDky(f.sun.cvode, t_end, 1, f.sun.dky1), "CVodeGetDky", f.system);
+      if (!f.watch) f.poly->begin_step(t);  // it uses sun.dky as scratch, so v stays valid
       f.tracker.observe(t_begin, t_end, x_end, v, &*f.poly);
       v_now = v;
       res_.stats.observe_seconds += seconds_since(t_observe);
