@@ -63,7 +63,8 @@ ScenarioKey max_lost_key() {
     if (s.constraints.max_lost < 0) fail(key, show_integer(s.constraints.max_lost), "must not be negative");
   };
   k.invalid_examples = {"-1", "1.5"};
-  return k;
+  // Written only when set, so that scenarios from before the key keep their text.
+  return only_when(std::move(k), [](const Scenario& s) { return s.constraints.max_lost != 0; });
 }
 
 std::vector<ScenarioKey> make_scenario_keys() {

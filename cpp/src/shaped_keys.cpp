@@ -187,7 +187,8 @@ ScenarioKey collision_model_key() {
       show_quoted(to_string(CollisionModel::Lose)), [](auto& s) -> auto& { return s.collision_model; },
       parse_collision_model, [](CollisionModel m) { return std::string(to_string(m)); });
   k.invalid_examples = {"\"bounce\"", "1"};
-  return k;
+  // The paper's "none" is not written, so that scenarios from before the key keep their text.
+  return only_when(std::move(k), [](const Scenario& s) { return s.collision_model != CollisionModel::None; });
 }
 
 ScenarioKey min_separation_key() {

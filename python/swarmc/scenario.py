@@ -235,7 +235,7 @@ class Scenario:
     @property
     def collisions(self) -> dict:
         """The [collisions] table: model ("none", the paper's, or "lose": craft in contact are lost)."""
-        return self.to_dict()["collisions"]
+        return self.to_dict().get("collisions", {"model": "none"})
 
     @property
     def constraints(self) -> dict:

@@ -64,6 +64,10 @@ TEST_CASE("collisions.model and constraints.max_lost round trip and are checked"
   CHECK(back.collision_model == CollisionModel::Lose);
   CHECK(back.constraints.max_lost == 3);
   CHECK(to_toml(back) == text);
+  // The defaults are not written: older scenarios keep their text.
+  const std::string paper = to_toml(Scenario::paper());
+  CHECK(paper.find("collisions") == std::string::npos);
+  CHECK(paper.find("max_lost") == std::string::npos);
   CHECK_THROWS_WITH(parse_scenario("[collisions]\nmodel = \"bounce\"\n"),
                     Catch::Contains("collisions.model = \"bounce\": expected \"none\" or \"lose\""));
   CHECK_THROWS_WITH(parse_scenario("[constraints]\nmax_lost = -1\n"),
