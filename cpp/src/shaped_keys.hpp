@@ -13,6 +13,7 @@ ScenarioKey obstacles_key();
 ScenarioKey obstacle_fields_key();
 ScenarioKey simulation_outputs_key();
 ScenarioKey fuel_metric_key();
+ScenarioKey collision_model_key();
 ScenarioKey min_separation_key();
 ScenarioKey optimizer_bounds_key();
 // The keys of the optional [uncertainty] table (uncertainty_keys.cpp).

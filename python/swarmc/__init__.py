@@ -25,7 +25,7 @@ and sample a scenario's dispersions (its [uncertainty] table)::
 """
 
 from .scenario import Scenario, parameter_names
-from .simulation import FailedSimulation, SimulationResult, simulate
+from .simulation import FailedSimulation, Loss, SimulationResult, simulate
 from .optimize import METHODS, OptimizeResult, Optimizer, optimize
 from .batch import simulate_many, sweep
 from . import executors
@@ -35,6 +35,6 @@ from .ensemble import EnsembleResult, ensemble
 from . import _core
 
 __version__ = _core.version
-__all__ = ["Scenario", "SimulationResult", "FailedSimulation", "simulate", "simulate_many", "sweep",
+__all__ = ["Scenario", "SimulationResult", "FailedSimulation", "Loss", "simulate", "simulate_many", "sweep",
            "parameter_names", "optimize", "executors", "SchedulerLost", "OptimizeResult", "Optimizer", "METHODS",
            "ensemble", "EnsembleResult", "__version__"]

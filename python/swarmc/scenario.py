@@ -252,6 +252,11 @@ class Scenario:
         return self._core.output_times
 
     @property
+    def collisions(self) -> dict:
+        """The [collisions] table: model ("none", the paper's, or "lose": craft in contact are lost)."""
+        return self.to_dict().get("collisions", {"model": "none"})
+
+    @property
     def constraints(self) -> dict:
         """The [constraints] table: min_separation, min_clearance, formation_tolerance (and any optional ones set)."""
         return self.to_dict()["constraints"]
