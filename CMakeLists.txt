@@ -100,6 +100,8 @@ add_library(swarmc STATIC
   cpp/src/approach_tracker.cpp
   cpp/src/encounter_guard.cpp
   cpp/src/simulate.cpp
+  cpp/src/field_sensitivity.cpp
+  cpp/src/sensitivity.cpp
   cpp/src/evaluate.cpp
   cpp/src/optimize/genetic_operators.cpp
   cpp/src/optimize/methods.cpp
@@ -149,7 +151,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_encounters.cpp
-    tests/cpp/test_optimize.cpp)
+    tests/cpp/test_optimize.cpp
+    tests/cpp/test_sensitivity.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
   target_compile_definitions(swarmc_tests PRIVATE

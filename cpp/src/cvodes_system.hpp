@@ -27,6 +27,7 @@ struct OdeSystem {
   std::vector<double> v, a;  // scratch for the quadrature
   SolverStats* stats;
   std::string error;  // the last CVODES error message
+  void* hooks_data = nullptr;  // the context of callbacks that IntegrationHooks add (sensitivity.cpp)
 };
 
 // Throws SimulationError for a negative CVODES flag, with CVODES's last message.

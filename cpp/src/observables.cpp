@@ -5,15 +5,7 @@
 
 namespace swarmc {
 
-double formation_distance(const Potential& p, const Vec3& y) {
-  const Vec3 k(p.a, p.b, p.c);
-  const double kn = k.norm();
-  if (kn == 0.0) return std::fabs(y.norm() - p.r);
-  const Vec3 kh = k / kn;
-  const double axial = kh.dot(y);
-  const double radial = (y - axial * kh).norm() - p.r;
-  return std::sqrt(axial * axial + radial * radial);
-}
+double formation_distance(const Potential& p, const Vec3& y) { return formation_distance(p.a, p.b, p.c, p.r, y); }
 
 double formation_error(const Field& field, double t, const double* x, std::size_t n) {
   const Vec3 c = field.center_at(t);

@@ -8,6 +8,7 @@
 #include "approach_tracker.hpp"
 #include "cvodes_system.hpp"
 #include "encounter_guard.hpp"
+#include "integration_hooks.hpp"
 #include "step_polynomial.hpp"
 #include "stopwatch.hpp"
 
@@ -71,7 +72,7 @@ SimulationResult prepared_result(const Scenario& scenario, const RunSettings& se
 // One integration, step by step; the result is taken once, at the end.
 class Integration {
  public:
-  Integration(const Scenario& scenario, const SolverOptions& options)
+  Integration(const Scenario& scenario, const SolverOptions& options, IntegrationHooks* hooks = nullptr)
       : scenario_(scenario),
         n_(scenario.count()),
         t_final_(scenario.simulation.t_final),
@@ -80,9 +81,16 @@ class Integration {
         system_(scenario.field, n_, res_.pair_cutoff, scenario.mass, res_.stats),
         tracker_(scenario, n_),
         guard_(scenario.field, settings_.pair_tolerance),
-        interrupted_(options.interrupted) {
+        interrupted_(options.interrupted),
+        hooks_(hooks) {
     set_up_cvodes(sun_, system_, settings_, scenario);
     launch_ = launch_impulse(system_, scenario, state());
+    if (hooks_) hooks_->set_up(sun_, system_, settings_, launch_.velocity.data());
+  }
+  Integration(const Integration&) = delete;
+  Integration& operator=(const Integration&) = delete;
+  ~Integration() {
+    if (hooks_) hooks_->release();
   }
 
   SimulationResult result() {
@@ -91,6 +99,7 @@ class Integration {
     final_values();
     measure();
     solver_stats();
+    if (hooks_) hooks_->finish(sun_, res_);
     return std::move(res_);
   }
 
@@ -134,6 +143,7 @@ class Integration {
       check(CVodeGetDky(sun_.cvode, t, 1, sun_.dky1), "CVodeGetDky", system_);
       poly.begin_step(t);  // it uses sun_.dky as scratch, so v stays valid
       tracker_.observe(t - h, t, state(), v, &poly);
+      if (hooks_) hooks_->after_step(sun_, tracker_, t - h, t);
       v_now = v;
       res_.stats.observe_seconds += seconds_since(t_observe);
     }
@@ -223,6 +233,7 @@ class Integration {
   std::function<bool()> interrupted_;
   Clock::time_point last_interrupt_check_ = Clock::now();
   std::size_t next_sample_ = 0;  // the first output sample not yet recorded
+  IntegrationHooks* hooks_;      // nullptr for a plain simulation
 };
 
 }  // namespace
@@ -235,11 +246,21 @@ std::vector<double> SimulationResult::velocities() const {
   return v;
 }
 
-SimulationResult simulate(const Scenario& scenario, const SolverOptions& options) {
+namespace {
+SimulationResult timed_integration(const Scenario& scenario, const SolverOptions& options, IntegrationHooks* hooks) {
   const auto t_start = Clock::now();
-  SimulationResult res = Integration(scenario, options).result();
+  SimulationResult res = Integration(scenario, options, hooks).result();
   res.stats.total_seconds = seconds_since(t_start);
   return res;
+}
+}  // namespace
+
+SimulationResult simulate(const Scenario& scenario, const SolverOptions& options) {
+  return timed_integration(scenario, options, nullptr);
+}
+
+SimulationResult simulate_with_hooks(const Scenario& scenario, const SolverOptions& options, IntegrationHooks& hooks) {
+  return timed_integration(scenario, options, &hooks);
 }
 
 }  // namespace swarmc

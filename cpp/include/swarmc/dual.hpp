@@ -37,12 +37,15 @@ struct Dual {
   friend bool operator<=(const Dual& a, const Dual& b) { return a.value <= b.value; }
   friend bool operator>=(const Dual& a, const Dual& b) { return a.value >= b.value; }
 
+  // Unqualified calls, so that a dual of duals (second derivatives) finds its own.
   friend Dual exp(const Dual& a) {
-    const T e = std::exp(a.value);
+    using std::exp;
+    const T e = exp(a.value);
     return {e, e * a.deriv};
   }
   friend Dual sqrt(const Dual& a) {
-    const T s = std::sqrt(a.value);
+    using std::sqrt;
+    const T s = sqrt(a.value);
     return {s, a.deriv / (T(2) * s)};
   }
 };
@@ -51,6 +54,11 @@ struct Dual {
 inline double value_of(double x) { return x; }
 template <class T>
 T value_of(const Dual<T>& x) { return x.value; }
+
+// The real part of a scalar, through any nesting of dual numbers.
+inline double primal(double x) { return x; }
+template <class T>
+double primal(const Dual<T>& x) { return primal(x.value); }
 
 }  // namespace swarmc
 

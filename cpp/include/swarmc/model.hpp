@@ -63,51 +63,84 @@ template <class S, class Profile>
 V3<S> radial(const V3<S>& w, Profile phi) {
   using std::sqrt;
   const S rho = sqrt(w.dot(w));
-  if (value_of(rho) == 0.0) return V3<S>::Zero();
+  if (primal(rho) == 0.0) return V3<S>::Zero();
   return w * (phi(rho) / rho);
 }
 }  // namespace detail
 
-// v = dx/dt for n craft at positions x (3n, craft-major) and time t.
+// The section-5 parameters of a field as scalars S (parameters.hpp names
+// them): on dual numbers a derivative with respect to any of them rides
+// along, which is how sensitivity.hpp differentiates the field by them.
 template <class S>
-void velocity_field(const Field& field, std::size_t n, const S* x, const S& t, S* v) {
+struct FieldParameters {
+  S a, b, c, C_h, C_e, L_e, r, mu, C_r, L_r;
+  detail::V3<S> u_c;
+  explicit FieldParameters(const Field& f)
+      : a(f.potential.a), b(f.potential.b), c(f.potential.c), C_h(f.potential.C_h), C_e(f.potential.C_e),
+        L_e(f.potential.L_e), r(f.potential.r), mu(f.potential.mu), C_r(f.potential.C_r), L_r(f.potential.L_r),
+        u_c(detail::lift<S>(f.velocity)) {}
+};
+
+// The terms of the field, to evaluate some of them: a parameter's derivative
+// needs only the terms that depend on it.
+enum FieldTerm : unsigned {
+  kFormationTerms = 1,  // u_c and the exponential and hyperbolic terms
+  kPairTerms = 2,       // inter-craft repulsion
+  kObstacleTerms = 4,   // obstacle repulsion
+  kAllTerms = 7,
+};
+
+// The terms `terms` of v = dx/dt for n craft at positions x (3n, craft-major)
+// and time t, with the parameters p (their other values from field).
+template <class S>
+void velocity_field(const Field& field, const FieldParameters<S>& p, std::size_t n, const S* x, const S& t, S* v,
+                    unsigned terms = kAllTerms) {
   using std::exp;
   using std::sqrt;
   using detail::V3;
-  const Potential& p = field.potential;
-  const V3<S> k(S(p.a), S(p.b), S(p.c));
-  const double k_norm = std::sqrt(p.a * p.a + p.b * p.b + p.c * p.c);
-  const V3<S> k_hat = k_norm > 0.0 ? V3<S>(k / S(k_norm)) : V3<S>(V3<S>::Zero());
-  const V3<S> u_c = detail::lift<S>(field.velocity);
-  const V3<S> c = detail::lift<S>(field.center) + u_c * t;
-  const S exp_scale(2.0 * p.mu * p.C_e / p.L_e);
+  const V3<S> k(p.a, p.b, p.c);
+  const S k_norm2 = p.a * p.a + p.b * p.b + p.c * p.c;
+  const V3<S> k_hat = primal(k_norm2) > 0.0 ? V3<S>(k / sqrt(k_norm2)) : V3<S>(V3<S>::Zero());
+  const V3<S> c = detail::lift<S>(field.center) + p.u_c * t;
+  const S exp_scale = S(2.0) * p.mu * p.C_e / p.L_e;
+  const S pair_scale = p.C_r / p.L_r;
 
   for (std::size_t i = 0; i < n; ++i) {
     const V3<S> xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
-    const V3<S> y = xi - c;
-    V3<S> vi = u_c;
-    vi += detail::radial(y, [&](const S& rho) {
-      const S s = rho - S(p.r);
-      return exp_scale * s * exp(-s * s / S(p.L_e));
-    });
-    const S sigma = k.dot(y);
-    vi -= k * (S(p.C_h) * sigma / sqrt(sigma * sigma + S(1.0)));
-    const V3<S> yn = y - k_hat * k_hat.dot(y);
-    vi -= detail::radial(yn, [&](const S& rho) {
-      const S s = rho - S(p.r);
-      return S(p.C_h) * s / sqrt(s * s + S(1.0));
-    });
-    for (std::size_t j = 0; j < n; ++j) {
+    V3<S> vi = V3<S>::Zero();
+    if (terms & kFormationTerms) {
+      const V3<S> y = xi - c;
+      vi += p.u_c;
+      vi += detail::radial(y, [&](const S& rho) {
+        const S s = rho - p.r;
+        return exp_scale * s * exp(-s * s / p.L_e);
+      });
+      const S sigma = k.dot(y);
+      vi -= k * (p.C_h * sigma / sqrt(sigma * sigma + S(1.0)));
+      const V3<S> yn = y - k_hat * k_hat.dot(y);
+      vi -= detail::radial(yn, [&](const S& rho) {
+        const S s = rho - p.r;
+        return p.C_h * s / sqrt(s * s + S(1.0));
+      });
+    }
+    for (std::size_t j = 0; (terms & kPairTerms) && j < n; ++j) {
       if (j == i) continue;
       const V3<S> xij = xi - V3<S>(x[3 * j], x[3 * j + 1], x[3 * j + 2]);
-      vi += detail::radial(xij, [&](const S& d) { return S(p.C_r / p.L_r) * exp(-d / S(p.L_r)); });
+      vi += detail::radial(xij, [&](const S& d) { return pair_scale * exp(-d / p.L_r); });
     }
-    for (const Obstacle& o : field.obstacles) {
+    for (std::size_t m = 0; (terms & kObstacleTerms) && m < field.obstacles.size(); ++m) {
+      const Obstacle& o = field.obstacles[m];
       const V3<S> xim = xi - (detail::lift<S>(o.position) + detail::lift<S>(o.velocity) * t);
       vi += detail::radial(xim, [&](const S& d) { return S(o.C / o.L) * exp(-d / S(o.L)); });
     }
     for (int a = 0; a < 3; ++a) v[3 * i + a] = vi[a];
   }
+}
+
+// v = dx/dt for n craft at positions x (3n, craft-major) and time t.
+template <class S>
+void velocity_field(const Field& field, std::size_t n, const S* x, const S& t, S* v) {
+  velocity_field(field, FieldParameters<S>(field), n, x, t, v);
 }
 
 // The distance beyond which a term of magnitude (|strength| / length) exp(-d / length)

@@ -26,7 +26,24 @@ struct Observables {
   double max_craft_delta_v = 0;  // the largest delta-v any one craft spent [m/s]
 };
 
-// Distance from a craft's relative position y to the formation's target set (ring or sphere).
+// Distance from a craft's relative position y to the formation's target set
+// (ring or sphere) of axis k = (a, b, c) and radius r; on dual numbers it
+// carries derivatives (sensitivity.hpp).
+template <class S>
+S formation_distance(const S& a, const S& b, const S& c, const S& r, const Eigen::Matrix<S, 3, 1>& y) {
+  using std::sqrt;
+  const Eigen::Matrix<S, 3, 1> k(a, b, c);
+  const S k_norm2 = k.dot(k);
+  if (primal(k_norm2) == 0.0) {
+    const S off = sqrt(y.dot(y)) - r;
+    return off < S(0.0) ? S(-off) : off;
+  }
+  const Eigen::Matrix<S, 3, 1> kh = k / sqrt(k_norm2);
+  const S axial = kh.dot(y);
+  const Eigen::Matrix<S, 3, 1> normal = y - axial * kh;
+  const S radial = sqrt(normal.dot(normal)) - r;
+  return sqrt(axial * axial + radial * radial);
+}
 double formation_distance(const Potential& p, const Vec3& y);
 // The largest formation distance of n craft at positions x (N x 3) from the field's centre at t.
 double formation_error(const Field& field, double t, const double* x, std::size_t n);

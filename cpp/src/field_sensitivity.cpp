@@ -1,0 +1,72 @@
+#include "field_sensitivity.hpp"
+
+#include <array>
+
+#include "swarmc/observables.hpp"
+#include "swarmc/parameters.hpp"
+
+namespace swarmc {
+namespace {
+
+// The parameters' places in FieldParameters, in differentiable_parameters() order.
+template <class S>
+std::array<S*, 13> parameter_slots(FieldParameters<S>& p) {
+  return {&p.a, &p.b, &p.c, &p.C_h, &p.C_e, &p.L_e, &p.r, &p.mu, &p.C_r, &p.L_r, &p.u_c[0], &p.u_c[1], &p.u_c[2]};
+}
+
+}  // namespace
+
+const std::vector<DifferentiableParameter>& differentiable_parameters() {
+  static const std::vector<DifferentiableParameter> table = {
+      {"a", kFormationTerms},  {"b", kFormationTerms},   {"c", kFormationTerms},   {"C_h", kFormationTerms},
+      {"C_e", kFormationTerms}, {"L_e", kFormationTerms}, {"r", kFormationTerms},   {"mu", kFormationTerms},
+      {"C_r", kPairTerms},     {"L_r", kPairTerms},      {"u_x", kFormationTerms}, {"u_y", kFormationTerms},
+      {"u_z", kFormationTerms},
+  };
+  return table;
+}
+
+std::size_t differentiable_parameter_index(const std::string& name) {
+  const std::vector<DifferentiableParameter>& table = differentiable_parameters();
+  for (std::size_t k = 0; k < table.size(); ++k)
+    if (name == table[k].name) return k;
+  throw ScenarioError(unknown_parameter_message("wrt", name));
+}
+
+FieldSensitivity::FieldSensitivity(const Field& field, std::size_t craft, std::vector<std::size_t> wrt)
+    : field_(field), n_(craft), wrt_(std::move(wrt)), x1_(3 * craft), v1_(3 * craft), x2_(3 * craft), v2_(3 * craft) {}
+
+double FieldSensitivity::value(std::size_t k) const {
+  FieldParameters<double> p(field_);
+  return *parameter_slots(p)[wrt_[k]];
+}
+
+void FieldSensitivity::add_parameter_derivative(std::size_t k, double t, const double* x, double* out) {
+  const std::size_t index = wrt_[k];
+  FieldParameters<D> p(field_);
+  parameter_slots(p)[index]->deriv = 1.0;
+  for (std::size_t a = 0; a < 3 * n_; ++a) x1_[a] = D(x[a]);
+  velocity_field(field_, p, n_, x1_.data(), D(t), v1_.data(), differentiable_parameters()[index].terms);
+  for (std::size_t a = 0; a < 3 * n_; ++a) out[a] += v1_[a].deriv;
+}
+
+void FieldSensitivity::acceleration_derivative(std::size_t k, double t, const double* x, const double* v,
+                                               const double* s, const double* dv, double* out) {
+  // Inner direction: along the flow (x by v, t by 1); outer: by p_k (x by s, v by dv, p_k by 1).
+  FieldParameters<DD> p(field_);
+  parameter_slots(p)[wrt_[k]]->deriv.value = 1.0;
+  for (std::size_t a = 0; a < 3 * n_; ++a) x2_[a] = DD(D(x[a], v[a]), D(s[a], dv[a]));
+  velocity_field(field_, p, n_, x2_.data(), DD(D(t, 1.0)), v2_.data());
+  for (std::size_t a = 0; a < 3 * n_; ++a) out[a] = v2_[a].deriv.deriv;
+}
+
+double FieldSensitivity::formation_distance_derivative(std::size_t k, double t, const double* x_i,
+                                                       const double* s_i) const {
+  FieldParameters<D> p(field_);
+  parameter_slots(p)[wrt_[k]]->deriv = 1.0;
+  const detail::V3<D> center = detail::lift<D>(field_.center) + p.u_c * D(t);
+  const detail::V3<D> y = detail::V3<D>(D(x_i[0], s_i[0]), D(x_i[1], s_i[1]), D(x_i[2], s_i[2])) - center;
+  return formation_distance(p.a, p.b, p.c, p.r, y).deriv;
+}
+
+}  // namespace swarmc
