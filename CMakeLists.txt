@@ -122,13 +122,13 @@ target_link_libraries(swarmc
 target_compile_definitions(swarmc PUBLIC SWARMC_VERSION="${PROJECT_VERSION}")
 
 add_executable(swarmc_cli cpp/cli/main.cpp cpp/cli/common.cpp cpp/cli/simulate_command.cpp
-  cpp/cli/optimize_command.cpp)
+  cpp/cli/optimize_command.cpp cpp/cli/gradient_command.cpp)
 target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
 
 if(SWARMC_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp)
+  pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_sensitivity.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   install(TARGETS swarmc_cli RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})

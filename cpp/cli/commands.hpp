@@ -14,5 +14,6 @@ struct Command {
 
 Command add_simulate_command(CLI::App& app);
 Command add_optimize_command(CLI::App& app);
+Command add_gradient_command(CLI::App& app);
 
 }  // namespace swarmc_cli

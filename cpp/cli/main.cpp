@@ -2,6 +2,7 @@
 //   swarmc_cli simulate FILE [--set KEY=VALUE]... [--summary-json] [--csv PATH] [--outputs N] [--rtol X] ...
 //   swarmc_cli optimize FILE [--set KEY=VALUE]... [--bounds NAME=LO:HI]... [--method M] [--seed N]
 //                            [--json PATH] [--csv PATH] [--save-scenario PATH] [method options]
+//   swarmc_cli gradient FILE [--set KEY=VALUE]... [--wrt a,b,C_h] [--json PATH]
 // Bad input: exit code 2 and one line on stderr; a failed integration: exit code 1.
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = {
       add_simulate_command(app),
       add_optimize_command(app),
+      add_gradient_command(app),
   };
   try {
     app.parse(argc, argv);

@@ -6,4 +6,7 @@
 
 namespace swarmc_python {
 
+// swarmc._core.sensitivity (bind_sensitivity.cpp).
+void bind_sensitivity(pybind11::module_& m);
+
 }  // namespace swarmc_python

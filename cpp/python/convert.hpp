@@ -14,6 +14,7 @@
 
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/scenario.hpp"
+#include "swarmc/simulate.hpp"
 #include "swarmc/solver_options.hpp"
 
 namespace swarmc_python {
@@ -46,6 +47,23 @@ swarmc::SolverOptions solver_options(const py::object& rtol, const py::object& a
                                      const py::object& integrator, const py::object& linear_solver,
                                      const py::object& max_steps, const py::object& pair_search,
                                      const py::object& pair_tolerance);
+// run(options) without the GIL, options asking Python's signal handlers
+// between steps: Ctrl-C raises KeyboardInterrupt once the run unwinds. The
+// handlers run in PyErr_CheckSignals, on the main thread and with the GIL, so
+// the hook takes it briefly.
+template <class Run>
+auto interruptible(swarmc::SolverOptions& options, Run run) {
+  options.interrupted = [] {
+    py::gil_scoped_acquire gil;
+    return PyErr_CheckSignals() != 0;
+  };
+  try {
+    py::gil_scoped_release release;
+    return run(options);
+  } catch (const swarmc::SimulationInterrupted&) {
+    throw py::error_already_set();
+  }
+}
 // params {name: value} onto a scenario; messages say "params.NAME".
 swarmc::Scenario with_params(const swarmc::Scenario& s, const py::object& params);
 

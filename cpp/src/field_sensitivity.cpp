@@ -30,7 +30,7 @@ std::size_t differentiable_parameter_index(const std::string& name) {
   const std::vector<DifferentiableParameter>& table = differentiable_parameters();
   for (std::size_t k = 0; k < table.size(); ++k)
     if (name == table[k].name) return k;
-  throw ScenarioError(unknown_parameter_message("wrt", name));
+  throw ScenarioError(unknown_parameter_message("wrt", abbreviated(name)));
 }
 
 FieldSensitivity::FieldSensitivity(const Field& field, std::size_t craft, std::vector<std::size_t> wrt)

@@ -73,6 +73,9 @@ class SensitivityHooks : public IntegrationHooks {
     check(CVodeSetSensParams(sun.cvode, nullptr, scale_.data(), nullptr), "CVodeSetSensParams", system);
     check(CVodeSensEEtolerances(sun.cvode), "CVodeSensEEtolerances", system);
     check(CVodeSetSensErrCon(sun.cvode, SUNTRUE), "CVodeSetSensErrCon", system);
+    // The work's derivative integrand m sign(g) dg jumps where g = a . v
+    // changes sign: without error control on it the steps stride over those
+    // jumps and the gradient is off in the second digit.
     check(CVodeQuadSensInit(sun.cvode, quad_sens_rhs, quad_sens_), "CVodeQuadSensInit", system);
     check(CVodeQuadSensEEtolerances(sun.cvode), "CVodeQuadSensEEtolerances", system);
     check(CVodeSetQuadSensErrCon(sun.cvode, SUNTRUE), "CVodeSetQuadSensErrCon", system);
@@ -265,16 +268,25 @@ std::vector<std::string> free_parameters(const Scenario& scenario) {
   return names;
 }
 
+namespace {
+// The parameters' indices into differentiable_parameters().
+std::vector<std::size_t> parameter_indices(const std::vector<std::string>& wrt) {
+  std::vector<std::size_t> indices;
+  for (const std::string& name : wrt) {
+    indices.push_back(differentiable_parameter_index(name));
+    if (std::find(wrt.begin(), wrt.end(), name) != wrt.begin() + static_cast<std::ptrdiff_t>(indices.size() - 1))
+      throw ScenarioError("wrt = " + abbreviated(name) + ": listed twice");
+  }
+  return indices;
+}
+}  // namespace
+
+void check_sensitivity_parameters(const std::vector<std::string>& wrt) { parameter_indices(wrt); }
+
 SensitivityResult sensitivity(const Scenario& scenario, const std::vector<std::string>& wrt,
                               const SolverOptions& options) {
   const auto t0 = Clock::now();
-  std::vector<std::size_t> indices;
-  for (const std::string& name : wrt) {
-    if (std::find(wrt.begin(), wrt.end(), name) != wrt.begin() + static_cast<std::ptrdiff_t>(indices.size()))
-      throw ScenarioError("wrt = " + abbreviated(name) + ": listed twice");
-    indices.push_back(differentiable_parameter_index(name));
-  }
-  SensitivityHooks hooks(scenario, indices);
+  SensitivityHooks hooks(scenario, parameter_indices(wrt));
   SimulationResult res = simulate_with_hooks(scenario, options, hooks);
   SensitivityResult out = std::move(hooks.out_);
   out.wrt = wrt;

@@ -23,9 +23,11 @@ from .scenario import Scenario, parameter_names
 from .simulation import FailedSimulation, SimulationResult, simulate
 from .optimize import METHODS, OptimizeResult, Optimizer, optimize
 from .batch import simulate_many, sweep
+from .sensitivity import SensitivityResult, sensitivity
 
 from . import _core
 
 __version__ = _core.version
 __all__ = ["Scenario", "SimulationResult", "FailedSimulation", "simulate", "simulate_many", "sweep",
-           "parameter_names", "optimize", "OptimizeResult", "Optimizer", "METHODS", "__version__"]
+           "parameter_names", "optimize", "OptimizeResult", "Optimizer", "METHODS", "sensitivity",
+           "SensitivityResult", "__version__"]

@@ -1,6 +1,7 @@
 // The sensitivities against central differences of the fuel and the
 // observables (a check only, never the method: MODEL.md section 10).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@ using namespace swarmc;
 
 namespace {
 
+// Tight enough that the differences' noise (the fuel's run-to-run jitter
+// from the step sequence, ~1e-11 relative, over h) stays near 1e-7 relative.
 SolverOptions tight() {
   SolverOptions o;
   o.rtol = 1e-11;
@@ -21,29 +24,119 @@ SolverOptions tight() {
   return o;
 }
 
-// Central difference of an observable of simulate() by parameter name.
-template <class Observable>
-double central_difference(const Scenario& s, const std::string& name, double h, Observable observe) {
-  Scenario up = s, down = s;
-  const double p = get_parameter(s, name);
-  set_parameter(up, name, p + h);
-  set_parameter(down, name, p - h);
-  return (observe(simulate(up, tight())) - observe(simulate(down, tight()))) / (2 * h);
+// What the differences compare: the fuel and the three observables.
+std::vector<double> observed(const SimulationResult& r) {
+  return {r.total_fuel, r.min_separation.value, r.min_clearance.value, r.formation_error};
+}
+
+// Central differences of observed() by one parameter, Richardson-extrapolated
+// ((4 D(h/2) - D(h)) / 3: truncation O(h^4)), so that h can be large
+// (1e-3 of the parameter's scale) and the noise small. `same_active[m]` says
+// whether every perturbed run kept observable m's active pair (or craft-obstacle).
+std::vector<double> differences(const Scenario& s, const std::string& name, std::vector<bool>& same_active) {
+  const double p = get_parameter(s, name), h = 1e-3 * std::max(1.0, std::fabs(p));
+  const SimulationResult base = simulate(s, tight());
+  same_active.assign(4, true);
+  auto at = [&](double x) {
+    Scenario t = s;
+    set_parameter(t, name, x);
+    const SimulationResult r = simulate(t, tight());
+    same_active[1] = same_active[1] && r.min_separation.i == base.min_separation.i && r.min_separation.j == base.min_separation.j;
+    same_active[2] = same_active[2] && r.min_clearance.i == base.min_clearance.i && r.min_clearance.j == base.min_clearance.j;
+    return observed(r);
+  };
+  const std::vector<double> up = at(p + h), down = at(p - h), up2 = at(p + h / 2), down2 = at(p - h / 2);
+  std::vector<double> d(4);
+  for (std::size_t m = 0; m < 4; ++m) {
+    const double coarse = (up[m] - down[m]) / (2 * h), fine = (up2[m] - down2[m]) / h;
+    d[m] = (4 * fine - coarse) / 3;
+  }
+  return d;
+}
+
+// Each derivative within 1e-5 of the differences, relative to the larger of
+// itself and 1e-3 of the largest of its kind (a tiny component is held to the
+// scale of its neighbours: its differences carry the same absolute noise).
+void check_against_differences(const Scenario& s, const std::vector<std::string>& wrt) {
+  const SensitivityResult r = sensitivity(s, wrt, tight());
+  const std::vector<const std::vector<double>*> exact = {&r.gradient, &r.min_separation, &r.min_clearance,
+                                                         &r.formation_error};
+  const char* names[] = {"total_fuel", "min_separation", "min_clearance", "formation_error"};
+  for (std::size_t k = 0; k < wrt.size(); ++k) {
+    std::vector<bool> same_active;
+    const std::vector<double> fd = differences(s, wrt[k], same_active);
+    for (std::size_t m = 0; m < 4; ++m) {
+      if (exact[m]->empty() || !same_active[m]) continue;
+      double largest = 0.0;
+      for (double g : *exact[m]) largest = std::max(largest, std::fabs(g));
+      const double g = (*exact[m])[k];
+      INFO(names[m] << " by " << wrt[k] << ": exact " << g << ", differences " << fd[m]);
+      CHECK(std::fabs(g - fd[m]) <= 1e-5 * std::max(std::fabs(g), 1e-3 * largest) + 1e-12);
+    }
+  }
+}
+
+Scenario small_swarm(std::size_t n, double t_final) {
+  Scenario s = Scenario::paper();
+  s.positions = launch_positions(s.launch, n);
+  s.simulation.t_final = t_final;
+  return s;
 }
 
 }  // namespace
 
-TEST_CASE("explore", "[.explore]") {
+TEST_CASE("the fuel gradient matches differences: the paper's swarm and field", "[sensitivity]") {
   Scenario s = Scenario::paper();
-  s.simulation.t_final = 20;
-  const std::vector<std::string> wrt = {"a", "b", "c", "C_h", "C_e", "L_e", "r", "mu", "C_r", "L_r", "u_x", "u_y", "u_z"};
-  const SensitivityResult r = sensitivity(s, wrt, tight());
-  for (std::size_t k = 0; k < wrt.size(); ++k) {
-    const double p = get_parameter(s, wrt[k]);
-    for (double rel : {1e-3, 1e-4, 1e-5}) {
-      const double h = rel * std::max(1.0, std::fabs(p));
-      const double fd = central_difference(s, wrt[k], h, [](const SimulationResult& x) { return x.total_fuel; });
-      WARN(wrt[k] << " h " << h << " exact " << r.gradient[k] << " fd " << fd << " rel " << (fd - r.gradient[k]) / r.gradient[k]);
-    }
-  }
+  s.simulation.t_final = 20.0;
+  check_against_differences(s, free_parameters(s));
+}
+
+TEST_CASE("the gradients match differences: moving obstacles, delta-v from rest, motion parameters", "[sensitivity]") {
+  Scenario s = small_swarm(6, 25.0);
+  s.field.potential = {0.8, 0.3, -0.2, 1.2, 1.4, 1.1, 6.0, 0.15, 2.0, 1.2};
+  s.field.velocity = Vec3(1.0, 0.2, -0.1);
+  s.field.obstacles[0].velocity = Vec3(0.0, 0.0, -0.3);
+  s.field.obstacles[1].velocity = Vec3(-0.2, 0.3, 0.0);
+  s.simulation.fuel_metric = FuelMetric::DeltaV;
+  s.simulation.launch_from_rest = true;
+  check_against_differences(s, {"a", "b", "C_h", "C_e", "r", "mu", "C_r", "L_r", "u_x", "u_z"});
+}
+
+TEST_CASE("the gradients match differences: the sphere (k = 0), work from rest", "[sensitivity]") {
+  Scenario s = small_swarm(6, 20.0);
+  s.field.potential.a = 0.0;
+  s.field.potential.r = 6.0;
+  s.simulation.launch_from_rest = true;
+  check_against_differences(s, {"C_h", "C_e", "L_e", "r", "mu", "L_r", "u_y"});
+}
+
+TEST_CASE("sensitivity: every parameter, the default wrt, and nothing to measure", "[sensitivity]") {
+  Scenario s = small_swarm(1, 5.0);
+  s.field.obstacles.clear();
+  const SensitivityResult all = sensitivity(s, parameter_names());
+  CHECK(all.gradient.size() == parameter_names().size());
+  CHECK(all.min_separation.empty());  // one craft
+  CHECK(all.min_clearance.empty());   // no obstacles
+  CHECK(all.formation_error.size() == parameter_names().size());
+  const SensitivityResult free = sensitivity(s);
+  CHECK(free.wrt == free_parameters(s));
+  CHECK(free.total_fuel == free.result.total_fuel);
+  const SensitivityResult none = sensitivity(s, std::vector<std::string>{});
+  CHECK(none.gradient.empty());
+  CHECK(none.total_fuel > 0.0);
+}
+
+TEST_CASE("sensitivity: BDF and Adams agree", "[sensitivity]") {
+  const Scenario s = small_swarm(5, 15.0);
+  SolverOptions bdf = tight();
+  bdf.integrator = Integrator::BDF;
+  const SensitivityResult a = sensitivity(s, tight()), b = sensitivity(s, bdf);
+  for (std::size_t k = 0; k < a.gradient.size(); ++k) CHECK(b.gradient[k] == Approx(a.gradient[k]).epsilon(1e-6));
+}
+
+TEST_CASE("sensitivity: an unknown or repeated parameter is named", "[sensitivity]") {
+  const Scenario s = small_swarm(2, 1.0);
+  CHECK_THROWS_WITH(sensitivity(s, {"C_h", "zeta"}), Catch::StartsWith("wrt = zeta: unknown parameter (expected one of a, b"));
+  CHECK_THROWS_WITH(sensitivity(s, {"r", "r"}), "wrt = r: listed twice");
+  CHECK_THROWS_AS(check_sensitivity_parameters({"nope"}), ScenarioError);
 }

@@ -25,8 +25,10 @@ struct SensitivityResult {
 // The scenario's free parameters: its [optimizer.bounds] names, in their order.
 std::vector<std::string> free_parameters(const Scenario& scenario);
 
-// Throws ScenarioError ("wrt = name: why") for an unknown or repeated name,
-// and what simulate() throws. The run integrates the sensitivities along, so
+// Throws ScenarioError ("wrt = name: why") for an unknown or repeated name.
+void check_sensitivity_parameters(const std::vector<std::string>& wrt);
+
+// Throws what check_sensitivity_parameters() and simulate() throw. The run integrates the sensitivities along, so
 // its steps (and its fuel, within the tolerances) differ from simulate()'s.
 SensitivityResult sensitivity(const Scenario& scenario, const std::vector<std::string>& wrt,
                               const SolverOptions& options = {});
