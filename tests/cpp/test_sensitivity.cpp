@@ -15,11 +15,11 @@ using namespace swarmc;
 namespace {
 
 // Tight enough that the differences' noise (the fuel's run-to-run jitter
-// from the step sequence, ~1e-11 relative, over h) stays near 1e-7 relative.
+// from the step sequence, ~1e-10 relative, over h) stays well below 1e-5 of the gradient.
 SolverOptions tight() {
   SolverOptions o;
-  o.rtol = 1e-11;
-  o.atol = 1e-13;
+  o.rtol = 1e-12;
+  o.atol = 1e-14;
   o.output_count = 2;
   return o;
 }
@@ -30,11 +30,12 @@ std::vector<double> observed(const SimulationResult& r) {
 }
 
 // Central differences of observed() by one parameter, Richardson-extrapolated
-// ((4 D(h/2) - D(h)) / 3: truncation O(h^4)), so that h can be large
-// (1e-3 of the parameter's scale) and the noise small. `same_active[m]` says
+// ((4 D(h/2) - D(h)) / 3: truncation O(h^4)), with h = 2e-4 of the
+// parameter's scale: at 1e-3 the fuel's higher derivatives (the |a . v|
+// kinks) still show, below 1e-4 the noise does. `same_active[m]` says
 // whether every perturbed run kept observable m's active pair (or craft-obstacle).
 std::vector<double> differences(const Scenario& s, const std::string& name, std::vector<bool>& same_active) {
-  const double p = get_parameter(s, name), h = 1e-3 * std::max(1.0, std::fabs(p));
+  const double p = get_parameter(s, name), h = 2e-4 * std::max(1.0, std::fabs(p));
   const SimulationResult base = simulate(s, tight());
   same_active.assign(4, true);
   auto at = [&](double x) {
@@ -55,8 +56,9 @@ std::vector<double> differences(const Scenario& s, const std::string& name, std:
 }
 
 // Each derivative within 1e-5 of the differences, relative to the larger of
-// itself and 1e-3 of the largest of its kind (a tiny component is held to the
-// scale of its neighbours: its differences carry the same absolute noise).
+// itself and 0.1 of the largest of its kind: the differences carry the same
+// absolute noise in every component (the fuel's jitter over h, ~1e-6 here),
+// so a component far below the largest is held at that scale.
 void check_against_differences(const Scenario& s, const std::vector<std::string>& wrt) {
   const SensitivityResult r = sensitivity(s, wrt, tight());
   const std::vector<const std::vector<double>*> exact = {&r.gradient, &r.min_separation, &r.min_clearance,
@@ -71,7 +73,7 @@ void check_against_differences(const Scenario& s, const std::vector<std::string>
       for (double g : *exact[m]) largest = std::max(largest, std::fabs(g));
       const double g = (*exact[m])[k];
       INFO(names[m] << " by " << wrt[k] << ": exact " << g << ", differences " << fd[m]);
-      CHECK(std::fabs(g - fd[m]) <= 1e-5 * std::max(std::fabs(g), 1e-3 * largest) + 1e-12);
+      CHECK(std::fabs(g - fd[m]) <= 1e-5 * std::max(std::fabs(g), 0.1 * largest));
     }
   }
 }
