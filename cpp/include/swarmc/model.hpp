@@ -105,8 +105,9 @@ void velocity_field(const Field& field, const FieldParameters<S>& p, std::size_t
   const S exp_scale = S(2.0) * p.mu * p.C_e / p.L_e;
   const S pair_scale = p.C_r / p.L_r;
 
+  const auto craft = [&](std::size_t i) { return V3<S>(x[3 * i], x[3 * i + 1], x[3 * i + 2]); };
   for (std::size_t i = 0; i < n; ++i) {
-    const V3<S> xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+    const V3<S> xi = craft(i);
     V3<S> vi = V3<S>::Zero();
     if (terms & kFormationTerms) {
       const V3<S> y = xi - c;
@@ -123,17 +124,23 @@ void velocity_field(const Field& field, const FieldParameters<S>& p, std::size_t
         return p.C_h * s / sqrt(s * s + S(1.0));
       });
     }
-    for (std::size_t j = 0; (terms & kPairTerms) && j < n; ++j) {
-      if (j == i) continue;
-      const V3<S> xij = xi - V3<S>(x[3 * j], x[3 * j + 1], x[3 * j + 2]);
-      vi += detail::radial(xij, [&](const S& d) { return pair_scale * exp(-d / p.L_r); });
-    }
     for (std::size_t m = 0; (terms & kObstacleTerms) && m < field.obstacles.size(); ++m) {
       const Obstacle& o = field.obstacles[m];
       const V3<S> xim = xi - (detail::lift<S>(o.position) + detail::lift<S>(o.velocity) * t);
       vi += detail::radial(xim, [&](const S& d) { return S(o.C / o.L) * exp(-d / S(o.L)); });
     }
     for (int a = 0; a < 3; ++a) v[3 * i + a] = vi[a];
+  }
+  // Each pair once: its term on j is exactly minus its term on i.
+  for (std::size_t i = 0; (terms & kPairTerms) && i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const V3<S> term = detail::radial(V3<S>(craft(i) - craft(j)),
+                                        [&](const S& d) { return pair_scale * exp(-d / p.L_r); });
+      for (int a = 0; a < 3; ++a) {
+        v[3 * i + a] += term[a];
+        v[3 * j + a] -= term[a];
+      }
+    }
   }
 }
 

@@ -1,0 +1,115 @@
+"""swarmc.sensitivity and swarmc_cli gradient (issue 16): the exact gradients
+against central differences of swarmc.simulate, and the API around them."""
+
+import json
+import math
+import os
+import subprocess
+
+import pytest
+
+import swarmc
+
+# Differences need a tight run: the fuel's jitter from the step sequence over h is their noise.
+TIGHT = dict(rtol=1e-12, atol=1e-14, outputs=2)
+
+
+def small(count=6, t_final=15.0, **simulation):
+    """The paper's field with a few craft and a short horizon."""
+    return swarmc.Scenario.paper().replace(swarm={"count": count}, simulation={"t_final": t_final, **simulation})
+
+
+def richardson(scenario, name, observe, rel=2e-4):
+    """(4 D(h/2) - D(h)) / 3 of observe(simulate(...)) by one parameter: truncation O(h^4)."""
+    p = scenario.parameter(name)
+    h = rel * max(1.0, abs(p))
+
+    def at(x):
+        return observe(swarmc.simulate(scenario, params={name: x}, **TIGHT))
+
+    coarse = (at(p + h) - at(p - h)) / (2 * h)
+    fine = (at(p + h / 2) - at(p - h / 2)) / h
+    return (4 * fine - coarse) / 3
+
+
+def check_fuel_gradient(scenario, wrt):
+    """Each component within 1e-5 of the differences, relative to max(|g_k|, 0.1 max|g|)
+    (the differences' noise is absolute, the same in every component)."""
+    s = swarmc.sensitivity(scenario, wrt=wrt, **TIGHT)
+    largest = max(abs(g) for g in s.gradient.values())
+    for name in wrt:
+        fd = richardson(scenario, name, lambda r: r.total_fuel)
+        g = s.gradient[name]
+        assert abs(g - fd) <= 1e-5 * max(abs(g), 0.1 * largest), (name, g, fd)
+
+
+def test_gradient_matches_differences_with_delta_v_from_rest():
+    sc = small(count=5, t_final=12.0, fuel_metric="delta_v", launch_from_rest=True)
+    sc = sc.replace(motion={"velocity": [1.0, 0.2, 0.0]})
+    check_fuel_gradient(sc, ["C_h", "r", "u_y"])
+
+
+def test_result_api_and_defaults():
+    sc = small(count=4, t_final=5.0)
+    s = swarmc.sensitivity(sc)
+    assert s.wrt == ["a", "b", "c", "C_h", "C_e", "L_e", "r"]  # the scenario's free parameters
+    assert list(s.gradient) == s.wrt
+    assert isinstance(s.result, swarmc.SimulationResult)
+    assert s.total_fuel == s.result.total_fuel
+    assert set(s.constraint_gradients) == {"min_separation", "min_clearance", "formation_error",
+                                           "max_craft_delta_v"}
+    assert all(math.isfinite(v) for d in s.constraint_gradients.values() for v in d.values())
+    assert s.seconds > 0
+    assert repr(s).startswith("SensitivityResult(total_fuel=") and "C_h=" in repr(s)
+
+
+def test_params_apply_and_nothing_to_measure_is_none():
+    sc = small(count=1, t_final=4.0).replace(obstacles=[])
+    s = swarmc.sensitivity(sc, params={"C_h": 0.7}, wrt=["C_h", "mu"])
+    assert s.result.scenario.parameter("C_h") == 0.7
+    assert s.constraint_gradients["min_separation"] is None  # one craft
+    assert s.constraint_gradients["min_clearance"] is None  # no obstacles
+    assert set(s.constraint_gradients["formation_error"]) == {"C_h", "mu"}
+
+
+@pytest.mark.parametrize("wrt, message", [(["C_h", "zeta"], "wrt = zeta: unknown parameter"),
+                                          (["r", "r"], "wrt = r: listed twice")])
+def test_bad_wrt_is_named(wrt, message):
+    with pytest.raises(ValueError, match=message):
+        swarmc.sensitivity(small(count=2, t_final=1.0), wrt=wrt)
+
+
+def test_wrt_must_be_a_list_of_names():
+    with pytest.raises(TypeError, match="wrt = 'C_h': expected a list"):
+        swarmc.sensitivity(small(count=2, t_final=1.0), wrt="C_h")
+
+
+def cli(*args):
+    return subprocess.run(["swarmc_cli", *map(str, args)], capture_output=True, text=True, timeout=120)
+
+
+def test_cli_gradient_table_and_json(tmp_path):
+    path = tmp_path / "s.toml"
+    small(count=3, t_final=4.0).save(path)
+    out = tmp_path / "g.json"
+    r = cli("gradient", path, "--wrt", "C_h,r", "--json", out, "--rtol", "1e-10", "--atol", "1e-12")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines()[0].split()[-2:] == ["C_h", "r"]
+    j = json.loads(out.read_text())
+    s = swarmc.sensitivity(swarmc.Scenario.load(path), wrt=["C_h", "r"], rtol=1e-10, atol=1e-12)
+    assert j["gradient"] == pytest.approx(s.gradient, rel=1e-12)
+    assert j["total_fuel"] == pytest.approx(s.total_fuel, rel=1e-12)
+    assert set(j["constraint_gradients"]) == set(s.constraint_gradients)
+
+
+def test_cli_gradient_unknown_parameter_is_one_line(tmp_path):
+    path = tmp_path / "s.toml"
+    small(count=2, t_final=1.0).save(path)
+    r = cli("gradient", path, "--wrt", "a,zz")
+    assert r.returncode == 2
+    assert r.stderr.count("\n") == 1 and "wrt = zz: unknown parameter" in r.stderr
+
+
+@pytest.mark.skipif(os.environ.get("SWARMC_SLOW") != "1", reason="the full paper scenario (SWARMC_SLOW=1)")
+def test_paper_gradient_matches_differences():
+    check_fuel_gradient(swarmc.Scenario.paper(), ["a", "b", "c", "C_h", "C_e", "L_e", "r"])
