@@ -1,7 +1,6 @@
 #include "swarmc/sensitivity.hpp"
 
 #include <cvodes/cvodes.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
 #include <cmath>
@@ -44,7 +43,7 @@ class SensitivityHooks : public IntegrationHooks {
         v_(3 * n_), a_(3 * n_), dv_(3 * n_), da_(3 * n_), launch_work_(ns_, 0.0), launch_delta_v_(ns_ * n_, 0.0),
         separation_(ns_, 0.0), clearance_(ns_, 0.0) {}
 
-  void set_up(Sundials& sun, OdeSystem& system, const RunSettings& settings, const double* v0) override {
+  void set_up(Sundials& sun, OdeSystem& system, const RunSettings&, const double* v0) override {
     system.hooks_data = this;
     system_ = &system;
     kernel_ = std::make_unique<FieldKernel>(system.rhs.field(), n_, system.rhs.pair_cutoff());
@@ -60,13 +59,9 @@ class SensitivityHooks : public IntegrationHooks {
       N_VConst(0.0, sens_[k]);
       N_VConst(0.0, quad_sens_[k]);
     }
-    // The staggered corrector: the state converges as in a plain run, then the
-    // (linear) sensitivity equations are corrected.
+    // The staggered corrector: the state's Newton iterations as in a plain
+    // run, then the (linear) sensitivity equations'.
     check(CVodeSensInit(sun.cvode, ns, CV_STAGGERED, sens_rhs, sens_), "CVodeSensInit", system);
-    if (settings.integrator == Integrator::Adams) {
-      nls_ = SUNNonlinSol_FixedPointSens(ns, sun.y, 0, sun.ctx);
-      check(CVodeSetNonlinearSolverSensStg(sun.cvode, nls_), "CVodeSetNonlinearSolverSensStg", system);
-    }
     // Each sensitivity's absolute tolerance is the state's over |p_k| (1 where p_k = 0).
     scale_.resize(ns_);
     for (std::size_t k = 0; k < ns_; ++k) scale_[k] = field_.value(k) != 0.0 ? std::fabs(field_.value(k)) : 1.0;
@@ -126,10 +121,8 @@ class SensitivityHooks : public IntegrationHooks {
     if (sens_out_) N_VDestroyVectorArray(sens_out_, ns);
     if (quad_sens_) N_VDestroyVectorArray(quad_sens_, ns);
     if (position_) N_VDestroy(position_);
-    if (nls_) SUNNonlinSolFree(nls_);
     sens_ = sens_out_ = quad_sens_ = nullptr;
     position_ = nullptr;
-    nls_ = nullptr;
     if (system_) system_->hooks_data = nullptr;
   }
 
@@ -257,7 +250,6 @@ class SensitivityHooks : public IntegrationHooks {
   std::vector<double> scale_;
   N_Vector *sens_ = nullptr, *sens_out_ = nullptr, *quad_sens_ = nullptr;
   N_Vector position_ = nullptr;
-  SUNNonlinearSolver nls_ = nullptr;
 };
 
 }  // namespace
@@ -279,6 +271,18 @@ std::vector<std::size_t> parameter_indices(const std::vector<std::string>& wrt) 
   }
   return indices;
 }
+
+
+// BDF (Auto's choice here). Adams's fixed-point corrector with sensitivities
+// (CVODES 6.4, staggered or simultaneous) gave runs that differ from one
+// call to the next in one process: not reproducible, so refused.
+SolverOptions sensitivity_options(const SolverOptions& options) {
+  if (options.integrator == Integrator::Adams)
+    throw std::invalid_argument("integrator = \"adams\": sensitivities need \"bdf\" (the default for them)");
+  SolverOptions o = options;
+  o.integrator = Integrator::BDF;
+  return o;
+}
 }  // namespace
 
 void check_sensitivity_parameters(const std::vector<std::string>& wrt) { parameter_indices(wrt); }
@@ -287,7 +291,7 @@ SensitivityResult sensitivity(const Scenario& scenario, const std::vector<std::s
                               const SolverOptions& options) {
   const auto t0 = Clock::now();
   SensitivityHooks hooks(scenario, parameter_indices(wrt));
-  SimulationResult res = simulate_with_hooks(scenario, options, hooks);
+  SimulationResult res = simulate_with_hooks(scenario, sensitivity_options(options), hooks);
   SensitivityResult out = std::move(hooks.out_);
   out.wrt = wrt;
   out.total_fuel = res.total_fuel;

@@ -128,12 +128,14 @@ TEST_CASE("sensitivity: every parameter, the default wrt, and nothing to measure
   CHECK(none.total_fuel > 0.0);
 }
 
-TEST_CASE("sensitivity: BDF and Adams agree", "[sensitivity]") {
+TEST_CASE("sensitivity: BDF, reproducibly; Adams refused", "[sensitivity]") {
   const Scenario s = small_swarm(5, 15.0);
-  SolverOptions bdf = tight();
-  bdf.integrator = Integrator::BDF;
-  const SensitivityResult a = sensitivity(s, tight()), b = sensitivity(s, bdf);
-  for (std::size_t k = 0; k < a.gradient.size(); ++k) CHECK(b.gradient[k] == Approx(a.gradient[k]).epsilon(1e-6));
+  const SensitivityResult a = sensitivity(s, tight()), b = sensitivity(s, tight());
+  CHECK(a.gradient == b.gradient);  // the same bits
+  CHECK(a.result.stats.integrator == "bdf");
+  SolverOptions adams = tight();
+  adams.integrator = Integrator::Adams;
+  CHECK_THROWS_WITH(sensitivity(s, adams), Catch::StartsWith("integrator = \"adams\": sensitivities need \"bdf\""));
 }
 
 TEST_CASE("sensitivity: an unknown or repeated parameter is named", "[sensitivity]") {
