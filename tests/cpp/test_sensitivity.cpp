@@ -24,9 +24,14 @@ SolverOptions tight() {
   return o;
 }
 
-// What the differences compare: the fuel and the three observables.
+// What the differences compare: the fuel and the observables the constraints read.
+constexpr std::size_t kObserved = 5;
 std::vector<double> observed(const SimulationResult& r) {
-  return {r.total_fuel, r.min_separation.value, r.min_clearance.value, r.formation_error};
+  return {r.total_fuel, r.min_separation.value, r.min_clearance.value, r.formation_error, r.max_craft_delta_v};
+}
+
+std::ptrdiff_t busiest_craft(const SimulationResult& r) {
+  return std::max_element(r.final_delta_v.begin(), r.final_delta_v.end()) - r.final_delta_v.begin();
 }
 
 // Central differences of observed() by one parameter, Richardson-extrapolated
@@ -37,18 +42,19 @@ std::vector<double> observed(const SimulationResult& r) {
 std::vector<double> differences(const Scenario& s, const std::string& name, std::vector<bool>& same_active) {
   const double p = get_parameter(s, name), h = 2e-4 * std::max(1.0, std::fabs(p));
   const SimulationResult base = simulate(s, tight());
-  same_active.assign(4, true);
+  same_active.assign(kObserved, true);
   auto at = [&](double x) {
     Scenario t = s;
     set_parameter(t, name, x);
     const SimulationResult r = simulate(t, tight());
     same_active[1] = same_active[1] && r.min_separation.i == base.min_separation.i && r.min_separation.j == base.min_separation.j;
     same_active[2] = same_active[2] && r.min_clearance.i == base.min_clearance.i && r.min_clearance.j == base.min_clearance.j;
+    same_active[4] = same_active[4] && busiest_craft(r) == busiest_craft(base);
     return observed(r);
   };
   const std::vector<double> up = at(p + h), down = at(p - h), up2 = at(p + h / 2), down2 = at(p - h / 2);
-  std::vector<double> d(4);
-  for (std::size_t m = 0; m < 4; ++m) {
+  std::vector<double> d(kObserved);
+  for (std::size_t m = 0; m < kObserved; ++m) {
     const double coarse = (up[m] - down[m]) / (2 * h), fine = (up2[m] - down2[m]) / h;
     d[m] = (4 * fine - coarse) / 3;
   }
@@ -62,12 +68,12 @@ std::vector<double> differences(const Scenario& s, const std::string& name, std:
 void check_against_differences(const Scenario& s, const std::vector<std::string>& wrt) {
   const SensitivityResult r = sensitivity(s, wrt, tight());
   const std::vector<const std::vector<double>*> exact = {&r.gradient, &r.min_separation, &r.min_clearance,
-                                                         &r.formation_error};
-  const char* names[] = {"total_fuel", "min_separation", "min_clearance", "formation_error"};
+                                                         &r.formation_error, &r.max_craft_delta_v};
+  const char* names[] = {"total_fuel", "min_separation", "min_clearance", "formation_error", "max_craft_delta_v"};
   for (std::size_t k = 0; k < wrt.size(); ++k) {
     std::vector<bool> same_active;
     const std::vector<double> fd = differences(s, wrt[k], same_active);
-    for (std::size_t m = 0; m < 4; ++m) {
+    for (std::size_t m = 0; m < kObserved; ++m) {
       if (exact[m]->empty() || !same_active[m]) continue;
       double largest = 0.0;
       for (double g : *exact[m]) largest = std::max(largest, std::fabs(g));
