@@ -134,7 +134,7 @@ TEST_CASE("sensitivity: every parameter, the default wrt, and nothing to measure
   CHECK(none.total_fuel > 0.0);
 }
 
-TEST_CASE("sensitivity: BDF, reproducibly; Adams refused", "[sensitivity]") {
+TEST_CASE("sensitivity: BDF reproducibly, and Adams refused", "[sensitivity]") {
   const Scenario s = small_swarm(5, 15.0);
   const SensitivityResult a = sensitivity(s, tight()), b = sensitivity(s, tight());
   CHECK(a.gradient == b.gradient);  // the same bits
