@@ -106,6 +106,8 @@ add_library(swarmc STATIC
   cpp/src/contact_watch.cpp
   cpp/src/craft_loss.cpp
   cpp/src/simulate.cpp
+  cpp/src/field_sensitivity.cpp
+  cpp/src/sensitivity.cpp
   cpp/src/evaluate.cpp
   cpp/src/uncertainty.cpp
   cpp/src/statistics.cpp
@@ -129,14 +131,16 @@ target_link_libraries(swarmc
 target_compile_definitions(swarmc PUBLIC SWARMC_VERSION="${PROJECT_VERSION}")
 
 add_executable(swarmc_cli cpp/cli/main.cpp cpp/cli/common.cpp cpp/cli/simulate_command.cpp
-  cpp/cli/optimize_command.cpp cpp/cli/cluster.cpp cpp/cli/ensemble_command.cpp cpp/cli/expand_command.cpp)
+  cpp/cli/optimize_command.cpp cpp/cli/cluster.cpp cpp/cli/ensemble_command.cpp cpp/cli/expand_command.cpp
+  cpp/cli/gradient_command.cpp)
 target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
 
 if(SWARMC_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_output.cpp
-    cpp/python/bind_ensemble.cpp cpp/python/bind_fields.cpp)
+    cpp/python/bind_ensemble.cpp cpp/python/bind_fields.cpp
+    cpp/python/bind_sensitivity.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   # --scheduler hands a command to the package, run by the interpreter it was built for.
@@ -164,6 +168,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_craft_loss.cpp
     tests/cpp/test_obstacle_fields.cpp
     tests/cpp/test_optimize.cpp
+    tests/cpp/test_sensitivity.cpp
     tests/cpp/test_uncertainty.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

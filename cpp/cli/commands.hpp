@@ -16,5 +16,6 @@ Command add_simulate_command(CLI::App& app);
 Command add_optimize_command(CLI::App& app);
 Command add_ensemble_command(CLI::App& app);
 Command add_expand_command(CLI::App& app);
+Command add_gradient_command(CLI::App& app);
 
 }  // namespace swarmc_cli

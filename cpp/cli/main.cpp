@@ -3,6 +3,7 @@
 //   swarmc_cli optimize FILE [--set KEY=VALUE]... [--bounds NAME=LO:HI]... [--method M] [--seed N]
 //                            [--json PATH] [--csv PATH] [--save-scenario PATH] [method options]
 //   swarmc_cli ensemble FILE [--samples S] [--seed K] [--threads T] [--json PATH] [--export-sample S --out PATH]
+//   swarmc_cli gradient FILE [--set KEY=VALUE]... [--wrt a,b,C_h] [--json PATH]
 // Bad input: exit code 2 and one line on stderr; a failed integration: exit code 1.
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
       add_optimize_command(app),
       add_ensemble_command(app),
       add_expand_command(app),
+      add_gradient_command(app),
   };
   try {
     app.parse(argc, argv);

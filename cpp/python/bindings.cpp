@@ -144,6 +144,9 @@ PYBIND11_MODULE(_core, m) {
         } catch (const SimulationInterrupted&) {
           throw py::error_already_set();
         }
+        SolverOptions o =
+            solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search, pair_tolerance);
+        return std::make_pair(interruptible(o, [&](const SolverOptions& run) { return simulate(s, run); }), s);
       },
       py::arg("scenario"), py::arg("params") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
       py::arg("outputs") = py::none(), py::arg("integrator") = "auto", py::arg("linear_solver") = "auto",
@@ -272,4 +275,5 @@ PYBIND11_MODULE(_core, m) {
   bind_output(m);
   bind_ensemble(m);
   bind_fields(m);
+  bind_sensitivity(m);
 }

@@ -31,6 +31,7 @@ struct OdeSystem {
   SolverStats* stats;
   ContactWatch* watch = nullptr;  // collisions model "lose": the contacts as CVODES roots
   std::string error;  // the last CVODES error message
+  void* hooks_data = nullptr;  // the context of callbacks that IntegrationHooks add (sensitivity.cpp)
 };
 
 // Throws SimulationError for a negative CVODES flag, with CVODES's last message.

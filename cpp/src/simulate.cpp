@@ -9,6 +9,8 @@
 
 #include "encounter_guard.hpp"
 #include "flight.hpp"
+#include "integration_hooks.hpp"
+#include "step_polynomial.hpp"
 #include "stopwatch.hpp"
 
 namespace swarmc {
@@ -66,7 +68,7 @@ SimulationResult prepared_result(const Scenario& scenario, const RunSettings& se
 // One integration, step by step, flight after flight; the result is taken once, at the end.
 class Integration {
  public:
-  Integration(const Scenario& scenario, const SolverOptions& options)
+  Integration(const Scenario& scenario, const SolverOptions& options, IntegrationHooks* hooks = nullptr)
       : scenario_(scenario),
         n_(scenario.count()),
         t_final_(scenario.simulation.t_final),
@@ -77,7 +79,10 @@ class Integration {
         lost_x_(3 * n_),
         lost_work_(n_),
         lost_delta_v_(n_),
-        is_lost_(n_, false) {
+        is_lost_(n_, false),
+        hooks_(hooks) {
+    if (hooks_ && scenario.collision_model == CollisionModel::Lose)
+      throw std::invalid_argument("collisions.model = \"lose\": a sensitivity run needs every craft to fly the whole horizon");
     std::vector<double> x0(3 * n_);
     for (std::size_t i = 0; i < n_; ++i)
       for (int a = 0; a < 3; ++a) x0[3 * i + static_cast<std::size_t>(a)] = scenario.positions[i][a];
@@ -86,6 +91,12 @@ class Integration {
     for (std::size_t i = 0; i < n_; ++i) all[i] = i;
     flight_ = std::make_unique<Flight>(scenario, settings_, res_, std::move(all), StartState{0.0, x0.data(), q0.data()});
     launch_ = launch_impulse(flight_->system, scenario, flight_->state());
+    if (hooks_) hooks_->set_up(flight_->sun, flight_->system, settings_, launch_.velocity.data());
+  }
+  Integration(const Integration&) = delete;
+  Integration& operator=(const Integration&) = delete;
+  ~Integration() {
+    if (hooks_) hooks_->release();
   }
 
   SimulationResult result() {
@@ -93,6 +104,7 @@ class Integration {
     step_to_end();
     final_values();
     measure();
+    if (hooks_) hooks_->finish(flight_->sun, res_);
     return std::move(res_);
   }
 
@@ -175,6 +187,7 @@ class Integration {
       if (!f.watch || t_end < t) check(CVodeGetDky(f.sun.cvode, t_end, 1, f.sun.dky1), "CVodeGetDky", f.system);
       if (!f.watch) f.poly->begin_step(t);  // it uses sun.dky as scratch, so v stays valid
       f.tracker.observe(t_begin, t_end, x_end, v, &*f.poly);
+      if (hooks_) hooks_->after_step(f.sun, f.tracker, t_begin, t);
       v_now = v;
       res_.stats.observe_seconds += seconds_since(t_observe);
       if (f.watch && (flag == CV_ROOT_RETURN || t_end < t)) {
@@ -364,15 +377,26 @@ class Integration {
   std::vector<double> lost_x_, lost_work_, lost_delta_v_;  // each lost craft's at its loss
   std::vector<bool> is_lost_;
   std::vector<double> restart_velocity_;  // the survivors' velocities at the last restart
+  IntegrationHooks* hooks_;      // nullptr for a plain simulation
 };
 }  // namespace
 
-SimulationResult simulate(const Scenario& scenario, const SolverOptions& options) {
-  if (!scenario.obstacle_fields.empty()) return simulate(scenario.expanded(), options);
+namespace {
+SimulationResult timed_integration(const Scenario& scenario, const SolverOptions& options, IntegrationHooks* hooks) {
+  if (!scenario.obstacle_fields.empty()) return timed_integration(scenario.expanded(), options, hooks);
   const auto t_start = Clock::now();
-  SimulationResult res = Integration(scenario, options).result();
+  SimulationResult res = Integration(scenario, options, hooks).result();
   res.stats.total_seconds = seconds_since(t_start);
   return res;
+}
+}  // namespace
+
+SimulationResult simulate(const Scenario& scenario, const SolverOptions& options) {
+  return timed_integration(scenario, options, nullptr);
+}
+
+SimulationResult simulate_with_hooks(const Scenario& scenario, const SolverOptions& options, IntegrationHooks& hooks) {
+  return timed_integration(scenario, options, &hooks);
 }
 
 }  // namespace swarmc

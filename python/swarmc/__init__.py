@@ -31,10 +31,12 @@ from .batch import simulate_many, sweep
 from . import executors
 from .executors import SchedulerLost
 from .ensemble import EnsembleResult, ensemble
+from .sensitivity import SensitivityResult, sensitivity
 
 from . import _core
 
 __version__ = _core.version
 __all__ = ["Scenario", "SimulationResult", "FailedSimulation", "Loss", "simulate", "simulate_many", "sweep",
            "parameter_names", "optimize", "executors", "SchedulerLost", "OptimizeResult", "Optimizer", "METHODS",
-           "ensemble", "EnsembleResult", "__version__"]
+           "ensemble", "EnsembleResult", "sensitivity", "SensitivityResult",
+           "__version__"]
