@@ -131,21 +131,6 @@ PYBIND11_MODULE(_core, m) {
         const Scenario s = with_params(scenario, params);
         SolverOptions o = solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search,
                                          pair_tolerance, obstacle_search, obstacle_tolerance);
-        // Ctrl-C: the Python signal handlers run in PyErr_CheckSignals, on
-        // the main thread and with the GIL, so the hook takes it briefly; the
-        // error they set (KeyboardInterrupt) is raised once the run unwinds.
-        o.interrupted = [] {
-          py::gil_scoped_acquire gil;
-          return PyErr_CheckSignals() != 0;
-        };
-        try {
-          py::gil_scoped_release release;
-          return std::make_pair(simulate(s, o), s);
-        } catch (const SimulationInterrupted&) {
-          throw py::error_already_set();
-        }
-        SolverOptions o =
-            solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search, pair_tolerance);
         return std::make_pair(interruptible(o, [&](const SolverOptions& run) { return simulate(s, run); }), s);
       },
       py::arg("scenario"), py::arg("params") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),

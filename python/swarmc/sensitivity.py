@@ -55,6 +55,8 @@ def sensitivity(
     max_steps: int | None = None,
     pair_search: str = "auto",
     pair_tolerance: float | None = None,
+    obstacle_search: str = "auto",
+    obstacle_tolerance: float | None = None,
 ) -> SensitivityResult:
     """The total fuel and its exact gradient, with the constraints' gradients.
 
@@ -71,6 +73,7 @@ def sensitivity(
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
     values, core, with_params = _core.sensitivity(scenario._core, params, wrt, rtol, atol, outputs, integrator,
-                                                  linear_solver, max_steps, pair_search, pair_tolerance)
+                                                  linear_solver, max_steps, pair_search, pair_tolerance,
+                                                  obstacle_search, obstacle_tolerance)
     result = SimulationResult(core, Scenario._wrap(with_params), rtol=rtol, atol=atol, max_steps=max_steps)
     return SensitivityResult(values, result)
