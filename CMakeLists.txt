@@ -107,6 +107,8 @@ add_library(swarmc STATIC
   cpp/src/optimize/paper_ga.cpp
   cpp/src/optimize/registry.cpp
   cpp/src/optimize/ga.cpp
+  cpp/src/optimize/optimizer_state.cpp
+  cpp/src/optimize/checkpoint.cpp
   cpp/src/output_file.cpp
   cpp/src/report.cpp)
 swarmc_engine_part(swarmc)
@@ -126,7 +128,7 @@ target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
 if(SWARMC_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp)
+  pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_checkpoint.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   install(TARGETS swarmc_cli RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
@@ -149,7 +151,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_scenario_parameters.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_encounters.cpp
-    tests/cpp/test_optimize.cpp)
+    tests/cpp/test_optimize.cpp
+    tests/cpp/test_checkpoint.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
   target_compile_definitions(swarmc_tests PRIVATE

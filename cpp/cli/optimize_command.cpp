@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "swarmc/evaluate.hpp"
+#include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/optimize/registry.hpp"
@@ -62,17 +63,20 @@ struct OptimizeOverrides {
 
 // Where the optimize command writes: each path checked before any work.
 struct OptimizeOutputs {
-  std::string json, csv, scenario;
+  std::string json, csv, scenario, checkpoint;
 
   void add_flags(CLI::App& cmd) {
     cmd.add_option("--json", json, "write the result (x, fun, provenance, margins, history, ...) here");
     cmd.add_option("--csv", csv, "write the optimum's trajectories, one row per sample and craft, here");
     cmd.add_option("--save-scenario", scenario, "write the optimum as a scenario file here");
+    cmd.add_option("--checkpoint", checkpoint,
+                   "write the optimiser's state here after every generation; resume from it when it exists");
   }
   void check() const {
     if (!json.empty()) swarmc::check_output_path("--json", json);
     if (!csv.empty()) swarmc::check_output_path("--csv", csv);
     if (!scenario.empty()) swarmc::check_output_path("--save-scenario", scenario);
+    if (!checkpoint.empty()) swarmc::check_output_path("--checkpoint", checkpoint);
   }
 };
 
@@ -82,6 +86,7 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
   swarmc::SolverOptions options;
   std::unique_ptr<swarmc::Problem> problem;
   std::unique_ptr<swarmc::Optimizer> opt;
+  std::unique_ptr<swarmc::Checkpoint> checkpoint;
   try {
     if (threads) swarmc::checked_threads(*threads, "--threads");
     outputs.check();
@@ -92,6 +97,10 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
     swarmc::validate(options, scenario);
     problem = std::make_unique<swarmc::Problem>(scenario, options);
     opt = swarmc::make_optimizer(problem->space(), scenario.optimizer);
+    if (!outputs.checkpoint.empty()) {
+      checkpoint = std::make_unique<swarmc::Checkpoint>(outputs.checkpoint, *opt, *problem, "--checkpoint");
+      checkpoint->resume(*opt);
+    }
   } catch (const std::exception& e) {
     return fail(kBadInputExit, e.what());
   }
@@ -103,6 +112,10 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
     std::printf("%s on %s: %zu free parameters, budget %lld simulations; initial fuel %.10g (%s)\n", opt->name(),
                 file.c_str(), problem->space().dimension(), static_cast<long long>(scenario.optimizer.max_evaluations),
                 f0, initial.violation == 0.0 ? "feasible" : "infeasible");
+    if (checkpoint && checkpoint->resumed_generations() > 0)
+      std::printf("resumed from %s after generation %ld (%ld simulations)%s\n", checkpoint->path().c_str(),
+                  checkpoint->resumed_generations() - 1, opt->evaluations(),
+                  opt->done() ? ("; the run had ended: " + opt->message()).c_str() : "");
     auto line = [&](const swarmc::Optimizer&, const swarmc::GenerationRecord& g) {
       if (interrupted()) {
         opt->stop("interrupted after generation " + std::to_string(g.generation));
@@ -121,7 +134,8 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
       return true;
     };
     swarmc::OptimizeReport report;
-    report.first_failure = swarmc::run(*opt, *problem, line, static_cast<int>(threads.value_or(0)));
+    report.first_failure =
+        swarmc::run(*opt, *problem, line, static_cast<int>(threads.value_or(0)), checkpoint.get());
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report.initial = initial;
     const swarmc::Candidate& best = opt->best();

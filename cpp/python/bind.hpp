@@ -6,4 +6,6 @@
 
 namespace swarmc_python {
 
+void bind_checkpoint(pybind11::module_& m);  // bind_checkpoint.cpp
+
 }  // namespace swarmc_python

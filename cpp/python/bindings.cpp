@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "swarmc/evaluate.hpp"
+#include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/optimize/registry.hpp"
@@ -242,7 +243,8 @@ PYBIND11_MODULE(_core, m) {
 
   // The OpenMP driver. The GIL is released while a generation is evaluated and
   // taken back for the callback, which is also where Ctrl-C is noticed.
-  m.def("run", [](Optimizer& opt, const Problem& problem, py::object callback, const py::object& threads_obj) {
+  m.def("run", [](Optimizer& opt, const Problem& problem, py::object callback, const py::object& threads_obj,
+                  const Checkpoint* checkpoint) {
     const int threads = threads_arg(threads_obj);
     GenerationCallback on_generation = [&](const Optimizer&, const GenerationRecord& rec) {
       py::gil_scoped_acquire acquire;
@@ -258,8 +260,10 @@ PYBIND11_MODULE(_core, m) {
       return keep_going.is_none() || py::bool_(keep_going);
     };
     py::gil_scoped_release release;
-    return run(opt, problem, on_generation, threads);
-  }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = py::none());
+    return run(opt, problem, on_generation, threads, checkpoint);
+  }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = py::none(),
+     py::arg("checkpoint") = nullptr);
 
   // Topics with a file of their own (bind.hpp).
+  bind_checkpoint(m);
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/genetic_operators.hpp"
 #include "swarmc/optimize/methods.hpp"
 
@@ -123,6 +124,36 @@ void RealGA::restart() {
   population_.resize(static_cast<std::size_t>(elitism_));
   stalled_ = 0;
   ++restarts_;
+}
+
+nlohmann::json RealGA::save_method_state() const {
+  return {{"population", candidates_json(population_)},
+          {"offspring", exact_json(offspring_)},
+          {"centre", exact_json(centre_)},
+          {"radius", exact_json(radius_)},
+          {"stalled_best", exact_json(stalled_best_)},
+          {"stalled", stalled_},
+          {"restarts", restarts_}};
+}
+
+void RealGA::restore_method_state(const nlohmann::json& j) {
+  const std::size_t n = space_.dimension();
+  std::vector<Candidate> population = candidates_from_json(j.at("population"), "population", n);
+  expect_state(population.size() <= static_cast<std::size_t>(population_size_), "population: too many members");
+  std::vector<std::vector<double>> offspring = exact_points(j.at("offspring"), "offspring", n);
+  std::vector<double> centre = exact_doubles(j.at("centre"), "centre");
+  expect_state(centre.empty() || centre.size() == n, "centre: wrong size");
+  const double radius = exact_double(j.at("radius"), "radius");
+  expect_state(std::isfinite(radius) && radius >= 0, "radius: must be finite and not negative");
+  const double stalled_best = exact_double(j.at("stalled_best"), "stalled_best");
+  const long stalled = state_count(j, "stalled"), restarts = state_count(j, "restarts");
+  population_ = std::move(population);
+  offspring_ = std::move(offspring);
+  centre_ = std::move(centre);
+  radius_ = radius;
+  stalled_best_ = stalled_best;
+  stalled_ = stalled;
+  restarts_ = restarts;
 }
 
 }  // namespace swarmc

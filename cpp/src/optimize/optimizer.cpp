@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/methods.hpp"
 
 namespace swarmc {
@@ -127,8 +128,8 @@ void Optimizer::finish(bool converged, const std::string& message) {
 }
 
 std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCallback& on_generation,
-                int threads) {
-  std::string first_failure;
+                int threads, const Checkpoint* checkpoint) {
+  std::string first_failure = checkpoint ? checkpoint->first_failure() : "";
   while (!optimizer.done()) {
     const std::vector<std::vector<double>> batch = optimizer.ask();
     if (batch.empty()) break;
@@ -140,6 +141,7 @@ std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCa
       if (evals[k].failed && first_failure.empty()) first_failure = evals[k].error;
     }
     optimizer.tell(fitness, violation);
+    if (checkpoint) checkpoint->write(optimizer, first_failure);
     if (on_generation && !on_generation(optimizer, optimizer.history().back()))
       optimizer.stop("stopped by the caller after generation " + std::to_string(optimizer.generations() - 1));
   }

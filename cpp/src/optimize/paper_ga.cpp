@@ -4,9 +4,38 @@
 #include <cmath>
 #include <numeric>
 
+#include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/methods.hpp"
 
 namespace swarmc {
+namespace {
+
+// A chromosome in a checkpoint: its bits as a string of 0s and 1s.
+nlohmann::json chromosomes_json(const std::vector<Chromosome>& cs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Chromosome& c : cs) {
+    std::string bits;
+    for (std::uint8_t b : c) bits += b ? '1' : '0';
+    out.push_back(bits);
+  }
+  return out;
+}
+
+std::vector<Chromosome> chromosomes_from_json(const nlohmann::json& j, const std::string& what, std::size_t length) {
+  expect_state(j.is_array(), what + ": expected an array");
+  std::vector<Chromosome> out;
+  for (const nlohmann::json& text : j) {
+    expect_state(text.is_string() && text.get_ref<const std::string&>().size() == length &&
+                     text.get_ref<const std::string&>().find_first_not_of("01") == std::string::npos,
+                 what + ": expected strings of " + std::to_string(length) + " bits");
+    Chromosome c;
+    for (char bit : text.get_ref<const std::string&>()) c.push_back(bit == '1');
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace
 
 PaperGA::PaperGA(const SearchSpace& space, const OptimizerSettings& s)
     : Optimizer(space, static_cast<long>(s.max_evaluations), static_cast<std::uint64_t>(s.seed)),
@@ -72,6 +101,27 @@ void PaperGA::update(const std::vector<Candidate>& batch) {
     finish(true, "population equally fit after " + std::to_string(generations()) + " generations");
   else if (generations() >= max_generations_)
     finish(false, "max_generations = " + std::to_string(max_generations_) + " reached");
+}
+
+nlohmann::json PaperGA::save_method_state() const {
+  return {{"population", candidates_json(population_)},
+          {"genomes", chromosomes_json(genomes_)},
+          {"children", chromosomes_json(children_)}};
+}
+
+void PaperGA::restore_method_state(const nlohmann::json& j) {
+  const auto P = static_cast<std::size_t>(population_size_);
+  std::vector<Candidate> population = candidates_from_json(j.at("population"), "population", space_.dimension());
+  std::vector<Chromosome> genomes = chromosomes_from_json(j.at("genomes"), "genomes", coding_.length());
+  std::vector<Chromosome> children = chromosomes_from_json(j.at("children"), "children", coding_.length());
+  // update() pairs the members with their genomes and the batch with the children.
+  expect_state(genomes.size() == population.size() && (population.empty() || population.size() == P),
+               "population: " + std::to_string(population.size()) + " members and " +
+                   std::to_string(genomes.size()) + " genomes, expected none or " + std::to_string(P) + " of each");
+  expect_state(children.empty() || children.size() == P, "children: expected none or " + std::to_string(P));
+  population_ = std::move(population);
+  genomes_ = std::move(genomes);
+  children_ = std::move(children);
 }
 
 }  // namespace swarmc

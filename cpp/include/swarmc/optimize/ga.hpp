@@ -24,6 +24,8 @@ class RealGA : public Optimizer {
  protected:
   std::vector<std::vector<double>> propose() override;
   void update(const std::vector<Candidate>& batch) override;
+  nlohmann::json save_method_state() const override;
+  void restore_method_state(const nlohmann::json& state) override;
 
  private:
   std::vector<double> to_unit(const std::vector<double>& x) const;

@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,15 @@ class Optimizer {
   const std::vector<GenerationRecord>& history() const { return history_; }
   const SearchSpace& space() const { return space_; }
 
+  // The whole state (counters, flags, incumbent, the proposed generation and
+  // its pending batch, every simulated candidate, the history, the random
+  // engine and the method's own state) with every double exact; defined in
+  // checkpoint.cpp. restore_state() takes what save_state() gave an optimiser
+  // of the same method and settings, and throws CheckpointError (the optimiser
+  // unchanged) for anything else. A batch asked but not told is asked again.
+  nlohmann::json save_state() const;
+  void restore_state(const nlohmann::json& state);
+
  protected:
   Optimizer(SearchSpace space, long max_evaluations, std::uint64_t seed);
   // The next batch (never empty); called only when not done.
@@ -82,6 +92,11 @@ class Optimizer {
   // The evaluated batch, in propose()'s order; may call finish().
   virtual void update(const std::vector<Candidate>& batch) = 0;
   void finish(bool converged, const std::string& message);
+  // The method's own state for save_state()/restore_state(), in its own file
+  // (checkpoint.hpp has the exact encodings). restore_method_state changes
+  // nothing when it throws.
+  virtual nlohmann::json save_method_state() const = 0;
+  virtual void restore_method_state(const nlohmann::json& state) = 0;
 
   SearchSpace space_;
   Random rng_;
@@ -110,10 +125,14 @@ class Optimizer {
 // Called after each generation; return false to stop the run.
 using GenerationCallback = std::function<bool(const Optimizer&, const GenerationRecord&)>;
 
+class Checkpoint;
+
 // Drives an optimiser with the OpenMP evaluator until it is done. Failed
 // simulations are infeasible, never fatal; the first failure's message is
-// returned (empty if none failed).
+// returned (empty if none failed). With a checkpoint (checkpoint.hpp), it is
+// written after every generation, before on_generation (so a run the callback
+// stops resumes where it stopped), and its first failure is the run's so far.
 std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCallback& on_generation = {},
-                int threads = 0);
+                int threads = 0, const Checkpoint* checkpoint = nullptr);
 
 }  // namespace swarmc

@@ -28,6 +28,8 @@ class PaperGA : public Optimizer {
  protected:
   std::vector<std::vector<double>> propose() override;
   void update(const std::vector<Candidate>& batch) override;
+  nlohmann::json save_method_state() const override;
+  void restore_method_state(const nlohmann::json& state) override;
 
  private:
   BinaryCoding coding_;

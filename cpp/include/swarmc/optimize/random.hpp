@@ -4,7 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <locale>
 #include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace swarmc {
 
@@ -21,6 +25,24 @@ class Random {
     return r % n;
   }
   bool bernoulli(double p) { return uniform() < p; }
+
+  // The engine's state as the standard's text (space-separated decimal
+  // integers, specified exactly, so portable between libraries).
+  std::string state() const {
+    std::ostringstream out;
+    out.imbue(std::locale::classic());
+    out << engine_;
+    return out.str();
+  }
+  // Throws std::invalid_argument unless `text` is a whole state() text.
+  void set_state(const std::string& text) {
+    std::istringstream in(text);
+    in.imbue(std::locale::classic());
+    std::mt19937_64 engine;
+    in >> engine;
+    if (in.fail() || !(in >> std::ws).eof()) throw std::invalid_argument("not a random engine state");
+    engine_ = engine;
+  }
 
  private:
   std::mt19937_64 engine_;
