@@ -22,6 +22,7 @@ and run many at once, in parallel::
 from .scenario import Scenario, parameter_names
 from .simulation import FailedSimulation, SimulationResult, simulate
 from .optimize import METHODS, OptimizeResult, Optimizer, optimize
+from .optimize import CheckpointError
 from .batch import simulate_many, sweep
 
 from . import _core
@@ -29,3 +30,4 @@ from . import _core
 __version__ = _core.version
 __all__ = ["Scenario", "SimulationResult", "FailedSimulation", "simulate", "simulate_many", "sweep",
            "parameter_names", "optimize", "OptimizeResult", "Optimizer", "METHODS", "__version__"]
+__all__ += ["CheckpointError"]

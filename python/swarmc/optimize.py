@@ -24,9 +24,12 @@ from . import _core
 from .scenario import Scenario
 from .simulation import SimulationResult, _html_table, fuel_unit, simulate
 
-__all__ = ["optimize", "OptimizeResult", "Optimizer", "METHODS"]
+__all__ = ["optimize", "OptimizeResult", "Optimizer", "METHODS", "CheckpointError"]
 
 METHODS = tuple(_core.optimizer_method_names())
+
+#: A checkpoint that cannot be resumed: corrupt, truncated, or made for another run (a ValueError).
+CheckpointError = _core.CheckpointError
 
 
 class OptimizeResult:
@@ -210,6 +213,25 @@ class Optimizer:
         record = _core.optimize_record(self._core, self._problem, failure or "", seconds)
         return OptimizeResult(record, initial=initial)
 
+    def save_checkpoint(self, path: str | os.PathLike) -> None:
+        """Write the optimiser's whole state to ``path`` (atomically: the old file or the new,
+        whole), with the fingerprint of this run (see :func:`optimize`'s ``checkpoint``).
+        A batch asked but not yet told is asked again by the resumed optimiser."""
+        _checkpoint_file(path, self).write(self._core)
+
+    @classmethod
+    def resume(cls, path: str | os.PathLike, scenario: Scenario, method: str | None = None, *,
+               seed: int | None = None, bounds: Mapping[str, Sequence[float]] | None = None,
+               max_steps: int | None = None, **options: Any) -> "Optimizer":
+        """The optimiser that ``Optimizer(scenario, method, ...)`` with the same arguments makes,
+        restored from the checkpoint at ``path`` (written by :meth:`save_checkpoint` or
+        ``optimize(..., checkpoint=path)``). Raises ValueError (a ``CheckpointError`` when the
+        file is corrupt or made for another run, naming what differs) if it cannot."""
+        opt = cls(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, **options)
+        if not _checkpoint_file(path, opt).resume(opt._core):
+            raise ValueError(f"checkpoint = {os.fspath(path)}: no such file")
+        return opt
+
     def evaluate(self, candidates: np.ndarray, threads: int | None = None) -> tuple[np.ndarray, np.ndarray, list]:
         """Simulate candidates in parallel: (fitness, violation, error messages)."""
         return self._problem.evaluate_batch(np.atleast_2d(np.asarray(candidates, dtype=float)), _threads(threads))
@@ -229,6 +251,7 @@ def optimize(
     progress: bool | None = None,
     threads: int | None = None,
     max_steps: int | None = None,
+    checkpoint: str | os.PathLike | None = None,
     **options: Any,
 ) -> OptimizeResult:
     """Minimise the swarm's total fuel over the free potential parameters.
@@ -246,6 +269,12 @@ def optimize(
     when stderr is a terminal). threads: OpenMP threads (default:
     OMP_NUM_THREADS). Ctrl-C stops between generations and returns the best
     so far (``message`` says so).
+    checkpoint: a file for the optimiser's whole state, written atomically
+    after every generation; when it exists at the start and was made for the
+    same run (scenario, method, options, seed, integration settings, swarmc
+    version), the run resumes from it and ends with the result an
+    uninterrupted run gives (the wall times apart); made for another run, it
+    is refused with a ``CheckpointError`` (a ValueError) naming what differs.
     """
     opt = Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, **options)
     if callback is not None and not callable(callback):
@@ -253,6 +282,9 @@ def optimize(
     if progress is not None and not isinstance(progress, bool):
         raise TypeError(f"progress = {progress!r}: expected True, False or None")
     nthreads = _threads(threads)
+    saved = None if checkpoint is None else _checkpoint_file(checkpoint, opt)
+    if saved is not None:
+        saved.resume(opt._core)
     sc = opt.scenario
     budget = sc.optimizer["max_evaluations"]
     show = sys.stderr.isatty() if progress is None else progress
@@ -264,7 +296,7 @@ def optimize(
             initial = None  # the run goes on; the record says why the initial set failed
         from tqdm.auto import tqdm
 
-        bar = tqdm(total=budget, unit="sim", desc=opt.method, file=sys.stderr, leave=True)
+        bar = tqdm(total=budget, initial=opt.evaluations, unit="sim", desc=opt.method, file=sys.stderr, leave=True)
 
     def on_generation(record: dict):
         if bar is not None:
@@ -279,7 +311,7 @@ def optimize(
 
     t0 = time.perf_counter()
     try:
-        failure = _core.run(opt._core, opt._problem, on_generation, nthreads)
+        failure = _core.run(opt._core, opt._problem, on_generation, nthreads, saved)
     except KeyboardInterrupt:
         # Ctrl-C landed in Python code (the bar, the callback): stop here all the same.
         opt.stop(f"interrupted (Ctrl-C) after generation {opt.generations - 1}")
@@ -336,6 +368,13 @@ def _configured(scenario, method, seed, bounds, options) -> Scenario:
     for key, value in options.items():
         table[key] = value  # unknown keys and bad values are rejected by the scenario parser
     return Scenario.from_dict(d)
+
+
+def _checkpoint_file(path, opt: Optimizer):
+    """The engine's checkpoint file of opt's run at path (checked like an output file)."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"checkpoint = {path!r}: expected a path (str or os.PathLike)")
+    return _core.Checkpoint(os.fspath(path), opt._core, opt._problem)
 
 
 def _threads(threads):
