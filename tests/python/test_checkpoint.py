@@ -156,7 +156,7 @@ def test_a_corrupt_or_truncated_checkpoint_is_refused(tmp_path):
     good = path.read_bytes()
     for text, why in [(good[: len(good) // 2], "not a whole checkpoint (truncated or corrupt"),
                       (b"", "not a whole checkpoint"),
-                      (good.replace(b'"generations":2', b'"generations":3'), "its checksum does not match"),
+                      (good.replace(b'"generations":2', b'"generations":3'), "corrupt (its checksum does not match"),
                       (b'{"format": "something else"}', "not a swarmc optimizer checkpoint")]:
         path.write_bytes(text)
         with pytest.raises(swarmc.CheckpointError, match="^checkpoint " + re.escape(str(path)) + ": " + re.escape(why)):
