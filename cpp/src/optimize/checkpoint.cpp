@@ -167,8 +167,10 @@ void Checkpoint::write(const Optimizer& optimizer, const std::string& first_fail
                          {"evaluations", optimizer.evaluations()},
                          {"first_failure", first_failure},
                          {"state", optimizer.save_state()}};
-  file["checksum"] = checksum(dumped(file));
-  const std::string text = dumped(file);
+  // The file is `file` with its checksum added: sorted first, so spliced in
+  // rather than dumping the whole state twice.
+  const std::string body = dumped(file);
+  const std::string text = "{\"checksum\":\"" + checksum(body) + "\"," + body.substr(1);
   write_file_atomically(path_, "checkpoint", [&](std::ostream& out) { out << text << '\n'; });
 }
 
