@@ -79,9 +79,10 @@ class Optimizer {
   // The whole state (counters, flags, incumbent, the proposed generation and
   // its pending batch, every simulated candidate, the history, the random
   // engine and the method's own state) with every double exact; defined in
-  // checkpoint.cpp. restore_state() takes what save_state() gave an optimiser
-  // of the same method and settings, and throws CheckpointError (the optimiser
-  // unchanged) for anything else. A batch asked but not told is asked again.
+  // optimizer_state.cpp (checkpoint.hpp has the file). restore_state() takes
+  // what save_state() gave an optimiser of the same method and settings, and
+  // throws CheckpointError (the optimiser unchanged) for anything else. A
+  // batch asked but not told is asked again.
   nlohmann::json save_state() const;
   void restore_state(const nlohmann::json& state);
 
