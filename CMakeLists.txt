@@ -118,6 +118,8 @@ add_library(swarmc STATIC
   cpp/src/optimize/paper_ga.cpp
   cpp/src/optimize/registry.cpp
   cpp/src/optimize/ga.cpp
+  cpp/src/optimize/optimizer_state.cpp
+  cpp/src/optimize/checkpoint.cpp
   cpp/src/output_file.cpp
   cpp/src/report.cpp)
 swarmc_engine_part(swarmc)
@@ -140,7 +142,7 @@ if(SWARMC_BUILD_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_output.cpp
     cpp/python/bind_ensemble.cpp cpp/python/bind_fields.cpp
-    cpp/python/bind_sensitivity.cpp)
+    cpp/python/bind_sensitivity.cpp cpp/python/bind_checkpoint.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   # --scheduler hands a command to the package, run by the interpreter it was built for.
@@ -168,6 +170,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_craft_loss.cpp
     tests/cpp/test_obstacle_fields.cpp
     tests/cpp/test_optimize.cpp
+    tests/cpp/test_checkpoint.cpp
     tests/cpp/test_sensitivity.cpp
     tests/cpp/test_uncertainty.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared

@@ -12,5 +12,6 @@ void bind_ensemble(pybind11::module_& m);
 void bind_fields(pybind11::module_& m);  // bind_fields.cpp: Scenario.expanded, the power-law draw
 // swarmc._core.sensitivity (bind_sensitivity.cpp).
 void bind_sensitivity(pybind11::module_& m);
+void bind_checkpoint(pybind11::module_& m);  // bind_checkpoint.cpp
 
 }  // namespace swarmc_python

@@ -27,6 +27,7 @@ and sample a scenario's dispersions (its [uncertainty] table)::
 from .scenario import Scenario, parameter_names
 from .simulation import FailedSimulation, Loss, SimulationResult, simulate
 from .optimize import METHODS, OptimizeResult, Optimizer, optimize
+from .optimize import CheckpointError
 from .batch import simulate_many, sweep
 from . import executors
 from .executors import SchedulerLost
@@ -38,5 +39,5 @@ from . import _core
 __version__ = _core.version
 __all__ = ["Scenario", "SimulationResult", "FailedSimulation", "Loss", "simulate", "simulate_many", "sweep",
            "parameter_names", "optimize", "executors", "SchedulerLost", "OptimizeResult", "Optimizer", "METHODS",
-           "ensemble", "EnsembleResult", "sensitivity", "SensitivityResult",
+           "ensemble", "EnsembleResult", "sensitivity", "SensitivityResult", "CheckpointError",
            "__version__"]

@@ -231,10 +231,12 @@ def evaluate(pool: Pool, toml: str, names: Sequence[str], candidates: np.ndarray
             [e for o in outcomes for e in o["errors"]])
 
 
-def drive(opt, executor, on_generation: Callable[[dict], Any], *, threads, chunk_size, max_steps) -> str:
+def drive(opt, executor, on_generation: Callable[[dict], Any], *, threads, chunk_size, max_steps,
+          checkpoint=None) -> str:
     """The ask/tell loop of ``optimize(..., executor=...)``, as the engine's run()
     drives it locally: every generation evaluated on the executor, the callback
-    after each tell. Returns the first failure's message ("" if none)."""
+    after each tell, preceded by the checkpoint's write when there is one.
+    Returns the first failure's message ("" if none)."""
     pool = Pool(executor)
     size = checked_chunk_size(chunk_size)
     toml = opt.scenario.to_toml()
@@ -252,6 +254,8 @@ def drive(opt, executor, on_generation: Callable[[dict], Any], *, threads, chunk
             raise
         first_failure = first_failure or next((e for e in errors if e), "")
         opt.tell(fitness, violation)
+        if checkpoint is not None:
+            checkpoint.write(opt._core)
         keep_going = on_generation(opt.history[-1])
         if not (keep_going is None or bool(keep_going)):
             opt.stop(f"stopped by the caller after generation {opt.generations - 1}")
