@@ -89,6 +89,7 @@ add_library(swarmc STATIC
   cpp/src/scenario_keys.cpp
   cpp/src/shaped_keys.cpp
   cpp/src/uncertainty_keys.cpp
+  cpp/src/robust_keys.cpp
   cpp/src/launch_positions.cpp
   cpp/src/output_times.cpp
   cpp/src/scenario.cpp
@@ -104,6 +105,7 @@ add_library(swarmc STATIC
   cpp/src/evaluate.cpp
   cpp/src/uncertainty.cpp
   cpp/src/statistics.cpp
+  cpp/src/robust.cpp
   cpp/src/optimize/genetic_operators.cpp
   cpp/src/optimize/methods.cpp
   cpp/src/optimize/optimizer.cpp
@@ -129,7 +131,7 @@ target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
 if(SWARMC_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp)
+  pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_robust.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   install(TARGETS swarmc_cli RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
@@ -153,7 +155,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_simulate.cpp
     tests/cpp/test_encounters.cpp
     tests/cpp/test_optimize.cpp
-    tests/cpp/test_uncertainty.cpp)
+    tests/cpp/test_uncertainty.cpp
+    tests/cpp/test_robust.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
   target_compile_definitions(swarmc_tests PRIVATE

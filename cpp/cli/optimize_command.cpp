@@ -14,6 +14,7 @@
 #include "swarmc/optimize/registry.hpp"
 #include "swarmc/output_file.hpp"
 #include "swarmc/report.hpp"
+#include "swarmc/robust.hpp"
 
 namespace swarmc_cli {
 namespace {
@@ -76,6 +77,21 @@ struct OptimizeOutputs {
   }
 };
 
+// A robust run's optimum on its validation ensemble, and one line about it
+// (those simulations are not in the run's budget: they are reported apart).
+void validate_robust_optimum(const swarmc::Problem& problem, const std::vector<double>& x, int threads,
+                             swarmc::OptimizeReport& report) {
+  const auto start = std::chrono::steady_clock::now();
+  report.validation = swarmc::validate_optimum(problem, x, threads);
+  report.validation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!report.validation) return;
+  const swarmc::SampleStatistics& v = *report.validation;
+  std::printf("validation (%lld independent samples, %.2f s, not in the budget): mean fuel %.8g, quantile(%g) %.8g, "
+              "CVaR %.8g, P(violation) %.4g [%.4g, %.4g]\n",
+              static_cast<long long>(v.samples), report.validation_seconds, v.mean, v.alpha, v.quantile, v.cvar,
+              v.p_violation.p, v.p_violation.lower, v.p_violation.upper);
+}
+
 int optimize(const std::string& file, const ScenarioEdits& edits, const OptimizeOverrides& overrides,
              const RunFlags& run_flags, std::optional<long long> threads, const OptimizeOutputs& outputs, bool quiet) {
   swarmc::Scenario scenario;
@@ -133,12 +149,16 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
       {
         const swarmc::Scenario optimum = problem->scenario_at(best.x);
         const swarmc::SimulationResult r = swarmc::simulate(optimum, options);
-        report.optimum = {r.total_fuel, r.violation, false, "", r};  // what evaluate() would give, once
+        // Nominal: what evaluate() would give, once; robust: the training samples' statistics.
+        report.optimum = problem->robust() ? problem->evaluate(best.x)
+                                           : swarmc::Evaluation{r.total_fuel, r.violation, false, "", r, {}};
         for (std::size_t j = 0; j < best.x.size(); ++j)
           std::printf("  %-4s = %.10g\n", problem->space().names[j].c_str(), best.x[j]);
         std::printf("fuel %.10g -> %.10g (cut %.1f%%), %s\n", f0, best.fitness, 100.0 * (1.0 - best.fitness / f0),
                     best.feasible() ? "feasible" : "INFEASIBLE");
+        if (problem->robust()) std::printf("(robust: the fuel is the training objective; the nominal run:)\n");
         print_summary(r);
+        validate_robust_optimum(*problem, best.x, static_cast<int>(threads.value_or(0)), report);
         if (!outputs.csv.empty()) swarmc::write_csv(r, outputs.csv);
         if (!outputs.scenario.empty())
           swarmc::write_file_atomically(outputs.scenario, "scenario",

@@ -6,4 +6,7 @@
 
 namespace swarmc_python {
 
+// Robust optimisation's statistics over samples (robust.hpp): bind_robust.cpp.
+void bind_robust(pybind11::module_& m);
+
 }  // namespace swarmc_python

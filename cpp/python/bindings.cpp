@@ -228,14 +228,16 @@ PYBIND11_MODULE(_core, m) {
   // The run's one serialisation (report.hpp's optimize_json), the initial set
   // and the incumbent evaluated with the GIL released.
   m.def("optimize_record", [](const Optimizer& opt, const Problem& problem, const std::string& failure,
-                              double seconds) {
+                              double seconds, const py::object& threads) {
+    const int nthreads = threads_arg(threads);
     OptimizeReport report;
     {
       py::gil_scoped_release release;
-      report = evaluate_report(opt, problem, failure, seconds);
+      report = evaluate_report(opt, problem, failure, seconds, nthreads);
     }
     return to_python(optimize_json(opt, problem, report));
-  }, py::arg("optimizer"), py::arg("problem"), py::arg("failure"), py::arg("seconds"));
+  }, py::arg("optimizer"), py::arg("problem"), py::arg("failure"), py::arg("seconds"),
+     py::arg("threads") = py::none());
 
   m.def("make_optimizer", [](const Problem& p, const Scenario& s) { return make_optimizer(p.space(), s.optimizer); },
         py::arg("problem"), py::arg("scenario"));
@@ -262,4 +264,5 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = py::none());
 
   // Topics with a file of their own (bind.hpp).
+  bind_robust(m);
 }

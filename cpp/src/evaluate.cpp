@@ -3,9 +3,11 @@
 #include <omp.h>
 
 #include <functional>
+#include <iterator>
 #include <stdexcept>
 
 #include "swarmc/parameters.hpp"
+#include "swarmc/robust.hpp"
 #include "swarmc/uncertainty.hpp"
 
 namespace swarmc {
@@ -19,6 +21,21 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
   const int team = threads > 0 ? threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(team)
   for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
+}
+
+// One simulation's outcome; never throws (a bad scenario is a failure too).
+Evaluation simulated(const std::function<Scenario()>& scenario, const SolverOptions& options) {
+  Evaluation e;
+  try {
+    const SimulationResult r = simulate(scenario(), options);
+    e.fitness = r.total_fuel;
+    e.violation = r.violation;
+    e.observables = r;
+    e.failed = false;
+  } catch (const std::exception& err) {
+    e.error = err.what();
+  }
+  return e;
 }
 
 }  // namespace
@@ -53,17 +70,13 @@ Scenario Problem::scenario_at(const std::vector<double>& x) const {
 }
 
 Evaluation Problem::evaluate(const std::vector<double>& x) const {
-  Evaluation e;
-  try {
-    const SimulationResult r = simulate(scenario_at(x), options_);
-    e.fitness = r.total_fuel;
-    e.violation = r.violation;
-    e.observables = r;
-    e.failed = false;
-  } catch (const std::exception& err) {
-    e.error = err.what();
-  }
-  return e;
+  if (const RobustSettings* r = robust())
+    return robust_evaluation(evaluate_samples(*this, {x}, r->samples).front(), *r, scenario_.constraints);
+  return simulated([&] { return scenario_at(x); }, options_);
+}
+
+const RobustSettings* Problem::robust() const {
+  return scenario_.optimizer.robust ? &*scenario_.optimizer.robust : nullptr;
 }
 
 int checked_threads(long long threads, const std::string& key, const std::string& shown) {
@@ -76,7 +89,35 @@ int checked_threads(long long threads, const std::string& key, const std::string
 std::vector<Evaluation> evaluate_batch(const Problem& problem, const std::vector<std::vector<double>>& candidates,
                                        int threads) {
   std::vector<Evaluation> out(candidates.size());
+  if (const RobustSettings* r = problem.robust()) {
+    const std::vector<std::vector<Evaluation>> samples = evaluate_samples(problem, candidates, r->samples, {}, threads);
+    for (std::size_t k = 0; k < out.size(); ++k)
+      out[k] = robust_evaluation(samples[k], *r, problem.scenario().constraints);
+    return out;
+  }
   parallel_for(candidates.size(), threads, [&](std::size_t k) { out[k] = problem.evaluate(candidates[k]); });
+  return out;
+}
+
+std::vector<std::vector<Evaluation>> evaluate_samples(const Problem& problem,
+                                                      const std::vector<std::vector<double>>& candidates,
+                                                      std::int64_t count, std::optional<std::int64_t> seed,
+                                                      int threads) {
+  if (!problem.scenario().uncertainty)
+    throw ScenarioError("uncertainty = {}: samples of a scenario need its [uncertainty] table");
+  if (count < 0) throw std::invalid_argument("samples = " + std::to_string(count) + ": must not be negative");
+  const auto n = static_cast<std::size_t>(count);
+  std::vector<Evaluation> flat(candidates.size() * n);
+  // Sample s of candidate c is a pure function of (seed, s) and c: any order, any thread.
+  parallel_for(flat.size(), threads, [&](std::size_t k) {
+    const std::vector<double>& x = candidates[k / n];
+    const auto index = static_cast<std::int64_t>(k % n);
+    flat[k] = simulated([&] { return sample_scenario(problem.scenario_at(x), index, seed); }, problem.options());
+  });
+  std::vector<std::vector<Evaluation>> out(candidates.size());
+  for (std::size_t c = 0; c < out.size(); ++c)
+    out[c].assign(std::make_move_iterator(flat.begin() + static_cast<long>(c * n)),
+                  std::make_move_iterator(flat.begin() + static_cast<long>((c + 1) * n)));
   return out;
 }
 

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -141,6 +143,47 @@ KeyEntry<Owner> optional_number_key(std::string path, std::string help, std::str
                                                 read_number, show_float);
   k.invalid_examples = {"nan"};
   return k;
+}
+
+// An integer key with the range [least, most].
+template <class Owner, class Field>
+KeyEntry<Owner> bounded_integer_key(std::string path, std::string help, std::string example, Field field,
+                                    std::int64_t least, std::int64_t most) {
+  KeyEntry<Owner> k = integer_key<Owner>(std::move(path), std::move(help), std::move(example), field);
+  k.invalid_examples = {std::to_string(least - 1), "2.5"};
+  if (most < std::numeric_limits<std::int64_t>::max()) k.invalid_examples.push_back(std::to_string(most + 1));
+  k.check = [field, least, most](const Owner& o, const std::string& key) {
+    const std::int64_t value = field(o);
+    if (value < least) fail(key, std::to_string(value), "must be at least " + std::to_string(least));
+    if (value > most) fail(key, std::to_string(value), "must be at most " + std::to_string(most));
+  };
+  return k;
+}
+
+// `k` (a key of the Table struct) as a key of a scenario's optional table,
+// `member` its std::optional<Table> in the Scenario: any of the table's keys
+// (or the table, empty) makes the scenario carry one, the rest at their
+// defaults; without it, none is written or checked.
+template <class Table, class Member>
+ScenarioKey in_optional_table(KeyEntry<Table> k, Member member) {
+  ScenarioKey lifted = key_entry<Scenario>(k.path, k.type, k.help, k.example);
+  lifted.presence = k.presence;
+  lifted.invalid_examples = k.invalid_examples;
+  lifted.read = [read = k.read, member](const toml::node* n, const toml::table* table, const std::string& key,
+                                        Scenario& s) {
+    if (!table) return;  // no such table
+    auto& slot = member(s);
+    if (!slot) slot.emplace();
+    read(n, table, key, *slot);
+  };
+  lifted.write = [write = k.write, member](const Scenario& s, std::ostream& os) {
+    if (const auto& slot = member(s)) write(*slot, os);
+  };
+  if (k.check)
+    lifted.check = [check = k.check, member](const Scenario& s, const std::string& key) {
+      if (const auto& slot = member(s)) check(*slot, key);
+    };
+  return lifted;
 }
 
 // Keys that apply only while `applies(owner)`: written and checked only then.

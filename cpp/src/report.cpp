@@ -2,8 +2,11 @@
 
 #include "swarmc/optimize/methods.hpp"
 #include "swarmc/output_file.hpp"
+#include "swarmc/robust.hpp"
+#include "swarmc/uncertainty.hpp"
 
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -38,6 +41,31 @@ void put(std::string& line, double x) {
   char buf[32];
   auto res = std::to_chars(buf, buf + sizeof buf, x);
   line.append(buf, res.ptr);
+}
+
+}  // namespace
+
+nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s);
+
+namespace {
+
+// A robust run's settings and its optimum's training statistics; null for a nominal run.
+nlohmann::ordered_json robust_json(const std::optional<RobustSettings>& robust, const Evaluation& optimum) {
+  if (!robust) return nullptr;
+  return {{"objective", to_string(robust->objective)},
+          {"alpha", robust->alpha},
+          {"samples", robust->samples},
+          {"chance", robust->chance},
+          {"validation_samples", robust->validation_samples},
+          {"training", optimum.statistics ? sample_statistics_json(*optimum.statistics) : nlohmann::ordered_json()}};
+}
+
+nlohmann::ordered_json validation_json(const OptimizeReport& report, const Scenario& scenario) {
+  if (!report.validation || !scenario.uncertainty) return nullptr;
+  nlohmann::ordered_json j = sample_statistics_json(*report.validation);
+  j["seed"] = validation_seed(scenario.uncertainty->seed);
+  j["seconds"] = report.validation_seconds;
+  return j;
 }
 
 }  // namespace
@@ -170,14 +198,39 @@ nlohmann::ordered_json generation_json(const GenerationRecord& g, const SearchSp
 }
 
 OptimizeReport evaluate_report(const Optimizer& opt, const Problem& problem, std::string first_failure,
-                               double seconds) {
+                               double seconds, int threads) {
   OptimizeReport report;
   report.first_failure = std::move(first_failure);
   report.seconds = seconds;
   report.initial = problem.evaluate(problem.space().initial);
   const Candidate& best = opt.best();
   if (std::isfinite(best.violation)) report.optimum = problem.evaluate(best.x);
+  if (!best.x.empty()) {
+    const auto start = std::chrono::steady_clock::now();
+    report.validation = validate_optimum(problem, best.x, threads);
+    report.validation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
   return report;
+}
+
+nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s) {
+  nlohmann::ordered_json by_constraint = nlohmann::ordered_json::object();
+  const std::vector<ConstraintRule>& rules = constraint_rules();
+  for (std::size_t r = 0; r < rules.size() && r < s.by_constraint.size(); ++r)
+    by_constraint[rules[r].name] = s.by_constraint[r];
+  return {{"samples", s.samples},
+          {"mean", s.mean},
+          {"quantile", s.quantile},
+          {"cvar", s.cvar},
+          {"alpha", s.alpha},
+          {"p_violation", s.p_violation.p},
+          {"p_violation_interval", {s.p_violation.lower, s.p_violation.upper}},
+          {"violating", s.violating},
+          {"failed", s.failed},
+          {"mean_violation", s.mean_violation},
+          {"by_constraint", by_constraint},
+          {"fuel", s.fuel},
+          {"violation", s.violation}};
 }
 
 nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& problem, const OptimizeReport& report) {
@@ -217,6 +270,8 @@ nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& proble
           {"converged", opt.converged()},
           {"message", opt.message()},
           {"seconds", report.seconds},
+          {"robust", robust_json(scenario.optimizer.robust, report.optimum)},
+          {"validation", validation_json(report, scenario)},
           {"provenance", provenance_json(scenario, problem.options())},
           {"history", history}};
 }

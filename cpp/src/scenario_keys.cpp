@@ -160,6 +160,7 @@ std::vector<ScenarioKey> make_scenario_keys() {
                    {"-1.0"}),
       optimizer_bounds_key(),
   });
+  add_robust_keys(keys);
   return keys;
 }
 

@@ -16,5 +16,7 @@ ScenarioKey min_separation_key();
 ScenarioKey optimizer_bounds_key();
 // The keys of the optional [uncertainty] table (uncertainty_keys.cpp).
 void add_uncertainty_keys(std::vector<ScenarioKey>& keys);
+// The keys of the optional [optimizer.robust] table (robust_keys.cpp).
+void add_robust_keys(std::vector<ScenarioKey>& keys);
 
 }  // namespace swarmc::tomlio

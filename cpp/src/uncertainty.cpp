@@ -85,6 +85,7 @@ Scenario sample_scenario(const Scenario& s, std::int64_t index, std::optional<st
   s.validate();
   Scenario base = s;
   base.uncertainty.reset();
+  base.optimizer.robust.reset();  // robust design samples the table: a sample has none to sample
   base.explicit_positions = true;
   NormalStream normals(splitmix64(splitmix64(static_cast<std::uint64_t>(stream_seed)) +
                                   static_cast<std::uint64_t>(index)));

@@ -17,7 +17,9 @@ namespace {
 // A scenario text giving one key a value (TOML, as in the table's examples).
 std::string text_with(const ScenarioKey& k, const std::string& value) {
   const std::string line = k.name() + " = " + value + "\n";
-  return k.table().empty() ? line : "[" + k.table() + "]\n" + line;
+  // A robust table samples dispersions: it needs an [uncertainty] table beside it.
+  const std::string needs = k.table() == "optimizer.robust" ? "[uncertainty]\n" : "";
+  return k.table().empty() ? line : needs + "[" + k.table() + "]\n" + line;
 }
 
 constexpr const char* kObstacle = "[[obstacles]]\nposition = [5.0, 1.0, 2.0]\n";

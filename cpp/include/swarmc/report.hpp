@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,12 +63,23 @@ struct OptimizeReport {
   Evaluation initial;         // the scenario's own parameters
   Evaluation optimum;         // the incumbent, evaluated again for its margins (failed if there is none)
   double seconds = std::numeric_limits<double>::quiet_NaN();  // wall time of the run
+  // A robust run's optimum on its independent validation ensemble (robust.hpp),
+  // and the wall time of those simulations (not in the run's budget or seconds).
+  std::optional<SampleStatistics> validation;
+  double validation_seconds = 0;
 };
 
 // The report for a finished run: the initial set and the incumbent evaluated
-// (the incumbent only when it has a finite violation).
+// (the incumbent only when it has a finite violation), and a robust
+// incumbent validated (validate_optimum, over `threads` OpenMP threads).
 OptimizeReport evaluate_report(const Optimizer& optimizer, const Problem& problem, std::string first_failure,
-                               double seconds);
+                               double seconds, int threads = 0);
+
+// A parameter set's statistics over an ensemble: samples, mean, quantile and
+// cvar (at alpha), alpha, p_violation, p_violation_interval ([lower, upper],
+// 95 % Wilson), violating, failed, mean_violation, by_constraint (each
+// [constraints] key's violating samples), and the per-sample fuel and violation.
+nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s);
 
 // The one serialisation of an optimisation, for `swarmc_cli optimize --json`
 // and OptimizeResult.to_dict(): method, seed, options (every optimiser
@@ -76,8 +88,14 @@ OptimizeReport evaluate_report(const Optimizer& optimizer, const Problem& proble
 // margins (the incumbent's), initial_fuel, initial_violation, initial_margins
 // and initial_failure (the initial set's; null when it failed or succeeded),
 // nfev, ngen, nfail, failure (the first failed simulation's message, or
-// null), converged, message, seconds, provenance (provenance_json of the
-// problem's scenario), and the history (a record a generation).
+// null), converged, message, seconds, robust (null for a nominal run; else
+// the [optimizer.robust] settings and the optimum's training statistics),
+// validation (null, or the optimum's sample_statistics_json on the
+// validation ensemble with its seed and seconds), provenance
+// (provenance_json of the problem's scenario), and the history (a record a
+// generation). In a robust run fun, initial_fuel and the history's fitnesses
+// are the objective over the training samples, the margins the worst
+// sample's, nfev counts every training simulation.
 nlohmann::ordered_json optimize_json(const Optimizer& optimizer, const Problem& problem,
                                      const OptimizeReport& report);
 

@@ -91,6 +91,26 @@ struct Bound {
   double lower, upper;
 };
 
+// What a robust candidate's fitness is over its training samples (MODEL.md section 7).
+enum class RobustObjective { Mean, Quantile, Cvar };
+// Its name in scenarios and reports (one table of names, in robust_keys.cpp).
+const char* to_string(RobustObjective objective);
+// std::nullopt for an unknown name.
+std::optional<RobustObjective> parse_robust_objective(std::string_view name);
+// Every objective's name, in declaration order.
+std::vector<std::string> robust_objective_names();
+
+// The [optimizer.robust] table (MODEL.md section 7): each candidate is
+// simulated on the training samples 0..samples-1 of the scenario's
+// [uncertainty] and judged by their statistics.
+struct RobustSettings {
+  RobustObjective objective = RobustObjective::Mean;
+  double alpha = 0.9;                      // the quantile's level and CVaR's, in (0, 1)
+  std::int64_t samples = 16;               // training samples, each a simulation
+  double chance = 0.05;                    // feasible when the fraction of violating samples <= chance
+  std::int64_t validation_samples = 256;   // the optimum's out-of-sample check after the run (0: none)
+};
+
 // The [optimizer] table; unset method options take the method's own defaults.
 struct OptimizerSettings {
   std::string method = "ga";
@@ -99,6 +119,7 @@ struct OptimizerSettings {
   std::optional<std::int64_t> population, bits, elitism, max_generations;
   std::optional<double> mutation_rate, tolerance;
   std::vector<Bound> bounds;  // the free parameters, in parameter_names() order
+  std::optional<RobustSettings> robust;  // none: nominal optimisation (no [optimizer.robust] table)
 };
 
 // The [uncertainty] table (MODEL.md section 7): an ensemble's size and seed,

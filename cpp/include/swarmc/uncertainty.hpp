@@ -15,7 +15,7 @@ constexpr int kMaxSampleAttempts = 1000;
 
 // Sample `index` of s's [uncertainty] (seed: the table's unless given): s
 // with explicit positions and explicit obstacles, each offset by the table's
-// dispersions, and no [uncertainty] table.
+// dispersions, and no [uncertainty] (nor [optimizer.robust]) table.
 //
 // The stream: a 64-bit Mersenne twister seeded with
 // splitmix64(splitmix64(seed) + index), its normals by the Marsaglia polar

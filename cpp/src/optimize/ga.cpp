@@ -27,7 +27,7 @@ RealGA::RealGA(const SearchSpace& space, const OptimizerSettings& s)
       max_generations_(integer_option(kName, s, "max_generations", space.dimension())),
       mutation_rate_(real_option(kName, s, "mutation_rate", space.dimension())),
       tolerance_(real_option(kName, s, "tolerance", space.dimension())) {
-  check_population_options(population_size_, elitism_, s.max_evaluations);
+  check_population_options(population_size_, elitism_, s.max_evaluations, swarmc::simulations_per_candidate(s));
 }
 
 std::vector<double> RealGA::to_unit(const std::vector<double>& x) const {

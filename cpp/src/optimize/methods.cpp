@@ -199,13 +199,22 @@ double real_option(const std::string& method, const OptimizerSettings& settings,
   return method_default(method, key, dimension);
 }
 
-void check_population_options(std::int64_t population, std::int64_t elitism, std::int64_t max_evaluations) {
+void check_population_options(std::int64_t population, std::int64_t elitism, std::int64_t max_evaluations,
+                              std::int64_t simulations_per_candidate) {
   check_option_range("population", OptionValue{population});
   if (elitism < 0 || elitism > population)
     fail("elitism", std::to_string(elitism), "must be in [0, population = " + std::to_string(population) + "]");
-  if (max_evaluations < population)
+  // Compared as a quotient: population times samples may exceed 64 bits.
+  if (max_evaluations / simulations_per_candidate < population) {
+    const std::string robust = simulations_per_candidate == 1 ? "" : " times optimizer.robust.samples = " +
+                                                                         std::to_string(simulations_per_candidate);
     fail("max_evaluations", std::to_string(max_evaluations),
-         "smaller than one generation (population = " + std::to_string(population) + ")");
+         "smaller than one generation (population = " + std::to_string(population) + robust + ")");
+  }
+}
+
+std::int64_t simulations_per_candidate(const OptimizerSettings& settings) {
+  return settings.robust ? settings.robust->samples : 1;
 }
 
 }  // namespace swarmc

@@ -40,10 +40,11 @@ void Optimizer::prepare_generation() {
     // Only candidates never simulated, each once: a repeated x is looked up.
     for (const std::vector<double>& x : generation_)
       if (!seen_.count(x) && std::find(pending_.begin(), pending_.end(), x) == pending_.end()) pending_.push_back(x);
-    if (evaluations_ + static_cast<long>(pending_.size()) > max_evaluations_) {
+    const long needed = simulations_per_candidate_ * static_cast<long>(pending_.size());
+    if (evaluations_ + needed > max_evaluations_) {
       finish(false, "simulation budget used (" + std::to_string(evaluations_) + " of max_evaluations = " +
-                        std::to_string(max_evaluations_) + "; the next generation needs " +
-                        std::to_string(pending_.size()) + ")");
+                        std::to_string(max_evaluations_) + "; the next generation needs " + std::to_string(needed) +
+                        ")");
       return;
     }
     if (!pending_.empty()) return;
@@ -74,7 +75,8 @@ void Optimizer::tell(const std::vector<double>& fitness, const std::vector<doubl
     }
     seen_.emplace(pending_[k], std::move(c));
   }
-  evaluations_ += static_cast<long>(pending_.size());
+  evaluations_ += simulations_per_candidate_ * static_cast<long>(pending_.size());
+  failed *= simulations_per_candidate_;  // simulations, as the budget counts them
   failures_ += failed;
   pending_.clear();
   handed_out_ = false;
@@ -116,6 +118,13 @@ void Optimizer::complete_generation(long failed) {
 }
 
 void Optimizer::stop(const std::string& why) { finish(false, why); }
+
+void Optimizer::set_simulations_per_candidate(long simulations) {
+  if (started_) throw std::logic_error("set_simulations_per_candidate() after the first ask()");
+  if (simulations < 1)
+    throw std::invalid_argument("simulations per candidate = " + std::to_string(simulations) + ": must be >= 1");
+  simulations_per_candidate_ = simulations;
+}
 
 void Optimizer::finish(bool converged, const std::string& message) {
   if (done_) return;

@@ -17,7 +17,7 @@ PaperGA::PaperGA(const SearchSpace& space, const OptimizerSettings& s)
       mutation_rate_(real_option(kName, s, "mutation_rate", space.dimension())),
       tolerance_(real_option(kName, s, "tolerance", space.dimension())) {
   const std::int64_t bits = integer_option(kName, s, "bits", space.dimension());
-  check_population_options(population_size_, elitism_, s.max_evaluations);
+  check_population_options(population_size_, elitism_, s.max_evaluations, swarmc::simulations_per_candidate(s));
   check_option_range("bits", OptionValue{bits});
   coding_.bits = static_cast<int>(bits);
 }

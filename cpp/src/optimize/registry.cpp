@@ -30,7 +30,9 @@ std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const Optimi
   const auto it = factories().find(settings.method);
   if (it == factories().end())
     throw std::logic_error("optimizer method \"" + settings.method + "\" is in the method table but has no factory");
-  return it->second(space, settings);
+  std::unique_ptr<Optimizer> optimizer = it->second(space, settings);
+  optimizer->set_simulations_per_candidate(static_cast<long>(simulations_per_candidate(settings)));
+  return optimizer;
 }
 
 std::vector<std::string> registered_optimizers() {

@@ -83,7 +83,12 @@ double real_option(const std::string& method, const OptimizerSettings& settings,
                    std::size_t dimension);
 
 // The checks of a population-based method's resolved options that the ranges
-// cannot make alone: elitism <= population, one generation within max_evaluations.
-void check_population_options(std::int64_t population, std::int64_t elitism, std::int64_t max_evaluations);
+// cannot make alone: elitism <= population, one generation (population times
+// a candidate's simulations) within max_evaluations.
+void check_population_options(std::int64_t population, std::int64_t elitism, std::int64_t max_evaluations,
+                              std::int64_t simulations_per_candidate = 1);
+
+// What one candidate costs of max_evaluations: 1, or [optimizer.robust]'s samples.
+std::int64_t simulations_per_candidate(const OptimizerSettings& settings);
 
 }  // namespace swarmc

@@ -46,7 +46,7 @@ struct GenerationRecord {
   std::vector<double> best_x;
   double mean = 0, worst = 0;  // over the generation's finite fitnesses (NaN if none)
   long feasible = 0;        // candidates of this generation that are feasible
-  long failed = 0;          // this generation's simulations that failed
+  long failed = 0;          // this generation's simulations that failed (a failed robust candidate: all its samples)
   double seconds = 0;       // wall time from ask() to tell()
 };
 
@@ -69,7 +69,12 @@ class Optimizer {
   bool converged() const { return converged_; }
   const std::string& message() const { return message_; }
   const Candidate& best() const { return best_; }
+  // Simulations told so far: candidates times simulations_per_candidate().
   long evaluations() const { return evaluations_; }
+  // What one candidate costs of max_evaluations: 1, or a robust candidate's
+  // training samples (set by make_optimizer before the first ask()).
+  long simulations_per_candidate() const { return simulations_per_candidate_; }
+  void set_simulations_per_candidate(long simulations);
   long generations() const { return static_cast<long>(history_.size()); }
   long failures() const { return failures_; }
   const std::vector<GenerationRecord>& history() const { return history_; }
@@ -95,6 +100,7 @@ class Optimizer {
   void complete_generation(long failed);
 
   long max_evaluations_;
+  long simulations_per_candidate_ = 1;
   long evaluations_ = 0, failures_ = 0;
   bool done_ = false, converged_ = false;
   bool started_ = false;     // the first generation was prepared
