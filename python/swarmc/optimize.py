@@ -55,6 +55,18 @@ class OptimizeResult:
     (simulations so far: a repeated candidate is looked up, not simulated
     again) and wall ``seconds``.
 
+    A robust run (``robust=`` or ``[optimizer.robust]``, MODEL.md section 7)
+    judges each candidate by its training samples: ``fun``, ``initial_fuel``
+    and the history's fitnesses are the objective over them, ``margins`` the
+    worst sample's, ``nfev`` counts every training simulation. ``robust``
+    holds the settings and the optimum's ``training`` statistics; and
+    ``validation`` the optimum on the independent validation ensemble:
+    ``samples``, ``seed``, ``mean``, ``quantile`` and ``cvar`` (at
+    ``alpha``), ``p_violation`` and ``p_violation_interval`` (95 % Wilson),
+    ``violating``, ``failed``, ``by_constraint`` (violating samples per
+    constraint), the per-sample ``fuel`` and ``violation``, and ``seconds``
+    (those simulations are not in ``nfev``). Both are None for a nominal run.
+
     ``scenario`` is the scenario with ``x`` set; :attr:`result` and
     :attr:`initial` are simulated when first read. A result pickles,
     deep-copies, and saves to JSON (:meth:`save`, :meth:`load`).
@@ -124,10 +136,23 @@ class OptimizeResult:
     def _headline(self) -> list[tuple[str, str]]:
         cut = "initial set failed" if self.initial_fuel is None else f"{self.cut:.1%}"
         unit = fuel_unit(self._initial_scenario.simulation["fuel_metric"])
-        return [("method", f"{self.method} (seed {self.seed})"), ("fuel", f"{self.fun:.8g} {unit}"), ("cut", cut),
+        rows = [("method", f"{self.method} (seed {self.seed})"), ("fuel", f"{self.fun:.8g} {unit}"), ("cut", cut),
                 ("feasible", f"{self.feasible} (violation {self.violation:.3g})"),
                 ("simulations", f"{self.nfev} in {self.ngen} generations, {self.nfail} failed"),
-                ("stopped", self.message)] + [(k, f"{v:.6g}") for k, v in self.x.items()]
+                ("stopped", self.message)]
+        if self.get("robust"):
+            rows.insert(2, ("robust", f"{self.robust['objective']} over {self.robust['samples']} samples, "
+                                      f"chance {self.robust['chance']:g}"))
+        if self.get("validation"):
+            v = self.validation
+            lo, hi = v["p_violation_interval"]
+            rows.append(("validation", f"{v['samples']} samples: mean {v['mean']:.6g} {unit}, "
+                                       f"P(violation) {v['p_violation']:.3g} [{lo:.3g}, {hi:.3g}]"))
+        return rows + [(k, f"{v:.6g}") for k, v in self.x.items()]
+
+    def get(self, key: str, default: Any = None) -> Any:
+        """A record key, or default when the record has none (an older record may lack ``robust``)."""
+        return self._record.get(key, default)
 
     def _repr_html_(self) -> str:
         return _html_table("OptimizeResult", self._headline())
@@ -135,9 +160,11 @@ class OptimizeResult:
     def __repr__(self) -> str:
         xs = ", ".join(f"{k}={v:.6g}" for k, v in self.x.items())
         cut = "initial set failed" if self.initial_fuel is None else f"{self.cut:.1%}"
+        v = self.get("validation")
+        checked = "" if not v else f", validation_p_violation={v['p_violation']:.3g}"
         return (f"OptimizeResult(method={self.method!r}, fun={self.fun:.6g}, cut={cut}, "
-                f"feasible={self.feasible}, nfev={self.nfev}, ngen={self.ngen}, converged={self.converged}, "
-                f"x={{{xs}}}, message={self.message!r})")
+                f"feasible={self.feasible}, nfev={self.nfev}, ngen={self.ngen}, converged={self.converged}"
+                f"{checked}, x={{{xs}}}, message={self.message!r})")
 
 
 def _restore_optimize_result(record, cached):
@@ -155,13 +182,15 @@ class Optimizer:
         opt.best_x, opt.best_fitness
 
     ``evaluate(X)`` is swarmc's own (OpenMP) evaluator. A NaN fitness or
-    violation, or an infinite violation, marks a failed candidate.
+    violation, or an infinite violation, marks a failed candidate. In a
+    robust run (``robust=``, see :func:`optimize`) ``evaluate`` simulates
+    each candidate's training samples and ``evaluations`` counts them.
     """
 
     def __init__(self, scenario: Scenario, method: str | None = None, *, seed: int | None = None,
                  bounds: Mapping[str, Sequence[float]] | None = None, max_steps: int | None = None,
-                 **options: Any):
-        self.scenario = _configured(scenario, method, seed, bounds, options)
+                 robust: Mapping[str, Any] | bool | None = None, **options: Any):
+        self.scenario = _configured(scenario, method, seed, bounds, options, robust)
         self._max_steps = max_steps
         self._problem = _core.Problem(self.scenario._core, self._max_steps)
         self._core = _core.make_optimizer(self._problem, self.scenario._core)
@@ -202,12 +231,13 @@ class Optimizer:
         self._core.stop(why)
 
     def result(self, *, failure: str | None = None, seconds: float = math.nan,
-               initial: SimulationResult | None = None) -> OptimizeResult:
+               initial: SimulationResult | None = None, threads: int | None = None) -> OptimizeResult:
         """The run so far as an :class:`OptimizeResult` (what :func:`optimize` returns
         for the same seed once ``done``), usable by every plot. The initial set and
-        the incumbent are simulated once more, for the record's margins.
+        the incumbent are simulated once more, for the record's margins (and a robust
+        incumbent validated, over ``threads`` OpenMP threads).
         failure: the first failed simulation's message, if any; seconds: the run's wall time."""
-        record = _core.optimize_record(self._core, self._problem, failure or "", seconds)
+        record = _core.optimize_record(self._core, self._problem, failure or "", seconds, _threads(threads))
         return OptimizeResult(record, initial=initial)
 
     def evaluate(self, candidates: np.ndarray, threads: int | None = None) -> tuple[np.ndarray, np.ndarray, list]:
@@ -229,6 +259,7 @@ def optimize(
     progress: bool | None = None,
     threads: int | None = None,
     max_steps: int | None = None,
+    robust: Mapping[str, Any] | bool | None = None,
     **options: Any,
 ) -> OptimizeResult:
     """Minimise the swarm's total fuel over the free potential parameters.
@@ -246,8 +277,17 @@ def optimize(
     when stderr is a terminal). threads: OpenMP threads (default:
     OMP_NUM_THREADS). Ctrl-C stops between generations and returns the best
     so far (``message`` says so).
+
+    robust: robust optimisation under the scenario's ``[uncertainty]``
+    (MODEL.md section 7): a dict of ``[optimizer.robust]`` keys
+    (``objective`` "mean", "quantile" or "cvar", ``alpha``, ``samples``,
+    ``chance``, ``validation_samples``) merged over the scenario's table
+    (``{}`` or True: the defaults), or False for a nominal run of a scenario
+    that has one. Every candidate is simulated on the same training samples;
+    ``max_evaluations`` counts those simulations. After the run the optimum
+    is validated on an independent ensemble (``OptimizeResult.validation``).
     """
-    opt = Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, **options)
+    opt = Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, robust=robust, **options)
     if callback is not None and not callable(callback):
         raise TypeError(f"callback = {callback!r}: expected a callable or None")
     if progress is not None and not isinstance(progress, bool):
@@ -289,7 +329,7 @@ def optimize(
             bar.close()
     seconds = time.perf_counter() - t0
 
-    return opt.result(failure=failure, seconds=seconds, initial=initial)
+    return opt.result(failure=failure, seconds=seconds, initial=initial, threads=nthreads)
 
 
 def _plain(v):
@@ -317,7 +357,7 @@ def _json_safe(v):
     return v
 
 
-def _configured(scenario, method, seed, bounds, options) -> Scenario:
+def _configured(scenario, method, seed, bounds, options, robust=None) -> Scenario:
     """The scenario with the keyword overrides merged into its [optimizer] table."""
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
@@ -335,6 +375,14 @@ def _configured(scenario, method, seed, bounds, options) -> Scenario:
         table["bounds"] = {k: list(v) if isinstance(v, (tuple, list, np.ndarray)) else v for k, v in bounds.items()}
     for key, value in options.items():
         table[key] = value  # unknown keys and bad values are rejected by the scenario parser
+    if robust is False:
+        table.pop("robust", None)
+    elif robust is True:
+        table.setdefault("robust", {})
+    elif robust is not None:
+        if not isinstance(robust, Mapping):
+            raise TypeError(f"robust = {robust!r}: expected a dict of [optimizer.robust] keys, True or False")
+        table["robust"] = {**table.get("robust", {}), **robust}
     return Scenario.from_dict(d)
 
 

@@ -27,7 +27,7 @@ from matplotlib.patches import Circle
 from .simulation import fuel_unit
 
 __all__ = ["trajectories", "top_view", "side_view", "fuel", "overview", "convergence", "comparison", "animate",
-           "MARK_EVERY", "MAX_MARKS"]
+           "robust_comparison", "robust_before_after", "MARK_EVERY", "MAX_MARKS"]
 
 MARK_EVERY = 5.0  # seconds between the time markers along the trajectories (the paper's dots)
 MAX_MARKS = 24  # markers a trajectory at most: longer horizons space them by a multiple of MARK_EVERY
@@ -352,3 +352,6 @@ def animate(result, path, fps: float = 20, frames: int | None = None, dpi: int =
 
 def _fuel_at(result, t) -> float:
     return float(np.interp(t, result.t, result.fuel.sum(axis=1)))
+
+
+from .plot_robust import robust_before_after, robust_comparison  # noqa: E402  (their own module)
