@@ -92,6 +92,7 @@ add_library(swarmc STATIC
   cpp/src/obstacle_index.cpp
   cpp/src/shaped_keys.cpp
   cpp/src/uncertainty_keys.cpp
+  cpp/src/robust_keys.cpp
   cpp/src/launch_positions.cpp
   cpp/src/output_times.cpp
   cpp/src/scenario.cpp
@@ -112,6 +113,7 @@ add_library(swarmc STATIC
   cpp/src/uncertainty.cpp
   cpp/src/statistics.cpp
   cpp/src/ensemble.cpp
+  cpp/src/robust.cpp
   cpp/src/optimize/genetic_operators.cpp
   cpp/src/optimize/methods.cpp
   cpp/src/optimize/optimizer.cpp
@@ -142,7 +144,8 @@ if(SWARMC_BUILD_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_output.cpp
     cpp/python/bind_ensemble.cpp cpp/python/bind_fields.cpp
-    cpp/python/bind_sensitivity.cpp cpp/python/bind_checkpoint.cpp)
+    cpp/python/bind_sensitivity.cpp cpp/python/bind_checkpoint.cpp
+    cpp/python/bind_robust.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   # --scheduler hands a command to the package, run by the interpreter it was built for.
@@ -172,7 +175,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_optimize.cpp
     tests/cpp/test_checkpoint.cpp
     tests/cpp/test_sensitivity.cpp
-    tests/cpp/test_uncertainty.cpp)
+    tests/cpp/test_uncertainty.cpp
+    tests/cpp/test_robust.cpp)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
   target_compile_definitions(swarmc_tests PRIVATE

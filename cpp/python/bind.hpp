@@ -13,5 +13,7 @@ void bind_fields(pybind11::module_& m);  // bind_fields.cpp: Scenario.expanded, 
 // swarmc._core.sensitivity (bind_sensitivity.cpp).
 void bind_sensitivity(pybind11::module_& m);
 void bind_checkpoint(pybind11::module_& m);  // bind_checkpoint.cpp
+// Robust optimisation's statistics over samples (robust.hpp): bind_robust.cpp.
+void bind_robust(pybind11::module_& m);
 
 }  // namespace swarmc_python

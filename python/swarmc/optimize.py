@@ -58,6 +58,18 @@ class OptimizeResult:
     (simulations so far: a repeated candidate is looked up, not simulated
     again) and wall ``seconds``.
 
+    A robust run (``robust=`` or ``[optimizer.robust]``, MODEL.md section 7)
+    judges each candidate by its training samples: ``fun``, ``initial_fuel``
+    and the history's fitnesses are the objective over them, ``margins`` the
+    worst sample's, ``nfev`` counts every training simulation. ``robust``
+    holds the settings and the optimum's ``training`` statistics; and
+    ``validation`` the optimum on the independent validation ensemble:
+    ``samples``, ``seed``, ``mean``, ``quantile`` and ``cvar`` (at
+    ``alpha``), ``p_violation`` and ``p_violation_interval`` (95 % Wilson),
+    ``violating``, ``failed``, ``by_constraint`` (violating samples per
+    constraint), the per-sample ``fuel`` and ``violation``, and ``seconds``
+    (those simulations are not in ``nfev``). Both are None for a nominal run.
+
     ``scenario`` is the scenario with ``x`` set; :attr:`result` and
     :attr:`initial` are simulated when first read. A result pickles,
     deep-copies, and saves to JSON (:meth:`save`, :meth:`load`).
@@ -127,10 +139,23 @@ class OptimizeResult:
     def _headline(self) -> list[tuple[str, str]]:
         cut = "initial set failed" if self.initial_fuel is None else f"{self.cut:.1%}"
         unit = fuel_unit(self._initial_scenario.simulation["fuel_metric"])
-        return [("method", f"{self.method} (seed {self.seed})"), ("fuel", f"{self.fun:.8g} {unit}"), ("cut", cut),
+        rows = [("method", f"{self.method} (seed {self.seed})"), ("fuel", f"{self.fun:.8g} {unit}"), ("cut", cut),
                 ("feasible", f"{self.feasible} (violation {self.violation:.3g})"),
                 ("simulations", f"{self.nfev} in {self.ngen} generations, {self.nfail} failed"),
-                ("stopped", self.message)] + [(k, f"{v:.6g}") for k, v in self.x.items()]
+                ("stopped", self.message)]
+        if self.get("robust"):
+            rows.insert(2, ("robust", f"{self.robust['objective']} over {self.robust['samples']} samples, "
+                                      f"chance {self.robust['chance']:g}"))
+        if self.get("validation"):
+            v = self.validation
+            lo, hi = v["p_violation_interval"]
+            rows.append(("validation", f"{v['samples']} samples: mean {v['mean']:.6g} {unit}, "
+                                       f"P(violation) {v['p_violation']:.3g} [{lo:.3g}, {hi:.3g}]"))
+        return rows + [(k, f"{v:.6g}") for k, v in self.x.items()]
+
+    def get(self, key: str, default: Any = None) -> Any:
+        """A record key, or default when the record has none (an older record may lack ``robust``)."""
+        return self._record.get(key, default)
 
     def _repr_html_(self) -> str:
         return _html_table("OptimizeResult", self._headline())
@@ -138,9 +163,11 @@ class OptimizeResult:
     def __repr__(self) -> str:
         xs = ", ".join(f"{k}={v:.6g}" for k, v in self.x.items())
         cut = "initial set failed" if self.initial_fuel is None else f"{self.cut:.1%}"
+        v = self.get("validation")
+        checked = "" if not v else f", validation_p_violation={v['p_violation']:.3g}"
         return (f"OptimizeResult(method={self.method!r}, fun={self.fun:.6g}, cut={cut}, "
-                f"feasible={self.feasible}, nfev={self.nfev}, ngen={self.ngen}, converged={self.converged}, "
-                f"x={{{xs}}}, message={self.message!r})")
+                f"feasible={self.feasible}, nfev={self.nfev}, ngen={self.ngen}, converged={self.converged}"
+                f"{checked}, x={{{xs}}}, message={self.message!r})")
 
 
 def _restore_optimize_result(record, cached):
@@ -158,13 +185,15 @@ class Optimizer:
         opt.best_x, opt.best_fitness
 
     ``evaluate(X)`` is swarmc's own (OpenMP) evaluator. A NaN fitness or
-    violation, or an infinite violation, marks a failed candidate.
+    violation, or an infinite violation, marks a failed candidate. In a
+    robust run (``robust=``, see :func:`optimize`) ``evaluate`` simulates
+    each candidate's training samples and ``evaluations`` counts them.
     """
 
     def __init__(self, scenario: Scenario, method: str | None = None, *, seed: int | None = None,
                  bounds: Mapping[str, Sequence[float]] | None = None, max_steps: int | None = None,
-                 **options: Any):
-        self.scenario = _configured(scenario, method, seed, bounds, options)
+                 robust: Mapping[str, Any] | bool | None = None, **options: Any):
+        self.scenario = _configured(scenario, method, seed, bounds, options, robust)
         self._max_steps = max_steps
         self._problem = _core.Problem(self.scenario._core, self._max_steps)
         self._core = _core.make_optimizer(self._problem, self.scenario._core)
@@ -205,12 +234,13 @@ class Optimizer:
         self._core.stop(why)
 
     def result(self, *, failure: str | None = None, seconds: float = math.nan,
-               initial: SimulationResult | None = None) -> OptimizeResult:
+               initial: SimulationResult | None = None, threads: int | None = None) -> OptimizeResult:
         """The run so far as an :class:`OptimizeResult` (what :func:`optimize` returns
         for the same seed once ``done``), usable by every plot. The initial set and
-        the incumbent are simulated once more, for the record's margins.
+        the incumbent are simulated once more, for the record's margins (and a robust
+        incumbent validated, over ``threads`` OpenMP threads).
         failure: the first failed simulation's message, if any; seconds: the run's wall time."""
-        record = _core.optimize_record(self._core, self._problem, failure or "", seconds)
+        record = _core.optimize_record(self._core, self._problem, failure or "", seconds, _threads(threads))
         return OptimizeResult(record, initial=initial)
 
     def save_checkpoint(self, path: str | os.PathLike) -> None:
@@ -254,6 +284,7 @@ def optimize(
     executor: Any = None,
     chunk_size: int | None = None,
     checkpoint: str | os.PathLike | None = None,
+    robust: Mapping[str, Any] | bool | None = None,
     **options: Any,
 ) -> OptimizeResult:
     """Minimise the swarm's total fuel over the free potential parameters.
@@ -285,8 +316,16 @@ def optimize(
     version), the run resumes from it and ends with the result an
     uninterrupted run gives (the wall times apart); made for another run, it
     is refused with a ``CheckpointError`` (a ValueError) naming what differs.
+    robust: robust optimisation under the scenario's ``[uncertainty]``
+    (MODEL.md section 7): a dict of ``[optimizer.robust]`` keys
+    (``objective`` "mean", "quantile" or "cvar", ``alpha``, ``samples``,
+    ``chance``, ``validation_samples``) merged over the scenario's table
+    (``{}`` or True: the defaults), or False for a nominal run of a scenario
+    that has one. Every candidate is simulated on the same training samples;
+    ``max_evaluations`` counts those simulations. After the run the optimum
+    is validated on an independent ensemble (``OptimizeResult.validation``).
     """
-    opt = Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, **options)
+    opt = Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, robust=robust, **options)
     if callback is not None and not callable(callback):
         raise TypeError(f"callback = {callback!r}: expected a callable or None")
     if progress is not None and not isinstance(progress, bool):
@@ -338,7 +377,7 @@ def optimize(
             bar.close()
     seconds = time.perf_counter() - t0
 
-    return opt.result(failure=failure, seconds=seconds, initial=initial)
+    return opt.result(failure=failure, seconds=seconds, initial=initial, threads=nthreads)
 
 
 def _plain(v):
@@ -366,7 +405,7 @@ def _json_safe(v):
     return v
 
 
-def _configured(scenario, method, seed, bounds, options) -> Scenario:
+def _configured(scenario, method, seed, bounds, options, robust=None) -> Scenario:
     """The scenario with the keyword overrides merged into its [optimizer] table."""
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
@@ -384,6 +423,14 @@ def _configured(scenario, method, seed, bounds, options) -> Scenario:
         table["bounds"] = {k: list(v) if isinstance(v, (tuple, list, np.ndarray)) else v for k, v in bounds.items()}
     for key, value in options.items():
         table[key] = value  # unknown keys and bad values are rejected by the scenario parser
+    if robust is False:
+        table.pop("robust", None)
+    elif robust is True:
+        table.setdefault("robust", {})
+    elif robust is not None:
+        if not isinstance(robust, Mapping):
+            raise TypeError(f"robust = {robust!r}: expected a dict of [optimizer.robust] keys, True or False")
+        table["robust"] = {**table.get("robust", {}), **robust}
     return Scenario.from_dict(d)
 
 

@@ -28,7 +28,8 @@ from .plot_ensemble import ensemble, ensemble_trajectories  # figures of an ense
 from .simulation import fuel_unit
 
 __all__ = ["trajectories", "top_view", "side_view", "fuel", "overview", "convergence", "comparison", "pareto", "animate",
-           "ensemble", "ensemble_trajectories", "MARK_EVERY", "MAX_MARKS"]
+           "ensemble", "ensemble_trajectories",
+           "robust_comparison", "robust_before_after", "MARK_EVERY", "MAX_MARKS"]
 
 MARK_EVERY = 5.0  # seconds between the time markers along the trajectories (the paper's dots)
 MAX_MARKS = 24  # markers a trajectory at most: longer horizons space them by a multiple of MARK_EVERY
@@ -407,3 +408,6 @@ def animate(result, path, fps: float = 20, frames: int | None = None, dpi: int =
 
 def _fuel_at(result, t) -> float:
     return float(np.interp(t, result.t, result.fuel.sum(axis=1)))
+
+
+from .plot_robust import robust_before_after, robust_comparison  # noqa: E402  (their own module)
