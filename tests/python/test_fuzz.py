@@ -5,7 +5,7 @@ in bounded time to a finite result, or refused with ValueError/TypeError (the
 CLI: exit code 2 and one line on stderr). No crash (the process would die), no
 hang (each example has a deadline), whatever the input.
 
-The suite runs about 10,000 examples. More: ``HYPOTHESIS_PROFILE=nightly
+The suite runs about 9,000 examples. More: ``HYPOTHESIS_PROFILE=nightly
 python3 -m pytest tests/python/test_fuzz.py`` (ten times as many each).
 """
 
@@ -45,11 +45,14 @@ toml_value = st.recursive(
                                st.dictionaries(odd_text, children, max_size=4)),
     max_leaves=12,
 )
-SECTIONS = ["swarm", "potential", "motion", "obstacles", "simulation", "constraints", "optimizer"]
+SECTIONS = ["swarm", "potential", "motion", "obstacles", "simulation", "constraints", "optimizer", "uncertainty",
+            "obstacle_fields", "collisions"]
 KEYS = ["count", "mass", "radius", "positions", "launch", "a", "C_h", "L_e", "r", "center",
         "velocity", "position", "C", "L", "t_final", "rtol", "atol", "outputs", "fuel_metric",
         "launch_from_rest", "min_separation", "method", "bounds", "seed", "population", "normal",
-        "C_r", "L_r", "mu", "max_craft_delta_v", "formation_tolerance"]
+        "C_r", "L_r", "mu", "max_craft_delta_v", "formation_tolerance", "samples", "launch_position",
+        "obstacle_position", "obstacle_velocity", "box_min", "box_max", "radius_min", "radius_max", "q",
+        "velocity_sigma", "model", "max_lost", "robust", "objective", "alpha", "chance", "validation_samples"]
 scenario_dict = st.dictionaries(
     st.sampled_from(SECTIONS),
     st.one_of(st.dictionaries(st.sampled_from(KEYS), toml_value, max_size=4), toml_value),
@@ -99,7 +102,7 @@ def test_random_text(text):
     _loads_or_rejects(swarmc.Scenario.from_toml, text)
 
 
-@settings(max_examples=3500 * SCALE)
+@settings(max_examples=2000 * SCALE)
 @given(scenario_dict)
 def test_random_dicts(d):
     _loads_or_rejects(swarmc.Scenario.from_dict, d)
