@@ -307,44 +307,6 @@ def comparison(optimized) -> Figure:
     return fig
 
 
-def pareto(result, ax=None, nominal: bool = True, knee: bool = True) -> Figure:
-    """The front of a pymoo run on :func:`swarmc.interop.pymoo_problem` (its first
-    two objectives), in natural units: margins as margins (pymoo minimised them
-    negated). ``knee``: the front's point nearest the ideal point once both
-    objectives are scaled to [0, 1]; ``nominal``: the scenario's own parameters
-    (simulated once more)."""
-    problem = result.problem
-    names = list(problem.objectives[:2])
-    if len(names) < 2:
-        raise ValueError(f"pareto: the problem has {len(names)} objective; a front needs two")
-    sign = np.array([1.0 if n in ("fuel", "delta_v") else -1.0 for n in names])
-    front = np.atleast_2d(result.F)[:, :2] * sign
-    order = np.argsort(front[:, 0])
-    fig, ax = _new_axes(ax)
-    ax.plot(*front[order].T, "o-", color="tab:blue", label=f"front ({len(front)} points)")
-    if knee and len(front) > 1:
-        span = np.ptp(front, axis=0)
-        scaled = (front - front.min(axis=0)) / np.where(span > 0, span, 1.0)
-        ideal = np.where(sign > 0, 0.0, 1.0)  # fuel low, margins high
-        k = int(np.argmin(np.linalg.norm(scaled - ideal, axis=1)))
-        ax.plot(*front[k], "*", ms=16, color="tab:orange", label="knee")
-    if nominal:
-        row = problem.evaluate_rows(problem.initial)[0]
-        from .interop import _objective
-
-        point = np.array([_objective(row, n) for n in names]) * sign
-        ax.plot(*point, "s", ms=10, color="tab:red", label="nominal (the scenario's parameters)")
-    unit = fuel_unit(problem.scenario.simulation["fuel_metric"])
-    labels = {"fuel": f"total fuel [{unit}]", "delta_v": "total delta-v [m/s]"}
-    margin = lambda n: f"{n} margin [{'m/s' if n == 'max_craft_delta_v' else 'm'}]"  # noqa: E731
-    ax.set_xlabel(labels.get(names[0]) or margin(names[0]))
-    ax.set_ylabel(labels.get(names[1]) or margin(names[1]))
-    ax.set_title("Pareto front")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    return fig
-
-
 def animate(result, path, fps: float = 20, frames: int | None = None, dpi: int = 100) -> str:
     """Write the flight as a movie: top and side views, the craft with their
     trails, the obstacles where they are, a time stamp in every frame.
@@ -411,3 +373,4 @@ def _fuel_at(result, t) -> float:
 
 
 from .plot_robust import robust_before_after, robust_comparison  # noqa: E402  (their own module)
+from .plot_pareto import pareto  # noqa: E402  (its own module)

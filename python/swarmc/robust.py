@@ -23,7 +23,8 @@ import time
 from typing import Any, Mapping
 
 from . import _core, plot
-from .optimize import _json_safe, optimize
+from .optimize import optimize
+from .optimize_result import _json_safe
 from .scenario import Scenario
 from .simulation import simulate
 
