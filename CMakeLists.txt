@@ -109,6 +109,7 @@ add_library(swarmc STATIC
   cpp/src/simulate.cpp
   cpp/src/field_sensitivity.cpp
   cpp/src/sensitivity.cpp
+  cpp/src/work_gradient.cpp
   cpp/src/evaluate.cpp
   cpp/src/uncertainty.cpp
   cpp/src/statistics.cpp

@@ -10,11 +10,10 @@
 #include "integration_hooks.hpp"
 #include "stopwatch.hpp"
 #include "swarmc/observables.hpp"
+#include "work_gradient.hpp"
 
 namespace swarmc {
 namespace {
-
-double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 bool all_finite(const double* x, std::size_t n) {
   return std::all_of(x, x + n, [](double v) { return std::isfinite(v); });
@@ -27,21 +26,21 @@ double norm_derivative(const double* w, const double* dw) {
   return norm > 0.0 ? dot3(w, dw) / norm : 0.0;
 }
 
-double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
-
 bool same_approach(const Approach& a, const Approach& b) {
   return a.value == b.value && a.i == b.i && a.j == b.j && a.time == b.time;
 }
 
 // The forward sensitivities s_k = dx/dp_k of one run, riding along its steps:
-// ds_k/dt = (df/dx) s_k + df/dp_k, and the fuel integrands' derivatives as
-// quadrature sensitivities. The launch positions depend on no parameter, so s_k(0) = 0.
+// ds_k/dt = (df/dx) s_k + df/dp_k; the work's gradient from them at the zeros
+// of a . v (work_gradient.hpp), and the delta-v integrands' derivatives as
+// quadrature sensitivities when they are wanted (delta_v_wanted()). The launch
+// positions depend on no parameter, so s_k(0) = 0.
 class SensitivityHooks : public IntegrationHooks {
  public:
   SensitivityHooks(const Scenario& scenario, std::vector<std::size_t> wrt)
       : scenario_(scenario), n_(scenario.count()), ns_(wrt.size()), field_(scenario.field, n_, std::move(wrt)),
         v_(3 * n_), a_(3 * n_), dv_(3 * n_), da_(3 * n_), launch_work_(ns_, 0.0), launch_delta_v_(ns_ * n_, 0.0),
-        separation_(ns_, 0.0), clearance_(ns_, 0.0) {}
+        separation_(ns_, 0.0), clearance_(ns_, 0.0), delta_v_(delta_v_wanted(scenario)) {}
 
   void set_up(Sundials& sun, OdeSystem& system, const RunSettings&, const double* v0) override {
     system.hooks_data = this;
@@ -68,9 +67,12 @@ class SensitivityHooks : public IntegrationHooks {
     check(CVodeSetSensParams(sun.cvode, nullptr, scale_.data(), nullptr), "CVodeSetSensParams", system);
     check(CVodeSensEEtolerances(sun.cvode), "CVodeSensEEtolerances", system);
     check(CVodeSetSensErrCon(sun.cvode, SUNTRUE), "CVodeSetSensErrCon", system);
-    // The work's derivative integrand m sign(g) dg jumps where g = a . v
-    // changes sign: without error control on it the steps stride over those
-    // jumps and the gradient is off in the second digit.
+    work_ = std::make_unique<WorkGradient>(*kernel_, field_, n_, scenario_.mass);
+    work_->start(position_at_launch().data());
+    if (!delta_v_) return;
+    // The delta-v integrands' derivatives (a . da) / |a| are continuous, but
+    // need the field's second derivatives: only where the metric or a
+    // constraint reads them. The work's components stay 0 (the identity gives those).
     check(CVodeQuadSensInit(sun.cvode, quad_sens_rhs, quad_sens_), "CVodeQuadSensInit", system);
     check(CVodeQuadSensEEtolerances(sun.cvode), "CVodeQuadSensEEtolerances", system);
     check(CVodeSetQuadSensErrCon(sun.cvode, SUNTRUE), "CVodeSetQuadSensErrCon", system);
@@ -78,6 +80,7 @@ class SensitivityHooks : public IntegrationHooks {
 
   void after_step(Sundials& sun, const ApproachTracker& tracker, double t_begin, double t) override {
     if (ns_ == 0) return;
+    work_->after_step(sun.cvode, *system_, position_, sens_out_, t_begin, t);
     if (std::isfinite(tracker.separation.value) && !same_approach(tracker.separation, seen_separation_)) {
       seen_separation_ = tracker.separation;
       approach_derivative(sun, seen_separation_, t_begin, t, false, separation_);
@@ -91,25 +94,26 @@ class SensitivityHooks : public IntegrationHooks {
   void finish(Sundials& sun, const SimulationResult& res) override {
     out_.gradient.assign(ns_, 0.0);
     out_.formation_error.assign(ns_, 0.0);
-    out_.max_craft_delta_v.assign(ns_, 0.0);
+    if (delta_v_) out_.max_craft_delta_v.assign(ns_, 0.0);
     if (std::isfinite(res.min_separation.value)) out_.min_separation = separation_;
     if (std::isfinite(res.min_clearance.value)) out_.min_clearance = clearance_;
     if (ns_ == 0) return;
     double t = 0.0;
     check(CVodeGetSens(sun.cvode, &t, sens_out_), "CVodeGetSens", *system_);
-    check(CVodeGetQuadSens(sun.cvode, &t, quad_sens_), "CVodeGetQuadSens", *system_);
+    if (delta_v_) check(CVodeGetQuadSens(sun.cvode, &t, quad_sens_), "CVodeGetQuadSens", *system_);
+    const std::vector<double> work = work_->finish(t, res.final_positions.data(), sens_out_);
+    out_.work_zeros = work_->zeros();
     const std::size_t busiest = static_cast<std::size_t>(
         std::max_element(res.final_delta_v.begin(), res.final_delta_v.end()) - res.final_delta_v.begin());
     const std::size_t worst = worst_formed(res);
     for (std::size_t k = 0; k < ns_; ++k) {
-      const double* q = N_VGetArrayPointer(quad_sens_[k]);
-      double work = launch_work_[k], delta_v = 0.0;
-      for (std::size_t i = 0; i < n_; ++i) {
-        work += q[i];
-        delta_v += q[n_ + i] + launch_delta_v_[k * n_ + i];
+      double delta_v = 0.0;
+      if (delta_v_) {
+        const double* q = N_VGetArrayPointer(quad_sens_[k]);
+        for (std::size_t i = 0; i < n_; ++i) delta_v += q[n_ + i] + launch_delta_v_[k * n_ + i];
+        out_.max_craft_delta_v[k] = q[n_ + busiest] + launch_delta_v_[k * n_ + busiest];
       }
-      out_.gradient[k] = res.fuel(work, delta_v);
-      out_.max_craft_delta_v[k] = q[n_ + busiest] + launch_delta_v_[k * n_ + busiest];
+      out_.gradient[k] = res.fuel(work[k] + launch_work_[k], delta_v);
       const double* s = N_VGetArrayPointer(sens_out_[k]);
       out_.formation_error[k] = field_.formation_distance_derivative(k, t, &res.final_positions[3 * worst], &s[3 * worst]);
     }
@@ -158,7 +162,7 @@ class SensitivityHooks : public IntegrationHooks {
     return finite ? 0 : 1;
   }
 
-  // d/dp_k of W_i' = m |g_i| and dv_i' = |a_i| (g_i = a_i . v_i): m sign(g_i) dg_i and (a_i . da_i) / |a_i|.
+  // d/dp_k of dv_i' = |a_i|: (a_i . da_i) / |a_i|; the work's components (the first N) stay 0.
   int fuel_rhs(double t, const double* x, N_Vector* s, N_Vector* q_dot) {
     const auto t0 = Clock::now();
     kernel_->velocity(t, x, v_.data());
@@ -171,7 +175,7 @@ class SensitivityHooks : public IntegrationHooks {
       double* q = N_VGetArrayPointer(q_dot[k]);
       for (std::size_t i = 0; i < n_; ++i) {
         const double *a = &a_[3 * i], *v = &v_[3 * i], *da = &da_[3 * i], *dv = &dv_[3 * i];
-        q[i] = scenario_.mass * sign(dot3(a, v)) * (dot3(da, v) + dot3(a, dv));
+        q[i] = 0.0;
         q[n_ + i] = norm_derivative(a, da);
       }
       finite = finite && all_finite(q, 2 * n_);
@@ -180,13 +184,23 @@ class SensitivityHooks : public IntegrationHooks {
     return finite ? 0 : 1;
   }
 
+  // The delta-v quadratures' sensitivities: for the metric or the budget constraint.
+  static bool delta_v_wanted(const Scenario& s) {
+    return s.simulation.fuel_metric == FuelMetric::DeltaV || s.constraints.max_craft_delta_v.has_value();
+  }
+
+  std::vector<double> position_at_launch() const {
+    std::vector<double> x0(3 * n_);
+    for (std::size_t i = 0; i < n_; ++i)
+      for (int a = 0; a < 3; ++a) x0[3 * i + a] = scenario_.positions[i][a];
+    return x0;
+  }
+
   // The launch impulse's derivatives (launch_from_rest): m v . dv and
   // (v . dv) / |v|, with dv = df/dp at the launch (s = 0 there).
   void charge_launch(const double* v0) {
     if (!scenario_.simulation.launch_from_rest) return;
-    std::vector<double> x0(3 * n_);
-    for (std::size_t i = 0; i < n_; ++i)
-      for (int a = 0; a < 3; ++a) x0[3 * i + a] = scenario_.positions[i][a];
+    const std::vector<double> x0 = position_at_launch();
     for (std::size_t k = 0; k < ns_; ++k) {
       std::fill(dv_.begin(), dv_.end(), 0.0);
       field_.add_parameter_derivative(k, 0.0, x0.data(), dv_.data());
@@ -248,6 +262,8 @@ class SensitivityHooks : public IntegrationHooks {
   std::vector<double> separation_, clearance_;  // at the latest closest approaches
   Approach seen_separation_, seen_clearance_;
   std::vector<double> scale_;
+  bool delta_v_;                          // with the delta-v quadratures' sensitivities
+  std::unique_ptr<WorkGradient> work_;
   N_Vector *sens_ = nullptr, *sens_out_ = nullptr, *quad_sens_ = nullptr;
   N_Vector position_ = nullptr;
 };

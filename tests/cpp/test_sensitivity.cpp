@@ -36,11 +36,12 @@ std::ptrdiff_t busiest_craft(const SimulationResult& r) {
 
 // Central differences of observed() by one parameter, Richardson-extrapolated
 // ((4 D(h/2) - D(h)) / 3: truncation O(h^4)), with h = 2e-4 of the
-// parameter's scale: at 1e-3 the fuel's higher derivatives (the |a . v|
+// parameter's scale by default: at 1e-3 the fuel's higher derivatives (the |a . v|
 // kinks) still show, below 1e-4 the noise does. `same_active[m]` says
 // whether every perturbed run kept observable m's active pair (or craft-obstacle).
-std::vector<double> differences(const Scenario& s, const std::string& name, std::vector<bool>& same_active) {
-  const double p = get_parameter(s, name), h = 2e-4 * std::max(1.0, std::fabs(p));
+std::vector<double> differences(const Scenario& s, const std::string& name, std::vector<bool>& same_active,
+                                double relative_step) {
+  const double p = get_parameter(s, name), h = relative_step * std::max(1.0, std::fabs(p));
   const SimulationResult base = simulate(s, tight());
   same_active.assign(kObserved, true);
   auto at = [&](double x) {
@@ -65,14 +66,14 @@ std::vector<double> differences(const Scenario& s, const std::string& name, std:
 // itself and 0.1 of the largest of its kind: the differences carry the same
 // absolute noise in every component (the fuel's jitter over h, ~1e-6 here),
 // so a component far below the largest is held at that scale.
-void check_against_differences(const Scenario& s, const std::vector<std::string>& wrt) {
+void check_against_differences(const Scenario& s, const std::vector<std::string>& wrt, double relative_step = 2e-4) {
   const SensitivityResult r = sensitivity(s, wrt, tight());
   const std::vector<const std::vector<double>*> exact = {&r.gradient, &r.min_separation, &r.min_clearance,
                                                          &r.formation_error, &r.max_craft_delta_v};
   const char* names[] = {"total_fuel", "min_separation", "min_clearance", "formation_error", "max_craft_delta_v"};
   for (std::size_t k = 0; k < wrt.size(); ++k) {
     std::vector<bool> same_active;
-    const std::vector<double> fd = differences(s, wrt[k], same_active);
+    const std::vector<double> fd = differences(s, wrt[k], same_active, relative_step);
     for (std::size_t m = 0; m < kObserved; ++m) {
       if (exact[m]->empty() || !same_active[m]) continue;
       double largest = 0.0;
@@ -149,4 +150,31 @@ TEST_CASE("sensitivity: an unknown or repeated parameter is named", "[sensitivit
   CHECK_THROWS_WITH(sensitivity(s, {"C_h", "zeta"}), Catch::StartsWith("wrt = zeta: unknown parameter (expected one of a, b"));
   CHECK_THROWS_WITH(sensitivity(s, {"r", "r"}), "wrt = r: listed twice");
   CHECK_THROWS_AS(check_sensitivity_parameters({"nope"}), ScenarioError);
+}
+
+// The work's gradient comes from the zeros of every a_i . v_i (the
+// total-variation identity, work_gradient.hpp): a slalom between ten
+// obstacles makes each craft's speed rise and fall about six times.
+TEST_CASE("the work gradient matches differences where a . v changes sign often", "[sensitivity]") {
+  Scenario s = small_swarm(3, 30.0);
+  s.field.obstacles.clear();
+  for (int m = 0; m < 10; ++m) {
+    Obstacle o;
+    o.position = Vec3(4.0 + 3.0 * m, m % 2 ? 8.0 : -8.0, (m % 3 - 1) * 6.0);
+    o.L = 1.0;
+    s.field.obstacles.push_back(o);
+  }
+  const SensitivityResult r = sensitivity(s, {"mu", "L_r"}, tight());
+  CHECK(r.work_zeros >= 15);
+  // Convergence: the zeros are located on the interpolant, so a looser run
+  // gives the same gradient to about its tolerance.
+  SolverOptions looser = tight();
+  looser.rtol = 1e-10;
+  looser.atol = 1e-12;
+  const SensitivityResult l = sensitivity(s, {"mu", "L_r"}, looser);
+  for (std::size_t k = 0; k < 2; ++k) CHECK(l.gradient[k] == Approx(r.gradient[k]).epsilon(1e-8));
+  // The sharp obstacles (L = 1) make the fuel's jitter from the step
+  // sequence larger here: over h = 2e-4 it reaches 1e-5 of the gradient, over
+  // 1e-3 a fifth of that, while the truncation (h^4) stays far below it.
+  check_against_differences(s, {"a", "c", "C_h", "L_e", "r", "mu", "L_r", "u_x"}, 1e-3);
 }

@@ -18,6 +18,8 @@ struct SensitivityResult {
   // and time, held fixed (the envelope theorem); empty where the observable
   // has nothing to measure (one craft: min_separation; no obstacles: min_clearance).
   std::vector<double> min_separation, min_clearance, formation_error, max_craft_delta_v;
+  // The work gradient's interior piece ends: sign changes of some craft's a_i . v_i located.
+  std::size_t work_zeros = 0;
   SimulationResult result;  // the run the derivatives belong to
   double seconds = 0;       // its wall time
 };

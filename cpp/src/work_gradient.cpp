@@ -1,0 +1,121 @@
+#include "work_gradient.hpp"
+
+#include <cvodes/cvodes.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+
+namespace swarmc {
+namespace {
+double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+}  // namespace
+
+WorkGradient::WorkGradient(FieldKernel& kernel, FieldSensitivity& field, std::size_t craft, double mass)
+    : kernel_(kernel),
+      field_(field),
+      n_(craft),
+      mass_(mass),
+      sign_(craft, 0.0),
+      g_(craft),
+      g_end_(craft),
+      v_(3 * craft),
+      a_(3 * craft),
+      dv_(3 * craft),
+      d_(craft * field.parameters()),
+      gradient_(field.parameters(), 0.0) {}
+
+void WorkGradient::flow_power(double t, const double* x, std::vector<double>& g_out) {
+  kernel_.velocity(t, x, v_.data());
+  kernel_.derivative(v_.data(), 1.0, a_.data());
+  for (std::size_t i = 0; i < n_; ++i) g_out[i] = dot3(&a_[3 * i], &v_[3 * i]);
+}
+
+void WorkGradient::endpoint_terms(double t, const double* x, N_Vector* s) {
+  const std::size_t ns = field_.parameters();
+  kernel_.velocity(t, x, v_.data());
+  for (std::size_t k = 0; k < ns; ++k) {
+    if (s) {
+      kernel_.derivative(N_VGetArrayPointer(s[k]), 0.0, dv_.data());
+    } else {
+      std::fill(dv_.begin(), dv_.end(), 0.0);
+    }
+    field_.add_parameter_derivative(k, t, x, dv_.data());
+    for (std::size_t i = 0; i < n_; ++i) d_[i * ns + k] = dot3(&v_[3 * i], &dv_[3 * i]);
+  }
+}
+
+void WorkGradient::add_terms(std::size_t i, double weight, const std::vector<double>& d) {
+  const std::size_t ns = field_.parameters();
+  for (std::size_t k = 0; k < ns; ++k) gradient_[k] += weight * d[i * ns + k];
+}
+
+void WorkGradient::start(const double* x0) {
+  endpoint_terms(0.0, x0, nullptr);
+  d0_ = d_;
+  flow_power(0.0, x0, g_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    sign_[i] = sign(g_[i]);
+    add_terms(i, -mass_ * sign_[i], d0_);
+  }
+}
+
+double WorkGradient::zero_of(std::size_t i, double lo, double g_lo, double hi, double g_hi, void* cvode,
+                             const OdeSystem& system, N_Vector scratch) {
+  // Illinois: regula falsi, halving the value kept twice in a row (superlinear, and bracketed).
+  const double tolerance = 4.0 * DBL_EPSILON * std::max(std::fabs(lo), std::fabs(hi));
+  int kept = 0;
+  double t = lo;
+  for (int iteration = 0; iteration < 100 && hi - lo > tolerance; ++iteration) {
+    const double previous = t;
+    t = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+    if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
+    if (iteration > 0 && std::fabs(t - previous) <= tolerance) break;
+    check(CVodeGetDky(cvode, t, 0, scratch), "CVodeGetDky", system);
+    flow_power(t, N_VGetArrayPointer(scratch), g_end_);
+    const double g = g_end_[i];
+    if (g == 0.0) return t;
+    if (sign(g) == sign(g_hi)) {
+      hi = t, g_hi = g;
+      if (kept == 1) g_lo *= 0.5;
+      kept = 1;
+    } else {
+      lo = t, g_lo = g;
+      if (kept == -1) g_hi *= 0.5;
+      kept = -1;
+    }
+  }
+  return t;
+}
+
+void WorkGradient::after_step(void* cvode, const OdeSystem& system, N_Vector scratch, N_Vector* sens, double t_begin,
+                              double t) {
+  check(CVodeGetDky(cvode, t, 0, scratch), "CVodeGetDky", system);
+  std::vector<double> g_step(n_);
+  flow_power(t, N_VGetArrayPointer(scratch), g_step);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double now = sign(g_step[i]);
+    if (now == 0.0 || now == sign_[i]) continue;
+    if (sign_[i] == 0.0) {  // g_i leaves 0 (it was 0 at launch): its first piece begins
+      sign_[i] = now;
+      add_terms(i, -mass_ * now, d0_);
+      continue;
+    }
+    const double when = zero_of(i, t_begin, g_[i], t, g_step[i], cvode, system, scratch);
+    check(CVodeGetDky(cvode, when, 0, scratch), "CVodeGetDky", system);
+    check(CVodeGetSensDky(cvode, when, 0, sens), "CVodeGetSensDky", system);
+    endpoint_terms(when, N_VGetArrayPointer(scratch), sens);
+    add_terms(i, 2.0 * mass_ * sign_[i], d_);
+    sign_[i] = now;
+    ++zeros_;
+  }
+  g_ = g_step;
+}
+
+std::vector<double> WorkGradient::finish(double t_f, const double* x, N_Vector* sens) {
+  endpoint_terms(t_f, x, sens);
+  for (std::size_t i = 0; i < n_; ++i) add_terms(i, mass_ * sign_[i], d_);
+  return gradient_;
+}
+
+}  // namespace swarmc
