@@ -1,5 +1,6 @@
 #include "field_sensitivity.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include "swarmc/observables.hpp"
@@ -34,20 +35,46 @@ std::size_t differentiable_parameter_index(const std::string& name) {
 }
 
 FieldSensitivity::FieldSensitivity(const Field& field, std::size_t craft, std::vector<std::size_t> wrt)
-    : field_(field), n_(craft), wrt_(std::move(wrt)), x1_(3 * craft), v1_(3 * craft), x2_(3 * craft), v2_(3 * craft) {}
+    : field_(field), n_(craft), wrt_(std::move(wrt)), xm_(3 * craft), vm_(3 * craft), x2_(3 * craft), v2_(3 * craft) {
+  // Parameters of the same terms share an evaluation, of those terms alone.
+  for (unsigned terms = 1; terms <= kAllTerms; ++terms) {
+    std::vector<std::size_t> group;
+    for (std::size_t k = 0; k < wrt_.size(); ++k)
+      if (differentiable_parameters()[wrt_[k]].terms == terms) group.push_back(k);
+    for (std::size_t first = 0; first < group.size(); first += kChunk)
+      chunks_.emplace_back(group.begin() + static_cast<std::ptrdiff_t>(first),
+                           group.begin() + static_cast<std::ptrdiff_t>(std::min(group.size(), first + kChunk)));
+  }
+}
 
 double FieldSensitivity::value(std::size_t k) const {
   FieldParameters<double> p(field_);
   return *parameter_slots(p)[wrt_[k]];
 }
 
-void FieldSensitivity::add_parameter_derivative(std::size_t k, double t, const double* x, double* out) {
-  const std::size_t index = wrt_[k];
-  FieldParameters<D> p(field_);
-  parameter_slots(p)[index]->deriv = 1.0;
-  for (std::size_t a = 0; a < 3 * n_; ++a) x1_[a] = D(x[a]);
-  velocity_field(field_, p, n_, x1_.data(), D(t), v1_.data(), differentiable_parameters()[index].terms);
-  for (std::size_t a = 0; a < 3 * n_; ++a) out[a] += v1_[a].deriv;
+void FieldSensitivity::add_parameter_derivatives(double t, const double* x, double* const* out) {
+  for (std::size_t a = 0; a < 3 * n_; ++a) xm_[a] = M(x[a]);
+  for (const std::vector<std::size_t>& chunk : chunks_) {
+    FieldParameters<M> p(field_);
+    for (std::size_t j = 0; j < chunk.size(); ++j) parameter_slots(p)[wrt_[chunk[j]]]->d[j] = 1.0;
+    velocity_field(field_, p, n_, xm_.data(), M(t), vm_.data(), differentiable_parameters()[wrt_[chunk[0]]].terms);
+    for (std::size_t j = 0; j < chunk.size(); ++j) {
+      double* o = out[chunk[j]];
+      for (std::size_t a = 0; a < 3 * n_; ++a) o[a] += vm_[a].d[j];
+    }
+  }
+}
+
+void FieldSensitivity::velocity_derivatives(const FieldKernel& kernel, double t, const double* x,
+                                            const double* const* s, double* const* out) {
+  for (std::size_t k = 0; k < wrt_.size(); ++k) {
+    if (s) {
+      kernel.derivative(s[k], 0.0, out[k]);
+    } else {
+      std::fill(out[k], out[k] + 3 * n_, 0.0);
+    }
+  }
+  add_parameter_derivatives(t, x, out);
 }
 
 void FieldSensitivity::acceleration_derivative(std::size_t k, double t, const double* x, const double* v,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "multi_dual.hpp"
 #include "swarmc/model.hpp"
 
 namespace swarmc {
@@ -31,8 +32,14 @@ class FieldSensitivity {
   // p_k's value in the field.
   double value(std::size_t k) const;
 
-  // out += df/dp_k at (x, t) (x held fixed).
-  void add_parameter_derivative(std::size_t k, double t, const double* x, double* out);
+  // out[k] += df/dp_k at (x, t) (x held fixed) for every parameter k: one
+  // evaluation of the field's terms on multi-directional duals per
+  // kChunk parameters that depend on the same terms.
+  void add_parameter_derivatives(double t, const double* x, double* const* out);
+  // out[k] = dv/dp_k = (df/dx) s[k] + df/dp_k for every k, the kernel's last
+  // point being (x, t); s = nullptr: s = 0.
+  void velocity_derivatives(const FieldKernel& kernel, double t, const double* x, const double* const* s,
+                            double* const* out);
   // The total derivative by p_k of the acceleration along the flow,
   // a = (df/dx) f + df/dt, where x moves by s = dx/dp_k and v = f(x, t) by
   // dv = dv/dp_k: a second derivative of the field, by nested dual numbers.
@@ -46,9 +53,12 @@ class FieldSensitivity {
   Field field_;
   std::size_t n_;
   std::vector<std::size_t> wrt_;
+  static constexpr std::size_t kChunk = 8;
   using D = Dual<double>;
   using DD = Dual<D>;
-  std::vector<D> x1_, v1_;
+  using M = MultiDual<static_cast<int>(kChunk)>;
+  std::vector<std::vector<std::size_t>> chunks_;  // positions in wrt_, at most kChunk each, one kind of terms
+  std::vector<M> xm_, vm_;
   std::vector<DD> x2_, v2_;
 };
 

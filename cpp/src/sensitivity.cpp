@@ -39,8 +39,11 @@ class SensitivityHooks : public IntegrationHooks {
  public:
   SensitivityHooks(const Scenario& scenario, std::vector<std::size_t> wrt)
       : scenario_(scenario), n_(scenario.count()), ns_(wrt.size()), field_(scenario.field, n_, std::move(wrt)),
-        v_(3 * n_), a_(3 * n_), dv_(3 * n_), da_(3 * n_), launch_work_(ns_, 0.0), launch_delta_v_(ns_ * n_, 0.0),
-        separation_(ns_, 0.0), clearance_(ns_, 0.0), delta_v_(delta_v_wanted(scenario)) {}
+        v_(3 * n_), a_(3 * n_), da_(3 * n_), dv_(ns_ * 3 * n_), s_rows_(ns_), out_rows_(ns_), dv_rows_(ns_),
+        launch_work_(ns_, 0.0), launch_delta_v_(ns_ * n_, 0.0), separation_(ns_, 0.0), clearance_(ns_, 0.0),
+        delta_v_(delta_v_wanted(scenario)) {
+    for (std::size_t k = 0; k < ns_; ++k) dv_rows_[k] = &dv_[k * 3 * n_];
+  }
 
   void set_up(Sundials& sun, OdeSystem& system, const RunSettings&, const double* v0) override {
     system.hooks_data = this;
@@ -143,21 +146,19 @@ class SensitivityHooks : public IntegrationHooks {
     return of(data).fuel_rhs(t, N_VGetArrayPointer(y), s, q_dot);
   }
 
-  // dv/dp_k = (df/dx) s_k + df/dp_k at the kernel's point (x, t), into out.
-  void velocity_derivative(std::size_t k, double t, const double* x, const double* s, double* out) {
-    kernel_->derivative(s, 0.0, out);
-    field_.add_parameter_derivative(k, t, x, out);
+  // dv/dp_k = (df/dx) s_k + df/dp_k at (x, t) for every k, into out[k] (s: N_Vectors).
+  void velocity_derivatives(double t, const double* x, N_Vector* s, double* const* out) {
+    kernel_->velocity(t, x, v_.data());
+    for (std::size_t k = 0; k < ns_; ++k) s_rows_[k] = N_VGetArrayPointer(s[k]);
+    field_.velocity_derivatives(*kernel_, t, x, s_rows_.data(), out);
   }
 
   int sensitivity_rhs(double t, const double* x, N_Vector* s, N_Vector* s_dot) {
     const auto t0 = Clock::now();
-    kernel_->velocity(t, x, v_.data());
+    for (std::size_t k = 0; k < ns_; ++k) out_rows_[k] = N_VGetArrayPointer(s_dot[k]);
+    velocity_derivatives(t, x, s, out_rows_.data());
     bool finite = true;
-    for (std::size_t k = 0; k < ns_; ++k) {
-      double* out = N_VGetArrayPointer(s_dot[k]);
-      velocity_derivative(k, t, x, N_VGetArrayPointer(s[k]), out);
-      finite = finite && all_finite(out, 3 * n_);
-    }
+    for (std::size_t k = 0; k < ns_; ++k) finite = finite && all_finite(out_rows_[k], 3 * n_);
     system_->stats->rhs_seconds += seconds_since(t0);
     return finite ? 0 : 1;
   }
@@ -165,16 +166,15 @@ class SensitivityHooks : public IntegrationHooks {
   // d/dp_k of dv_i' = |a_i|: (a_i . da_i) / |a_i|; the work's components (the first N) stay 0.
   int fuel_rhs(double t, const double* x, N_Vector* s, N_Vector* q_dot) {
     const auto t0 = Clock::now();
-    kernel_->velocity(t, x, v_.data());
+    velocity_derivatives(t, x, s, dv_rows_.data());
     kernel_->derivative(v_.data(), 1.0, a_.data());
     bool finite = true;
     for (std::size_t k = 0; k < ns_; ++k) {
       const double* sk = N_VGetArrayPointer(s[k]);
-      velocity_derivative(k, t, x, sk, dv_.data());
-      field_.acceleration_derivative(k, t, x, v_.data(), sk, dv_.data(), da_.data());
+      field_.acceleration_derivative(k, t, x, v_.data(), sk, dv_rows_[k], da_.data());
       double* q = N_VGetArrayPointer(q_dot[k]);
       for (std::size_t i = 0; i < n_; ++i) {
-        const double *a = &a_[3 * i], *v = &v_[3 * i], *da = &da_[3 * i], *dv = &dv_[3 * i];
+        const double *a = &a_[3 * i], *da = &da_[3 * i];
         q[i] = 0.0;
         q[n_ + i] = norm_derivative(a, da);
       }
@@ -201,12 +201,11 @@ class SensitivityHooks : public IntegrationHooks {
   void charge_launch(const double* v0) {
     if (!scenario_.simulation.launch_from_rest) return;
     const std::vector<double> x0 = position_at_launch();
+    field_.velocity_derivatives(*kernel_, 0.0, x0.data(), nullptr, dv_rows_.data());
     for (std::size_t k = 0; k < ns_; ++k) {
-      std::fill(dv_.begin(), dv_.end(), 0.0);
-      field_.add_parameter_derivative(k, 0.0, x0.data(), dv_.data());
       for (std::size_t i = 0; i < n_; ++i) {
-        launch_work_[k] += scenario_.mass * dot3(&v0[3 * i], &dv_[3 * i]);
-        launch_delta_v_[k * n_ + i] = norm_derivative(&v0[3 * i], &dv_[3 * i]);
+        launch_work_[k] += scenario_.mass * dot3(&v0[3 * i], &dv_rows_[k][3 * i]);
+        launch_delta_v_[k * n_ + i] = norm_derivative(&v0[3 * i], &dv_rows_[k][3 * i]);
       }
     }
   }
@@ -256,7 +255,10 @@ class SensitivityHooks : public IntegrationHooks {
   FieldSensitivity field_;
   std::unique_ptr<FieldKernel> kernel_;  // for the sensitivities' callbacks alone
   OdeSystem* system_ = nullptr;
-  std::vector<double> v_, a_, dv_, da_;   // scratch, 3N each
+  std::vector<double> v_, a_, da_;        // scratch, 3N each
+  std::vector<double> dv_;                // scratch, dv/dp_k for every k (K x 3N)
+  std::vector<const double*> s_rows_;     // the sensitivities' arrays in a callback
+  std::vector<double*> out_rows_, dv_rows_;  // their derivatives' arrays; dv_'s rows
   std::vector<double> launch_work_;       // per parameter: the launch's work, summed over craft
   std::vector<double> launch_delta_v_;    // per parameter and craft
   std::vector<double> separation_, clearance_;  // at the latest closest approaches

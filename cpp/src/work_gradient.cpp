@@ -21,9 +21,13 @@ WorkGradient::WorkGradient(FieldKernel& kernel, FieldSensitivity& field, std::si
       g_end_(craft),
       v_(3 * craft),
       a_(3 * craft),
-      dv_(3 * craft),
+      dv_(field.parameters() * 3 * craft),
+      s_rows_(field.parameters()),
+      dv_rows_(field.parameters()),
       d_(craft * field.parameters()),
-      gradient_(field.parameters(), 0.0) {}
+      gradient_(field.parameters(), 0.0) {
+  for (std::size_t k = 0; k < field.parameters(); ++k) dv_rows_[k] = &dv_[k * 3 * craft];
+}
 
 void WorkGradient::flow_power(double t, const double* x, std::vector<double>& g_out) {
   kernel_.velocity(t, x, v_.data());
@@ -34,15 +38,10 @@ void WorkGradient::flow_power(double t, const double* x, std::vector<double>& g_
 void WorkGradient::endpoint_terms(double t, const double* x, N_Vector* s) {
   const std::size_t ns = field_.parameters();
   kernel_.velocity(t, x, v_.data());
-  for (std::size_t k = 0; k < ns; ++k) {
-    if (s) {
-      kernel_.derivative(N_VGetArrayPointer(s[k]), 0.0, dv_.data());
-    } else {
-      std::fill(dv_.begin(), dv_.end(), 0.0);
-    }
-    field_.add_parameter_derivative(k, t, x, dv_.data());
-    for (std::size_t i = 0; i < n_; ++i) d_[i * ns + k] = dot3(&v_[3 * i], &dv_[3 * i]);
-  }
+  for (std::size_t k = 0; k < ns; ++k) s_rows_[k] = s ? N_VGetArrayPointer(s[k]) : nullptr;
+  field_.velocity_derivatives(kernel_, t, x, s ? s_rows_.data() : nullptr, dv_rows_.data());
+  for (std::size_t k = 0; k < ns; ++k)
+    for (std::size_t i = 0; i < n_; ++i) d_[i * ns + k] = dot3(&v_[3 * i], &dv_rows_[k][3 * i]);
 }
 
 void WorkGradient::add_terms(std::size_t i, double weight, const std::vector<double>& d) {

@@ -59,7 +59,10 @@ class WorkGradient {
   double mass_;
   std::vector<double> sign_;        // sigma_i of the current piece (0 before g_i left 0)
   std::vector<double> g_, g_end_;   // g at the last step's end, at this one's
-  std::vector<double> v_, a_, dv_;  // scratch, 3N
+  std::vector<double> v_, a_;       // scratch, 3N
+  std::vector<double> dv_;          // scratch, dv/dp_k for every k (K x 3N)
+  std::vector<const double*> s_rows_;
+  std::vector<double*> dv_rows_;    // dv_'s rows
   std::vector<double> d_, d0_;      // D_i by p_k: scratch, at launch
   std::vector<double> gradient_;    // per parameter, summed over craft
   std::size_t zeros_ = 0;

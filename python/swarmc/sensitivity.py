@@ -20,7 +20,10 @@ class SensitivityResult:
     "formation_error", "max_craft_delta_v"}`` -> ``{name: derivative}``, each
     the derivative of the observable's active pair, craft-obstacle or craft,
     held at its time (the envelope theorem), or None where the observable has
-    nothing to measure (one craft; no obstacles). ``result``: the
+    nothing to measure (one craft; no obstacles). ``max_craft_delta_v``'s is
+    computed (the delta-v quadratures' sensitivities, which need the field's
+    second derivatives) only under the ``delta_v`` fuel metric or a
+    ``max_craft_delta_v`` budget, None otherwise. ``result``: the
     :class:`SimulationResult` of the run (its steps carry the sensitivities'
     error control, so its fuel differs from :func:`swarmc.simulate`'s within
     the tolerances). ``seconds``: the run's wall time.
@@ -64,8 +67,10 @@ def sensitivity(
     :func:`swarmc.parameter_names`; default: the scenario's free parameters,
     its ``[optimizer.bounds]``). params and the solver options are those of
     :func:`swarmc.simulate`. CVODES integrates the forward sensitivities of
-    the state and of the fuel quadratures along with the run, with error
-    control on both; finite differences are never used.
+    the state along with the run, with error control; the work's gradient
+    follows from them at the zeros of each craft's a . v (the total-variation
+    identity), the delta-v's from quadrature sensitivities; finite
+    differences are never used.
 
     Raises ValueError naming an unknown or repeated name in wrt, and what
     :func:`swarmc.simulate` raises.

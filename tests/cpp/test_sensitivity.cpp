@@ -130,6 +130,14 @@ TEST_CASE("sensitivity: every parameter, the default wrt, and nothing to measure
   const SensitivityResult free = sensitivity(s);
   CHECK(free.wrt == free_parameters(s));
   CHECK(free.total_fuel == free.result.total_fuel);
+  // Parameters are differentiated 8 at a time, those of the same field terms
+  // together: all 13 (two chunks of formation parameters, one of the pair's) agree with each alone.
+  const SensitivityResult together = sensitivity(s, parameter_names(), tight());
+  for (std::size_t k = 0; k < parameter_names().size(); ++k) {
+    const SensitivityResult alone = sensitivity(s, {parameter_names()[k]}, tight());
+    INFO(parameter_names()[k]);
+    CHECK(alone.gradient[0] == Approx(together.gradient[k]).epsilon(1e-9).margin(1e-12));
+  }
   const SensitivityResult none = sensitivity(s, std::vector<std::string>{});
   CHECK(none.gradient.empty());
   CHECK(none.total_fuel > 0.0);

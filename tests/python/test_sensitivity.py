@@ -58,9 +58,29 @@ def test_result_api_and_defaults():
     assert s.total_fuel == s.result.total_fuel
     assert set(s.constraint_gradients) == {"min_separation", "min_clearance", "formation_error",
                                            "max_craft_delta_v"}
-    assert all(math.isfinite(v) for d in s.constraint_gradients.values() for v in d.values())
+    # The work metric without a delta-v budget: max_craft_delta_v's gradient is not computed.
+    assert s.constraint_gradients["max_craft_delta_v"] is None
+    assert all(math.isfinite(v) for d in s.constraint_gradients.values() if d is not None for v in d.values())
     assert s.seconds > 0
     assert repr(s).startswith("SensitivityResult(total_fuel=") and "C_h=" in repr(s)
+
+
+def test_max_craft_delta_v_gradient_with_a_budget():
+    """A delta-v budget (or the delta_v metric) asks for the delta-v sensitivities."""
+    sc = small(count=3, t_final=10.0)
+    free = swarmc.simulate(sc, **TIGHT)
+    budget = sc.replace(constraints={"max_craft_delta_v": free.max_craft_delta_v + 1.0})
+    s = swarmc.sensitivity(budget, wrt=["C_h", "r"], **TIGHT)
+    assert set(s.constraint_gradients["max_craft_delta_v"]) == {"C_h", "r"}
+    for name in ("C_h", "r"):
+        fd = richardson(budget, name, lambda r: r.max_craft_delta_v)
+        g = s.constraint_gradients["max_craft_delta_v"][name]
+        assert abs(g - fd) <= 1e-5 * max(abs(g), 1e-3), (name, g, fd)
+    # The fuel gradient does not depend on whether the delta-v sensitivities ride along.
+    plain = swarmc.sensitivity(sc, wrt=["C_h", "r"], **TIGHT)
+    assert plain.constraint_gradients["max_craft_delta_v"] is None
+    for name in ("C_h", "r"):
+        assert plain.gradient[name] == pytest.approx(s.gradient[name], rel=1e-8)
 
 
 def test_params_apply_and_nothing_to_measure_is_none():
