@@ -1,6 +1,7 @@
 #include "swarmc/sensitivity.hpp"
 
 #include <cvodes/cvodes.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +29,11 @@ double norm_derivative(const double* w, const double* dw) {
 
 bool same_approach(const Approach& a, const Approach& b) {
   return a.value == b.value && a.i == b.i && a.j == b.j && a.time == b.time;
+}
+
+// The delta-v quadratures' sensitivities: for the metric or the budget constraint.
+bool delta_v_wanted(const Scenario& s) {
+  return s.simulation.fuel_metric == FuelMetric::DeltaV || s.constraints.max_craft_delta_v.has_value();
 }
 
 // The forward sensitivities s_k = dx/dp_k of one run, riding along its steps:
@@ -64,6 +70,11 @@ class SensitivityHooks : public IntegrationHooks {
     // The staggered corrector: the state's Newton iterations as in a plain
     // run, then the (linear) sensitivity equations'.
     check(CVodeSensInit(sun.cvode, ns, CV_STAGGERED, sens_rhs, sens_), "CVodeSensInit", system);
+    if (!sun.LS) {  // Adams: fixed-point iterations for the sensitivities too (the default, Newton, needs a linear solver)
+      sens_nls_ = SUNNonlinSol_FixedPointSens(ns, sun.y, 0, sun.ctx);
+      if (!sens_nls_) throw SimulationError("sensitivity fixed-point solver: allocation failed");
+      check(CVodeSetNonlinearSolverSensStg(sun.cvode, sens_nls_), "CVodeSetNonlinearSolverSensStg", system);
+    }
     // Each sensitivity's absolute tolerance is the state's over |p_k| (1 where p_k = 0).
     scale_.resize(ns_);
     for (std::size_t k = 0; k < ns_; ++k) scale_[k] = field_.value(k) != 0.0 ? std::fabs(field_.value(k)) : 1.0;
@@ -128,6 +139,8 @@ class SensitivityHooks : public IntegrationHooks {
     if (sens_out_) N_VDestroyVectorArray(sens_out_, ns);
     if (quad_sens_) N_VDestroyVectorArray(quad_sens_, ns);
     if (position_) N_VDestroy(position_);
+    if (sens_nls_) SUNNonlinSolFree(sens_nls_);
+    sens_nls_ = nullptr;
     sens_ = sens_out_ = quad_sens_ = nullptr;
     position_ = nullptr;
     if (system_) system_->hooks_data = nullptr;
@@ -182,11 +195,6 @@ class SensitivityHooks : public IntegrationHooks {
     }
     system_->stats->quad_seconds += seconds_since(t0);
     return finite ? 0 : 1;
-  }
-
-  // The delta-v quadratures' sensitivities: for the metric or the budget constraint.
-  static bool delta_v_wanted(const Scenario& s) {
-    return s.simulation.fuel_metric == FuelMetric::DeltaV || s.constraints.max_craft_delta_v.has_value();
   }
 
   std::vector<double> position_at_launch() const {
@@ -268,6 +276,7 @@ class SensitivityHooks : public IntegrationHooks {
   std::unique_ptr<WorkGradient> work_;
   N_Vector *sens_ = nullptr, *sens_out_ = nullptr, *quad_sens_ = nullptr;
   N_Vector position_ = nullptr;
+  SUNNonlinearSolver sens_nls_ = nullptr;  // Adams's, for the sensitivities
 };
 
 }  // namespace
@@ -291,14 +300,18 @@ std::vector<std::size_t> parameter_indices(const std::vector<std::string>& wrt) 
 }
 
 
-// BDF (Auto's choice here). Adams's fixed-point corrector with sensitivities
-// (CVODES 6.4, staggered or simultaneous) gave runs that differ from one
-// call to the next in one process: not reproducible, so refused.
-SolverOptions sensitivity_options(const SolverOptions& options) {
-  if (options.integrator == Integrator::Adams)
-    throw std::invalid_argument("integrator = \"adams\": sensitivities need \"bdf\" (the default for them)");
+// BDF (Auto's choice here), or Adams where no quadrature sensitivities ride
+// along: CVODES's Adams order change (cvAdjustAdams, 6.x) updates the
+// Nordsieck history of the state, quadratures and sensitivities but not of the
+// quadrature sensitivities, whose new column is then whatever the memory held
+// (runs differ from one call to the next) and which an order decrease leaves unadjusted.
+SolverOptions sensitivity_options(const SolverOptions& options, const Scenario& scenario) {
+  if (options.integrator == Integrator::Adams && delta_v_wanted(scenario))
+    throw std::invalid_argument(
+        "integrator = \"adams\": the delta-v sensitivities (the delta_v metric or a max_craft_delta_v budget) need "
+        "\"bdf\" (the default for them)");
   SolverOptions o = options;
-  o.integrator = Integrator::BDF;
+  if (o.integrator != Integrator::Adams) o.integrator = Integrator::BDF;
   return o;
 }
 }  // namespace
@@ -309,7 +322,7 @@ SensitivityResult sensitivity(const Scenario& scenario, const std::vector<std::s
                               const SolverOptions& options) {
   const auto t0 = Clock::now();
   SensitivityHooks hooks(scenario, parameter_indices(wrt));
-  SimulationResult res = simulate_with_hooks(scenario, sensitivity_options(options), hooks);
+  SimulationResult res = simulate_with_hooks(scenario, sensitivity_options(options, scenario), hooks);
   SensitivityResult out = std::move(hooks.out_);
   out.wrt = wrt;
   out.total_fuel = res.total_fuel;

@@ -143,14 +143,20 @@ TEST_CASE("sensitivity: every parameter, the default wrt, and nothing to measure
   CHECK(none.total_fuel > 0.0);
 }
 
-TEST_CASE("sensitivity: BDF reproducibly, and Adams refused", "[sensitivity]") {
-  const Scenario s = small_swarm(5, 15.0);
+TEST_CASE("sensitivity: BDF and Adams reproducibly, Adams refused with delta-v sensitivities", "[sensitivity]") {
+  Scenario s = small_swarm(5, 15.0);
   const SensitivityResult a = sensitivity(s, tight()), b = sensitivity(s, tight());
   CHECK(a.gradient == b.gradient);  // the same bits
   CHECK(a.result.stats.integrator == "bdf");
   SolverOptions adams = tight();
   adams.integrator = Integrator::Adams;
-  CHECK_THROWS_WITH(sensitivity(s, adams), Catch::StartsWith("integrator = \"adams\": sensitivities need \"bdf\""));
+  const SensitivityResult c = sensitivity(s, adams), d = sensitivity(s, adams);
+  CHECK(c.result.stats.integrator == "adams");
+  CHECK(c.gradient == d.gradient);
+  CHECK(c.formation_error == d.formation_error);
+  for (std::size_t k = 0; k < a.gradient.size(); ++k) CHECK(c.gradient[k] == Approx(a.gradient[k]).epsilon(1e-8));
+  s.simulation.fuel_metric = FuelMetric::DeltaV;
+  CHECK_THROWS_WITH(sensitivity(s, adams), Catch::StartsWith("integrator = \"adams\": the delta-v sensitivities"));
 }
 
 TEST_CASE("sensitivity: an unknown or repeated parameter is named", "[sensitivity]") {
