@@ -3,12 +3,12 @@
     python3 bench/bench_sensitivity.py [--repeats 5]
 
 On the paper scenario, alternately in the same run: swarmc.simulate (its
-default, Adams, and BDF, which the sensitivity run uses), and
-swarmc.sensitivity by the seven free parameters. Prints the median wall time
-of each, their ratio, the steps each took (the sensitivities' error control
-changes the step sequence) and where the sensitivity run spent its time
-(stats: rhs_seconds holds the state and sensitivity right-hand sides,
-quad_seconds the fuel quadratures and their sensitivities).
+default, Adams, and BDF), and swarmc.sensitivity by the seven free parameters
+(BDF, its default, and Adams). Prints the median wall time of each, its ratio
+to the plain (Adams) simulation, the steps each took (the sensitivities'
+error control changes the step sequence) and where the sensitivity runs spent
+their time (stats: rhs_seconds holds the state and sensitivity right-hand
+sides, quad_seconds the fuel quadratures and any quadrature sensitivities).
 """
 
 import argparse
@@ -24,7 +24,7 @@ def main():
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
     sc = swarmc.Scenario.paper()
-    plain, bdf, sens = [], [], []
+    plain, bdf, sens, sens_adams = [], [], [], []
     for _ in range(args.repeats):
         t0 = time.perf_counter()
         r = swarmc.simulate(sc)
@@ -35,15 +35,18 @@ def main():
         t0 = time.perf_counter()
         s = swarmc.sensitivity(sc)
         sens.append(time.perf_counter() - t0)
-    p, pb, q = statistics.median(plain), statistics.median(bdf), statistics.median(sens)
+        t0 = time.perf_counter()
+        sa = swarmc.sensitivity(sc, integrator="adams")
+        sens_adams.append(time.perf_counter() - t0)
+    p, pb = statistics.median(plain), statistics.median(bdf)
     print(f"paper scenario, {len(s.wrt)} parameters ({', '.join(s.wrt)}), {os.cpu_count()} cores, "
           f"median of {args.repeats}")
     print(f"simulate     {p * 1e3:9.1f} ms  steps {r.stats['steps']}")
-    print(f"  bdf        {pb * 1e3:9.1f} ms  steps {rb.stats['steps']}")
-    print(f"sensitivity  {q * 1e3:9.1f} ms  steps {s.result.stats['steps']}  "
-          f"rhs {s.result.stats['rhs_seconds'] * 1e3:.1f} ms, quad {s.result.stats['quad_seconds'] * 1e3:.1f} ms")
-    print(f"ratio        {q / p:9.2f} x  (steps {s.result.stats['steps'] / r.stats['steps']:.2f} x)")
-    print(f"  to bdf     {q / pb:9.2f} x  (steps {s.result.stats['steps'] / rb.stats['steps']:.2f} x)")
+    print(f"  bdf        {pb * 1e3:9.1f} ms  ratio {pb / p:6.2f} x  steps {rb.stats['steps']}")
+    for label, run, times in (("sensitivity", s, sens), ("  adams    ", sa, sens_adams)):
+        q = statistics.median(times)
+        print(f"{label}  {q * 1e3:9.1f} ms  ratio {q / p:6.2f} x  steps {run.result.stats['steps']}  "
+              f"rhs {run.result.stats['rhs_seconds'] * 1e3:.1f} ms, quad {run.result.stats['quad_seconds'] * 1e3:.1f} ms")
 
 
 if __name__ == "__main__":
