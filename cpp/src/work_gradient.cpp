@@ -19,6 +19,7 @@ WorkGradient::WorkGradient(FieldKernel& kernel, FieldSensitivity& field, std::si
       sign_(craft, 0.0),
       g_(craft),
       g_end_(craft),
+      g_step_(craft),
       v_(3 * craft),
       a_(3 * craft),
       dv_(field.parameters() * 3 * craft),
@@ -90,7 +91,7 @@ double WorkGradient::zero_of(std::size_t i, double lo, double g_lo, double hi, d
 void WorkGradient::after_step(void* cvode, const OdeSystem& system, N_Vector scratch, N_Vector* sens, double t_begin,
                               double t) {
   check(CVodeGetDky(cvode, t, 0, scratch), "CVodeGetDky", system);
-  std::vector<double> g_step(n_);
+  std::vector<double>& g_step = g_step_;
   flow_power(t, N_VGetArrayPointer(scratch), g_step);
   for (std::size_t i = 0; i < n_; ++i) {
     const double now = sign(g_step[i]);

@@ -13,6 +13,9 @@
 // interpolant of each step by the exact g_i, instead of the quadrature of
 // m sign(g_i) dg_i/dp, which jumps at every zero (and whose error control
 // shrinks the steps there).
+// A zero is seen where g_i's sign differs at a step's two ends: two zeros
+// inside one step (g_i dipping through 0 and back within it) would be missed,
+// which the state's error control makes rare (the steps resolve g_i's shape).
 #pragma once
 
 #include <cstddef>
@@ -58,7 +61,8 @@ class WorkGradient {
   std::size_t n_;
   double mass_;
   std::vector<double> sign_;        // sigma_i of the current piece (0 before g_i left 0)
-  std::vector<double> g_, g_end_;   // g at the last step's end, at this one's
+  std::vector<double> g_, g_step_;  // g at the last step's end, at this one's
+  std::vector<double> g_end_;       // g at a trial point of zero_of()
   std::vector<double> v_, a_;       // scratch, 3N
   std::vector<double> dv_;          // scratch, dv/dp_k for every k (K x 3N)
   std::vector<const double*> s_rows_;
