@@ -1,6 +1,7 @@
 #include "swarmc/sensitivity.hpp"
 
 #include <cvodes/cvodes.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,11 +11,10 @@
 #include "integration_hooks.hpp"
 #include "stopwatch.hpp"
 #include "swarmc/observables.hpp"
+#include "work_gradient.hpp"
 
 namespace swarmc {
 namespace {
-
-double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 bool all_finite(const double* x, std::size_t n) {
   return std::all_of(x, x + n, [](double v) { return std::isfinite(v); });
@@ -27,21 +27,29 @@ double norm_derivative(const double* w, const double* dw) {
   return norm > 0.0 ? dot3(w, dw) / norm : 0.0;
 }
 
-double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
-
 bool same_approach(const Approach& a, const Approach& b) {
   return a.value == b.value && a.i == b.i && a.j == b.j && a.time == b.time;
 }
 
+// The delta-v quadratures' sensitivities: for the metric or the budget constraint.
+bool delta_v_wanted(const Scenario& s) {
+  return s.simulation.fuel_metric == FuelMetric::DeltaV || s.constraints.max_craft_delta_v.has_value();
+}
+
 // The forward sensitivities s_k = dx/dp_k of one run, riding along its steps:
-// ds_k/dt = (df/dx) s_k + df/dp_k, and the fuel integrands' derivatives as
-// quadrature sensitivities. The launch positions depend on no parameter, so s_k(0) = 0.
+// ds_k/dt = (df/dx) s_k + df/dp_k; the work's gradient from them at the zeros
+// of a . v (work_gradient.hpp), and the delta-v integrands' derivatives as
+// quadrature sensitivities when they are wanted (delta_v_wanted()). The launch
+// positions depend on no parameter, so s_k(0) = 0.
 class SensitivityHooks : public IntegrationHooks {
  public:
   SensitivityHooks(const Scenario& scenario, std::vector<std::size_t> wrt)
       : scenario_(scenario), n_(scenario.count()), ns_(wrt.size()), field_(scenario.field, n_, std::move(wrt)),
-        v_(3 * n_), a_(3 * n_), dv_(3 * n_), da_(3 * n_), launch_work_(ns_, 0.0), launch_delta_v_(ns_ * n_, 0.0),
-        separation_(ns_, 0.0), clearance_(ns_, 0.0) {}
+        v_(3 * n_), a_(3 * n_), da_(3 * n_), dv_(ns_ * 3 * n_), s_rows_(ns_), out_rows_(ns_), dv_rows_(ns_),
+        launch_work_(ns_, 0.0), launch_delta_v_(ns_ * n_, 0.0), separation_(ns_, 0.0), clearance_(ns_, 0.0),
+        delta_v_(delta_v_wanted(scenario)) {
+    for (std::size_t k = 0; k < ns_; ++k) dv_rows_[k] = &dv_[k * 3 * n_];
+  }
 
   void set_up(Sundials& sun, OdeSystem& system, const RunSettings&, const double* v0) override {
     system.hooks_data = this;
@@ -62,15 +70,23 @@ class SensitivityHooks : public IntegrationHooks {
     // The staggered corrector: the state's Newton iterations as in a plain
     // run, then the (linear) sensitivity equations'.
     check(CVodeSensInit(sun.cvode, ns, CV_STAGGERED, sens_rhs, sens_), "CVodeSensInit", system);
+    if (!sun.LS) {  // Adams: fixed-point iterations for the sensitivities too (the default, Newton, needs a linear solver)
+      sens_nls_ = SUNNonlinSol_FixedPointSens(ns, sun.y, 0, sun.ctx);
+      if (!sens_nls_) throw SimulationError("sensitivity fixed-point solver: allocation failed");
+      check(CVodeSetNonlinearSolverSensStg(sun.cvode, sens_nls_), "CVodeSetNonlinearSolverSensStg", system);
+    }
     // Each sensitivity's absolute tolerance is the state's over |p_k| (1 where p_k = 0).
     scale_.resize(ns_);
     for (std::size_t k = 0; k < ns_; ++k) scale_[k] = field_.value(k) != 0.0 ? std::fabs(field_.value(k)) : 1.0;
     check(CVodeSetSensParams(sun.cvode, nullptr, scale_.data(), nullptr), "CVodeSetSensParams", system);
     check(CVodeSensEEtolerances(sun.cvode), "CVodeSensEEtolerances", system);
     check(CVodeSetSensErrCon(sun.cvode, SUNTRUE), "CVodeSetSensErrCon", system);
-    // The work's derivative integrand m sign(g) dg jumps where g = a . v
-    // changes sign: without error control on it the steps stride over those
-    // jumps and the gradient is off in the second digit.
+    work_ = std::make_unique<WorkGradient>(*kernel_, field_, n_, scenario_.mass);
+    work_->start(position_at_launch().data());
+    if (!delta_v_) return;
+    // The delta-v integrands' derivatives (a . da) / |a| are continuous, but
+    // need the field's second derivatives: only where the metric or a
+    // constraint reads them. The work's components stay 0 (the identity gives those).
     check(CVodeQuadSensInit(sun.cvode, quad_sens_rhs, quad_sens_), "CVodeQuadSensInit", system);
     check(CVodeQuadSensEEtolerances(sun.cvode), "CVodeQuadSensEEtolerances", system);
     check(CVodeSetQuadSensErrCon(sun.cvode, SUNTRUE), "CVodeSetQuadSensErrCon", system);
@@ -78,6 +94,7 @@ class SensitivityHooks : public IntegrationHooks {
 
   void after_step(Sundials& sun, const ApproachTracker& tracker, double t_begin, double t) override {
     if (ns_ == 0) return;
+    work_->after_step(sun.cvode, *system_, position_, sens_out_, t_begin, t);
     if (std::isfinite(tracker.separation.value) && !same_approach(tracker.separation, seen_separation_)) {
       seen_separation_ = tracker.separation;
       approach_derivative(sun, seen_separation_, t_begin, t, false, separation_);
@@ -91,25 +108,26 @@ class SensitivityHooks : public IntegrationHooks {
   void finish(Sundials& sun, const SimulationResult& res) override {
     out_.gradient.assign(ns_, 0.0);
     out_.formation_error.assign(ns_, 0.0);
-    out_.max_craft_delta_v.assign(ns_, 0.0);
+    if (delta_v_) out_.max_craft_delta_v.assign(ns_, 0.0);
     if (std::isfinite(res.min_separation.value)) out_.min_separation = separation_;
     if (std::isfinite(res.min_clearance.value)) out_.min_clearance = clearance_;
     if (ns_ == 0) return;
     double t = 0.0;
     check(CVodeGetSens(sun.cvode, &t, sens_out_), "CVodeGetSens", *system_);
-    check(CVodeGetQuadSens(sun.cvode, &t, quad_sens_), "CVodeGetQuadSens", *system_);
+    if (delta_v_) check(CVodeGetQuadSens(sun.cvode, &t, quad_sens_), "CVodeGetQuadSens", *system_);
+    const std::vector<double> work = work_->finish(t, res.final_positions.data(), sens_out_);
+    out_.work_zeros = work_->zeros();
     const std::size_t busiest = static_cast<std::size_t>(
         std::max_element(res.final_delta_v.begin(), res.final_delta_v.end()) - res.final_delta_v.begin());
     const std::size_t worst = worst_formed(res);
     for (std::size_t k = 0; k < ns_; ++k) {
-      const double* q = N_VGetArrayPointer(quad_sens_[k]);
-      double work = launch_work_[k], delta_v = 0.0;
-      for (std::size_t i = 0; i < n_; ++i) {
-        work += q[i];
-        delta_v += q[n_ + i] + launch_delta_v_[k * n_ + i];
+      double delta_v = 0.0;
+      if (delta_v_) {
+        const double* q = N_VGetArrayPointer(quad_sens_[k]);
+        for (std::size_t i = 0; i < n_; ++i) delta_v += q[n_ + i] + launch_delta_v_[k * n_ + i];
+        out_.max_craft_delta_v[k] = q[n_ + busiest] + launch_delta_v_[k * n_ + busiest];
       }
-      out_.gradient[k] = res.fuel(work, delta_v);
-      out_.max_craft_delta_v[k] = q[n_ + busiest] + launch_delta_v_[k * n_ + busiest];
+      out_.gradient[k] = res.fuel(work[k] + launch_work_[k], delta_v);
       const double* s = N_VGetArrayPointer(sens_out_[k]);
       out_.formation_error[k] = field_.formation_distance_derivative(k, t, &res.final_positions[3 * worst], &s[3 * worst]);
     }
@@ -121,6 +139,8 @@ class SensitivityHooks : public IntegrationHooks {
     if (sens_out_) N_VDestroyVectorArray(sens_out_, ns);
     if (quad_sens_) N_VDestroyVectorArray(quad_sens_, ns);
     if (position_) N_VDestroy(position_);
+    if (sens_nls_) SUNNonlinSolFree(sens_nls_);
+    sens_nls_ = nullptr;
     sens_ = sens_out_ = quad_sens_ = nullptr;
     position_ = nullptr;
     if (system_) system_->hooks_data = nullptr;
@@ -139,39 +159,36 @@ class SensitivityHooks : public IntegrationHooks {
     return of(data).fuel_rhs(t, N_VGetArrayPointer(y), s, q_dot);
   }
 
-  // dv/dp_k = (df/dx) s_k + df/dp_k at the kernel's point (x, t), into out.
-  void velocity_derivative(std::size_t k, double t, const double* x, const double* s, double* out) {
-    kernel_->derivative(s, 0.0, out);
-    field_.add_parameter_derivative(k, t, x, out);
+  // dv/dp_k = (df/dx) s_k + df/dp_k at (x, t) for every k, into out[k] (s: N_Vectors).
+  void velocity_derivatives(double t, const double* x, N_Vector* s, double* const* out) {
+    kernel_->velocity(t, x, v_.data());
+    for (std::size_t k = 0; k < ns_; ++k) s_rows_[k] = N_VGetArrayPointer(s[k]);
+    field_.velocity_derivatives(*kernel_, t, x, s_rows_.data(), out);
   }
 
   int sensitivity_rhs(double t, const double* x, N_Vector* s, N_Vector* s_dot) {
     const auto t0 = Clock::now();
-    kernel_->velocity(t, x, v_.data());
+    for (std::size_t k = 0; k < ns_; ++k) out_rows_[k] = N_VGetArrayPointer(s_dot[k]);
+    velocity_derivatives(t, x, s, out_rows_.data());
     bool finite = true;
-    for (std::size_t k = 0; k < ns_; ++k) {
-      double* out = N_VGetArrayPointer(s_dot[k]);
-      velocity_derivative(k, t, x, N_VGetArrayPointer(s[k]), out);
-      finite = finite && all_finite(out, 3 * n_);
-    }
+    for (std::size_t k = 0; k < ns_; ++k) finite = finite && all_finite(out_rows_[k], 3 * n_);
     system_->stats->rhs_seconds += seconds_since(t0);
     return finite ? 0 : 1;
   }
 
-  // d/dp_k of W_i' = m |g_i| and dv_i' = |a_i| (g_i = a_i . v_i): m sign(g_i) dg_i and (a_i . da_i) / |a_i|.
+  // d/dp_k of dv_i' = |a_i|: (a_i . da_i) / |a_i|; the work's components (the first N) stay 0.
   int fuel_rhs(double t, const double* x, N_Vector* s, N_Vector* q_dot) {
     const auto t0 = Clock::now();
-    kernel_->velocity(t, x, v_.data());
+    velocity_derivatives(t, x, s, dv_rows_.data());
     kernel_->derivative(v_.data(), 1.0, a_.data());
     bool finite = true;
     for (std::size_t k = 0; k < ns_; ++k) {
       const double* sk = N_VGetArrayPointer(s[k]);
-      velocity_derivative(k, t, x, sk, dv_.data());
-      field_.acceleration_derivative(k, t, x, v_.data(), sk, dv_.data(), da_.data());
+      field_.acceleration_derivative(k, t, x, v_.data(), sk, dv_rows_[k], da_.data());
       double* q = N_VGetArrayPointer(q_dot[k]);
       for (std::size_t i = 0; i < n_; ++i) {
-        const double *a = &a_[3 * i], *v = &v_[3 * i], *da = &da_[3 * i], *dv = &dv_[3 * i];
-        q[i] = scenario_.mass * sign(dot3(a, v)) * (dot3(da, v) + dot3(a, dv));
+        const double *a = &a_[3 * i], *da = &da_[3 * i];
+        q[i] = 0.0;
         q[n_ + i] = norm_derivative(a, da);
       }
       finite = finite && all_finite(q, 2 * n_);
@@ -180,19 +197,23 @@ class SensitivityHooks : public IntegrationHooks {
     return finite ? 0 : 1;
   }
 
+  std::vector<double> position_at_launch() const {
+    std::vector<double> x0(3 * n_);
+    for (std::size_t i = 0; i < n_; ++i)
+      for (int a = 0; a < 3; ++a) x0[3 * i + a] = scenario_.positions[i][a];
+    return x0;
+  }
+
   // The launch impulse's derivatives (launch_from_rest): m v . dv and
   // (v . dv) / |v|, with dv = df/dp at the launch (s = 0 there).
   void charge_launch(const double* v0) {
     if (!scenario_.simulation.launch_from_rest) return;
-    std::vector<double> x0(3 * n_);
-    for (std::size_t i = 0; i < n_; ++i)
-      for (int a = 0; a < 3; ++a) x0[3 * i + a] = scenario_.positions[i][a];
+    const std::vector<double> x0 = position_at_launch();
+    field_.velocity_derivatives(*kernel_, 0.0, x0.data(), nullptr, dv_rows_.data());
     for (std::size_t k = 0; k < ns_; ++k) {
-      std::fill(dv_.begin(), dv_.end(), 0.0);
-      field_.add_parameter_derivative(k, 0.0, x0.data(), dv_.data());
       for (std::size_t i = 0; i < n_; ++i) {
-        launch_work_[k] += scenario_.mass * dot3(&v0[3 * i], &dv_[3 * i]);
-        launch_delta_v_[k * n_ + i] = norm_derivative(&v0[3 * i], &dv_[3 * i]);
+        launch_work_[k] += scenario_.mass * dot3(&v0[3 * i], &dv_rows_[k][3 * i]);
+        launch_delta_v_[k * n_ + i] = norm_derivative(&v0[3 * i], &dv_rows_[k][3 * i]);
       }
     }
   }
@@ -242,14 +263,20 @@ class SensitivityHooks : public IntegrationHooks {
   FieldSensitivity field_;
   std::unique_ptr<FieldKernel> kernel_;  // for the sensitivities' callbacks alone
   OdeSystem* system_ = nullptr;
-  std::vector<double> v_, a_, dv_, da_;   // scratch, 3N each
+  std::vector<double> v_, a_, da_;        // scratch, 3N each
+  std::vector<double> dv_;                // scratch, dv/dp_k for every k (K x 3N)
+  std::vector<const double*> s_rows_;     // the sensitivities' arrays in a callback
+  std::vector<double*> out_rows_, dv_rows_;  // their derivatives' arrays; dv_'s rows
   std::vector<double> launch_work_;       // per parameter: the launch's work, summed over craft
   std::vector<double> launch_delta_v_;    // per parameter and craft
   std::vector<double> separation_, clearance_;  // at the latest closest approaches
   Approach seen_separation_, seen_clearance_;
   std::vector<double> scale_;
+  bool delta_v_;                          // with the delta-v quadratures' sensitivities
+  std::unique_ptr<WorkGradient> work_;
   N_Vector *sens_ = nullptr, *sens_out_ = nullptr, *quad_sens_ = nullptr;
   N_Vector position_ = nullptr;
+  SUNNonlinearSolver sens_nls_ = nullptr;  // Adams's, for the sensitivities
 };
 
 }  // namespace
@@ -273,14 +300,18 @@ std::vector<std::size_t> parameter_indices(const std::vector<std::string>& wrt) 
 }
 
 
-// BDF (Auto's choice here). Adams's fixed-point corrector with sensitivities
-// (CVODES 6.4, staggered or simultaneous) gave runs that differ from one
-// call to the next in one process: not reproducible, so refused.
-SolverOptions sensitivity_options(const SolverOptions& options) {
-  if (options.integrator == Integrator::Adams)
-    throw std::invalid_argument("integrator = \"adams\": sensitivities need \"bdf\" (the default for them)");
+// BDF (Auto's choice here), or Adams where no quadrature sensitivities ride
+// along: CVODES's Adams order change (cvAdjustAdams, 6.x) updates the
+// Nordsieck history of the state, quadratures and sensitivities but not of the
+// quadrature sensitivities, whose new column is then whatever the memory held
+// (runs differ from one call to the next) and which an order decrease leaves unadjusted.
+SolverOptions sensitivity_options(const SolverOptions& options, const Scenario& scenario) {
+  if (options.integrator == Integrator::Adams && delta_v_wanted(scenario))
+    throw std::invalid_argument(
+        "integrator = \"adams\": the delta-v sensitivities (the delta_v metric or a max_craft_delta_v budget) need "
+        "\"bdf\" (the default for them)");
   SolverOptions o = options;
-  o.integrator = Integrator::BDF;
+  if (o.integrator != Integrator::Adams) o.integrator = Integrator::BDF;
   return o;
 }
 }  // namespace
@@ -291,7 +322,7 @@ SensitivityResult sensitivity(const Scenario& scenario, const std::vector<std::s
                               const SolverOptions& options) {
   const auto t0 = Clock::now();
   SensitivityHooks hooks(scenario, parameter_indices(wrt));
-  SimulationResult res = simulate_with_hooks(scenario, sensitivity_options(options), hooks);
+  SimulationResult res = simulate_with_hooks(scenario, sensitivity_options(options, scenario), hooks);
   SensitivityResult out = std::move(hooks.out_);
   out.wrt = wrt;
   out.total_fuel = res.total_fuel;
