@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "swarmc/ensemble.hpp"
@@ -22,21 +23,6 @@ struct EnsembleFlags {
   long max_steps = swarmc::kDefaultMaxSteps;
   ScenarioEdits edits;
 };
-
-void print_ensemble(const swarmc::EnsembleResult& e) {
-  const std::vector<double> fuel = e.fuel();
-  const swarmc::Proportion p = e.p_violation();
-  std::printf("samples          %zu (seed %lld), %lld failed, %.3f s\n", e.samples.size(),
-              static_cast<long long>(e.seed()), static_cast<long long>(e.failed()), e.seconds);
-  std::printf("fuel mean        %.10g\n", swarmc::mean(fuel));
-  std::printf("fuel std         %.6g\n", swarmc::standard_deviation(fuel));
-  std::printf("fuel quantile_90 %.10g\n", swarmc::quantile(fuel, 0.9));
-  std::printf("fuel CVaR_0.9    %.10g\n", swarmc::cvar(fuel, 0.9));
-  std::printf("P(violation)     %.4g  (95 %% Wilson interval %.4g to %.4g; %lld of %zu)\n", p.p, p.lower, p.upper,
-              static_cast<long long>(e.violating()), e.samples.size());
-  for (const auto& [name, count] : e.violations_by_constraint())
-    std::printf("  %-20s %lld violating\n", name.c_str(), static_cast<long long>(count));
-}
 
 int run(const EnsembleFlags& f) {
   swarmc::Scenario scenario;
@@ -68,7 +54,7 @@ int run(const EnsembleFlags& f) {
     const swarmc::EnsembleResult e = swarmc::run_ensemble(scenario, std::nullopt, std::nullopt, {}, options,
                                                           static_cast<int>(f.threads.value_or(0)), stop_on_interrupt);
     if (!f.json.empty()) swarmc::write_json(swarmc::ensemble_json(e), f.json);
-    print_ensemble(e);
+    std::fputs(swarmc::ensemble_summary(e).c_str(), stdout);
     return 0;
   });
 }
@@ -87,6 +73,7 @@ Command add_ensemble_command(CLI::App& app) {
   cmd->add_option("--json", f->json, "write the ensemble (per-sample arrays, statistics, provenance) here");
   cmd->add_option("--export-sample", f->export_sample, "write sample S as a scenario file (with --out) instead");
   cmd->add_option("--out", f->out, "where --export-sample writes");
+  add_scheduler_flag(*cmd);
   return {cmd, [f] { return run(*f); }};
 }
 

@@ -11,10 +11,15 @@
 #include "swarmc/statistics.hpp"
 #include "swarmc/uncertainty.hpp"
 
+#include <algorithm>
+#include <iterator>
+
 namespace swarmc_python {
 
 namespace {
 using namespace swarmc;
+
+using Values = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 std::vector<double> values_arg(const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
   if (a.ndim() != 1) throw std::invalid_argument("values: expected a 1-D array of numbers");
@@ -24,6 +29,65 @@ std::vector<double> values_arg(const py::array_t<double, py::array::c_style | py
 std::optional<std::int64_t> optional_integer(const char* key, const py::object& value) {
   if (value.is_none()) return std::nullopt;
   return integer_arg(key, value, 0);
+}
+
+// A sample's row as plain values (its pickled state, for rows that come back from executors).
+py::tuple approach_state(const Approach& a) { return py::make_tuple(a.value, a.time, a.i, a.j); }
+Approach approach_of(const py::handle& h) {
+  const py::tuple t = h.cast<py::tuple>();
+  return Approach{t[0].cast<double>(), t[1].cast<double>(), t[2].cast<int>(), t[3].cast<int>()};
+}
+
+py::tuple sample_state(const EnsembleSample& s) {
+  const Observables& o = s.observables;
+  return py::make_tuple(s.fuel, s.delta_v, s.violation, s.feasible, s.failed, s.error,
+                        approach_state(o.min_separation), approach_state(o.min_clearance), o.formation_error,
+                        o.max_craft_delta_v, o.craft_lost);
+}
+
+EnsembleSample sample_of(const py::tuple& t) {
+  if (t.size() != 11) throw std::invalid_argument("EnsembleSample state: expected 11 values");
+  EnsembleSample s;
+  s.fuel = t[0].cast<double>();
+  s.delta_v = t[1].cast<double>();
+  s.violation = t[2].cast<double>();
+  s.feasible = t[3].cast<bool>();
+  s.failed = t[4].cast<bool>();
+  s.error = t[5].cast<std::string>();
+  s.observables.min_separation = approach_of(t[6]);
+  s.observables.min_clearance = approach_of(t[7]);
+  s.observables.formation_error = t[8].cast<double>();
+  s.observables.max_craft_delta_v = t[9].cast<double>();
+  s.observables.craft_lost = t[10].cast<std::size_t>();
+  return s;
+}
+
+// simulate()'s keyword options as a dict (absent: the default), each checked.
+SolverOptions options_of(const py::dict& options) {
+  static const char* const known[] = {"rtol", "atol", "integrator", "linear_solver", "max_steps", "pair_search",
+                                      "pair_tolerance", "obstacle_search", "obstacle_tolerance"};
+  for (const auto& item : options) {
+    const std::string key = item.first.cast<std::string>();
+    if (std::find(std::begin(known), std::end(known), key) == std::end(known))
+      throw py::type_error("unknown option " + key);
+  }
+  const auto get = [&options](const char* key, const char* fallback) -> py::object {
+    if (options.contains(key)) return options[key];
+    return fallback ? py::object(py::str(fallback)) : py::object(py::none());
+  };
+  return solver_options(get("rtol", nullptr), get("atol", nullptr), py::none(), get("integrator", "auto"),
+                        get("linear_solver", "auto"), get("max_steps", nullptr), get("pair_search", "auto"),
+                        get("pair_tolerance", nullptr), get("obstacle_search", "auto"),
+                        get("obstacle_tolerance", nullptr));
+}
+
+std::vector<std::pair<std::string, double>> named_params(const Scenario& scenario, const py::object& params) {
+  std::vector<std::pair<std::string, double>> named;
+  if (params.is_none()) return named;
+  // Checked like simulate(params=...): names and values through with_params.
+  (void)with_params(scenario, params);
+  for (auto&& [k, v] : params.cast<py::dict>()) named.emplace_back(k.cast<std::string>(), v.cast<double>());
+  return named;
 }
 
 }  // namespace
@@ -60,13 +124,7 @@ void bind_ensemble(py::module_& m) {
         const SolverOptions o = solver_options(rtol, atol, py::none(), integrator, linear_solver, max_steps,
                                                pair_search, pair_tolerance, obstacle_search, obstacle_tolerance);
         const int threads = threads_arg(threads_obj);
-        std::vector<std::pair<std::string, double>> named;
-        if (!params.is_none()) {
-          // Checked like simulate(params=...): names and values through with_params.
-          const Scenario checked = with_params(scenario, params);
-          (void)checked;
-          for (auto&& [k, v] : params.cast<py::dict>()) named.emplace_back(k.cast<std::string>(), v.cast<double>());
-        }
+        const std::vector<std::pair<std::string, double>> named = named_params(scenario, params);
         const EnsembleProgress report = [&progress](std::int64_t done, std::int64_t total) {
           py::gil_scoped_acquire gil;
           if (!progress.is_none()) progress(done, total);
@@ -86,6 +144,65 @@ void bind_ensemble(py::module_& m) {
       py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none(),
       py::arg("obstacle_search") = "auto", py::arg("obstacle_tolerance") = py::none(), py::arg("threads") = py::none(),
       py::arg("progress") = py::none());
+
+  // The ensemble in pieces (ensemble.hpp), for executors: rows that travel
+  // (pickled as plain values), run on a worker, and gathered where the
+  // statistics are computed once.
+  py::class_<EnsembleSample>(m, "EnsembleSample")
+      .def_static("failure", [](const std::string& error) {
+        EnsembleSample s;
+        s.error = error;
+        return s;
+      }, py::arg("error"))
+      .def_readonly("fuel", &EnsembleSample::fuel)
+      .def_readonly("failed", &EnsembleSample::failed)
+      .def_readonly("error", &EnsembleSample::error)
+      .def(py::pickle([](const EnsembleSample& s) { return sample_state(s); },
+                      [](const py::tuple& t) { return sample_of(t); }))
+      .def("__eq__", [](const EnsembleSample& a, const EnsembleSample& b) {
+        return sample_state(a).equal(sample_state(b));
+      })
+      .def("__repr__", [](const EnsembleSample& s) {
+        return s.failed ? "EnsembleSample(failed: " + s.error + ")"
+                        : "EnsembleSample(fuel=" + show_number(s.fuel) + ", feasible=" +
+                              (s.feasible ? "True" : "False") + ")";
+      });
+  m.def("ensemble_rows", [](const Scenario& scenario, const std::vector<std::string>& names, const Values& rows,
+                            const std::vector<std::int64_t>& samples, const py::object& sample_seed,
+                            const py::object& threads_obj, const py::dict& options) {
+    SimulationChunk chunk{scenario, names, rows_of(rows, names.size(), "params"), samples,
+                          optional_integer("sample_seed", sample_seed)};
+    const SolverOptions o = options_of(options);
+    const int threads = threads_arg(threads_obj);
+    py::gil_scoped_release release;
+    return ensemble_rows(chunk, o, threads);
+  }, py::arg("scenario"), py::arg("names"), py::arg("rows"), py::arg("samples"), py::arg("sample_seed"),
+        py::arg("threads"), py::arg("options"));
+  // The ensemble's size S, every input checked as ensemble() checks it.
+  m.def("ensemble_size", [](const Scenario& scenario, const py::object& samples, const py::object& seed,
+                            const py::object& params, const py::dict& options) {
+    return prepare_ensemble(scenario, optional_integer("samples", samples), optional_integer("seed", seed),
+                            named_params(scenario, params), options_of(options))
+        .scenario.uncertainty->samples;
+  }, py::arg("scenario"), py::arg("samples"), py::arg("seed"), py::arg("params"), py::arg("options"));
+  // The gathered rows (sample order) as ensemble_json's dict, the CLI's summary
+  // text and the CLI's --json text (write_json's), so a cluster run prints and
+  // writes what the local command does.
+  m.def("ensemble_gather", [](const Scenario& scenario, const py::object& samples, const py::object& seed,
+                              const py::object& params, std::vector<EnsembleSample> rows, double seconds,
+                              const py::dict& options) {
+    EnsembleResult e = prepare_ensemble(scenario, optional_integer("samples", samples),
+                                        optional_integer("seed", seed), named_params(scenario, params),
+                                        options_of(options));
+    if (static_cast<std::int64_t>(rows.size()) != e.scenario.uncertainty->samples)
+      throw std::invalid_argument("ensemble_gather: " + std::to_string(rows.size()) + " rows for " +
+                                  std::to_string(e.scenario.uncertainty->samples) + " samples");
+    e.samples = std::move(rows);
+    e.seconds = seconds;
+    const nlohmann::ordered_json j = ensemble_json(e);
+    return py::make_tuple(to_python(j), ensemble_summary(e), j.dump(2) + "\n");
+  }, py::arg("scenario"), py::arg("samples"), py::arg("seed"), py::arg("params"), py::arg("rows"),
+        py::arg("seconds"), py::arg("options"));
 }
 
 }  // namespace swarmc_python

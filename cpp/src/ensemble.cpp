@@ -40,12 +40,19 @@ std::vector<std::pair<std::string, std::int64_t>> EnsembleResult::violations_by_
   return counts;
 }
 
-EnsembleResult run_ensemble(const Scenario& scenario, std::optional<std::int64_t> samples,
-                            std::optional<std::int64_t> seed,
-                            const std::vector<std::pair<std::string, double>>& params, SolverOptions options,
-                            int threads, const EnsembleProgress& progress) {
+namespace {
+// The totals and the margins only, as the optimisers integrate.
+SolverOptions without_outputs(SolverOptions options) {
+  options.outputs = std::vector<double>{};
+  options.output_count.reset();
+  return options;
+}
+}  // namespace
+
+EnsembleResult prepare_ensemble(const Scenario& scenario, std::optional<std::int64_t> samples,
+                                std::optional<std::int64_t> seed,
+                                const std::vector<std::pair<std::string, double>>& params, SolverOptions options) {
   if (!scenario.uncertainty) throw ScenarioError("the scenario has no [uncertainty] table: nothing to sample");
-  if (threads != 0) checked_threads(threads);
   EnsembleResult out;
   out.scenario = scenario;
   out.params = params;
@@ -54,18 +61,45 @@ EnsembleResult run_ensemble(const Scenario& scenario, std::optional<std::int64_t
   if (samples) u.samples = *samples;
   if (seed) u.seed = *seed;
   out.scenario.validate();
-  // The totals and the margins only, as the optimisers integrate.
-  options.outputs = std::vector<double>{};
-  options.output_count.reset();
+  options = without_outputs(std::move(options));
   validate(options, out.scenario);
   out.options = options;
+  return out;
+}
 
-  const std::int64_t total = u.samples;
+std::vector<EnsembleSample> ensemble_rows(const SimulationChunk& chunk, SolverOptions options, int threads) {
+  const std::vector<BatchOutcome> outcomes = simulate_batch({chunk}, without_outputs(std::move(options)), threads);
+  std::vector<EnsembleSample> rows(outcomes.size());
+  for (std::size_t k = 0; k < outcomes.size(); ++k) {
+    EnsembleSample& row = rows[k];
+    if (!outcomes[k].result) {
+      row.error = outcomes[k].error;
+      continue;
+    }
+    const SimulationResult& r = *outcomes[k].result;
+    row.fuel = r.total_fuel;
+    row.delta_v = r.total_delta_v;
+    row.violation = r.violation;
+    row.feasible = r.feasible;
+    row.failed = false;
+    row.observables = r;
+  }
+  return rows;
+}
+
+EnsembleResult run_ensemble(const Scenario& scenario, std::optional<std::int64_t> samples,
+                            std::optional<std::int64_t> seed,
+                            const std::vector<std::pair<std::string, double>>& params, SolverOptions options,
+                            int threads, const EnsembleProgress& progress) {
+  if (!scenario.uncertainty) throw ScenarioError("the scenario has no [uncertainty] table: nothing to sample");
+  if (threads != 0) checked_threads(threads);
+  EnsembleResult out = prepare_ensemble(scenario, samples, seed, params, std::move(options));
+  const std::int64_t total = out.scenario.uncertainty->samples;
   // Parts of many samples per thread between progress reports: the threads
   // idle only at the end of each part.
   const std::int64_t team = threads > 0 ? threads : omp_get_max_threads();
   const std::int64_t part = std::max<std::int64_t>(32 * team, (total + 9) / 10);
-  out.samples.resize(static_cast<std::size_t>(total));
+  out.samples.reserve(static_cast<std::size_t>(total));
   const Clock::time_point t0 = Clock::now();
   for (std::int64_t start = 0; start < total; start += part) {
     SimulationChunk chunk{out.scenario, {}, {}, {}, std::nullopt};
@@ -73,21 +107,8 @@ EnsembleResult run_ensemble(const Scenario& scenario, std::optional<std::int64_t
     chunk.rows.resize(static_cast<std::size_t>(end - start));
     chunk.samples.resize(chunk.rows.size());
     std::iota(chunk.samples.begin(), chunk.samples.end(), start);
-    std::vector<BatchOutcome> outcomes = simulate_batch({chunk}, options, threads);
-    for (std::size_t k = 0; k < outcomes.size(); ++k) {
-      EnsembleSample& row = out.samples[static_cast<std::size_t>(start) + k];
-      if (!outcomes[k].result) {
-        row.error = outcomes[k].error;
-        continue;
-      }
-      const SimulationResult& r = *outcomes[k].result;
-      row.fuel = r.total_fuel;
-      row.delta_v = r.total_delta_v;
-      row.violation = r.violation;
-      row.feasible = r.feasible;
-      row.failed = false;
-      row.observables = r;
-    }
+    std::vector<EnsembleSample> rows = ensemble_rows(chunk, out.options, threads);
+    out.samples.insert(out.samples.end(), std::make_move_iterator(rows.begin()), std::make_move_iterator(rows.end()));
     if (progress) progress(end, total);
   }
   out.seconds = seconds_since(t0);

@@ -340,6 +340,28 @@ nlohmann::ordered_json ensemble_json(const EnsembleResult& e) {
   return j;
 }
 
+std::string ensemble_summary(const EnsembleResult& e) {
+  std::string text;
+  const auto line = [&text](const char* format, auto... values) {
+    char buffer[256];
+    std::snprintf(buffer, sizeof buffer, format, values...);
+    text += buffer;
+  };
+  const std::vector<double> fuel = e.fuel();
+  const Proportion p = e.p_violation();
+  line("samples          %zu (seed %lld), %lld failed, %.3f s\n", e.samples.size(), static_cast<long long>(e.seed()),
+       static_cast<long long>(e.failed()), e.seconds);
+  line("fuel mean        %.10g\n", mean(fuel));
+  line("fuel std         %.6g\n", standard_deviation(fuel));
+  line("fuel quantile_90 %.10g\n", quantile(fuel, 0.9));
+  line("fuel CVaR_0.9    %.10g\n", cvar(fuel, 0.9));
+  line("P(violation)     %.4g  (95 %% Wilson interval %.4g to %.4g; %lld of %zu)\n", p.p, p.lower, p.upper,
+       static_cast<long long>(e.violating()), e.samples.size());
+  for (const auto& [name, count] : e.violations_by_constraint())
+    line("  %-20s %lld violating\n", name.c_str(), static_cast<long long>(count));
+  return text;
+}
+
 void write_json(const nlohmann::ordered_json& j, const std::string& path) {
   write_file_atomically(path, "JSON", [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }

@@ -56,6 +56,11 @@ void draw_dispersions(const Uncertainty& u, NormalStream& normals, Scenario& s) 
   for (Obstacle& o : s.field.obstacles) o.velocity += normals.next_vec3(u.obstacle_velocity);
 }
 
+// The key of sample `index`'s stream: its normals' seed, and the base of its fields' seeds.
+std::uint64_t sample_key(std::int64_t seed, std::int64_t index) {
+  return splitmix64(splitmix64(static_cast<std::uint64_t>(seed)) + static_cast<std::uint64_t>(index));
+}
+
 std::string sample_name(std::int64_t index, std::int64_t seed) {
   return "uncertainty sample " + std::to_string(index) + " (seed " + std::to_string(seed) + ")";
 }
@@ -87,17 +92,30 @@ Scenario sample_scenario(const Scenario& s, std::int64_t index, std::optional<st
   base.uncertainty.reset();
   base.optimizer.robust.reset();  // robust design samples the table: a sample has none to sample
   base.explicit_positions = true;
-  NormalStream normals(splitmix64(splitmix64(static_cast<std::uint64_t>(stream_seed)) +
-                                  static_cast<std::uint64_t>(index)));
+  NormalStream normals(sample_key(stream_seed, index));
   std::string why;
   for (int attempt = 0; attempt < kMaxSampleAttempts; ++attempt) {
     Scenario drawn = base;
     draw_dispersions(*s.uncertainty, normals, drawn);
     why = invalid_draw(drawn);
-    if (why.empty()) return drawn;
+    if (!why.empty()) continue;
+    // The fields are drawn after the dispersions: their particles avoid the
+    // dispersed launch positions, so the draw needs no check of its own.
+    for (std::size_t f = 0; f < drawn.obstacle_fields.size(); ++f)
+      drawn.obstacle_fields[f].seed = sample_field_seed(stream_seed, index, f);
+    try {
+      return drawn.expanded();
+    } catch (const ScenarioError& e) {
+      throw ScenarioError(sample_name(index, stream_seed) + ": " + e.what());
+    }
   }
   throw ScenarioError(sample_name(index, stream_seed) + ": no valid draw in " + std::to_string(kMaxSampleAttempts) +
                       " attempts (the last: " + why + ")");
+}
+
+std::int64_t sample_field_seed(std::int64_t seed, std::int64_t index, std::size_t field) {
+  const std::uint64_t mixed = splitmix64(sample_key(seed, index) + 1 + static_cast<std::uint64_t>(field));
+  return static_cast<std::int64_t>(mixed & 0x7fffffffffffffffULL);
 }
 
 std::int64_t validation_seed(std::int64_t seed) {

@@ -5,7 +5,9 @@ swarmc.cluster optimize FILE ... --scheduler tcp://host:8786``) with the same
 arguments, since only Python speaks Dask. It keeps the CLI's conventions: a
 line a generation and the summary on stdout, bad input exit 2 with one line
 ``swarmc_cli: error: ...`` on stderr, a failed run (or a lost scheduler) 1,
-Ctrl-C or SIGTERM 130 after writing the best so far to ``--json``.
+Ctrl-C or SIGTERM 130 after writing the best so far to ``--json``. Commands:
+``optimize`` and ``ensemble`` (the local command's summary, and its JSON
+through ``--json``).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import tomllib
 
 from . import _core
 from .executors import SchedulerLost
+from .executors import ensemble as ensemble_on
 from .optimize import optimize
 from .scenario import Scenario
 from .simulation import simulate
@@ -37,30 +40,51 @@ class _Parser(argparse.ArgumentParser):
         raise _BadInput(message)
 
 
+def _command(commands, name: str):
+    """A subcommand with the flags every cluster command shares (as swarmc_cli has them)."""
+    cmd = commands.add_parser(name, add_help=False)
+    cmd.add_argument("file")
+    cmd.add_argument("--set", action="append", default=[])
+    cmd.add_argument("--bounds", action="append", default=[])
+    cmd.add_argument("--max-steps", type=int)
+    cmd.add_argument("--threads", type=int)
+    cmd.add_argument("--json")
+    cmd.add_argument("--scheduler", required=True)
+    return cmd
+
+
 def _parser() -> argparse.ArgumentParser:
     top = _Parser(prog="swarmc_cli", add_help=False)
     commands = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    opt = commands.add_parser("optimize", add_help=False)
-    opt.add_argument("file")
-    opt.add_argument("--set", action="append", default=[])
-    opt.add_argument("--bounds", action="append", default=[])
+    opt = _command(commands, "optimize")
     opt.add_argument("--outputs", type=int)
-    opt.add_argument("--max-steps", type=int)
     opt.add_argument("--method")
     for key in _OPTIONS:
         flags = ["--" + key.replace("_", "-")] + (["--generations"] if key == "max_generations" else [])
         opt.add_argument(*flags, dest=key, type=float if key in ("mutation_rate", "tolerance") else int)
-    opt.add_argument("--threads", type=int)
-    opt.add_argument("--json")
     opt.add_argument("--csv")
     opt.add_argument("--save-scenario")
     opt.add_argument("--quiet", action="store_true")
-    opt.add_argument("--scheduler", required=True)
+    ens = _command(commands, "ensemble")
+    ens.add_argument("--samples", type=int)
+    ens.add_argument("--seed", type=int)
+    ens.add_argument("--export-sample", type=int)
+    ens.add_argument("--out")
     return top
 
 
 def _edited(args) -> Scenario:
-    """The scenario file with --set (a TOML value, else a string) and --bounds applied, as swarmc_cli does."""
+    """The scenario file with --set, --bounds and the optimiser's flags applied, as swarmc_cli does."""
+    d = _edited_dict(args)
+    table = d.setdefault("optimizer", {})
+    if args.method is not None:
+        table["method"] = args.method
+    table.update({k: getattr(args, k) for k in _OPTIONS if getattr(args, k) is not None})
+    return Scenario.from_dict(d)
+
+
+def _edited_dict(args) -> dict:
+    """The scenario file as a dict with --set (a TOML value, else a string) and --bounds applied."""
     d = Scenario.load(args.file).to_dict()
     for assignment in args.set:
         key, eq, text = assignment.partition("=")
@@ -87,11 +111,7 @@ def _edited(args) -> Scenario:
             except ValueError:
                 raise ValueError(f"--bounds {text}: expected NAME=LO:HI, e.g. C_h=0.1:2") from None
         d.setdefault("optimizer", {})["bounds"] = bounds
-    table = d.setdefault("optimizer", {})
-    if args.method is not None:
-        table["method"] = args.method
-    table.update({k: getattr(args, k) for k in _OPTIONS if getattr(args, k) is not None})
-    return Scenario.from_dict(d)
+    return d
 
 
 def _line(record, initial_fuel):
@@ -112,10 +132,7 @@ def _optimize(args) -> int:
             _core.check_output_path("--" + key.replace("_", "-"), getattr(args, key))
     sc = _edited(args)
     initial = simulate(sc, max_steps=args.max_steps)
-    try:
-        client = distributed.Client(args.scheduler, timeout=30)
-    except (OSError, TimeoutError, ValueError) as e:
-        raise SchedulerLost(f"--scheduler {args.scheduler}: cannot connect: {e}", args.scheduler) from e
+    client = _connect(args.scheduler)
     print(f"{sc.optimizer['method']} on {args.file} (Dask scheduler {args.scheduler}): {len(sc.optimizer['bounds'])} "
           f"free parameters, budget {sc.optimizer['max_evaluations']} simulations; initial fuel "
           f"{initial.total_fuel:.10g} ({'feasible' if initial.feasible else 'infeasible'})", flush=True)
@@ -149,12 +166,57 @@ def _optimize(args) -> int:
     return INTERRUPTED if interrupted else code
 
 
+def _connect(address: str):
+    import distributed
+
+    try:
+        return distributed.Client(address, timeout=30)
+    except (OSError, TimeoutError, ValueError) as e:
+        raise SchedulerLost(f"--scheduler {address}: cannot connect: {e}", address) from e
+
+
+def _ensemble(args) -> int:
+    """swarmc_cli ensemble on the cluster: the local command's summary and --json (ensemble_json)."""
+    if args.threads is not None:
+        try:
+            _core.check_threads(args.threads)
+        except ValueError as e:
+            raise ValueError(f"--{e}") from None
+    if args.export_sample is not None and not args.out:
+        raise ValueError("--export-sample needs --out SAMPLE.toml")
+    if args.out and args.export_sample is None:
+        raise ValueError("--out needs --export-sample S")
+    for key in ("json", "out"):
+        if getattr(args, key):
+            _core.check_output_path("--" + key, getattr(args, key))
+    sc = Scenario.from_dict(_edited_dict(args))
+    if sc.uncertainty is None:
+        raise ValueError(f"{args.file}: no [uncertainty] table to sample")
+    table = dict(sc.uncertainty)
+    table.update({k: getattr(args, k) for k in ("samples", "seed") if getattr(args, k) is not None})
+    sc = sc.replace(uncertainty=table)
+    if args.export_sample is not None:  # nothing to run: the sample is drawn here
+        sample = _core.sample_scenario(sc._core, args.export_sample)
+        _core.write_file(args.out, sample.to_toml().encode())
+        return 0
+    client = _connect(args.scheduler)
+    try:
+        _, summary, text = ensemble_on(client, sc, samples=None, seed=None, params=None, threads=args.threads,
+                                 chunk_size=None, options={"max_steps": args.max_steps})
+    finally:
+        client.close()
+    if args.json:
+        _core.write_file(args.json, text.encode())
+    print(summary, end="", flush=True)
+    return 0
+
+
 def main(argv=None) -> int:
     """Run a swarmc_cli command line on a Dask cluster; returns the exit code."""
     signal.signal(signal.SIGTERM, signal.default_int_handler)  # SIGTERM stops like Ctrl-C
     try:
         args = _parser().parse_args(argv)
-        return _optimize(args)
+        return _ensemble(args) if args.command == "ensemble" else _optimize(args)
     except (_BadInput, ValueError, TypeError) as e:
         print(f"swarmc_cli: error: {e}", file=sys.stderr)
         return BAD_INPUT

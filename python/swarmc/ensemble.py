@@ -20,7 +20,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from . import _core, batch
+from . import _core, batch, executors
 from .optimize import _threads
 from .scenario import Scenario
 
@@ -39,6 +39,8 @@ def ensemble(
     params: Mapping[str, float] | None = None,
     threads: int | None = None,
     progress: bool = True,
+    executor: Any = None,
+    chunk_size: int | None = None,
     **options: Any,
 ) -> "EnsembleResult":
     """Simulate samples 0..S-1 of the scenario's ``[uncertainty]`` in parallel.
@@ -52,6 +54,13 @@ def ensemble(
     (default OMP_NUM_THREADS); the rows are the same bits at any count.
     progress: a tqdm bar. A failed sample never stops the others (its
     ``errors`` entry says why). Ctrl-C stops the ensemble (KeyboardInterrupt).
+    executor: a ``concurrent.futures.Executor`` or a
+    ``dask.distributed.Client`` (:mod:`swarmc.executors`): the samples travel
+    in chunks of ``chunk_size`` (default
+    :data:`swarmc.executors.DEFAULT_CHUNK_SIZE`), run with ``threads`` OpenMP
+    threads each on their worker, and come back as rows whose statistics are
+    computed here, once: the same result, bit for bit, as locally (but
+    ``seconds``). A chunk that raised fails its samples with its message.
     """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
@@ -74,8 +83,12 @@ def ensemble(
             bar.update(done - bar.n)
 
     try:
-        d = _core.ensemble(scenario._core, samples=samples, seed=seed, params=params, threads=threads,
-                           progress=report, **options)
+        if executor is not None:
+            d, *_ = executors.ensemble(executor, scenario, samples=samples, seed=seed, params=params, threads=threads,
+                                      chunk_size=chunk_size, options=options, progress=report)
+        else:
+            d = _core.ensemble(scenario._core, samples=samples, seed=seed, params=params, threads=threads,
+                               progress=report, **options)
     finally:
         if bar is not None:
             bar.close()

@@ -23,6 +23,7 @@ from __future__ import annotations
 import concurrent.futures
 import functools
 import sys
+import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Sequence
 
@@ -42,7 +43,7 @@ DEFAULT_CHUNK_SIZE = 8
 # chunk's failure. Never set in normal use.
 fault_hook: Callable[["Chunk"], None] | None = None
 
-_KINDS = ("evaluate", "simulate", "summarise")
+_KINDS = ("evaluate", "simulate", "summarise", "ensemble")
 
 
 class SchedulerLost(RuntimeError):
@@ -63,11 +64,14 @@ class Chunk:
 
     kind: ``"evaluate"`` (an optimiser's candidates: fitness and violation
     over the scenario's free parameters), ``"simulate"`` (whole
-    SimulationResults) or ``"summarise"`` (a sweep's rows). scenario: its
-    TOML. names: the parameter columns of ``rows`` (one row a simulation).
-    samples: sample indices per row for ensembles (None: the nominal
-    scenario). options: solver options and ``threads`` (OpenMP threads on
-    the worker; None: its OMP_NUM_THREADS, which Dask's workers set to 1).
+    SimulationResults), ``"summarise"`` (a sweep's rows) or ``"ensemble"``
+    (an ensemble's per-sample rows). scenario: its TOML. names: the
+    parameter columns of ``rows`` (one row a simulation). samples: an
+    ``"ensemble"`` chunk's sample index per row (None for the other kinds:
+    the nominal scenario), drawn under ``sample_seed`` (None: the scenario's
+    uncertainty.seed). options: solver options and ``threads`` (OpenMP
+    threads on the worker; None: its OMP_NUM_THREADS, which Dask's workers
+    set to 1).
     """
 
     kind: str
@@ -76,6 +80,7 @@ class Chunk:
     rows: np.ndarray
     samples: np.ndarray | None = None
     options: Mapping[str, Any] = field(default_factory=dict)
+    sample_seed: int | None = None
 
     def __len__(self) -> int:
         return len(self.rows)
@@ -97,16 +102,23 @@ def run_chunk(chunk: Chunk) -> dict:
     ``failed`` (bool array) and ``errors`` (a message a row, "" when it
     succeeded); for ``"simulate"``: ``results`` (a SimulationResult or None a
     row) and ``errors``; for ``"summarise"``: ``rows`` (a sweep's output
-    columns a row)."""
+    columns a row); for ``"ensemble"``: ``rows`` (an ``_core.EnsembleSample``
+    a row, the statistics' input)."""
     if fault_hook is not None:
         fault_hook(chunk)
     if chunk.kind not in _KINDS:
         raise ValueError(f"kind = {chunk.kind!r}: expected one of {', '.join(_KINDS)}")
-    if chunk.samples is not None:
-        raise NotImplementedError("sample indices: ensembles do not run on executors yet")
+    if (chunk.samples is not None) != (chunk.kind == "ensemble"):
+        raise ValueError(f"samples = {chunk.samples!r}: an \"ensemble\" chunk has a sample index a row, "
+                         "the other kinds none")
     options = dict(chunk.options)
     threads = options.pop("threads", None)
     rows = np.asarray(chunk.rows, dtype=float).reshape(len(chunk.rows), len(chunk.names))
+    if chunk.kind == "ensemble":
+        scenario = _core.Scenario.parse(chunk.scenario, "<chunk>")
+        samples = [int(s) for s in np.asarray(chunk.samples).reshape(-1)]
+        return {"rows": _core.ensemble_rows(scenario, list(chunk.names), rows, samples, chunk.sample_seed,
+                                            threads, options)}
     if chunk.kind == "evaluate":
         problem = _problem(chunk.scenario, options.get("max_steps"))
         if list(problem.names) != list(chunk.names):
@@ -140,6 +152,8 @@ def failed_outcome(chunk: Chunk, error: str) -> dict:
                 "errors": [error] * n}
     if chunk.kind == "simulate":
         return {"results": [None] * n, "errors": [error] * n}
+    if chunk.kind == "ensemble":
+        return {"rows": [_core.EnsembleSample.failure(error)] * n}
     return {"rows": [_summary_row(None, error)] * n}
 
 
@@ -273,3 +287,32 @@ def simulation_chunks(kind: str, chunks, options: Mapping[str, Any], threads) ->
         toml = tomls.setdefault(id(sc), sc.to_toml())
         out.append(Chunk(kind, toml, tuple(names), rows, None, plain))
     return out
+
+
+def ensemble(executor, scenario, *, samples, seed, params, threads, chunk_size, options,
+             progress: Callable[[int, int], Any] | None = None) -> tuple[dict, str, str]:
+    """``ensemble(..., executor=...)``: the samples cut into "ensemble" chunks
+    (the scenario's TOML, the params as each row, sample indices, the seed,
+    the options), run on the executor, and their rows gathered in sample
+    order into the engine's statistics: (ensemble_json's dict, the CLI's
+    summary text, the CLI's --json text). progress(done, total) after each chunk arrives. A chunk
+    that raised gives failed rows with its message."""
+    pool = Pool(executor)
+    size = checked_chunk_size(chunk_size)
+    plain = dict(options)
+    total = _core.ensemble_size(scenario._core, samples, seed, params, plain)
+    names = tuple(params or {})
+    values = np.array([[float(v) for v in (params or {}).values()]], dtype=float).reshape(1, len(names))
+    toml = scenario.to_toml()
+    indices = np.arange(total, dtype=np.int64)
+    chunks = [Chunk("ensemble", toml, names, np.repeat(values, len(part), axis=0), part,
+                    {**plain, "threads": threads}, seed)
+              for _, part in _split(indices, size)]
+    start = time.perf_counter()
+    rows = []
+    for outcome in pool.outcomes(chunks):
+        rows.extend(outcome["rows"])
+        if progress is not None:
+            progress(len(rows), total)
+    seconds = time.perf_counter() - start
+    return _core.ensemble_gather(scenario._core, samples, seed, params, rows, seconds, plain)

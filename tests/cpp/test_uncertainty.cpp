@@ -311,3 +311,51 @@ TEST_CASE("an ensemble's rows are its samples' simulations and its statistics th
   CHECK_THROWS_AS(run_ensemble(Scenario::paper(), 4, std::nullopt, {}, {}), ScenarioError);
   CHECK_THROWS_WITH(run_ensemble(s, 0, std::nullopt, {}, {}), Catch::StartsWith("uncertainty.samples = 0"));
 }
+
+TEST_CASE("a sample draws its obstacle fields afresh, by the documented seed rule", "[uncertainty][fields]") {
+  Scenario s = dispersed_paper();
+  s.uncertainty->launch_position = 0.0;  // the particles then avoid the nominal launch positions
+  ObstacleFieldSpec spec;
+  spec.count = 12;
+  s.obstacle_fields = {spec, spec};
+  const std::size_t own = s.field.obstacles.size();
+  const Scenario a = sample_scenario(s, 3), b = sample_scenario(s, 4);
+  REQUIRE(a.obstacle_fields.empty());
+  REQUIRE(a.field.obstacles.size() == own + 24);
+  for (std::size_t f = 0; f < 2; ++f) {
+    ObstacleFieldSpec reseeded = spec;
+    reseeded.seed = sample_field_seed(s.uncertainty->seed, 3, f);
+    const std::vector<Obstacle> drawn = draw_obstacle_field(reseeded, s.positions, s.craft_radius);
+    for (std::size_t k = 0; k < drawn.size(); ++k) {  // the draw itself: not moved by the dispersions
+      CHECK(a.field.obstacles[own + 12 * f + k].position == drawn[k].position);
+      CHECK(a.field.obstacles[own + 12 * f + k].velocity == drawn[k].velocity);
+    }
+  }
+  CHECK(a.field.obstacles[own].position != b.field.obstacles[own].position);           // another sample
+  CHECK(a.field.obstacles[own].position != a.field.obstacles[own + 12].position);      // another field
+  CHECK(sample_field_seed(1, 3, 0) != sample_field_seed(2, 3, 0));
+  CHECK(sample_field_seed(1, 3, 0) >= 0);
+}
+
+TEST_CASE("an ensemble run in chunks of ensemble_rows is run_ensemble's, row by row", "[uncertainty]") {
+  const Scenario s = small_dispersed();
+  const std::vector<std::pair<std::string, double>> params = {{"C_h", 0.6}};
+  const EnsembleResult whole = run_ensemble(s, 5, 3, params, {}, 2);
+  const EnsembleResult prepared = prepare_ensemble(s, 5, 3, params, {});
+  CHECK(prepared.samples.empty());
+  std::vector<EnsembleSample> rows;
+  for (std::int64_t start : {0, 2, 4}) {  // chunks as an executor ships them: the nominal, params as rows
+    SimulationChunk chunk{s, {"C_h"}, {}, {}, 3};
+    for (std::int64_t k = start; k < std::min<std::int64_t>(start + 2, 5); ++k) {
+      chunk.rows.push_back({0.6});
+      chunk.samples.push_back(k);
+    }
+    const std::vector<EnsembleSample> part = ensemble_rows(chunk, SolverOptions{}, 1);
+    rows.insert(rows.end(), part.begin(), part.end());
+  }
+  REQUIRE(rows.size() == whole.samples.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    CHECK(rows[k].fuel == whole.samples[k].fuel);
+    CHECK(rows[k].observables.min_clearance.value == whole.samples[k].observables.min_clearance.value);
+  }
+}

@@ -1,8 +1,10 @@
 """Executors: the same bits locally, on thread and process pools and on a real
 Dask LocalCluster (2 worker processes, one thread each); a worker killed
-mid-run, a chunk that raises, a lost scheduler."""
+mid-run, a chunk that raises, a lost scheduler (slow: SWARMC_SLOW=1);
+ensembles on executors and through swarmc_cli ensemble --scheduler."""
 
 import concurrent.futures
+import json
 import multiprocessing
 import os
 import signal
@@ -34,6 +36,13 @@ def client():
 
 
 @pytest.fixture(scope="module")
+def process_pool():
+    spawn = multiprocessing.get_context("spawn")  # libgomp is not fork-safe
+    with concurrent.futures.ProcessPoolExecutor(2, mp_context=spawn) as pool:
+        yield pool
+
+
+@pytest.fixture(scope="module")
 def local():
     return swarmc.optimize(swarmc.Scenario.paper(), **RUN)
 
@@ -60,13 +69,11 @@ def install(hook):
     executors.fault_hook = hook
 
 
-def test_same_history_on_every_executor(local, client):
+def test_same_history_on_every_executor(local, client, process_pool):
     sc = swarmc.Scenario.paper()
     with concurrent.futures.ThreadPoolExecutor(2) as pool:
         same_run(local, swarmc.optimize(sc, **RUN, executor=pool, threads=1, chunk_size=3))
-    spawn = multiprocessing.get_context("spawn")  # libgomp is not fork-safe
-    with concurrent.futures.ProcessPoolExecutor(2, mp_context=spawn) as pool:
-        same_run(local, swarmc.optimize(sc, **RUN, executor=pool, chunk_size=5))
+    same_run(local, swarmc.optimize(sc, **RUN, executor=process_pool, chunk_size=5))
     on_dask = swarmc.optimize(sc, **RUN, executor=client)
     same_run(local, on_dask)
     assert on_dask.result.total_fuel == local.fun
@@ -126,6 +133,7 @@ def test_a_chunk_that_raises_fails_its_candidates_only(client):
     assert on_dask.nfail == res.nfail
 
 
+@pytest.mark.slow
 def test_a_lost_scheduler_ends_the_run_with_the_best_so_far():
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "scheduler.json")
@@ -170,9 +178,12 @@ def test_bad_executor_and_chunk_size():
         with concurrent.futures.ThreadPoolExecutor(1) as pool:
             swarmc.simulate_many(sc, params=[{}], executor=pool, chunk_size=0)
     chunk = executors.Chunk("evaluate", sc.to_toml(), ("C_h",), np.zeros((1, 1)), np.zeros((1, 1), dtype=int))
-    with pytest.raises(NotImplementedError, match="sample indices"):
+    with pytest.raises(ValueError, match="an \"ensemble\" chunk has a sample index a row"):
         executors.run_chunk(chunk)
     assert "rows=1" in repr(chunk)
+    with pytest.raises(ValueError, match="the scenario has no \\[uncertainty\\] table"):
+        with concurrent.futures.ThreadPoolExecutor(1) as pool:
+            swarmc.ensemble(sc, executor=pool, progress=False)
 
 
 def test_cli_hands_a_scheduler_run_to_python(client, local, tmp_path):
@@ -189,3 +200,67 @@ def test_cli_hands_a_scheduler_run_to_python(client, local, tmp_path):
     bad = subprocess.run(["swarmc_cli", "optimize", paper, "--population", "x", "--scheduler", "tcp://nowhere:1"],
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and bad.stderr.startswith("swarmc_cli: error: ") and bad.stderr.count("\n") == 1
+
+
+# --- ensembles ------------------------------------------------------------------
+
+DISPERSED = swarmc.Scenario.paper().replace(uncertainty={
+    "samples": 6, "seed": 4, "launch_position": 0.02, "obstacle_position": 0.5, "obstacle_velocity": 0.02})
+
+
+def ensemble_bits(e):
+    """Everything an ensemble reports but its wall time, as text: equal text is equal bits."""
+    d = e.to_dict() if isinstance(e, swarmc.EnsembleResult) else dict(e)
+    d.pop("seconds")
+    return json.dumps(d, sort_keys=True)
+
+
+@pytest.fixture(scope="module")
+def local_ensemble():
+    return swarmc.ensemble(DISPERSED, params={"C_h": 0.6}, progress=False)
+
+
+def fail_chunks_with_sample_0(chunk):
+    if chunk.samples is not None and 0 in chunk.samples:
+        raise RuntimeError("injected fault")
+
+
+def test_an_ensemble_is_the_same_bits_on_every_executor(local_ensemble, client, process_pool):
+    here = ensemble_bits(local_ensemble)
+    run = dict(params={"C_h": 0.6}, progress=False)
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        for size in (1, 4, 6):
+            assert ensemble_bits(swarmc.ensemble(DISPERSED, **run, executor=pool, chunk_size=size, threads=1)) == here
+    assert ensemble_bits(swarmc.ensemble(DISPERSED, **run, executor=process_pool, chunk_size=4)) == here
+    on_dask = swarmc.ensemble(DISPERSED, **run, executor=client, chunk_size=5)
+    assert ensemble_bits(on_dask) == here and on_dask.samples == 6 and len(set(on_dask.fuel.tolist())) == 6
+
+
+def test_an_ensemble_chunk_that_raises_fails_its_samples_only(local_ensemble):
+    install(fail_chunks_with_sample_0)
+    try:
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            e = swarmc.ensemble(DISPERSED, params={"C_h": 0.6}, progress=False, executor=pool, chunk_size=2)
+    finally:
+        install(None)
+    assert e.failed == 2 and e.errors[:2] == ["chunk failed on the executor: RuntimeError: injected fault"] * 2
+    assert e.fuel[2:].tobytes() == local_ensemble.fuel[2:].tobytes() and np.isnan(e.fuel[:2]).all()
+    assert e.mean == float(np.mean(local_ensemble.fuel[2:]))  # the statistics are over the rows that ran
+
+
+def test_cli_ensemble_on_a_scheduler_prints_and_writes_the_local_command_s(client, tmp_path):
+    src, here, there = tmp_path / "dispersed.toml", tmp_path / "here.json", tmp_path / "there.json"
+    DISPERSED.save(src)
+    common = ["swarmc_cli", "ensemble", str(src), "--samples", "4", "--set", "potential.C_h=0.6"]
+    local = subprocess.run(common + ["--json", str(here)], capture_output=True, text=True, timeout=120)
+    remote = subprocess.run(common + ["--json", str(there), "--scheduler", client.scheduler.address],
+                            capture_output=True, text=True, timeout=120)
+    assert local.returncode == 0 and remote.returncode == 0, remote.stderr
+    wall = lambda text: [line for line in text.splitlines() if not line.startswith("samples ")]  # noqa: E731
+    assert wall(remote.stdout) == wall(local.stdout) and remote.stdout.startswith("samples          4 (seed 4)")
+    with open(here) as a, open(there) as b:
+        assert ensemble_bits(json.load(a)) == ensemble_bits(json.load(b))
+    bad = subprocess.run(["swarmc_cli", "ensemble", str(src), "--samples", "0", "--scheduler", "tcp://nowhere:1"],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and bad.stderr.startswith("swarmc_cli: error: uncertainty.samples = 0")
+    assert bad.stderr.count("\n") == 1

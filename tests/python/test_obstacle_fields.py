@@ -107,3 +107,76 @@ def test_obstacle_search_options_are_checked():
     with pytest.raises(ValueError, match="obstacle_tolerance = -1.0: must be positive"):
         swarmc.simulate(swarmc.Scenario.paper(), obstacle_tolerance=-1.0)
     assert swarmc.simulate(swarmc.Scenario.paper(), outputs=2).stats["obstacle_search"] == "all"
+
+
+# --- fields in ensembles (MODEL.md section 7: drawn afresh in every sample) ---
+
+MASK = (1 << 64) - 1
+
+
+def splitmix64(x):
+    """Steele, Lea and Flood's finaliser, written out independently of the engine."""
+    z = (x + 0x9E3779B97F4A7C15) & MASK
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK
+    return z ^ (z >> 31)
+
+
+def documented_field_seed(seed, s, f):
+    """The rule in uncertainty.hpp and the README: splitmix64(key + 1 + f), top bit cleared."""
+    key = splitmix64((splitmix64(seed) + s) & MASK)
+    return splitmix64((key + 1 + f) & MASK) & ((1 << 63) - 1)
+
+
+def particles(sc, skip=0):
+    return np.array([o["position"] + o["velocity"] + [o["radius"]] for o in sc.to_dict()["obstacles"][skip:]])
+
+
+@pytest.fixture(scope="module")
+def field_ensemble():
+    own = [{"position": [30.0, 5.0, 0.0], "velocity": [0.0, 0.0, 0.0], "radius": 1.0, "C": 2.0, "L": 1.0}]
+    sc = field(25, sigma=0.01).replace(obstacles=own, uncertainty={
+        "samples": 4, "seed": 11, "launch_position": 0.0, "obstacle_position": 0.5, "obstacle_velocity": 0.01})
+    return sc, swarmc.ensemble(sc, threads=1, progress=False)
+
+
+def test_an_ensemble_draws_its_fields_afresh_in_every_sample(field_ensemble):
+    sc, e = field_ensemble
+    samples = [e.scenario(s) for s in range(e.samples)]
+    for s, sample in enumerate(samples):
+        assert sample.obstacle_fields == [] and len(sample.obstacles) == 1 + 25
+        # The rule as documented, checked against a plain draw of the nominal's field with that seed
+        # (no launch dispersion here, so the particles avoid the nominal launch positions): the
+        # particles are the draw's exactly, not moved by obstacle_position/obstacle_velocity.
+        d = sc.to_dict()
+        del d["uncertainty"]
+        d["obstacle_fields"][0]["seed"] = documented_field_seed(11, s, 0)
+        plain = swarmc.Scenario.from_dict(d).expand()
+        assert particles(sample, 1).tobytes() == particles(plain, 1).tobytes()
+        # The scenario's own obstacle is dispersed.
+        assert sample.to_dict()["obstacles"][0]["position"] != [30.0, 5.0, 0.0]
+    assert len({particles(x, 1).tobytes() for x in samples}) == e.samples  # every sample its own field
+    nominal = particles(sc.expand(), 1)
+    assert all(particles(x, 1).tobytes() != nominal.tobytes() for x in samples)
+
+
+def test_a_sample_s_field_is_the_same_at_any_thread_count_and_order(field_ensemble):
+    sc, e = field_ensemble
+    two = swarmc.ensemble(sc, threads=2, progress=False)
+    assert e.fuel.tobytes() == two.fuel.tobytes() and e.min_clearance.tobytes() == two.min_clearance.tobytes()
+    alone = swarmc.Scenario._wrap(swarmc._core.sample_scenario(sc._core, 3))  # sample 3 drawn first and alone
+    assert alone.to_toml() == e.scenario(3).to_toml() == two.scenario(3).to_toml()
+
+
+def test_an_exported_field_sample_simulates_to_its_row(field_ensemble, tmp_path):
+    sc, e = field_ensemble
+    for s in (0, 2):
+        r = swarmc.simulate(e.scenario(s))
+        assert r.total_fuel == e.fuel[s] and r.min_clearance == e.min_clearance[s]
+    src, out = tmp_path / "fields.toml", tmp_path / "sample.toml"
+    sc.save(src)
+    p = cli("ensemble", src, "--export-sample", 1, "--out", out)
+    assert p.returncode == 0, p.stderr
+    text = out.read_text()
+    assert "obstacle_fields" not in text and text.count("[[obstacles]]") == 26
+    assert swarmc.simulate(swarmc.Scenario.load(out)).total_fuel == e.fuel[1]

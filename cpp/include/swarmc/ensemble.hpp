@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "swarmc/evaluate.hpp"
 #include "swarmc/observables.hpp"
 #include "swarmc/scenario.hpp"
 #include "swarmc/solver_options.hpp"
@@ -69,5 +70,17 @@ EnsembleResult run_ensemble(const Scenario& scenario, std::optional<std::int64_t
                             std::optional<std::int64_t> seed,
                             const std::vector<std::pair<std::string, double>>& params, SolverOptions options,
                             int threads = 0, const EnsembleProgress& progress = {});
+
+// run_ensemble in pieces, for samples that run elsewhere (Python's executors):
+// prepare_ensemble checks the input as run_ensemble does and returns what it
+// would run, without samples (nor seconds); ensemble_rows runs one chunk of
+// samples (SimulationChunk.samples, its rows the params) as run_ensemble's
+// batch does (without output samples: `options`' are dropped); the gathered
+// rows, in sample order, go into the prepared result's `samples`, and every
+// statistic is the EnsembleResult's own.
+EnsembleResult prepare_ensemble(const Scenario& scenario, std::optional<std::int64_t> samples,
+                                std::optional<std::int64_t> seed,
+                                const std::vector<std::pair<std::string, double>>& params, SolverOptions options);
+std::vector<EnsembleSample> ensemble_rows(const SimulationChunk& chunk, SolverOptions options, int threads = 0);
 
 }  // namespace swarmc

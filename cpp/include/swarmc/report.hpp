@@ -113,6 +113,9 @@ nlohmann::ordered_json optimize_json(const Optimizer& optimizer, const Problem& 
 // failed (count); seconds, and provenance (provenance_json of the scenario
 // that ran: its parameters set, its [uncertainty] the ensemble's).
 nlohmann::ordered_json ensemble_json(const EnsembleResult& e);
+// The human summary `swarmc_cli ensemble` prints (on a cluster too): a line
+// each for the samples, the fuel statistics, P(violation) and each constraint.
+std::string ensemble_summary(const EnsembleResult& e);
 
 // Pretty-printed JSON, written like the CSV.
 void write_json(const nlohmann::ordered_json& j, const std::string& path);

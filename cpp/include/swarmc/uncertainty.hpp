@@ -2,6 +2,7 @@
 // an ordinary deterministic scenario, a pure function of (seed, index).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -15,7 +16,12 @@ constexpr int kMaxSampleAttempts = 1000;
 
 // Sample `index` of s's [uncertainty] (seed: the table's unless given): s
 // with explicit positions and explicit obstacles, each offset by the table's
-// dispersions, and no [uncertainty] (nor [optimizer.robust]) table.
+// dispersions, and no [uncertainty] (nor [optimizer.robust]) table. Its
+// [[obstacle_fields]] are drawn afresh (MODEL.md section 7): field f with the
+// seed sample_field_seed(seed, index, f), after the dispersions (its particles
+// avoid the dispersed launch positions), and expanded, so the sample has every
+// particle explicit, after its own obstacles. The dispersions move the
+// scenario's own obstacles only: the drawn particles are already random.
 //
 // The stream: a 64-bit Mersenne twister seeded with
 // splitmix64(splitmix64(seed) + index), its normals by the Marsaglia polar
@@ -29,8 +35,16 @@ constexpr int kMaxSampleAttempts = 1000;
 // whole set again, in the same order), at most kMaxSampleAttempts times.
 //
 // Throws ScenarioError when s has no [uncertainty], when s itself is invalid,
-// for a negative index, or naming the sample when no draw is valid.
+// for a negative index, or naming the sample when no draw is valid or a
+// field cannot be drawn.
 Scenario sample_scenario(const Scenario& s, std::int64_t index, std::optional<std::int64_t> seed = std::nullopt);
+
+// The seed of field `field` in sample `index` of an ensemble of `seed`:
+// splitmix64(k + 1 + field) with its top bit cleared (a valid
+// obstacle_fields seed), where k = splitmix64(splitmix64(seed) + index) is
+// the key that also seeds the sample's normals. The field's own seed does
+// not enter: every sample's field is a fresh draw.
+std::int64_t sample_field_seed(std::int64_t seed, std::int64_t index, std::size_t field);
 
 // Why a scenario is not a valid draw ("" when it is): validate()'s message,
 // or the first craft that starts inside an obstacle.
