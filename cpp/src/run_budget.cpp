@@ -104,9 +104,9 @@ double estimated_pairs(const Scenario& scenario, const RunSettings& settings, do
   return std::min(all, std::max(at_launch, formation_pairs(scenario.field.potential, gathered, reach)));
 }
 
-RunFootprint run_footprint(const Scenario& scenario, const RunSettings& settings) {
+RunFootprint run_footprint(const Scenario& scenario, const RunSettings& settings, std::size_t output_samples) {
   const double n = static_cast<double>(scenario.count());
-  const double samples = static_cast<double>(settings.outputs.size());
+  const double samples = static_cast<double>(output_samples);
   const bool bdf = settings.integrator == Integrator::BDF;
   RunFootprint f;
   const bool spgmr = bdf && settings.linear_solver == LinearSolver::SPGMR;
@@ -128,15 +128,16 @@ RunFootprint run_footprint(const Scenario& scenario, const RunSettings& settings
   return f;
 }
 
-void check_run_budget(const Scenario& scenario, const RunSettings& settings, const std::string& outputs_key) {
-  const RunFootprint f = run_footprint(scenario, settings);
+void check_run_budget(const Scenario& scenario, const RunSettings& settings, std::size_t output_samples,
+                      const std::string& outputs_key) {
+  const RunFootprint f = run_footprint(scenario, settings, output_samples);
   if (f.total() <= kRunMemoryBudget) return;
   const std::string craft_key = scenario.explicit_positions ? "swarm.positions" : "swarm.count";
   const std::string craft = std::to_string(scenario.count()) + (scenario.explicit_positions ? " craft" : "");
   std::string key = craft_key, value = craft, part = "the state";
   if (f.outputs >= std::max({f.state, f.pairs, f.jacobian})) {
     key = outputs_key;
-    value = std::to_string(settings.outputs.size()) + " samples x " + std::to_string(scenario.count()) + " craft";
+    value = std::to_string(output_samples) + " samples x " + std::to_string(scenario.count()) + " craft";
     part = "the output samples";
   } else if (f.jacobian >= std::max(f.state, f.pairs)) {
     key = "linear_solver";

@@ -40,9 +40,9 @@ RunSettings with_defaults(const SolverOptions& o, const Scenario& s) {
   RunSettings r;
   r.rtol = o.rtol.value_or(s.simulation.rtol);
   r.atol = o.atol.value_or(s.simulation.atol);
-  r.outputs = o.outputs        ? *o.outputs
-              : o.output_count ? even_output_times(s.simulation.t_final, *o.output_count)
-                               : s.output_times();
+  // An even grid (a count) is left to checked(), which builds it once its memory is known to fit.
+  if (o.outputs) r.outputs = *o.outputs;
+  else if (!o.output_count && !s.simulation.output_times.empty()) r.outputs = s.simulation.output_times;
   r.integrator = o.integrator == Integrator::Auto ? Integrator::Adams : o.integrator;
   if (r.integrator == Integrator::BDF)
     r.linear_solver = o.linear_solver != LinearSolver::Auto ? o.linear_solver
@@ -120,9 +120,14 @@ RunSettings checked(const SolverOptions& options, const Scenario& scenario) {
     if (count > kMaxOutputSamples)
       fail("outputs", std::to_string(count), "too many samples (at most " + std::to_string(kMaxOutputSamples) + ")");
   }
-  const RunSettings r = with_defaults(options, scenario);
-  // The run's memory (outputs, pairs, Jacobian): refuse what cannot be held, before holding it.
-  check_run_budget(scenario, r, options.outputs || options.output_count ? "outputs" : "simulation.outputs");
+  RunSettings r = with_defaults(options, scenario);
+  // The run's memory (outputs, pairs, Jacobian): refuse what cannot be held, before holding it
+  // (a sample count far past the budget allocates nothing).
+  const bool even = !options.outputs && (options.output_count || scenario.simulation.output_times.empty());
+  const std::int64_t count = options.output_count.value_or(scenario.simulation.output_count);
+  check_run_budget(scenario, r, even ? static_cast<std::size_t>(count) : r.outputs.size(),
+                   options.outputs || options.output_count ? "outputs" : "simulation.outputs");
+  if (even) r.outputs = even_output_times(scenario.simulation.t_final, count);
   if (!(r.rtol > 0.0) || !(r.rtol < 1.0) || !std::isfinite(r.rtol))
     fail("rtol", show_number(r.rtol), "must be in (0, 1)");
   if (r.rtol < kMinRelativeTolerance)

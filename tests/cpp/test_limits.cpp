@@ -153,7 +153,8 @@ TEST_CASE("the memory estimate follows what a run takes", "[limits][memory]") {
       std::ofstream(file.path) << text;
     }
     const Scenario s = parse_scenario(text);
-    const RunFootprint f = run_footprint(s, resolve(options, s));
+    const RunSettings r = resolve(options, s);
+    const RunFootprint f = run_footprint(s, r, r.outputs.size());
     // The CLI holds the outputs once (the estimate counts Python's copy too).
     const double estimate = f.total() - f.outputs / 2;
     return std::pair<double, double>(estimate, peak_rss_of_cli(file.path, args));

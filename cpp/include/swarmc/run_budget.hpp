@@ -33,13 +33,15 @@ struct RunFootprint {
 // once more than `enough` pairs are found.
 double estimated_pairs(const Scenario& scenario, const RunSettings& settings, double enough);
 
-RunFootprint run_footprint(const Scenario& scenario, const RunSettings& settings);
+// output_samples: the run's output times (settings.outputs may not hold them yet).
+RunFootprint run_footprint(const Scenario& scenario, const RunSettings& settings, std::size_t output_samples);
 
 // Throws std::invalid_argument "key = value: why" when the footprint exceeds
 // kRunMemoryBudget; the key is that of the largest part: outputs_key for the
 // outputs (the option's name or "simulation.outputs"), swarm.count (or
 // swarm.positions) for the state and the pairs, linear_solver for the Jacobian.
-void check_run_budget(const Scenario& scenario, const RunSettings& settings, const std::string& outputs_key);
+void check_run_budget(const Scenario& scenario, const RunSettings& settings, std::size_t output_samples,
+                      const std::string& outputs_key);
 
 // A byte count for messages: "512 B", "3.2 MiB", "12.8 GiB".
 std::string show_bytes(double bytes);
