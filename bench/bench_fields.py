@@ -3,11 +3,13 @@
 
     python3 bench/bench_fields.py [--counts 2000 10000 100000] [--tolerance 1e-6] [--compare 2000] [--craft 20]
 
-For each particle count: wall time (the draw included), steps, the
-craft-obstacle terms the index lists, the fuel and the clearance with the
+For each particle count: wall time (the draw included), the CPU time of the
+process, steps, the craft-obstacle terms the index lists, where the time goes
+(right-hand side, quadratures, observers), the fuel and the clearance with the
 index (obstacle_search="cells" at --tolerance). Then, at --compare particles,
 the index against every obstacle (obstacle_search="all") in the same run:
 the ratio of their wall times and the differences of fuel and clearance.
+The machine may be shared: the CPU time and the ratio are the figures to read.
 """
 
 import argparse
@@ -28,9 +30,9 @@ def field_scenario(count, craft):
 
 
 def timed(sc, search, tolerance):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     r = swarmc.simulate(sc, obstacle_search=search, obstacle_tolerance=tolerance)
-    return r, time.perf_counter() - t0
+    return r, time.perf_counter() - t0, time.process_time() - c0
 
 
 def main():
@@ -41,16 +43,20 @@ def main():
     ap.add_argument("--craft", type=int, default=20)
     a = ap.parse_args()
     print(f"{a.craft} craft, obstacle_search='cells', obstacle_tolerance={a.tolerance:g}")
-    print(f"{'particles':>10} {'wall s':>8} {'steps':>7} {'terms':>7} {'fuel':>14} {'clearance':>11}")
+    print(f"{'particles':>10} {'wall s':>8} {'cpu s':>8} {'steps':>7} {'terms':>8} {'rhs s':>7} {'quad s':>7} "
+          f"{'obs s':>7} {'fuel':>14} {'clearance':>11}")
     for count in a.counts:
-        r, wall = timed(field_scenario(count, a.craft), "cells", a.tolerance)
-        print(f"{count:>10} {wall:>8.2f} {r.stats['steps']:>7} {r.stats['obstacle_terms']:>7} "
-              f"{r.total_fuel:>14.8f} {r.min_clearance:>11.6f}")
+        r, wall, cpu = timed(field_scenario(count, a.craft), "cells", a.tolerance)
+        st = r.stats
+        print(f"{count:>10} {wall:>8.2f} {cpu:>8.2f} {st['steps']:>7} {st['obstacle_terms']:>8} "
+              f"{st['rhs_seconds']:>7.2f} {st['quad_seconds']:>7.2f} {st['observe_seconds']:>7.2f} "
+              f"{r.total_fuel:>14.8f} {r.min_clearance:>11.6f}", flush=True)
     if a.compare:
         sc = field_scenario(a.compare, a.craft)
-        every, t_all = timed(sc, "all", a.tolerance)
-        index, t_index = timed(sc, "cells", a.tolerance)
-        print(f"\n{a.compare} particles: all {t_all:.2f} s, index {t_index:.2f} s, ratio {t_all / t_index:.1f}x; "
+        every, t_all, c_all = timed(sc, "all", a.tolerance)
+        index, t_index, c_index = timed(sc, "cells", a.tolerance)
+        print(f"\n{a.compare} particles: all {t_all:.2f} s (cpu {c_all:.2f}), index {t_index:.2f} s (cpu {c_index:.2f}), "
+              f"ratio {t_all / t_index:.1f}x (cpu {c_all / c_index:.1f}x); "
               f"fuel rel. diff {abs(index.total_fuel / every.total_fuel - 1):.2e}, "
               f"clearance diff {abs(index.min_clearance - every.min_clearance):.2e}")
 

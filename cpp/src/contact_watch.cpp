@@ -10,7 +10,7 @@
 
 namespace swarmc {
 
-ContactWatch::ContactWatch(const Field& field, double craft_radius, std::size_t n)
+ContactWatch::ContactWatch(const Field& field, double craft_radius, std::size_t n, bool index_obstacles)
     : obstacles_(field.obstacles),
       contact_(2.0 * craft_radius),
       rho_(craft_radius),
@@ -19,7 +19,31 @@ ContactWatch::ContactWatch(const Field& field, double craft_radius, std::size_t 
       cap_(std::max(2.0 * craft_radius, field.potential.L_r)),
       n_(n),
       x_prev_(3 * n),
-      v_prev_(3 * n) {}
+      v_prev_(3 * n) {
+  for (const Obstacle& o : obstacles_) obstacle_speed_ = std::max(obstacle_speed_, o.velocity.norm());
+  if (!index_obstacles || obstacles_.empty()) return;
+  std::vector<Vec3> positions, velocities;
+  std::vector<double> reach;
+  for (const Obstacle& o : obstacles_) {
+    positions.push_back(o.position);
+    velocities.push_back(o.velocity);
+    reach.push_back(o.radius + rho_);
+  }
+  obstacle_index_.emplace(std::move(positions), std::move(velocities), std::move(reach));
+}
+
+template <class F>
+void ContactWatch::for_obstacle_candidates(double t, const double* x, double margin, F&& f) {
+  if (!obstacle_index_) {
+    for (std::size_t m = 0; m < obstacles_.size(); ++m)
+      for (std::size_t i = 0; i < n_; ++i) f(i, m);
+    return;
+  }
+  ObstacleIndex& index = *obstacle_index_;
+  index.update(t, x, n_, margin, std::max({margin, cap_, 1.0}));
+  for (std::size_t i = 0; i < n_; ++i)
+    for (std::size_t e = index.begin()[i]; e < index.begin()[i + 1]; ++e) f(i, std::size_t{index.obstacle()[e]});
+}
 
 void ContactWatch::start(const double* x, const double* v) {
   std::copy(x, x + 3 * n_, x_prev_.begin());
@@ -48,8 +72,7 @@ void ContactWatch::gaps(double t, const double* x, double* g) {
       g[0] = std::min(g[0], pair_distance(x, near_.first()[k], near_.second()[k]) - contact_);
   }
   g[1] = cap_;  // no obstacles: never a root
-  for (std::size_t m = 0; m < obstacles_.size(); ++m)
-    for (std::size_t i = 0; i < n_; ++i) g[1] = std::min(g[1], obstacle_gap(x, i, m, t));
+  for_obstacle_candidates(t, x, cap_, [&](std::size_t i, std::size_t m) { g[1] = std::min(g[1], obstacle_gap(x, i, m, t)); });
 }
 
 std::vector<Contact> ContactWatch::contacts(double t, const double* x, bool at_root) {
@@ -63,9 +86,9 @@ std::vector<Contact> ContactWatch::contacts(double t, const double* x, bool at_r
     consider({i, LossCause::Craft, j, d - contact_}, contact_);
     consider({j, LossCause::Craft, i, d - contact_}, contact_);
   });
-  for (std::size_t m = 0; m < obstacles_.size(); ++m)
-    for (std::size_t i = 0; i < n_; ++i)
-      consider({i, LossCause::Obstacle, m, obstacle_gap(x, i, m, t)}, obstacles_[m].radius + rho_);
+  for_obstacle_candidates(t, x, cap_, [&](std::size_t i, std::size_t m) {
+    consider({i, LossCause::Obstacle, m, obstacle_gap(x, i, m, t)}, obstacles_[m].radius + rho_);
+  });
   if (at_root && found.empty() && std::isfinite(closest.gap)) {
     found.push_back(closest);
     if (closest.cause == LossCause::Craft) found.push_back({closest.other, LossCause::Craft, closest.craft, closest.gap});
@@ -117,19 +140,17 @@ double ContactWatch::first_dip(double t_begin, double t, const double* x, const 
       }));
     }
   }
-  for (std::size_t m = 0; m < obstacles_.size(); ++m) {
+  for_obstacle_candidates(t, x, 2.0 * h * (speed + obstacle_speed_), [&](std::size_t i, std::size_t m) {
     const double reach = 2.0 * h * (speed + obstacles_[m].velocity.norm());
-    for (std::size_t i = 0; i < n_; ++i) {
-      if (!(obstacle_gap(x, i, m, t) < reach)) continue;
-      if (!(obstacle_rate(x_prev_.data(), v_prev_.data(), i, m, t_begin) < 0.0 && obstacle_rate(x, v, i, m, t) >= 0.0))
-        continue;
-      first = std::min(first, dip_time(t_begin, t, [&](double s) {
-        double xi[3], vi[3];
-        poly.craft(i, s, xi, vi);
-        return std::pair<double, double>{obstacle_rate(xi, vi, 0, m, s), obstacle_gap(xi, 0, m, s)};
-      }));
-    }
-  }
+    if (!(obstacle_gap(x, i, m, t) < reach)) return;
+    if (!(obstacle_rate(x_prev_.data(), v_prev_.data(), i, m, t_begin) < 0.0 && obstacle_rate(x, v, i, m, t) >= 0.0))
+      return;
+    first = std::min(first, dip_time(t_begin, t, [&](double s) {
+      double xi[3], vi[3];
+      poly.craft(i, s, xi, vi);
+      return std::pair<double, double>{obstacle_rate(xi, vi, 0, m, s), obstacle_gap(xi, 0, m, s)};
+    }));
+  });
   start(x, v);
   return first;
 }

@@ -4,9 +4,11 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "swarmc/neighbors.hpp"
+#include "swarmc/obstacle_index.hpp"
 #include "swarmc/simulate.hpp"
 
 namespace swarmc {
@@ -39,11 +41,17 @@ struct Contact {
 // length and speeds, locates that minimum on the step's polynomial and, where
 // it is a contact, the first crossing before it. (Like the tracker it assumes
 // one minimum of a pair's distance per step: a step resolves the motion.)
+//
+// With index_obstacles the craft-obstacle pairs come from an ObstacleIndex
+// (reach R_m + rho, plus the margin each query needs: cap for the root
+// function and the contacts, the step's travel for the dips) instead of all
+// of them: a pair it does not list has a gap beyond that margin, where it
+// changes neither a minimum nor a contact, so the results are the same.
 class ContactWatch {
  public:
   static constexpr int kRootFunctions = 2;  // craft-craft, craft-obstacle
 
-  ContactWatch(const Field& field, double craft_radius, std::size_t n);
+  ContactWatch(const Field& field, double craft_radius, std::size_t n, bool index_obstacles = false);
 
   // The root functions at (t, x): g[0] craft-craft, g[1] craft-obstacle.
   void gaps(double t, const double* x, double* g);
@@ -70,6 +78,10 @@ class ContactWatch {
   // rate_gap(s) returns {rate, gap}.
   template <class RateGap>
   double dip_time(double lo, double hi, RateGap&& rate_gap) const;
+  // f(i, m) for every craft-obstacle pair whose gap at (t, x) may be below margin
+  // (all of them without the index; those it lists with it, by craft).
+  template <class F>
+  void for_obstacle_candidates(double t, const double* x, double margin, F&& f);
 
   const std::vector<Obstacle>& obstacles_;
   double contact_;  // 2 rho: the craft-craft contact distance
@@ -79,6 +91,8 @@ class ContactWatch {
   NeighborList near_, dip_near_;
   CellList cells_;
   std::vector<double> x_prev_, v_prev_;
+  std::optional<ObstacleIndex> obstacle_index_;
+  double obstacle_speed_ = 0.0;  // the fastest obstacle's speed
 };
 
 // The slack within which a gap counts as a contact at a root: relative to

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "swarmc/model.hpp"
+#include "swarmc/obstacle_index.hpp"
 
 namespace swarmc {
 
@@ -20,16 +22,22 @@ namespace swarmc {
 // one the pair cutoff drops pairs at). Over a step the craft are taken to be
 // slower than twice their fastest speed at its start (the margin the
 // closest-approach tracker uses).
+//
+// With index_obstacles the craft near each moving obstacle come from an
+// ObstacleIndex (within reach plus the largest length scale): a pair it does
+// not list cannot give a bound below what the nearest unlisted distance
+// allows, so when the listed pairs give a bound below that, it is the bound a
+// scan of every pair gives (the same bits); otherwise the guard scans every pair.
 class EncounterGuard {
  public:
-  EncounterGuard(const Field& field, double velocity_tolerance);
+  EncounterGuard(const Field& field, double velocity_tolerance, bool index_obstacles = false);
 
   // Whether there is any moving obstacle to guard against.
   bool active() const { return !moving_.empty(); }
 
   // The longest step from t, given the n craft's positions x and velocities v
   // at t (infinity when no moving obstacle is near or approaching).
-  double step_bound(double t, const double* x, const double* v, std::size_t n) const;
+  double step_bound(double t, const double* x, const double* v, std::size_t n);
 
  private:
   struct Moving {
@@ -38,9 +46,16 @@ class EncounterGuard {
     double reach;             // beyond this distance its term is below the tolerance
     double length;            // its length scale L
   };
-  double obstacle_bound(const Moving& m, double t, const double* x, std::size_t n, double craft_speed) const;
+  static double resolve_time(const Moving& m, double craft_speed);
+  // The bound one craft at xi gives for obstacle m at p.
+  static double pair_bound(const Moving& m, const Vec3& p, const double* xi, double craft_speed);
+  // The bound over the index's pairs, or infinity where a scan of every pair is needed.
+  double indexed_bound(double t, const double* x, std::size_t n, double craft_speed);
 
   std::vector<Moving> moving_;
+  std::optional<ObstacleIndex> index_;  // over moving_, reach: each one's reach
+  double margin_ = 0.0;                 // the index's margin beyond the reach: the largest L
+  double fastest_ = 0.0;                // the fastest obstacle's speed
 };
 
 }  // namespace swarmc

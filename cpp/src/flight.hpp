@@ -25,7 +25,7 @@ struct Flight {
         x_end(3 * n),
         stop_time(scenario.simulation.t_final) {
     if (scenario.collision_model == CollisionModel::Lose) {
-      watch.emplace(scenario.field, scenario.craft_radius, n);
+      watch.emplace(scenario.field, scenario.craft_radius, n, settings.obstacle_search == ObstacleSearch::Cells);
       system.watch = &*watch;
     }
     set_up_cvodes(sun, system, settings, scenario.simulation.t_final, start);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swarmc/neighbors.hpp"
+
 namespace swarmc {
 namespace {
 
@@ -67,20 +69,7 @@ void ObstacleIndex::rebuild(double t, const double* x, std::size_t n, double mar
       const Eigen::Vector3d p = position_at(m, t);
       key[m] = key_of(p.data());
     }
-    by_cell_.resize(count);
-    for (std::size_t m = 0; m < count; ++m) by_cell_[m] = static_cast<std::uint32_t>(m);
-    std::sort(by_cell_.begin(), by_cell_.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
-    cell_key_.clear();
-    cell_begin_.clear();
-    for (std::size_t k = 0; k < count; ++k) {
-      const std::uint64_t kk = key[by_cell_[k]];
-      if (cell_key_.empty() || cell_key_.back() != kk) {
-        cell_key_.push_back(kk);
-        cell_begin_.push_back(k);
-      }
-    }
-    cell_begin_.push_back(count);
+    group_by_cell(key, by_cell_, cell_key_, cell_begin_);
     grid_valid_ = true;
   }
   begin_.assign(n + 1, 0);

@@ -74,7 +74,7 @@ class Integration {
         t_final_(scenario.simulation.t_final),
         settings_(resolve(options, scenario)),
         res_(prepared_result(scenario, settings_)),
-        guard_(scenario.field, settings_.pair_tolerance),
+        guard_(scenario.field, settings_.pair_tolerance, settings_.obstacle_search == ObstacleSearch::Cells),
         interrupted_(options.interrupted),
         lost_x_(3 * n_),
         lost_work_(n_),

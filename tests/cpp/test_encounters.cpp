@@ -45,6 +45,26 @@ TEST_CASE("a fast obstacle late in the run is not stepped over", "[simulate][enc
   CHECK(r.min_clearance.time == Approx(50.0).margin(0.1));
 }
 
+TEST_CASE("through the obstacle index the guard still sees the fast obstacle", "[simulate][encounters]") {
+  // The guard takes the craft near each moving obstacle from an ObstacleIndex
+  // in this mode; missing the encounter would lose the extra fuel.
+  const Scenario s = paper_with_falling_obstacle(1000.0, 50.0, 11.5);
+  SolverOptions cells;
+  cells.obstacle_search = ObstacleSearch::Cells;
+  const SimulationResult r = simulate(s, cells), reference = simulate(s, with_rtol(1e-12));
+  CHECK(r.stats.obstacle_search == "cells");
+  CHECK(r.total_fuel == Approx(reference.total_fuel).epsilon(1e-3));
+  CHECK(r.min_clearance.j == 3);
+  CHECK(r.min_clearance.time == Approx(50.0).margin(0.1));
+  // One far and rising: never listed, it bounds no step (the bits of the run without it).
+  Scenario far = Scenario::paper();
+  Obstacle o;
+  o.position = Vec3(0.0, 0.0, 1e5);
+  o.velocity = Vec3(0.0, 0.0, 100.0);
+  far.field.obstacles.push_back(o);
+  CHECK(simulate(far, cells).stats.steps == simulate(Scenario::paper(), cells).stats.steps);
+}
+
 TEST_CASE("a moving obstacle that never comes near costs nothing", "[simulate][encounters]") {
   // Far above the swarm and rising faster than any craft: its term underflows
   // to 0 and no step is bounded, so the run is the paper's, bit for bit.

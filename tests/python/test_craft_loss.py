@@ -110,6 +110,25 @@ def test_loss_times_match_an_event_driven_reference():
     assert not r.feasible and r.violation >= len(ref)
 
 
+def test_losses_through_the_obstacle_index_match_the_reference():
+    """The contacts' root function and dip check through the index: the case's
+    two obstacles plus a field of 400 particles far off (their terms below
+    1e-30), so the index has many obstacles to leave out and the losses are
+    still the reference's."""
+    sc = obstacle_case()
+    far = sc.replace(obstacle_fields=[{"count": 400, "box_min": [100.0, 60.0, 60.0], "box_max": [140.0, 100.0, 100.0],
+                                       "radius_min": 0.05, "radius_max": 1.0, "q": 3.0, "C": 2.0, "L": 1.0,
+                                       "seed": 3}])
+    r = swarmc.simulate(far, rtol=1e-12, atol=1e-13, obstacle_search="cells")
+    assert r.stats["obstacle_search"] == "cells"
+    ref, ref_work = reference_losses(sc)
+    assert len(r.lost) == len(ref) == 2
+    for loss, (craft, time, cause, other) in zip(r.lost, ref):
+        assert (loss.craft, loss.cause, loss.other) == (craft, cause, other)
+        assert loss.time == pytest.approx(time, abs=1e-6)
+    assert r.fuel_per_craft == pytest.approx(ref_work, rel=1e-8)
+
+
 def test_head_on_craft_are_lost_together_against_the_reference():
     sc = head_on()
     r = swarmc.simulate(sc, rtol=1e-12, atol=1e-13)

@@ -232,6 +232,8 @@ class FieldKernel {
   // The indexed obstacle terms (obstacle_terms.cpp): added into out_ for
   // every craft, and their derivative along ds (by axis) for craft [lo, hi).
   void set_up_obstacles(const std::vector<double>& cutoffs);
+  // Copies the index's entries' obstacle data into entries_ (after each rebuild).
+  void gather_entries();
   template <bool Keep>
   void indexed_obstacles(double t, const double* x);
   void indexed_obstacle_derivative(const double* ds, double dt, double* out, std::size_t lo, std::size_t hi) const;
@@ -259,9 +261,12 @@ class FieldKernel {
   mutable AlignedBuffer force_;                      // scratch: one 3-vector per pair, padded to 4 (the 4th lane is summed and dropped)
   bool parallel_;                                    // OpenMP over craft and pairs
   std::optional<ObstacleIndex> obstacle_index_;      // none: every obstacle, every craft
-  std::vector<double> obstacle_constants_;           // with the index: cutoff, C / L, 1 / L per obstacle
+  std::vector<double> obstacle_cutoffs_;             // with the index: each obstacle's cutoff
   double obstacle_skin_ = 0.0;                       // the index's skin
   Radials near_obstacle_;                            // per index entry (craft, obstacle)
+  AlignedBuffer entries_;                            // the entries' obstacle data by array (obstacle_terms.cpp)
+  mutable AlignedBuffer entry_terms_;                // scratch: one 3-vector per entry, by axis
+  std::size_t entry_stride_ = 0;                     // the entry arrays' stride (0: not gathered yet)
 };
 
 }  // namespace swarmc

@@ -11,6 +11,28 @@
 
 namespace swarmc {
 
+// Groups items by cell: order becomes 0..count-1 sorted by key (ties by
+// index), cell_key the distinct keys in increasing order, and cell c's items
+// order[cell_begin[c] .. cell_begin[c + 1]) (cell_begin ends with count).
+inline void group_by_cell(const std::vector<std::uint64_t>& key, std::vector<std::uint32_t>& order,
+                          std::vector<std::uint64_t>& cell_key, std::vector<std::size_t>& cell_begin) {
+  const std::size_t count = key.size();
+  order.resize(count);
+  for (std::size_t k = 0; k < count; ++k) order[k] = static_cast<std::uint32_t>(k);
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
+  cell_key.clear();
+  cell_begin.clear();
+  for (std::size_t p = 0; p < count; ++p) {
+    const std::uint64_t k = key[order[p]];
+    if (cell_key.empty() || cell_key.back() != k) {
+      cell_key.push_back(k);
+      cell_begin.push_back(p);
+    }
+  }
+  cell_begin.push_back(count);
+}
+
 class CellList {
  public:
   // Calls f(i, j, d) for every pair i < j with |x_i - x_j| = d < radius, in
@@ -78,28 +100,13 @@ class CellList {
   void build(const double* x, std::size_t n, double radius) {
     const double inv = 1.0 / radius;
     key_.resize(n);
-    order_.resize(n);
     auto cell = [&](double c) {
       const double f = std::floor(c * inv);
       if (std::isnan(f)) return std::int64_t(0);  // a non-finite state: CVODES rejects it after the call
       return static_cast<std::int64_t>(std::clamp(f, -double(kOffset), double(kOffset)));
     };
-    for (std::size_t i = 0; i < n; ++i) {
-      key_[i] = pack(cell(x[3 * i]), cell(x[3 * i + 1]), cell(x[3 * i + 2]));
-      order_[i] = static_cast<std::uint32_t>(i);
-    }
-    std::sort(order_.begin(), order_.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return key_[a] != key_[b] ? key_[a] < key_[b] : a < b; });
-    cell_key_.clear();
-    cell_begin_.clear();
-    for (std::size_t p = 0; p < n; ++p) {
-      const std::uint64_t k = key_[order_[p]];
-      if (cell_key_.empty() || cell_key_.back() != k) {
-        cell_key_.push_back(k);
-        cell_begin_.push_back(p);
-      }
-    }
-    cell_begin_.push_back(n);
+    for (std::size_t i = 0; i < n; ++i) key_[i] = pack(cell(x[3 * i]), cell(x[3 * i + 1]), cell(x[3 * i + 2]));
+    group_by_cell(key_, order_, cell_key_, cell_begin_);
   }
 
   std::vector<std::uint64_t> key_, cell_key_;
