@@ -4,8 +4,8 @@
 //
 // Each rebuild of the index copies its entries' obstacle data (position,
 // velocity, constants) into arrays by entry, so that the sweeps run
-// vectorised over entries as the all-obstacles sweep runs over craft: each
-// entry's term goes into its own slot, then each craft sums its own entries.
+// vectorised over each craft's entries (contiguous in the index) as the
+// all-obstacles sweep runs over craft, and sum them in a fixed order.
 #include <algorithm>
 #include <cmath>
 
@@ -18,19 +18,16 @@ namespace {
 // The entry arrays: position, velocity (p(t) = p + w t), cutoff, C / L, 1 / L.
 enum EntryArray { kPx, kPy, kPz, kWx, kWy, kWz, kCutoff, kStrength, kInverseLength, kEntryArrays };
 
-// out[i] += the sum of terms[begin[i] .. begin[i + 1]) for craft i in [lo, hi),
-// in a fixed order (four running sums, then their sum): the same bits however
-// the craft are spread over threads.
-void add_craft_sums(const double* terms, const std::size_t* begin, std::size_t lo, std::size_t hi, double* out) {
-  for (std::size_t i = lo; i < hi; ++i) {
-    double s[4] = {0.0, 0.0, 0.0, 0.0};
-    std::size_t e = begin[i];
-    const std::size_t end = begin[i + 1];
-    for (; e + 4 <= end; e += 4)
-      for (std::size_t l = 0; l < 4; ++l) s[l] += terms[e + l];
-    for (std::size_t l = 0; e < end; ++e, ++l) s[l] += terms[e];
-    out[i] += (s[0] + s[1]) + (s[2] + s[3]);
-  }
+// The sum of a[0 .. len), in a fixed order (eight running sums, then the
+// tail): the same bits however the craft are spread over threads.
+double block_sum(const double* a, std::size_t len) {
+  using Lanes = Eigen::Array<double, 8, 1>;
+  Lanes lanes = Lanes::Zero();
+  std::size_t k = 0;
+  for (; k + 8 <= len; k += 8) lanes += Eigen::Map<const Lanes>(a + k);
+  double tail = 0.0;
+  for (; k < len; ++k) tail += a[k];
+  return lanes.sum() + tail;
 }
 
 }  // namespace
@@ -47,6 +44,7 @@ void FieldKernel::set_up_obstacles(const std::vector<double>& cutoffs) {
     positions.push_back(o.position);
     velocities.push_back(o.velocity);
     obstacle_skin_ = std::max(obstacle_skin_, kSkin * cutoffs[m]);
+    obstacles_move_ = obstacles_move_ || o.velocity != Vec3::Zero();
   }
   obstacle_cutoffs_ = cutoffs;
   obstacle_index_.emplace(std::move(positions), std::move(velocities), cutoffs);
@@ -57,7 +55,6 @@ void FieldKernel::gather_entries() {
   const std::size_t count = index.size();
   entry_stride_ = round_up8(count);
   entries_.resize(kEntryArrays * entry_stride_);
-  entry_terms_.resize(3 * entry_stride_);
   near_obstacle_.resize(count);
   double* a[kEntryArrays];
   for (std::size_t k = 0; k < kEntryArrays; ++k) a[k] = entries_.data() + k * entry_stride_;
@@ -78,49 +75,60 @@ template <bool Keep>
 void FieldKernel::indexed_obstacles(double t, const double* x) {
   ObstacleIndex& index = *obstacle_index_;
   if (index.update(t, x, n_, 0.0, obstacle_skin_)) gather_entries();
-  const std::size_t* begin = index.begin().data();
-  const std::uint32_t* craft = index.craft().data();
+  if (obstacles_move_)
+    indexed_obstacle_sweep<Keep, true>(t);
+  else
+    indexed_obstacle_sweep<Keep, false>(t);
+}
+
+// Craft by craft, each craft's entries in blocks: a craft's position is the
+// same for the whole block, and its terms are summed where they are computed.
+template <bool Keep, bool Moving>
+void FieldKernel::indexed_obstacle_sweep(double t) {
+  const std::size_t* begin = obstacle_index_->begin().data();
   const double* E = entries_.data();
   const std::size_t es = entry_stride_;
-  const double* X = xs_.data();
-  const double* Y = X + stride_;
-  const double* Z = Y + stride_;
-  double* F[3] = {entry_terms_.data(), entry_terms_.data() + es, entry_terms_.data() + 2 * es};
-  // By blocks of craft: each block's entries in sub-blocks, vectorised, then its craft's sums.
   simd::for_blocks(parallel_, n_, kBlock, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t e0 = begin[lo]; e0 < begin[hi]; e0 += kBlock) {
-      const std::size_t len = std::min(kBlock, begin[hi] - e0);
-      alignas(64) double w0[kBlock], w1[kBlock], w2[kBlock], d[kBlock], e[kBlock];
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double xi[3] = {xs_[i], xs_[stride_ + i], xs_[2 * stride_ + i]};
+      double v[3] = {0.0, 0.0, 0.0};
+      for (std::size_t e0 = begin[i]; e0 < begin[i + 1]; e0 += kBlock) {
+        const std::size_t len = std::min(kBlock, begin[i + 1] - e0);
+        alignas(64) double w0[kBlock], w1[kBlock], w2[kBlock], d[kBlock], e[kBlock];
 #pragma omp simd
-      for (std::size_t k = 0; k < len; ++k) {
-        const std::size_t entry = e0 + k, i = craft[entry];
-        w0[k] = X[i] - (E[kPx * es + entry] + E[kWx * es + entry] * t);
-        w1[k] = Y[i] - (E[kPy * es + entry] + E[kWy * es + entry] * t);
-        w2[k] = Z[i] - (E[kPz * es + entry] + E[kWz * es + entry] * t);
-        d[k] = std::sqrt(w0[k] * w0[k] + w1[k] * w1[k] + w2[k] * w2[k]);
-        e[k] = -d[k] * E[kInverseLength * es + entry];
-      }
-      simd::scaled_exp(e, len, 1.0);
-#pragma omp simd
-      for (std::size_t k = 0; k < len; ++k) {
-        const std::size_t entry = e0 + k;
-        const bool counted = d[k] < E[kCutoff * es + entry] && d[k] > 0.0;
-        const double inv = counted ? 1.0 / d[k] : 0.0;
-        const double phi = E[kStrength * es + entry] * e[k];
-        const double f = phi * inv;
-        F[0][entry] = f * w0[k];
-        F[1][entry] = f * w1[k];
-        F[2][entry] = f * w2[k];
-        if constexpr (Keep) {
-          near_obstacle_.u(0)[entry] = w0[k] * inv;
-          near_obstacle_.u(1)[entry] = w1[k] * inv;
-          near_obstacle_.u(2)[entry] = w2[k] * inv;
-          near_obstacle_.dphi()[entry] = counted ? -phi * E[kInverseLength * es + entry] : 0.0;
-          near_obstacle_.phi_r()[entry] = f;
+        for (std::size_t k = 0; k < len; ++k) {
+          const std::size_t entry = e0 + k;
+          w0[k] = xi[0] - (Moving ? E[kPx * es + entry] + E[kWx * es + entry] * t : E[kPx * es + entry]);
+          w1[k] = xi[1] - (Moving ? E[kPy * es + entry] + E[kWy * es + entry] * t : E[kPy * es + entry]);
+          w2[k] = xi[2] - (Moving ? E[kPz * es + entry] + E[kWz * es + entry] * t : E[kPz * es + entry]);
+          d[k] = std::sqrt(w0[k] * w0[k] + w1[k] * w1[k] + w2[k] * w2[k]);
+          e[k] = -d[k] * E[kInverseLength * es + entry];
         }
+        simd::scaled_exp(e, len, 1.0);
+#pragma omp simd
+        for (std::size_t k = 0; k < len; ++k) {
+          const std::size_t entry = e0 + k;
+          const bool counted = d[k] < E[kCutoff * es + entry] && d[k] > 0.0;
+          const double inv = counted ? 1.0 / d[k] : 0.0;
+          const double phi = E[kStrength * es + entry] * e[k];
+          const double f = phi * inv;
+          if constexpr (Keep) {
+            near_obstacle_.u(0)[entry] = w0[k] * inv;
+            near_obstacle_.u(1)[entry] = w1[k] * inv;
+            near_obstacle_.u(2)[entry] = w2[k] * inv;
+            near_obstacle_.dphi()[entry] = counted ? -phi * E[kInverseLength * es + entry] : 0.0;
+            near_obstacle_.phi_r()[entry] = f;
+          }
+          w0[k] *= f;  // the term, in place of the separation
+          w1[k] *= f;
+          w2[k] *= f;
+        }
+        v[0] += block_sum(w0, len);
+        v[1] += block_sum(w1, len);
+        v[2] += block_sum(w2, len);
       }
+      for (std::size_t a = 0; a < 3; ++a) out_[a * stride_ + i] += v[a];
     }
-    for (std::size_t a = 0; a < 3; ++a) add_craft_sums(F[a], begin, lo, hi, out_.data() + a * stride_);
   });
 }
 
@@ -129,24 +137,37 @@ template void FieldKernel::indexed_obstacles<false>(double, const double*);
 
 void FieldKernel::indexed_obstacle_derivative(const double* ds, double dt, double* out, std::size_t lo,
                                               std::size_t hi) const {
-  const ObstacleIndex& index = *obstacle_index_;
-  const std::size_t* begin = index.begin().data();
-  const std::uint32_t* craft = index.craft().data();
+  const std::size_t* begin = obstacle_index_->begin().data();
   const double* E = entries_.data();
   const std::size_t es = entry_stride_;
-  double* G[3] = {entry_terms_.data(), entry_terms_.data() + es, entry_terms_.data() + 2 * es};
   const double* U[3] = {near_obstacle_.u(0), near_obstacle_.u(1), near_obstacle_.u(2)};
   const double* dphi = near_obstacle_.dphi();
   const double* phi_r = near_obstacle_.phi_r();
+  const bool moving = obstacles_move_;  // static obstacles: no explicit time dependence (and no reads)
+  for (std::size_t i = lo; i < hi; ++i) {
+    const double di[3] = {ds[i], ds[stride_ + i], ds[2 * stride_ + i]};
+    double o[3] = {0.0, 0.0, 0.0};
+    for (std::size_t e0 = begin[i]; e0 < begin[i + 1]; e0 += kBlock) {
+      const std::size_t len = std::min(kBlock, begin[i + 1] - e0);
+      alignas(64) double g0[kBlock], g1[kBlock], g2[kBlock];
 #pragma omp simd
-  for (std::size_t entry = begin[lo]; entry < begin[hi]; ++entry) {
-    const std::size_t i = craft[entry];
-    const double d[3] = {ds[i] - E[kWx * es + entry] * dt, ds[stride_ + i] - E[kWy * es + entry] * dt,
-                         ds[2 * stride_ + i] - E[kWz * es + entry] * dt};
-    const double ud = (U[0][entry] * d[0] + U[1][entry] * d[1] + U[2][entry] * d[2]) * (dphi[entry] - phi_r[entry]);
-    for (std::size_t a = 0; a < 3; ++a) G[a][entry] = phi_r[entry] * d[a] + ud * U[a][entry];
+      for (std::size_t k = 0; k < len; ++k) {
+        const std::size_t entry = e0 + k;
+        const double d[3] = {moving ? di[0] - E[kWx * es + entry] * dt : di[0],
+                             moving ? di[1] - E[kWy * es + entry] * dt : di[1],
+                             moving ? di[2] - E[kWz * es + entry] * dt : di[2]};
+        const double u[3] = {U[0][entry], U[1][entry], U[2][entry]};
+        const double ud = (u[0] * d[0] + u[1] * d[1] + u[2] * d[2]) * (dphi[entry] - phi_r[entry]);
+        g0[k] = phi_r[entry] * d[0] + ud * u[0];
+        g1[k] = phi_r[entry] * d[1] + ud * u[1];
+        g2[k] = phi_r[entry] * d[2] + ud * u[2];
+      }
+      o[0] += block_sum(g0, len);
+      o[1] += block_sum(g1, len);
+      o[2] += block_sum(g2, len);
+    }
+    for (std::size_t a = 0; a < 3; ++a) out[a * stride_ + i] += o[a];
   }
-  for (std::size_t a = 0; a < 3; ++a) add_craft_sums(G[a], begin, lo, hi, out + a * stride_);
 }
 
 }  // namespace swarmc

@@ -236,6 +236,8 @@ class FieldKernel {
   void gather_entries();
   template <bool Keep>
   void indexed_obstacles(double t, const double* x);
+  template <bool Keep, bool Moving>
+  void indexed_obstacle_sweep(double t);
   void indexed_obstacle_derivative(const double* ds, double dt, double* out, std::size_t lo, std::size_t hi) const;
   // Lists each craft's pair ends (pair_begin_, pair_end_) for gather_pairs.
   void index_pairs();
@@ -265,7 +267,7 @@ class FieldKernel {
   double obstacle_skin_ = 0.0;                       // the index's skin
   Radials near_obstacle_;                            // per index entry (craft, obstacle)
   AlignedBuffer entries_;                            // the entries' obstacle data by array (obstacle_terms.cpp)
-  mutable AlignedBuffer entry_terms_;                // scratch: one 3-vector per entry, by axis
+  bool obstacles_move_ = false;                      // any obstacle with a velocity
   std::size_t entry_stride_ = 0;                     // the entry arrays' stride (0: not gathered yet)
 };
 
