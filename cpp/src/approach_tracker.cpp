@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "obstacle_index_of.hpp"
 #include "step_geometry.hpp"
 #include "step_polynomial.hpp"
 
@@ -28,15 +29,8 @@ ApproachTracker::ApproachTracker(const Scenario& s, std::size_t n, bool index_ob
     obstacle_rate_.resize(n * obstacles_.size());
     return;
   }
-  std::vector<Vec3> positions, velocities;
-  std::vector<double> reach;
-  for (const Obstacle& o : obstacles_) {
-    positions.push_back(o.position);
-    velocities.push_back(o.velocity);
-    reach.push_back(o.radius + rho_);
-    obstacle_speed_ = std::max(obstacle_speed_, o.velocity.norm());
-  }
-  obstacle_index_.emplace(std::move(positions), std::move(velocities), std::move(reach));
+  for (const Obstacle& o : obstacles_) obstacle_speed_ = std::max(obstacle_speed_, o.velocity.norm());
+  obstacle_index_.emplace(obstacle_index_of(obstacles_, [&](const Obstacle& o) { return o.radius + rho_; }));
 }
 
 void ApproachTracker::observe(double t_begin, double t, const double* x, const double* v, StepPolynomial* poly) {

@@ -5,6 +5,7 @@
 #include <limits>
 #include <utility>
 
+#include "obstacle_index_of.hpp"
 #include "step_geometry.hpp"
 #include "step_polynomial.hpp"
 
@@ -22,14 +23,7 @@ ContactWatch::ContactWatch(const Field& field, double craft_radius, std::size_t 
       v_prev_(3 * n) {
   for (const Obstacle& o : obstacles_) obstacle_speed_ = std::max(obstacle_speed_, o.velocity.norm());
   if (!index_obstacles || obstacles_.empty()) return;
-  std::vector<Vec3> positions, velocities;
-  std::vector<double> reach;
-  for (const Obstacle& o : obstacles_) {
-    positions.push_back(o.position);
-    velocities.push_back(o.velocity);
-    reach.push_back(o.radius + rho_);
-  }
-  obstacle_index_.emplace(std::move(positions), std::move(velocities), std::move(reach));
+  obstacle_index_.emplace(obstacle_index_of(obstacles_, [&](const Obstacle& o) { return o.radius + rho_; }));
 }
 
 template <class F>

@@ -1,5 +1,7 @@
 #include "encounter_guard.hpp"
 
+#include "obstacle_index_of.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -27,16 +29,11 @@ EncounterGuard::EncounterGuard(const Field& field, double velocity_tolerance, bo
     if (speed > 0.0) moving_.push_back({o.position, o.velocity, speed, exponential_reach(o.C, o.L, velocity_tolerance), o.L});
   }
   if (!index_obstacles || moving_.empty()) return;
-  std::vector<Vec3> positions, velocities;
-  std::vector<double> reach;
   for (const Moving& m : moving_) {
-    positions.push_back(m.position);
-    velocities.push_back(m.velocity);
-    reach.push_back(m.reach);
     margin_ = std::max(margin_, m.length);
     fastest_ = std::max(fastest_, m.speed);
   }
-  index_.emplace(std::move(positions), std::move(velocities), std::move(reach));
+  index_.emplace(obstacle_index_of(moving_, [](const Moving& m) { return m.reach; }));
 }
 
 double EncounterGuard::step_bound(double t, const double* x, const double* v, std::size_t n) {
