@@ -66,7 +66,8 @@ void ContactWatch::gaps(double t, const double* x, double* g) {
       g[0] = std::min(g[0], pair_distance(x, near_.first()[k], near_.second()[k]) - contact_);
   }
   g[1] = cap_;  // no obstacles: never a root
-  for_obstacle_candidates(t, x, cap_, [&](std::size_t i, std::size_t m) { g[1] = std::min(g[1], obstacle_gap(x, i, m, t)); });
+  for_obstacle_candidates(t, x, cap_,
+                          [&](std::size_t i, std::size_t m) { g[1] = std::min(g[1], obstacle_gap(x, i, m, t)); });
 }
 
 std::vector<Contact> ContactWatch::contacts(double t, const double* x, bool at_root) {
