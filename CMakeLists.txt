@@ -44,6 +44,7 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(NLopt 2.7 REQUIRED)  # SLSQP, the local phase of method "hybrid"
 
 # What every part of the engine is compiled with: the public headers, Eigen
 # and OpenMP, position-independent code (the Python module links the engine)
@@ -122,6 +123,9 @@ add_library(swarmc STATIC
   cpp/src/optimize/ga.cpp
   cpp/src/optimize/optimizer_state.cpp
   cpp/src/optimize/checkpoint.cpp
+  cpp/src/optimize/local_search.cpp
+  cpp/src/optimize/hybrid.cpp
+  cpp/src/gradient_evaluation.cpp
   cpp/src/output_file.cpp
   cpp/src/report.cpp)
 swarmc_engine_part(swarmc)
@@ -130,7 +134,8 @@ target_link_libraries(swarmc
   PRIVATE swarmc_field_kernel swarmc_sundials_kernels
           SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsolspgmr_shared
-          SUNDIALS::sunnonlinsolfixedpoint_shared)
+          SUNDIALS::sunnonlinsolfixedpoint_shared
+          NLopt::nlopt)
 # One version: the project's, also swarmc.__version__ (a test holds pyproject.toml to it).
 target_compile_definitions(swarmc PUBLIC SWARMC_VERSION="${PROJECT_VERSION}")
 
@@ -173,6 +178,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_craft_loss.cpp
     tests/cpp/test_obstacle_fields.cpp
     tests/cpp/test_optimize.cpp
+    tests/cpp/test_hybrid.cpp
     tests/cpp/test_checkpoint.cpp
     tests/cpp/test_sensitivity.cpp
     tests/cpp/test_uncertainty.cpp

@@ -176,6 +176,13 @@ std::vector<ScenarioKey> make_scenario_keys() {
       with_invalid(optional_number_key<Scenario>("optimizer.tolerance", "convergence tolerance", "0.001",
                                                  [](auto& s) -> auto& { return s.optimizer.tolerance; }),
                    {"-1.0"}),
+      with_invalid(optional_number_key<Scenario>("optimizer.ga_fraction",
+                                                 "share of max_evaluations for the GA phase (hybrid)", "0.2",
+                                                 [](auto& s) -> auto& { return s.optimizer.ga_fraction; }),
+                   {"1.5"}),
+      with_invalid(optional_integer_key<Scenario>("optimizer.local_runs", "local searches at most (hybrid)", "3",
+                                                  [](auto& s) -> auto& { return s.optimizer.local_runs; }),
+                   {"0"}),
       optimizer_bounds_key(),
   });
   add_robust_keys(keys);

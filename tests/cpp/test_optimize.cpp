@@ -300,7 +300,7 @@ TEST_CASE("every method in the table has a factory and every factory a table ent
   OptimizerSettings unknown;
   unknown.method = "annealing";
   CHECK_THROWS_WITH(make_optimizer(seven(), unknown),
-                    "optimizer.method = \"annealing\": expected \"ga\" or \"paper-ga\"");
+                    "optimizer.method = \"annealing\": expected \"ga\", \"paper-ga\" or \"hybrid\"");
 }
 
 TEST_CASE("validation follows the option table's ranges", "[optimize]") {

@@ -129,6 +129,8 @@ struct OptimizerSettings {
   std::int64_t max_evaluations = 2000;
   std::optional<std::int64_t> population, bits, elitism, max_generations;
   std::optional<double> mutation_rate, tolerance;
+  std::optional<double> ga_fraction;      // hybrid: the GA phase's share of max_evaluations
+  std::optional<std::int64_t> local_runs;  // hybrid: local searches at most
   std::vector<Bound> bounds;  // the free parameters, in parameter_names() order
   std::optional<RobustSettings> robust;  // none: nominal optimisation (no [optimizer.robust] table)
 };

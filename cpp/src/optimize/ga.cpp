@@ -19,15 +19,28 @@ constexpr double kCrossoverRate = 0.9;
 // Generations without improvement before a restart.
 constexpr long kStallGenerations = 8;
 
+// Whether the method's table lists the option.
+bool reads_option(const char* method, const std::string& key) {
+  const OptimizerMethod* m = find_optimizer_method(method);
+  if (m)
+    for (const OptionDefault& d : m->options)
+      if (d.key == key) return true;
+  return false;
+}
+
 }  // namespace
 
-RealGA::RealGA(const SearchSpace& space, const OptimizerSettings& s)
+RealGA::RealGA(const SearchSpace& space, const OptimizerSettings& s) : RealGA(space, s, kName) {}
+
+RealGA::RealGA(const SearchSpace& space, const OptimizerSettings& s, const char* method)
     : Optimizer(space, static_cast<long>(s.max_evaluations), static_cast<std::uint64_t>(s.seed)),
-      population_size_(integer_option(kName, s, "population", space.dimension())),
-      elitism_(integer_option(kName, s, "elitism", space.dimension())),
-      max_generations_(integer_option(kName, s, "max_generations", space.dimension())),
-      mutation_rate_(real_option(kName, s, "mutation_rate", space.dimension())),
-      tolerance_(real_option(kName, s, "tolerance", space.dimension())) {
+      population_size_(integer_option(method, s, "population", space.dimension())),
+      elitism_(integer_option(method, s, "elitism", space.dimension())),
+      max_generations_(reads_option(method, "max_generations")
+                           ? integer_option(method, s, "max_generations", space.dimension())
+                           : 0),
+      mutation_rate_(real_option(method, s, "mutation_rate", space.dimension())),
+      tolerance_(real_option(method, s, "tolerance", space.dimension())) {
   check_population_options(population_size_, elitism_, s.max_evaluations, swarmc::simulations_per_candidate(s));
 }
 

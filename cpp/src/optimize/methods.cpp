@@ -94,6 +94,10 @@ const std::vector<OptimizerOption>& optimizer_options() {
        read_field<&S::max_generations>, write_field<&S::max_generations>},
       {"tolerance", T::real, 0, kNone, "convergence / stagnation tolerance",
        read_field<&S::tolerance>, write_field<&S::tolerance>},
+      {"ga_fraction", T::real, 0, 1, "share of max_evaluations for the GA phase before the local searches",
+       read_field<&S::ga_fraction>, write_field<&S::ga_fraction>},
+      {"local_runs", T::integer, 1, kNone, "local searches at most (the best GA point, then the next-best distinct)",
+       read_field<&S::local_runs>, write_field<&S::local_runs>},
   };
   return options;
 }
@@ -124,6 +128,16 @@ const std::vector<OptimizerMethod>& optimizer_methods() {
           // MODEL.md v2: with 1e-3 a low-order bit flip barely changes the fuel, so the
           // population looks equally fit long before the paper's 71 generations.
           {"tolerance", DefaultKind::value, 1e-6},
+          seed,
+          budget}},
+        {"hybrid",
+         "the ga for a share of the budget, then SLSQP (NLopt) with exact gradients from its best distinct points",
+         {{"population", DefaultKind::value, 16},
+          {"mutation_rate", DefaultKind::per_parameter, 1},
+          {"elitism", DefaultKind::value, 1},
+          {"tolerance", DefaultKind::value, 1e-3},
+          {"ga_fraction", DefaultKind::value, 0.2},
+          {"local_runs", DefaultKind::value, 3},
           seed,
           budget}},
     };

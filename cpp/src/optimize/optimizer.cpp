@@ -39,8 +39,10 @@ void Optimizer::prepare_generation() {
     generation_ = propose();
     asked_at_ = std::chrono::steady_clock::now();
     // Only candidates never simulated, each once: a repeated x is looked up.
+    // A batch that wants gradients is simulated all the same: the record has none.
     for (const std::vector<double>& x : generation_)
-      if (!seen_.count(x) && std::find(pending_.begin(), pending_.end(), x) == pending_.end()) pending_.push_back(x);
+      if ((wants_gradients() || !seen_.count(x)) && std::find(pending_.begin(), pending_.end(), x) == pending_.end())
+        pending_.push_back(x);
     const long needed = simulations_per_candidate_ * static_cast<long>(pending_.size());
     if (evaluations_ + needed > max_evaluations_) {
       finish(false, "simulation budget used (" + std::to_string(evaluations_) + " of max_evaluations = " +
@@ -74,7 +76,8 @@ void Optimizer::tell(const std::vector<double>& fitness, const std::vector<doubl
       c.fitness = fitness[k];
       c.violation = violation[k];
     }
-    seen_.emplace(pending_[k], std::move(c));
+    // A candidate simulated again for its gradients keeps its first record.
+    if (!seen_.emplace(pending_[k], std::move(c)).second) ++resimulated_;
   }
   evaluations_ += simulations_per_candidate_ * static_cast<long>(pending_.size());
   failed *= simulations_per_candidate_;  // simulations, as the budget counts them
@@ -120,6 +123,10 @@ void Optimizer::complete_generation(long failed) {
 
 void Optimizer::stop(const std::string& why) { finish(false, why); }
 
+void Optimizer::tell_gradients(const std::vector<GradientEvaluation>&) {
+  throw std::logic_error(std::string("tell_gradients(): method \"") + name() + "\" asks for no gradients");
+}
+
 void Optimizer::set_simulations_per_candidate(long simulations) {
   if (started_) throw std::logic_error("set_simulations_per_candidate() after the first ask()");
   if (simulations < 1)
@@ -142,7 +149,14 @@ std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCa
   while (!optimizer.done()) {
     const std::vector<std::vector<double>> batch = optimizer.ask();
     if (batch.empty()) break;
-    const std::vector<Evaluation> evals = evaluate_batch(problem, batch, threads);
+    std::vector<Evaluation> evals;
+    if (optimizer.wants_gradients()) {
+      const std::vector<GradientEvaluation> gradients = evaluate_gradients(problem, batch, threads);
+      for (const GradientEvaluation& g : gradients) evals.push_back(g.evaluation);
+      optimizer.tell_gradients(gradients);
+    } else {
+      evals = evaluate_batch(problem, batch, threads);
+    }
     std::vector<double> fitness(evals.size()), violation(evals.size());
     for (std::size_t k = 0; k < evals.size(); ++k) {
       fitness[k] = evals[k].fitness;

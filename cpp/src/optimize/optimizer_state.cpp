@@ -168,7 +168,7 @@ nlohmann::json Optimizer::save_state() const {
   for (const auto& entry : seen_) seen.push_back(candidate_json(entry.second));
   nlohmann::json history = nlohmann::json::array();
   for (const GenerationRecord& g : history_) history.push_back(record_json(g));
-  return {{"method", name()},
+  nlohmann::json state = {{"method", name()},
           {"random", rng_.state()},
           {"evaluations", evaluations_},
           {"failures", failures_},
@@ -183,6 +183,8 @@ nlohmann::json Optimizer::save_state() const {
           {"seen", seen},
           {"history", history},
           {"method_state", save_method_state()}};
+  if (resimulated_ > 0) state["resimulated"] = resimulated_;  // only methods that want gradients
+  return state;
 }
 
 void Optimizer::restore_state(const nlohmann::json& j) {
@@ -203,7 +205,8 @@ void Optimizer::restore_state(const nlohmann::json& j) {
   const std::vector<std::vector<double>> pending = exact_points(field(j, "pending"), "pending", n);
   std::map<std::vector<double>, Candidate> seen;
   for (const Candidate& c : candidates_from_json(field(j, "seen"), "seen", n)) seen.emplace(c.x, c);
-  expect_state(static_cast<long>(seen.size()) == evaluations, "seen: one entry per simulation expected");
+  const long resimulated = j.contains("resimulated") ? state_count(j, "resimulated") : 0;
+  expect_state(static_cast<long>(seen.size()) + resimulated == evaluations, "seen: one entry per simulation expected");
   const bool done = typed<bool>(j, "done"), converged = typed<bool>(j, "converged"), started = typed<bool>(j, "started");
   const std::string message = typed<std::string>(j, "message");
   for (const std::vector<double>& x : pending)
@@ -224,6 +227,7 @@ void Optimizer::restore_state(const nlohmann::json& j) {
   rng_ = rng;
   evaluations_ = evaluations;
   failures_ = failures;
+  resimulated_ = resimulated;
   done_ = done;
   converged_ = converged;
   started_ = started;

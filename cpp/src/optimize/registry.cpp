@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "swarmc/optimize/ga.hpp"
+#include "swarmc/optimize/hybrid.hpp"
 #include "swarmc/optimize/methods.hpp"
 #include "swarmc/optimize/paper_ga.hpp"
 
@@ -19,6 +20,7 @@ const std::map<std::string, OptimizerFactory>& factories() {
   static const std::map<std::string, OptimizerFactory> table = {
       {RealGA::kName, make<RealGA>},
       {PaperGA::kName, make<PaperGA>},
+      {HybridOptimizer::kName, make<HybridOptimizer>},
   };
   return table;
 }

@@ -22,14 +22,19 @@ class RealGA : public Optimizer {
   long restarts() const { return restarts_; }
 
  protected:
+  // For a method that runs this GA as a phase: its options and defaults are
+  // `method`'s (max_generations none unless the method reads it).
+  RealGA(const SearchSpace& space, const OptimizerSettings& settings, const char* method);
+  // The population, best first by the feasibility rules.
+  const std::vector<Candidate>& population() const { return population_; }
+  std::vector<double> to_unit(const std::vector<double>& x) const;
+  std::vector<double> from_unit(const std::vector<double>& u) const;
   std::vector<std::vector<double>> propose() override;
   void update(const std::vector<Candidate>& batch) override;
   nlohmann::json save_method_state() const override;
   void restore_method_state(const nlohmann::json& state) override;
 
  private:
-  std::vector<double> to_unit(const std::vector<double>& x) const;
-  std::vector<double> from_unit(const std::vector<double>& u) const;
   std::size_t tournament();
   void restart();
 

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "swarmc/evaluate.hpp"
+#include "swarmc/gradient_evaluation.hpp"
 #include "swarmc/optimize/random.hpp"
 #include "swarmc/scenario.hpp"
 
@@ -63,6 +64,14 @@ class Optimizer {
   // The batch's fitness and violation, in ask()'s order. A NaN in either, or an
   // infinite one, marks a failed candidate (counted, infeasible).
   void tell(const std::vector<double>& fitness, const std::vector<double>& violation);
+  // True when the pending batch needs its gradients: the driver then evaluates
+  // it with evaluate_gradients() (each a sensitivity run, one simulation of the
+  // budget) and calls tell_gradients() before tell(). Such a batch is simulated
+  // even where a candidate was simulated before (without its gradients).
+  virtual bool wants_gradients() const { return false; }
+  // The pending batch's gradient evaluations, in ask()'s order (throws
+  // std::logic_error for a method that never wants them).
+  virtual void tell_gradients(const std::vector<GradientEvaluation>& batch);
   // Ends the run (for example on Ctrl-C); the incumbent stays.
   void stop(const std::string& why);
 
@@ -118,6 +127,7 @@ class Optimizer {
   long max_evaluations_;
   long simulations_per_candidate_ = 1;
   long evaluations_ = 0, failures_ = 0;
+  long resimulated_ = 0;  // simulations of a candidate seen before, for its gradients
   bool done_ = false, converged_ = false;
   bool started_ = false;     // the first generation was prepared
   bool handed_out_ = false;  // ask() returned pending_, tell() is due
@@ -134,7 +144,8 @@ using GenerationCallback = std::function<bool(const Optimizer&, const Generation
 
 class Checkpoint;
 
-// Drives an optimiser with the OpenMP evaluator until it is done. Failed
+// Drives an optimiser with the OpenMP evaluator until it is done (a batch
+// that wants_gradients() by evaluate_gradients()). Failed
 // simulations are infeasible, never fatal; the first failure's message is
 // returned (empty if none failed). With a checkpoint (checkpoint.hpp), it is
 // written after every generation, before on_generation (so a run the callback

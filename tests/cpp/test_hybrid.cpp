@@ -1,0 +1,164 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "swarmc/evaluate.hpp"
+#include "swarmc/optimize/checkpoint.hpp"
+#include "swarmc/optimize/hybrid.hpp"
+#include "swarmc/optimize/methods.hpp"
+#include "swarmc/optimize/registry.hpp"
+
+using namespace swarmc;
+
+namespace {
+
+// f = |u - u*|^2 over the unit box of three parameters, u* = (0.3, 0.6, 0.5),
+// held to u_0 <= 0.2 through the formation_tolerance rule (an upper bound):
+// the constrained minimum is u = (0.2, 0.6, 0.5), f = 0.01, found by hand.
+SearchSpace box() {
+  SearchSpace s;
+  s.names = {"a", "C_h", "r"};
+  s.lower = {-1.0, 0.1, 5.0};
+  s.upper = {1.0, 3.0, 15.0};
+  s.initial = {0.0, 1.0, 10.0};
+  return s;
+}
+
+GradientEvaluation analytic(const SearchSpace& space, const std::vector<double>& x) {
+  const double target[3] = {0.3, 0.6, 0.5};
+  GradientEvaluation g;
+  g.evaluation.failed = false;
+  g.evaluation.fitness = 0.0;
+  g.fuel_gradient.assign(3, 0.0);
+  for (std::size_t j = 0; j < 3; ++j) {
+    const double w = space.upper[j] - space.lower[j], d = (x[j] - space.lower[j]) / w - target[j];
+    g.evaluation.fitness += d * d;
+    g.fuel_gradient[j] = 2.0 * d / w;
+  }
+  const std::size_t rules = constraint_rules().size();
+  g.constraint_excess.assign(rules, -INFINITY);
+  g.constraint_gradients.assign(rules, {});
+  const double w0 = space.upper[0] - space.lower[0];
+  const double excess = (x[0] - space.lower[0]) / w0 - 0.2;
+  for (std::size_t k = 0; k < rules; ++k)
+    if (std::string(constraint_rules()[k].name) == "formation_tolerance") {
+      g.constraint_excess[k] = excess;
+      g.constraint_gradients[k] = {1.0 / w0, 0.0, 0.0};
+    }
+  g.evaluation.violation = std::max(0.0, excess);
+  return g;
+}
+
+// One ask/tell round, with the gradients when the optimiser wants them.
+void step(Optimizer& opt, const SearchSpace& space) {
+  const auto xs = opt.ask();
+  REQUIRE_FALSE(xs.empty());
+  std::vector<double> fit, vio;
+  std::vector<GradientEvaluation> gs;
+  for (const auto& x : xs) {
+    gs.push_back(analytic(space, x));
+    fit.push_back(gs.back().evaluation.fitness);
+    vio.push_back(gs.back().evaluation.violation);
+  }
+  if (opt.wants_gradients()) opt.tell_gradients(gs);
+  opt.tell(fit, vio);
+}
+
+OptimizerSettings hybrid_settings() {
+  OptimizerSettings s;
+  s.method = "hybrid";
+  s.seed = 5;
+  s.max_evaluations = 400;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("hybrid ends on the analytic constrained minimum, within its budget", "[optimize][hybrid]") {
+  const SearchSpace space = box();
+  auto opt = make_optimizer(space, hybrid_settings());
+  while (!opt->done()) step(*opt, space);
+  CHECK(opt->converged());
+  CHECK(opt->evaluations() <= 400);
+  REQUIRE(opt->best().feasible());
+  // SLSQP aims 1e-6 inside the bound: f = (0.1 + 1e-6)^2 to the rounding of its stopping test.
+  CHECK(opt->best().fitness == Approx(0.01).epsilon(1e-4));
+  // The GA alone, on the same budget, stays well above it.
+  OptimizerSettings ga = hybrid_settings();
+  ga.method = "ga";
+  auto plain = make_optimizer(space, ga);
+  while (!plain->done()) step(*plain, space);
+  CHECK(opt->best().fitness <= plain->best().fitness);
+  // The GA phase took its share (20 % of 400) before the first gradient point.
+  long first_local = -1;
+  for (const GenerationRecord& r : opt->history())
+    if (r.candidates == 1 && first_local < 0) first_local = r.evaluations;
+  CHECK(first_local > 80);
+  CHECK(first_local <= 80 + 16 + 1);
+}
+
+TEST_CASE("hybrid is deterministic and resumes mid-search from its checkpoint state", "[optimize][hybrid]") {
+  const SearchSpace space = box();
+  auto whole = make_optimizer(space, hybrid_settings());
+  while (!whole->done()) step(*whole, space);
+  // Stop in the middle of the first local search, save, restore into a fresh optimiser, go on.
+  auto first = make_optimizer(space, hybrid_settings());
+  while (!first->wants_gradients()) step(*first, space);
+  for (int k = 0; k < 3; ++k) step(*first, space);
+  REQUIRE(first->wants_gradients());
+  first->ask();  // a batch asked but not told is asked again after the restore
+  const nlohmann::json state = first->save_state();
+  first.reset();  // its search thread is stopped and joined
+  auto resumed = make_optimizer(space, hybrid_settings());
+  resumed->restore_state(state);
+  while (!resumed->done()) step(*resumed, space);
+  REQUIRE(resumed->history().size() == whole->history().size());
+  for (std::size_t g = 0; g < whole->history().size(); ++g) {
+    CHECK(resumed->history()[g].best == whole->history()[g].best);
+    CHECK(resumed->history()[g].best_x == whole->history()[g].best_x);
+  }
+  CHECK(resumed->message() == whole->message());
+}
+
+TEST_CASE("hybrid refuses a robust problem and checks its options", "[optimize][hybrid]") {
+  OptimizerSettings s = hybrid_settings();
+  s.robust = RobustSettings{};
+  CHECK_THROWS_WITH(make_optimizer(box(), s), Catch::StartsWith("optimizer.method = \"hybrid\": cannot run with "
+                                                                "[optimizer.robust]"));
+  s = hybrid_settings();
+  s.local_runs = 0;
+  CHECK_THROWS_WITH(validate_optimizer_settings(s), "optimizer.local_runs = 0: must be at least 1");
+  s = hybrid_settings();
+  s.ga_fraction = 1.5;
+  CHECK_THROWS_WITH(validate_optimizer_settings(s), "optimizer.ga_fraction = 1.5: must be in [0, 1]");
+  // The GA's own phase wants no gradients: telling them is a logic error.
+  auto opt = make_optimizer(box(), hybrid_settings());
+  opt->ask();
+  CHECK_THROWS_AS(opt->tell_gradients({}), std::logic_error);
+}
+
+TEST_CASE("hybrid on a short paper scenario: same history on 1 and 2 threads, feasible, budget kept",
+          "[optimize][hybrid][simulate]") {
+  Scenario s = Scenario::paper();
+  s.simulation.t_final = 20.0;
+  s.constraints.formation_tolerance = 5.0;
+  s.optimizer.method = "hybrid";
+  s.optimizer.max_evaluations = 40;
+  s.optimizer.population = 8;
+  s.optimizer.ga_fraction = 0.5;
+  s.optimizer.local_runs = 1;
+  const Problem problem(s);
+  std::vector<std::vector<GenerationRecord>> runs;
+  for (int threads : {1, 2}) {
+    auto opt = make_optimizer(problem.space(), s.optimizer);
+    run(*opt, problem, {}, threads);
+    CHECK(opt->evaluations() <= 40);
+    CHECK(opt->best().feasible());
+    runs.push_back(opt->history());
+  }
+  REQUIRE(runs[0].size() == runs[1].size());
+  REQUIRE(runs[0].back().candidates == 1);  // it reached the local phase
+  for (std::size_t g = 0; g < runs[0].size(); ++g) {
+    CHECK(runs[0][g].best == runs[1][g].best);
+    CHECK(runs[0][g].best_x == runs[1][g].best_x);
+  }
+}
