@@ -150,7 +150,7 @@ if(SWARMC_BUILD_PYTHON)
   pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_output.cpp
     cpp/python/bind_ensemble.cpp cpp/python/bind_fields.cpp
     cpp/python/bind_sensitivity.cpp cpp/python/bind_checkpoint.cpp
-    cpp/python/bind_robust.cpp)
+    cpp/python/bind_robust.cpp cpp/python/bind_hybrid.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   # --scheduler hands a command to the package, run by the interpreter it was built for.

@@ -15,5 +15,6 @@ void bind_sensitivity(pybind11::module_& m);
 void bind_checkpoint(pybind11::module_& m);  // bind_checkpoint.cpp
 // Robust optimisation's statistics over samples (robust.hpp): bind_robust.cpp.
 void bind_robust(pybind11::module_& m);
+void bind_hybrid(pybind11::module_& m);  // bind_hybrid.cpp: gradient batches of the ask/tell interface
 
 }  // namespace swarmc_python

@@ -268,4 +268,5 @@ PYBIND11_MODULE(_core, m) {
   bind_sensitivity(m);
   bind_checkpoint(m);
   bind_robust(m);
+  bind_hybrid(m);
 }

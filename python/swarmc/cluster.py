@@ -49,7 +49,7 @@ def _parser() -> argparse.ArgumentParser:
     opt.add_argument("--method")
     for key in _OPTIONS:
         flags = ["--" + key.replace("_", "-")] + (["--generations"] if key == "max_generations" else [])
-        opt.add_argument(*flags, dest=key, type=float if key in ("mutation_rate", "tolerance") else int)
+        opt.add_argument(*flags, dest=key, type=float if key in ("mutation_rate", "tolerance", "ga_fraction") else int)
     opt.add_argument("--threads", type=int)
     opt.add_argument("--json")
     opt.add_argument("--csv")

@@ -247,8 +247,11 @@ def drive(opt, executor, on_generation: Callable[[dict], Any], *, threads, chunk
         if len(candidates) == 0:
             break
         try:
-            fitness, violation, errors = evaluate(pool, toml, opt.names, candidates, chunk_size=size,
-                                                  options=options)
+            if opt.wants_gradients:  # one sensitivity run (hybrid's local phase): here, not shipped
+                fitness, violation, errors = opt.evaluate(candidates, threads)
+            else:
+                fitness, violation, errors = evaluate(pool, toml, opt.names, candidates, chunk_size=size,
+                                                      options=options)
         except SchedulerLost:
             opt.stop(f"{pool.lost_message('stopped')} after generation {opt.generations - 1}")
             raise

@@ -262,9 +262,21 @@ class Optimizer:
             raise ValueError(f"checkpoint = {os.fspath(path)}: no such file")
         return opt
 
+    wants_gradients = property(lambda self: self._core.wants_gradients,
+                               doc="True when the pending batch needs its gradients (method \"hybrid\"'s "
+                                   "local phase): evaluate() it, which hands them over, then tell().")
+
     def evaluate(self, candidates: np.ndarray, threads: int | None = None) -> tuple[np.ndarray, np.ndarray, list]:
-        """Simulate candidates in parallel: (fitness, violation, error messages)."""
-        return self._problem.evaluate_batch(np.atleast_2d(np.asarray(candidates, dtype=float)), _threads(threads))
+        """Simulate candidates in parallel: (fitness, violation, error messages). When
+        :attr:`wants_gradients`, ``candidates`` must be the pending batch: each is one
+        sensitivity run (one simulation of the budget) and its gradients go to the
+        optimiser, so that the tell() that follows completes the step."""
+        X = np.atleast_2d(np.asarray(candidates, dtype=float))
+        if self.wants_gradients:
+            fitness, violation, errors, _seconds = _core.evaluate_gradients(self._core, self._problem, X,
+                                                                             _threads(threads))
+            return fitness, violation, errors
+        return self._problem.evaluate_batch(X, _threads(threads))
 
     def __repr__(self) -> str:
         return (f"swarmc.Optimizer({self.method!r}, free={self.names}, generations={self.generations}, "
@@ -289,14 +301,19 @@ def optimize(
 ) -> OptimizeResult:
     """Minimise the swarm's total fuel over the free potential parameters.
 
-    method: ``"ga"`` (real-coded GA, the default) or ``"paper-ga"`` (the
-    paper's binary GA); default: the scenario's ``[optimizer] method``.
+    method: ``"ga"`` (real-coded GA, the default), ``"paper-ga"`` (the
+    paper's binary GA) or ``"hybrid"`` (the ga for ``ga_fraction`` of the
+    budget, then NLopt's SLSQP with exact gradients, MODEL.md section 10,
+    from its best distinct points, ``local_runs`` at most; each gradient
+    point is one sensitivity run, one simulation of the budget and one
+    history record; not with ``robust``); default: the scenario's
+    ``[optimizer] method``.
     seed: the random seed (default: the scenario's). bounds: the free
     parameters, ``{name: (lower, upper)}`` (replaces the scenario's
     ``[optimizer.bounds]``; the initial set, the scenario's own values, must
     lie inside). options: the method's options (``population``, ``bits``,
     ``mutation_rate``, ``elitism``, ``max_generations``, ``tolerance``,
-    ``max_evaluations``), overriding the scenario's ``[optimizer]`` table.
+    ``ga_fraction``, ``local_runs``, ``max_evaluations``), overriding the scenario's ``[optimizer]`` table.
     callback(record) is called after every generation with its history
     record; returning False stops the run. progress: a tqdm bar (default:
     when stderr is a terminal). threads: OpenMP threads (default:
