@@ -1,0 +1,95 @@
+"""method = "hybrid": the GA, then SLSQP with exact gradients (issue 16, item 2)."""
+
+import json
+import subprocess
+
+import pytest
+
+import swarmc
+
+
+def small_scenario(**optimizer):
+    """Six craft over 20 s, the formation tolerance loosened (it has not settled by
+    then): a sensitivity run takes a fraction of a second, so hybrid reaches its
+    local phase quickly."""
+    return swarmc.Scenario.paper().replace(
+        swarm={"count": 6},
+        simulation={"t_final": 20.0},
+        constraints={"formation_tolerance": 5.0},
+        optimizer={"method": "hybrid", "max_evaluations": 60, "population": 8, "ga_fraction": 0.5,
+                   "local_runs": 2, **optimizer},
+    )
+
+
+@pytest.fixture(scope="module")
+def hybrid_run():
+    return swarmc.optimize(small_scenario(), seed=3, progress=False, threads=1)
+
+
+def test_deterministic_at_any_thread_count_and_within_budget(hybrid_run):
+    again = swarmc.optimize(small_scenario(), seed=3, progress=False, threads=2)
+    assert again.history == [dict(h, seconds=g["seconds"]) for h, g in zip(hybrid_run.history, again.history)]
+    assert again.fun == hybrid_run.fun and again.x == hybrid_run.x
+    assert hybrid_run.nfev <= 60
+    # The local phase ran: one-candidate generations after the GA's share (30 simulations).
+    local = [h for h in hybrid_run.history if h["candidates"] == 1]
+    assert local and local[0]["evaluations"] > 30
+
+
+def test_feasible_and_at_least_as_low_as_ga_on_the_same_budget(hybrid_run):
+    assert hybrid_run.feasible
+    ga = swarmc.optimize(small_scenario(method="ga"), seed=3, progress=False)
+    assert ga.nfev <= 60
+    assert hybrid_run.fun <= ga.fun
+    # The reported fuel is x's own, re-simulated (a plain simulation: within the tolerances of the sensitivity run's).
+    assert hybrid_run.result.total_fuel == pytest.approx(hybrid_run.fun, rel=1e-5)
+
+
+def test_ask_tell_with_gradients_is_the_same_run():
+    opt = swarmc.Optimizer(small_scenario(), seed=3)
+    saw_gradients = False
+    while not opt.done:
+        X = opt.ask()
+        saw_gradients |= opt.wants_gradients
+        f, v, _ = opt.evaluate(X)
+        opt.tell(f, v)
+    ref = swarmc.optimize(small_scenario(), seed=3, progress=False)
+    assert saw_gradients
+    assert opt.best_fitness == ref.fun and [h["best"] for h in opt.history] == ref.history_array("best").tolist()
+
+
+def test_checkpoint_resumes_mid_local_phase(tmp_path, hybrid_run):
+    path = tmp_path / "hybrid.ckpt"
+    stop_after = next(h["generation"] for h in hybrid_run.history if h["candidates"] == 1) + 2
+    first = swarmc.optimize(small_scenario(), seed=3, progress=False, checkpoint=path,
+                            callback=lambda h: h["generation"] < stop_after)
+    assert not first.converged
+    resumed = swarmc.optimize(small_scenario(), seed=3, progress=False, checkpoint=path)
+    assert resumed.fun == hybrid_run.fun and resumed.nfev == hybrid_run.nfev
+    assert resumed.history_array("best").tolist() == hybrid_run.history_array("best").tolist()
+
+
+@pytest.mark.parametrize("options, text", [
+    ({"ga_fraction": 1.5}, "optimizer.ga_fraction = 1.5: must be in [0, 1]"),
+    ({"local_runs": 0}, "optimizer.local_runs = 0: must be at least 1"),
+    ({"robust": {}}, "optimizer.method = \"hybrid\": cannot run with [optimizer.robust]"),
+])
+def test_bad_options(options, text):
+    robust = options.pop("robust", None)
+    sc = small_scenario(**options)
+    if robust is not None:
+        sc = sc.replace(uncertainty={"samples": 4, "launch_position": 0.01})
+    with pytest.raises(ValueError) as info:
+        swarmc.optimize(sc, progress=False, robust=robust)
+    assert text in str(info.value)
+
+
+def test_cli_optimize_hybrid_matches_python(tmp_path, hybrid_run):
+    path = tmp_path / "small.toml"
+    small_scenario().save(path)
+    out = tmp_path / "result.json"
+    p = subprocess.run(["swarmc_cli", "optimize", str(path), "--seed", "3", "--threads", "1", "--json", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(out.read_text())
+    assert d["method"] == "hybrid" and d["fun"] == hybrid_run.fun and d["nfev"] == hybrid_run.nfev
