@@ -11,6 +11,8 @@
 namespace py = pybind11;
 using namespace swarmc;
 
+namespace swarmc_python {
+
 void bind_hybrid(py::module_& m) {
   py::class_<Optimizer> optimizer = py::reinterpret_borrow<py::class_<Optimizer>>(m.attr("Optimizer"));
   optimizer.def_property_readonly("wants_gradients", &Optimizer::wants_gradients);
@@ -39,3 +41,5 @@ void bind_hybrid(py::module_& m) {
     return py::make_tuple(array(fitness, {k}), array(violation, {k}), errors, array(seconds, {k}));
   }, py::arg("optimizer"), py::arg("problem"), py::arg("candidates"), py::arg("threads") = py::none());
 }
+
+}  // namespace swarmc_python
