@@ -76,10 +76,8 @@ def test_checkpoint_resumes_mid_local_phase(tmp_path, hybrid_run):
 ])
 def test_bad_options(options, text):
     robust = options.pop("robust", None)
-    sc = small_scenario(**options)
-    if robust is not None:
-        sc = sc.replace(uncertainty={"samples": 4, "launch_position": 0.01})
     with pytest.raises(ValueError) as info:
+        sc = small_scenario(**options).replace(uncertainty={"samples": 4, "launch_position": 0.01})
         swarmc.optimize(sc, progress=False, robust=robust)
     assert text in str(info.value)
 

@@ -55,17 +55,21 @@ std::unique_ptr<LocalSearch> make_search(const std::vector<double>& start,
   return std::make_unique<LocalSearch>(start, settings, std::move(replay));
 }
 
-}  // namespace
-
-HybridOptimizer::HybridOptimizer(const SearchSpace& space, const OptimizerSettings& s)
-    : RealGA(space, s, kName),
-      ga_budget_(static_cast<long>(std::floor(real_option(kName, s, "ga_fraction", space.dimension()) *
-                                              static_cast<double>(s.max_evaluations)))),
-      max_local_runs_(integer_option(kName, s, "local_runs", space.dimension())) {
+// The settings, unless robust: refused before the GA checks its options against a robust budget.
+const OptimizerSettings& nominal(const OptimizerSettings& s) {
   if (s.robust)
     throw ScenarioError("optimizer.method = \"hybrid\": cannot run with [optimizer.robust] (the gradient of a "
                         "chance constraint over samples is not defined); use \"ga\"");
+  return s;
 }
+
+}  // namespace
+
+HybridOptimizer::HybridOptimizer(const SearchSpace& space, const OptimizerSettings& s)
+    : RealGA(space, nominal(s), kName),
+      ga_budget_(static_cast<long>(std::floor(real_option(kName, s, "ga_fraction", space.dimension()) *
+                                              static_cast<double>(s.max_evaluations)))),
+      max_local_runs_(integer_option(kName, s, "local_runs", space.dimension())) {}
 
 HybridOptimizer::~HybridOptimizer() = default;
 
