@@ -183,7 +183,9 @@ nlohmann::json Optimizer::save_state() const {
           {"seen", seen},
           {"history", history},
           {"method_state", save_method_state()}};
-  if (resimulated_ > 0) state["resimulated"] = resimulated_;  // only methods that want gradients
+  // Only methods that want gradients write these: other methods' states stay as they were.
+  if (resimulated_ > 0) state["resimulated"] = resimulated_;
+  if (wants_gradients()) state["wants_gradients"] = true;
   return state;
 }
 
@@ -206,11 +208,13 @@ void Optimizer::restore_state(const nlohmann::json& j) {
   std::map<std::vector<double>, Candidate> seen;
   for (const Candidate& c : candidates_from_json(field(j, "seen"), "seen", n)) seen.emplace(c.x, c);
   const long resimulated = j.contains("resimulated") ? state_count(j, "resimulated") : 0;
+  // A pending batch that wants gradients may hold candidates simulated before.
+  const bool gradients = j.contains("wants_gradients") && typed<bool>(j, "wants_gradients");
   expect_state(static_cast<long>(seen.size()) + resimulated == evaluations, "seen: one entry per simulation expected");
   const bool done = typed<bool>(j, "done"), converged = typed<bool>(j, "converged"), started = typed<bool>(j, "started");
   const std::string message = typed<std::string>(j, "message");
   for (const std::vector<double>& x : pending)
-    expect_state(!seen.count(x) && std::count(pending.begin(), pending.end(), x) == 1 &&
+    expect_state((gradients || !seen.count(x)) && std::count(pending.begin(), pending.end(), x) == 1 &&
                      std::find(generation.begin(), generation.end(), x) != generation.end(),
                  "pending: a candidate simulated, repeated or not proposed");
   expect_state(done || !started || !generation.empty(), "generation: a running optimiser has one proposed");
