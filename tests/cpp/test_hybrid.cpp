@@ -137,7 +137,8 @@ TEST_CASE("hybrid refuses a robust problem and checks its options", "[optimize][
 }
 
 TEST_CASE("hybrid on a short paper scenario: same history on 1 and 2 threads, feasible, budget kept",
-          "[optimize][hybrid][simulate]") {
+          "[optimize][hybrid][simulate][slow]") {
+  // Slow (about 30 s: sensitivity runs of 20 craft); tests/python/test_hybrid.py covers the same on 6 craft.
   Scenario s = Scenario::paper();
   s.simulation.t_final = 20.0;
   s.constraints.formation_tolerance = 5.0;
