@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "gradient_stand_in.hpp"
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/ga.hpp"
 #include "swarmc/optimize/registry.hpp"
@@ -59,31 +60,6 @@ std::pair<double, double> analytic(const SearchSpace& space, const std::vector<d
   return {f, std::max(0.0, u0 - 0.6)};
 }
 
-// The stand-in's gradients, for a method that wants them (its constraint as formation_tolerance's).
-std::vector<GradientEvaluation> analytic_gradients(const SearchSpace& space,
-                                                   const std::vector<std::vector<double>>& xs) {
-  std::vector<GradientEvaluation> out;
-  for (const std::vector<double>& x : xs) {
-    GradientEvaluation g;
-    const auto [f, v] = analytic(space, x);
-    g.evaluation.fitness = f;
-    g.evaluation.violation = v;
-    g.evaluation.failed = std::isnan(f);
-    g.constraint_excess.assign(constraint_rules().size(), -INFINITY);
-    g.constraint_gradients.assign(constraint_rules().size(), {});
-    for (std::size_t j = 0; j < x.size(); ++j) {
-      const double w = space.upper[j] - space.lower[j];
-      g.fuel_gradient.push_back(2.0 * ((x[j] - space.lower[j]) / w - 0.3) / w);
-    }
-    const double w0 = space.upper[0] - space.lower[0];
-    g.constraint_excess[2] = (x[0] - space.lower[0]) / w0 - 0.6;  // formation_tolerance, an upper bound
-    g.constraint_gradients[2].assign(x.size(), 0.0);
-    g.constraint_gradients[2][0] = 1.0 / w0;
-    out.push_back(std::move(g));
-  }
-  return out;
-}
-
 // One ask/tell; returns the batch.
 std::vector<std::vector<double>> step(Optimizer& opt) {
   const std::vector<std::vector<double>> xs = opt.ask();
@@ -93,7 +69,7 @@ std::vector<std::vector<double>> step(Optimizer& opt) {
     f.push_back(fx);
     v.push_back(vx);
   }
-  if (opt.wants_gradients()) opt.tell_gradients(analytic_gradients(opt.space(), xs));
+  if (opt.wants_gradients()) opt.tell_gradients(analytic_gradients(opt.space(), xs, analytic));
   opt.tell(f, v);
   return xs;
 }
