@@ -61,7 +61,7 @@ def _parser() -> argparse.ArgumentParser:
     opt.add_argument("--method")
     for key in _OPTIONS:
         flags = ["--" + key.replace("_", "-")] + (["--generations"] if key == "max_generations" else [])
-        opt.add_argument(*flags, dest=key, type=float if key in ("mutation_rate", "tolerance") else int)
+        opt.add_argument(*flags, dest=key, type=float if key in ("mutation_rate", "tolerance", "ga_fraction") else int)
     opt.add_argument("--csv")
     opt.add_argument("--save-scenario")
     opt.add_argument("--quiet", action="store_true")

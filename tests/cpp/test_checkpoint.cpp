@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "gradient_stand_in.hpp"
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/ga.hpp"
 #include "swarmc/optimize/registry.hpp"
@@ -68,6 +69,7 @@ std::vector<std::vector<double>> step(Optimizer& opt) {
     f.push_back(fx);
     v.push_back(vx);
   }
+  if (opt.wants_gradients()) opt.tell_gradients(analytic_gradients(opt.space(), xs, analytic));
   opt.tell(f, v);
   return xs;
 }
