@@ -350,7 +350,7 @@ TEST_CASE("a corrupt or truncated checkpoint is refused, never a crash", "[check
   std::filesystem::remove_all(path.parent_path());
 }
 
-TEST_CASE("run() with a checkpoint: stopped and resumed, the same result as uninterrupted", "[checkpoint][simulate]") {
+TEST_CASE("run() with a checkpoint: stopped and resumed, the same result as uninterrupted", "[checkpoint][simulate][slow]") {
   Scenario s = Scenario::paper();
   s.simulation.t_final = 20.0;
   s.constraints.formation_tolerance = 5.0;

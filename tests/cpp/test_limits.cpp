@@ -99,7 +99,7 @@ TEST_CASE("scenario files: regular files only, of a bounded size", "[limits]") {
   CHECK(to_toml(load_scenario(big.path)) == to_toml(parse_scenario("")));
 }
 
-TEST_CASE("a run beyond the memory budget is refused naming the key that drives it", "[limits]") {
+TEST_CASE("a run beyond the memory budget is refused naming the key that drives it", "[limits][slow]") {
   Scenario crowd = parse_scenario("[swarm]\ncount = 200000\n");
   CHECK_THAT(budget_error(crowd), Catch::StartsWith("swarm.count = 200000: needs about") &&
                                       Catch::Contains("the inter-craft pairs") &&

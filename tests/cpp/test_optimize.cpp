@@ -357,7 +357,7 @@ TEST_CASE("the optimisers' defaults are the method table's", "[optimize]") {
   CHECK(PaperGA(space, s).tolerance() == 0.25);  // the scenario's value wins
 }
 
-TEST_CASE("the documented ask/tell loop ends cleanly and matches run()", "[optimize][simulate]") {
+TEST_CASE("the documented ask/tell loop ends cleanly and matches run()", "[optimize][simulate][slow]") {
   for (const std::string method : {"ga", "paper-ga"}) {
     INFO(method);
     Scenario s = short_paper(method);

@@ -94,13 +94,13 @@ Scenario small_swarm(std::size_t n, double t_final) {
 
 }  // namespace
 
-TEST_CASE("the fuel gradient matches differences: the paper's swarm and field", "[sensitivity]") {
+TEST_CASE("the fuel gradient matches differences: the paper's swarm and field", "[sensitivity][slow]") {
   Scenario s = Scenario::paper();
   s.simulation.t_final = 20.0;
   check_against_differences(s, free_parameters(s));
 }
 
-TEST_CASE("the gradients match differences: moving obstacles, delta-v from rest, motion parameters", "[sensitivity]") {
+TEST_CASE("the gradients match differences: moving obstacles, delta-v from rest, motion parameters", "[sensitivity][slow]") {
   Scenario s = small_swarm(6, 25.0);
   s.field.potential = {0.8, 0.3, -0.2, 1.2, 1.4, 1.1, 6.0, 0.15, 2.0, 1.2};
   s.field.velocity = Vec3(1.0, 0.2, -0.1);
@@ -169,7 +169,7 @@ TEST_CASE("sensitivity: an unknown or repeated parameter is named", "[sensitivit
 // The work's gradient comes from the zeros of every a_i . v_i (the
 // total-variation identity, work_gradient.hpp): a slalom between ten
 // obstacles makes each craft's speed rise and fall about six times.
-TEST_CASE("the work gradient matches differences where a . v changes sign often", "[sensitivity]") {
+TEST_CASE("the work gradient matches differences where a . v changes sign often", "[sensitivity][slow]") {
   Scenario s = small_swarm(3, 30.0);
   s.field.obstacles.clear();
   for (int m = 0; m < 10; ++m) {
