@@ -379,9 +379,7 @@ class Integration {
   std::vector<double> restart_velocity_;  // the survivors' velocities at the last restart
   IntegrationHooks* hooks_;      // nullptr for a plain simulation
 };
-}  // namespace
 
-namespace {
 SimulationResult timed_integration(const Scenario& scenario, const SolverOptions& options, IntegrationHooks* hooks) {
   if (!scenario.obstacle_fields.empty()) return timed_integration(scenario.expanded(), options, hooks);
   const auto t_start = Clock::now();
