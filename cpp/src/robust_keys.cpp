@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "key_builders.hpp"
+#include "name_table.hpp"
 #include "shaped_keys.hpp"
 
 namespace swarmc {
@@ -19,49 +20,22 @@ constexpr std::pair<RobustObjective, const char*> kRobustObjectiveNames[] = {
 }  // namespace
 
 const char* to_string(RobustObjective objective) {
-  for (const auto& [o, name] : kRobustObjectiveNames)
-    if (o == objective) return name;
-  throw std::invalid_argument("robust objective " + std::to_string(static_cast<int>(objective)) + ": no such objective");
+  return name_in(kRobustObjectiveNames, objective, "robust objective");
 }
-
 std::optional<RobustObjective> parse_robust_objective(std::string_view name) {
-  for (const auto& [o, known] : kRobustObjectiveNames)
-    if (name == known) return o;
-  return std::nullopt;
+  return value_in(kRobustObjectiveNames, name);
 }
-
-std::vector<std::string> robust_objective_names() {
-  std::vector<std::string> names;
-  for (const auto& entry : kRobustObjectiveNames) names.emplace_back(entry.second);
-  return names;
-}
+std::vector<std::string> robust_objective_names() { return names_in(kRobustObjectiveNames); }
 
 namespace tomlio {
 namespace {
 
-std::string quoted_list(const std::vector<std::string>& all) {
-  std::string names;
-  for (std::size_t i = 0; i < all.size(); ++i)
-    names += (i == 0 ? "" : i + 1 == all.size() ? " or " : ", ") + show_quoted(all[i]);
-  return names;
-}
-
 KeyEntry<RobustSettings> objective_key() {
-  const std::string names = quoted_list(robust_objective_names());
-  KeyEntry<RobustSettings> k = key_entry<RobustSettings>(
-      "optimizer.robust.objective", "string", "a candidate's fitness over its training samples: " + names,
-      show_quoted(to_string(RobustObjective::Cvar)));
+  KeyEntry<RobustSettings> k = choice_key<RobustSettings>(
+      "optimizer.robust.objective", "a candidate's fitness over its training samples", robust_objective_names(),
+      show_quoted(to_string(RobustObjective::Cvar)), [](auto& r) -> auto& { return r.objective; },
+      parse_robust_objective, [](RobustObjective o) { return std::string(to_string(o)); });
   k.invalid_examples = {"\"median\"", "3"};
-  k.read = [names](const toml::node* n, const toml::table*, const std::string& key, RobustSettings& r) {
-    if (!n) return;
-    const std::string name = read_string(*n, key);
-    const std::optional<RobustObjective> objective = parse_robust_objective(name);
-    if (!objective) fail(key, show_quoted(name), "expected " + names);
-    r.objective = *objective;
-  };
-  k.write = [](const RobustSettings& r, std::ostream& os) {
-    os << "objective = " << show_quoted(to_string(r.objective)) << "\n";
-  };
   return k;
 }
 
