@@ -62,6 +62,13 @@ std::pair<std::string, toml::array> bound_entry(const std::string& text) {
   throw std::invalid_argument("--bounds " + text + ": expected NAME=LO:HI, e.g. C_h=0.1:2");
 }
 
+// A choice's names as its help lists them: "auto, bdf or adams".
+std::string one_of(const std::vector<std::string>& names) {
+  std::string text;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    text += (k == 0 ? "" : k + 1 == names.size() ? " or " : ", ") + names[k];
+  return text;
+}
 }  // namespace
 
 void install_signal_handlers() {
@@ -151,14 +158,33 @@ swarmc::Scenario ScenarioEdits::load(const std::string& file) const {
   return swarmc::scenario_from_table(table);
 }
 
-void RunFlags::add_flags(CLI::App& cmd) {
-  cmd.add_option("--outputs", outputs, "output samples on [0, t_final] (default: the scenario's)");
+void SolverFlags::add(CLI::App& cmd, unsigned which) {
+  if (which & kOutputs)
+    cmd.add_option("--outputs", outputs, "output samples on [0, t_final] (default: the scenario's)");
   cmd.add_option("--max-steps", max_steps, "steps a simulation may take (default 1000000)");
+  if (!(which & kMethod)) return;
+  cmd.add_option("--integrator", integrator, one_of(swarmc::integrator_names()));
+  cmd.add_option("--linear-solver", linear_solver, "BDF's linear solver: " + one_of(swarmc::linear_solver_names()));
+  cmd.add_option("--rtol", rtol, "relative tolerance (default: the scenario's)");
+  cmd.add_option("--atol", atol, "absolute tolerance (default: the scenario's)");
+  cmd.add_option("--pair-search", pair_search, "inter-craft pairs: " + one_of(swarmc::pair_search_names()));
+  cmd.add_option("--pair-tolerance", pair_tolerance, "velocity bound of the repulsion cutoff (default 1e-3 atol)");
+  cmd.add_option("--obstacle-search", obstacle_search, "obstacle terms: " + one_of(swarmc::obstacle_search_names()));
+  cmd.add_option("--obstacle-tolerance", obstacle_tolerance,
+                 "velocity bound of the obstacle cutoffs (default 1e-3 atol)");
 }
 
-void RunFlags::apply(swarmc::SolverOptions& o) const {
+void SolverFlags::apply(swarmc::SolverOptions& o) const {
   o.output_count = outputs;
   o.max_steps = max_steps;
+  o.integrator = swarmc::parse_integrator(integrator);
+  o.linear_solver = swarmc::parse_linear_solver(linear_solver);
+  o.rtol = rtol;
+  o.atol = atol;
+  o.pair_search = swarmc::parse_pair_search(pair_search);
+  o.pair_tolerance = pair_tolerance;
+  o.obstacle_search = swarmc::parse_obstacle_search(obstacle_search);
+  o.obstacle_tolerance = obstacle_tolerance;
 }
 
 }  // namespace swarmc_cli

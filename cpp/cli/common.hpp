@@ -45,12 +45,22 @@ struct ScenarioEdits {
   swarmc::Scenario load(const std::string& file) const;
 };
 
-// The run's integration flags shared by every command.
-struct RunFlags {
+// The integration flags, declared once for every command that takes them:
+// --max-steps always, --outputs and the method flags (--integrator
+// --linear-solver --rtol --atol --pair-search --pair-tolerance
+// --obstacle-search --obstacle-tolerance) where `which` asks for them. A flag
+// a command does not take keeps SolverOptions' default.
+struct SolverFlags {
+  enum Which : unsigned { kMaxSteps = 0, kOutputs = 1, kMethod = 2, kAll = kOutputs | kMethod };
+
   std::optional<std::int64_t> outputs;
   long max_steps = swarmc::kDefaultMaxSteps;
+  std::string integrator = "auto", linear_solver = "auto", pair_search = "auto", obstacle_search = "auto";
+  std::optional<double> rtol, atol, pair_tolerance, obstacle_tolerance;
 
-  void add_flags(CLI::App& cmd);
+  void add(CLI::App& cmd, unsigned which);
+  // The flags' values onto o; a bad choice throws std::invalid_argument
+  // ("integrator = \"x\": expected ..."), as the engine's parsers do.
   void apply(swarmc::SolverOptions& o) const;
 };
 

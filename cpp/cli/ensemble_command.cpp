@@ -20,8 +20,8 @@ struct EnsembleFlags {
   std::string file, json, out;
   std::optional<std::int64_t> samples, seed, export_sample;
   std::optional<long long> threads;
-  long max_steps = swarmc::kDefaultMaxSteps;
   ScenarioEdits edits;
+  SolverFlags solver;
 };
 
 int run(const EnsembleFlags& f) {
@@ -38,7 +38,7 @@ int run(const EnsembleFlags& f) {
     if (f.samples) scenario.uncertainty->samples = *f.samples;
     if (f.seed) scenario.uncertainty->seed = *f.seed;
     scenario.validate();
-    options.max_steps = f.max_steps;
+    f.solver.apply(options);
   } catch (const std::exception& e) {
     return fail(kBadInputExit, e.what());
   }
@@ -69,7 +69,7 @@ Command add_ensemble_command(CLI::App& app) {
   cmd->add_option("--samples", f->samples, "ensemble size (default: uncertainty.samples)");
   cmd->add_option("--seed", f->seed, "ensemble seed (default: uncertainty.seed)");
   cmd->add_option("--threads", f->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
-  cmd->add_option("--max-steps", f->max_steps, "integrator step limit per sample");
+  f->solver.add(*cmd, SolverFlags::kMethod);  // no --outputs: a sample keeps no trajectory
   cmd->add_option("--json", f->json, "write the ensemble (per-sample arrays, statistics, provenance) here");
   cmd->add_option("--export-sample", f->export_sample, "write sample S as a scenario file (with --out) instead");
   cmd->add_option("--out", f->out, "where --export-sample writes");

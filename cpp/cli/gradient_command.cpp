@@ -67,32 +67,25 @@ void print_table(const swarmc::SensitivityResult& r) {
 
 Command add_gradient_command(CLI::App& app) {
   struct Flags {
-    std::string file, json, integrator = "auto";
+    std::string file, json;
     std::vector<std::string> wrt;
-    std::optional<double> rtol, atol;
     ScenarioEdits edits;
-    RunFlags run;
+    SolverFlags solver;
   };
   auto f = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand("gradient", "exact gradients of the fuel and the constraints (sensitivities)");
   cmd->add_option("FILE", f->file, "scenario TOML file")->required();
   f->edits.add_flags(*cmd);
-  f->run.add_flags(*cmd);
+  f->solver.add(*cmd, SolverFlags::kAll);
   cmd->add_option("--wrt", f->wrt, "parameters, comma-separated (default: the scenario's free parameters)")
       ->delimiter(',');
   cmd->add_option("--json", f->json, "write the gradients and the run's summary as JSON to this file");
-  cmd->add_option("--integrator", f->integrator, "auto, bdf or adams");
-  cmd->add_option("--rtol", f->rtol, "relative tolerance (default: the scenario's)");
-  cmd->add_option("--atol", f->atol, "absolute tolerance (default: the scenario's)");
   return {cmd, [f] {
             swarmc::SolverOptions options;
             swarmc::Scenario scenario;
             std::vector<std::string> wrt;
             try {
-              options.integrator = swarmc::parse_integrator(f->integrator);
-              options.rtol = f->rtol;
-              options.atol = f->atol;
-              f->run.apply(options);
+              f->solver.apply(options);
               if (!f->json.empty()) swarmc::check_output_path("--json", f->json);
               scenario = f->edits.load(f->file);
               swarmc::validate(options, scenario);

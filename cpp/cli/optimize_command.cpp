@@ -98,7 +98,8 @@ void validate_robust_optimum(const swarmc::Problem& problem, const std::vector<d
 }
 
 int optimize(const std::string& file, const ScenarioEdits& edits, const OptimizeOverrides& overrides,
-             const RunFlags& run_flags, std::optional<long long> threads, const OptimizeOutputs& outputs, bool quiet) {
+             const SolverFlags& solver_flags, std::optional<long long> threads, const OptimizeOutputs& outputs,
+             bool quiet) {
   swarmc::Scenario scenario;
   swarmc::SolverOptions options;
   std::unique_ptr<swarmc::Problem> problem;
@@ -110,7 +111,7 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
     scenario = edits.load(file);
     overrides.apply(scenario.optimizer);
     scenario.validate();
-    run_flags.apply(options);
+    solver_flags.apply(options);
     swarmc::validate(options, scenario);
     problem = std::make_unique<swarmc::Problem>(scenario, options);
     opt = swarmc::make_optimizer(problem->space(), scenario.optimizer);
@@ -192,7 +193,7 @@ Command add_optimize_command(CLI::App& app) {
   struct Flags {
     std::string file;
     ScenarioEdits edits;
-    RunFlags run;
+    SolverFlags solver;
     OptimizeOverrides overrides;
     OptimizeOutputs outputs;
     std::optional<long long> threads;
@@ -203,7 +204,7 @@ Command add_optimize_command(CLI::App& app) {
   opt->add_option("FILE", f->file, "scenario TOML file")->required();
   f->edits.add_flags(*opt);
   f->edits.add_bounds_flag(*opt);
-  f->run.add_flags(*opt);
+  f->solver.add(*opt, SolverFlags::kOutputs);
   std::string methods;
   for (const std::string& name : swarmc::optimizer_method_names()) methods += (methods.empty() ? "" : ", ") + name;
   opt->add_option("--method", f->overrides.method, "the optimiser: " + methods + " (default: the scenario's)");
@@ -212,7 +213,7 @@ Command add_optimize_command(CLI::App& app) {
   f->outputs.add_flags(*opt);
   opt->add_flag("--quiet", f->quiet, "no line per generation");
   add_scheduler_flag(*opt);
-  return {opt, [f] { return optimize(f->file, f->edits, f->overrides, f->run, f->threads, f->outputs, f->quiet); }};
+  return {opt, [f] { return optimize(f->file, f->edits, f->overrides, f->solver, f->threads, f->outputs, f->quiet); }};
 }
 
 }  // namespace swarmc_cli
