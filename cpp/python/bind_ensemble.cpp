@@ -62,24 +62,8 @@ EnsembleSample sample_of(const py::tuple& t) {
   return s;
 }
 
-// simulate()'s keyword options as a dict (absent: the default), each checked.
-SolverOptions options_of(const py::dict& options) {
-  static const char* const known[] = {"rtol", "atol", "integrator", "linear_solver", "max_steps", "pair_search",
-                                      "pair_tolerance", "obstacle_search", "obstacle_tolerance"};
-  for (const auto& item : options) {
-    const std::string key = item.first.cast<std::string>();
-    if (std::find(std::begin(known), std::end(known), key) == std::end(known))
-      throw py::type_error("unknown option " + key);
-  }
-  const auto get = [&options](const char* key, const char* fallback) -> py::object {
-    if (options.contains(key)) return options[key];
-    return fallback ? py::object(py::str(fallback)) : py::object(py::none());
-  };
-  return solver_options(get("rtol", nullptr), get("atol", nullptr), py::none(), get("integrator", "auto"),
-                        get("linear_solver", "auto"), get("max_steps", nullptr), get("pair_search", "auto"),
-                        get("pair_tolerance", nullptr), get("obstacle_search", "auto"),
-                        get("obstacle_tolerance", nullptr));
-}
+// simulate()'s keyword options but `outputs` as a dict (absent: the default), each checked.
+SolverOptions options_of(const py::dict& options) { return solver_options(SolverKeywords::without_outputs, options); }
 
 std::vector<std::pair<std::string, double>> named_params(const Scenario& scenario, const py::object& params) {
   std::vector<std::pair<std::string, double>> named;
@@ -114,15 +98,10 @@ void bind_ensemble(py::module_& m) {
   // An ensemble as ensemble_json's dict, the batch run with the GIL released;
   // progress(done, total) is called between its parts with the GIL held, and
   // Ctrl-C (a pending KeyboardInterrupt) stops it there.
-  m.def(
-      "ensemble",
-      [](const Scenario& scenario, const py::object& samples, const py::object& seed, const py::object& params,
-         const py::object& rtol, const py::object& atol, const py::object& integrator,
-         const py::object& linear_solver, const py::object& max_steps, const py::object& pair_search,
-         const py::object& pair_tolerance, const py::object& obstacle_search, const py::object& obstacle_tolerance,
-         const py::object& threads_obj, const py::object& progress) {
-        const SolverOptions o = solver_options(rtol, atol, py::none(), integrator, linear_solver, max_steps,
-                                               pair_search, pair_tolerance, obstacle_search, obstacle_tolerance);
+  def_with_solver_keywords<SolverKeywords::without_outputs>(
+      m, "ensemble",
+      [](SolverOptions o, const Scenario& scenario, const py::object& samples, const py::object& seed,
+         const py::object& params, const py::object& threads_obj, const py::object& progress) {
         const int threads = threads_arg(threads_obj);
         const std::vector<std::pair<std::string, double>> named = named_params(scenario, params);
         const EnsembleProgress report = [&progress](std::int64_t done, std::int64_t total) {
@@ -139,11 +118,7 @@ void bind_ensemble(py::module_& m) {
         return to_python(ensemble_json(e));
       },
       py::arg("scenario"), py::arg("samples") = py::none(), py::arg("seed") = py::none(),
-      py::arg("params") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
-      py::arg("integrator") = "auto", py::arg("linear_solver") = "auto", py::arg("max_steps") = py::none(),
-      py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none(),
-      py::arg("obstacle_search") = "auto", py::arg("obstacle_tolerance") = py::none(), py::arg("threads") = py::none(),
-      py::arg("progress") = py::none());
+      py::arg("params") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none());
 
   // The ensemble in pieces (ensemble.hpp), for executors: rows that travel
   // (pickled as plain values), run on a worker, and gathered where the

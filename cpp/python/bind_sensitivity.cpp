@@ -21,12 +21,9 @@ py::object derivatives(const std::vector<std::string>& wrt, const std::vector<do
 
 void bind_sensitivity(py::module_& m) {
   using namespace swarmc;
-  m.def(
-      "sensitivity",
-      [](const Scenario& scenario, const py::object& params, const py::object& wrt_obj, const py::object& rtol,
-         const py::object& atol, const py::object& outputs, const py::object& integrator,
-         const py::object& linear_solver, const py::object& max_steps, const py::object& pair_search,
-         const py::object& pair_tolerance, const py::object& obstacle_search, const py::object& obstacle_tolerance) {
+  def_with_solver_keywords(
+      m, "sensitivity",
+      [](SolverOptions o, const Scenario& scenario, const py::object& params, const py::object& wrt_obj) {
         const Scenario s = with_params(scenario, params);
         std::vector<std::string> wrt;
         if (wrt_obj.is_none()) {
@@ -36,8 +33,6 @@ void bind_sensitivity(py::module_& m) {
             throw py::type_error("wrt = " + shown(wrt_obj) + ": expected a list of parameter names");
           for (const py::handle& name : wrt_obj) wrt.push_back(string_arg("wrt", py::reinterpret_borrow<py::object>(name)));
         }
-        SolverOptions o = solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search,
-                                         pair_tolerance, obstacle_search, obstacle_tolerance);
         SensitivityResult r = interruptible(o, [&](const SolverOptions& run) { return sensitivity(s, wrt, run); });
         py::dict constraints;
         constraints["min_separation"] = derivatives(r.wrt, r.min_separation);
@@ -52,11 +47,7 @@ void bind_sensitivity(py::module_& m) {
         out["seconds"] = r.seconds;
         return py::make_tuple(out, std::move(r.result), s);
       },
-      py::arg("scenario"), py::arg("params") = py::none(), py::arg("wrt") = py::none(), py::arg("rtol") = py::none(),
-      py::arg("atol") = py::none(), py::arg("outputs") = py::none(), py::arg("integrator") = "auto",
-      py::arg("linear_solver") = "auto", py::arg("max_steps") = py::none(), py::arg("pair_search") = "auto",
-      py::arg("pair_tolerance") = py::none(), py::arg("obstacle_search") = "auto",
-      py::arg("obstacle_tolerance") = py::none());
+      py::arg("scenario"), py::arg("params") = py::none(), py::arg("wrt") = py::none());
 }
 
 }  // namespace swarmc_python

@@ -68,6 +68,18 @@ PYBIND11_MODULE(_core, m) {
 
   m.def("parameter_names", &parameter_names);
   m.def("optimizer_method_names", &optimizer_method_names);
+  // The [optimizer] option table's keys and types ("integer" or "real"), in its order.
+  m.def("optimizer_options", [] {
+    py::list out;
+    for (const OptimizerOption& o : optimizer_options())
+      out.append(py::make_tuple(o.key, o.type == OptionType::integer ? "integer" : "real"));
+    return out;
+  });
+  // The solver keywords (convert.hpp's table): (name, kind, default), in simulate()'s order.
+  py::list solver_keyword_rows;
+  for (const SolverKeyword& k : solver_keywords())
+    solver_keyword_rows.append(py::make_tuple(k.name, k.kind, fallback_of(k)));
+  m.attr("SOLVER_KEYWORDS") = py::tuple(solver_keyword_rows);
 
   py::class_<SimulationResult>(m, "SimulationResult")
       .def_property_readonly("t", [](const SimulationResult& r) {
@@ -98,8 +110,11 @@ PYBIND11_MODULE(_core, m) {
   // (simulation_json): as Python objects, or as JSON text.
   m.def("simulation_report", [](const SimulationResult& r, const Scenario& s, const py::object& rtol,
                                 const py::object& atol, const py::object& max_steps, bool as_text) -> py::object {
-    const SolverOptions o = solver_options(rtol, atol, py::none(), py::str("auto"), py::str("auto"), max_steps,
-                                           py::str("auto"), py::none(), py::str("auto"), py::none());
+    py::dict given;
+    given["rtol"] = rtol;
+    given["atol"] = atol;
+    given["max_steps"] = max_steps;
+    const SolverOptions o = solver_options(SolverKeywords::all, given);
     const nlohmann::ordered_json j = simulation_json(r, s, o);
     return as_text ? py::object(py::str(j.dump())) : to_python(j);
   }, py::arg("result"), py::arg("scenario"), py::arg("rtol"), py::arg("atol"), py::arg("max_steps"),
@@ -122,33 +137,21 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("path"), py::arg("t"), py::arg("positions"), py::arg("velocities"), py::arg("fuel"), py::arg("delta_v"),
      py::arg("loss_times") = py::none());
 
-  // Every argument is checked here or by the engine (convert.hpp): Python passes them through.
-  m.def(
-      "simulate",
-      [](const Scenario& scenario, const py::object& params, const py::object& rtol, const py::object& atol,
-         const py::object& outputs, const py::object& integrator, const py::object& linear_solver,
-         const py::object& max_steps, const py::object& pair_search, const py::object& pair_tolerance,
-         const py::object& obstacle_search, const py::object& obstacle_tolerance) {
+  // Every argument is checked here or by the engine (convert.hpp): Python
+  // passes them through. The solver keywords follow each function's own.
+  def_with_solver_keywords(
+      m, "simulate",
+      [](SolverOptions o, const Scenario& scenario, const py::object& params) {
         const Scenario s = with_params(scenario, params);
-        SolverOptions o = solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search,
-                                         pair_tolerance, obstacle_search, obstacle_tolerance);
         return std::make_pair(interruptible(o, [&](const SolverOptions& run) { return simulate(s, run); }), s);
       },
-      py::arg("scenario"), py::arg("params") = py::none(), py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
-      py::arg("outputs") = py::none(), py::arg("integrator") = "auto", py::arg("linear_solver") = "auto",
-      py::arg("max_steps") = py::none(), py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none(),
-      py::arg("obstacle_search") = "auto", py::arg("obstacle_tolerance") = py::none());
+      py::arg("scenario"), py::arg("params") = py::none());
 
   // A batch: chunks (scenario, parameter names, rows) simulated in parallel
   // with the GIL released; a (result, scenario, error) tuple a row, in order.
-  m.def(
-      "simulate_many",
-      [](const py::list& chunks, const py::object& rtol, const py::object& atol, const py::object& outputs,
-         const py::object& integrator, const py::object& linear_solver, const py::object& max_steps,
-         const py::object& pair_search, const py::object& pair_tolerance, const py::object& obstacle_search,
-         const py::object& obstacle_tolerance, const py::object& threads_obj) {
-        const SolverOptions o = solver_options(rtol, atol, outputs, integrator, linear_solver, max_steps, pair_search,
-                                               pair_tolerance, obstacle_search, obstacle_tolerance);
+  def_with_solver_keywords(
+      m, "simulate_many",
+      [](SolverOptions o, const py::list& chunks, const py::object& threads_obj) {
         const int threads = threads_arg(threads_obj);
         std::vector<SimulationChunk> batch;
         for (const py::handle chunk : chunks) {
@@ -168,10 +171,7 @@ PYBIND11_MODULE(_core, m) {
                                     b.scenario ? py::cast(std::move(*b.scenario)) : py::none(), b.error));
         return out;
       },
-      py::arg("chunks"), py::arg("rtol") = py::none(), py::arg("atol") = py::none(), py::arg("outputs") = py::none(),
-      py::arg("integrator") = "auto", py::arg("linear_solver") = "auto", py::arg("max_steps") = py::none(),
-      py::arg("pair_search") = "auto", py::arg("pair_tolerance") = py::none(), py::arg("obstacle_search") = "auto",
-      py::arg("obstacle_tolerance") = py::none(), py::arg("threads") = py::none());
+      py::arg("chunks"), py::arg("threads") = py::none());
 
   py::class_<Problem>(m, "Problem")
       .def(py::init([](const Scenario& s, const py::object& max_steps) {

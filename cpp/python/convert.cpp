@@ -3,6 +3,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -172,23 +173,77 @@ void outputs_arg(const py::object& outputs, SolverOptions& options) {
   options.outputs = std::vector<double>(times.data(), times.data() + times.size());
 }
 
-SolverOptions solver_options(const py::object& rtol, const py::object& atol, const py::object& outputs,
-                             const py::object& integrator, const py::object& linear_solver,
-                             const py::object& max_steps, const py::object& pair_search,
-                             const py::object& pair_tolerance, const py::object& obstacle_search,
-                             const py::object& obstacle_tolerance) {
+// The rows' order is simulate()'s keyword order (a Python wrapper passes them
+// by position) and the order in which values are checked.
+const std::vector<SolverKeyword>& solver_keywords() {
+  using V = const py::object&;
+  static const std::vector<SolverKeyword> table = {
+      {"rtol", "real", nullptr, [](SolverOptions& o, V v) { o.rtol = real_arg("rtol", v); }},
+      {"atol", "real", nullptr, [](SolverOptions& o, V v) { o.atol = real_arg("atol", v); }},
+      {"outputs", "outputs", nullptr, [](SolverOptions& o, V v) { outputs_arg(v, o); }},
+      {"integrator", "choice", "auto",
+       [](SolverOptions& o, V v) { o.integrator = parse_integrator(string_arg("integrator", v)); }},
+      {"linear_solver", "choice", "auto",
+       [](SolverOptions& o, V v) { o.linear_solver = parse_linear_solver(string_arg("linear_solver", v)); }},
+      {"max_steps", "integer", nullptr,
+       [](SolverOptions& o, V v) { o.max_steps = static_cast<long>(integer_arg("max_steps", v, kDefaultMaxSteps)); }},
+      {"pair_search", "choice", "auto",
+       [](SolverOptions& o, V v) { o.pair_search = parse_pair_search(string_arg("pair_search", v)); }},
+      {"pair_tolerance", "real", nullptr,
+       [](SolverOptions& o, V v) { o.pair_tolerance = real_arg("pair_tolerance", v); }},
+      {"obstacle_search", "choice", "auto",
+       [](SolverOptions& o, V v) { o.obstacle_search = parse_obstacle_search(string_arg("obstacle_search", v)); }},
+      {"obstacle_tolerance", "real", nullptr,
+       [](SolverOptions& o, V v) { o.obstacle_tolerance = real_arg("obstacle_tolerance", v); }},
+  };
+  if (table.size() != kSolverKeywordCount) throw std::logic_error("solver_keywords: kSolverKeywordCount is stale");
+  return table;
+}
+
+namespace {
+// The table's rows a list takes, in order.
+const std::vector<const SolverKeyword*>& keyword_list(SolverKeywords which) {
+  static const auto rows = [](bool with_outputs) {
+    std::vector<const SolverKeyword*> out;
+    for (const SolverKeyword& k : solver_keywords())
+      if (with_outputs || std::string(k.name) != "outputs") out.push_back(&k);
+    return out;
+  };
+  static const std::vector<const SolverKeyword*> all = rows(true), without_outputs = rows(false);
+  return which == SolverKeywords::all ? all : without_outputs;
+}
+
+}  // namespace
+
+py::object fallback_of(const SolverKeyword& k) { return k.fallback ? py::object(py::str(k.fallback)) : py::none(); }
+
+const SolverKeyword& solver_keyword(SolverKeywords which, std::size_t position) {
+  return *keyword_list(which).at(position);
+}
+
+py::arg_v solver_keyword_arg(SolverKeywords which, std::size_t position) {
+  const SolverKeyword& k = solver_keyword(which, position);
+  return py::arg(k.name) = fallback_of(k);
+}
+
+SolverOptions solver_options(SolverKeywords which, const std::vector<py::object>& values) {
+  const std::vector<const SolverKeyword*>& list = keyword_list(which);
+  if (values.size() != list.size()) throw std::logic_error("solver_options: a value for each keyword expected");
   SolverOptions o;
-  o.rtol = real_arg("rtol", rtol);
-  o.atol = real_arg("atol", atol);
-  outputs_arg(outputs, o);
-  o.integrator = parse_integrator(string_arg("integrator", integrator));
-  o.linear_solver = parse_linear_solver(string_arg("linear_solver", linear_solver));
-  o.max_steps = static_cast<long>(integer_arg("max_steps", max_steps, kDefaultMaxSteps));
-  o.pair_search = parse_pair_search(string_arg("pair_search", pair_search));
-  o.pair_tolerance = real_arg("pair_tolerance", pair_tolerance);
-  o.obstacle_search = parse_obstacle_search(string_arg("obstacle_search", obstacle_search));
-  o.obstacle_tolerance = real_arg("obstacle_tolerance", obstacle_tolerance);
+  for (std::size_t k = 0; k < list.size(); ++k) list[k]->set(o, values[k]);
   return o;
+}
+
+SolverOptions solver_options(SolverKeywords which, const py::dict& options) {
+  const std::vector<const SolverKeyword*>& list = keyword_list(which);
+  for (const auto& item : options) {
+    const std::string key = item.first.cast<std::string>();
+    if (std::none_of(list.begin(), list.end(), [&](const SolverKeyword* k) { return key == k->name; }))
+      throw py::type_error("unknown option " + key);
+  }
+  std::vector<py::object> values;
+  for (const SolverKeyword* k : list) values.push_back(options.contains(k->name) ? options[k->name] : fallback_of(*k));
+  return solver_options(which, values);
 }
 
 Scenario with_params(const Scenario& s, const py::object& params) {

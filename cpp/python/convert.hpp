@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -42,12 +43,75 @@ std::string string_arg(const char* key, const py::object& value);
 int threads_arg(const py::object& threads);
 // `outputs`: None, a sample count, or a 1-D sequence of times, into options.
 void outputs_arg(const py::object& outputs, swarmc::SolverOptions& options);
-// simulate()'s keyword options (None: not given) as the engine's options, each checked.
-swarmc::SolverOptions solver_options(const py::object& rtol, const py::object& atol, const py::object& outputs,
-                                     const py::object& integrator, const py::object& linear_solver,
-                                     const py::object& max_steps, const py::object& pair_search,
-                                     const py::object& pair_tolerance, const py::object& obstacle_search,
-                                     const py::object& obstacle_tolerance);
+// simulate()'s solver keywords, described once (the table in convert.cpp):
+// the functions that run simulations take them last, in the table's order and
+// with its defaults (def_with_solver_keywords), a dict of them converts
+// through the same entries, and Python reads the list (_core.SOLVER_KEYWORDS).
+struct SolverKeyword {
+  const char* name;
+  const char* kind;      // "real", "integer", "choice" or "outputs": how a command line reads it
+  const char* fallback;  // Python's default: a name, or nullptr for None
+  // Checks the value (the default where not given) and sets it.
+  void (*set)(swarmc::SolverOptions&, const py::object& value);
+};
+const std::vector<SolverKeyword>& solver_keywords();
+py::object fallback_of(const SolverKeyword& k);  // its default as a Python value
+constexpr std::size_t kSolverKeywordCount = 10;  // the table's length, checked where it is written
+
+// Which of them a function takes: an ensemble keeps no trajectories, so no `outputs`.
+enum class SolverKeywords { all, without_outputs };
+// The keyword at `position` of the list `which` takes.
+const SolverKeyword& solver_keyword(SolverKeywords which, std::size_t position);
+// The keywords' values in the list's order as the engine's options, each checked in that order.
+swarmc::SolverOptions solver_options(SolverKeywords which, const std::vector<py::object>& values);
+// A dict of keywords (absent: the default) as the engine's options; a key
+// the list does not have raises TypeError ("unknown option KEY").
+swarmc::SolverOptions solver_options(SolverKeywords which, const py::dict& options);
+
+// The keyword at `position` of the list as pybind11's argument, with its default.
+py::arg_v solver_keyword_arg(SolverKeywords which, std::size_t position);
+
+namespace detail {
+template <class... T>
+struct Types {};
+// A binding body's own parameters: those after its leading SolverOptions.
+template <class F>
+struct BodySignature : BodySignature<decltype(&F::operator())> {};
+template <class C, class R, class... Own>
+struct BodySignature<R (C::*)(swarmc::SolverOptions, Own...) const> {
+  using Result = R;
+  using OwnTypes = Types<Own...>;
+};
+template <std::size_t>
+using KeywordValue = const py::object&;
+
+template <SolverKeywords Which, class R, class Body, class... Own, std::size_t... K>
+auto with_keyword_values(Body body, Types<Own...>, std::index_sequence<K...>) {
+  return [body](Own... own, KeywordValue<K>... values) -> R {
+    return body(solver_options(Which, std::vector<py::object>{values...}), std::forward<Own>(own)...);
+  };
+}
+
+template <SolverKeywords Which, class Body, std::size_t... K, class... OwnArgs>
+void def_with_keywords(py::module_& m, const char* name, Body body, std::index_sequence<K...> keywords,
+                       OwnArgs&&... own_args) {
+  using Signature = BodySignature<Body>;
+  m.def(name, with_keyword_values<Which, typename Signature::Result>(body, typename Signature::OwnTypes{}, keywords),
+        std::forward<OwnArgs>(own_args)..., solver_keyword_arg(Which, K)...);
+}
+}  // namespace detail
+
+// m.def(name, ...) of a function taking own_args, then the solver keywords
+// `which` lists, with their defaults: body(SolverOptions, own...) gets them
+// converted, and help() shows every keyword and its default. The body is a
+// lambda whose first parameter is the SolverOptions (by value).
+template <SolverKeywords Which = SolverKeywords::all, class Body, class... OwnArgs>
+void def_with_solver_keywords(py::module_& m, const char* name, Body body, OwnArgs&&... own_args) {
+  constexpr std::size_t count = kSolverKeywordCount - (Which == SolverKeywords::all ? 0 : 1);
+  detail::def_with_keywords<Which>(m, name, body, std::make_index_sequence<count>{},
+                                   std::forward<OwnArgs>(own_args)...);
+}
+
 // run(options) without the GIL, options asking Python's signal handlers
 // between steps: Ctrl-C raises KeyboardInterrupt once the run unwinds. The
 // handlers run in PyErr_CheckSignals, on the main thread and with the GIL, so

@@ -27,8 +27,11 @@ from .scenario import Scenario
 from .simulation import simulate
 
 BAD_INPUT, FAILED, INTERRUPTED = 2, 1, 130
-# The optimiser options with a flag each, as swarmc_cli names them.
-_OPTIONS = [k for k in Scenario.paper().optimizer if k not in ("method", "bounds")]
+_TYPES = {"integer": int, "real": float, "choice": str}
+# The optimiser options with a flag each, as swarmc_cli names them: the engine's option table.
+_OPTIONS = dict(_core.optimizer_options())
+# The solver keywords swarmc_cli ensemble takes as flags besides --max-steps (an ensemble has no --outputs).
+_SOLVER_FLAGS = {name: kind for name, kind, _ in _core.SOLVER_KEYWORDS if name not in ("outputs", "max_steps")}
 
 
 class _BadInput(Exception):
@@ -61,7 +64,7 @@ def _parser() -> argparse.ArgumentParser:
     opt.add_argument("--method")
     for key in _OPTIONS:
         flags = ["--" + key.replace("_", "-")] + (["--generations"] if key == "max_generations" else [])
-        opt.add_argument(*flags, dest=key, type=float if key in ("mutation_rate", "tolerance", "ga_fraction") else int)
+        opt.add_argument(*flags, dest=key, type=_TYPES[_OPTIONS[key]])
     opt.add_argument("--csv")
     opt.add_argument("--save-scenario")
     opt.add_argument("--quiet", action="store_true")
@@ -70,6 +73,8 @@ def _parser() -> argparse.ArgumentParser:
     ens.add_argument("--seed", type=int)
     ens.add_argument("--export-sample", type=int)
     ens.add_argument("--out")
+    for key, kind in _SOLVER_FLAGS.items():
+        ens.add_argument("--" + key.replace("_", "-"), dest=key, type=_TYPES[kind])
     return top
 
 
@@ -202,13 +207,19 @@ def _ensemble(args) -> int:
     client = _connect(args.scheduler)
     try:
         _, summary, text = ensemble_on(client, sc, samples=None, seed=None, params=None, threads=args.threads,
-                                 chunk_size=None, options={"max_steps": args.max_steps})
+                                 chunk_size=None, options=_solver_options(args))
     finally:
         client.close()
     if args.json:
         _core.write_file(args.json, text.encode())
     print(summary, end="", flush=True)
     return 0
+
+
+def _solver_options(args) -> dict:
+    """The solver flags given, as ensemble()'s keywords (absent: the engine's default)."""
+    given = {key: getattr(args, key) for key in ["max_steps", *_SOLVER_FLAGS]}
+    return {key: value for key, value in given.items() if value is not None}
 
 
 def main(argv=None) -> int:
