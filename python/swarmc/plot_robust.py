@@ -55,9 +55,11 @@ def robust_comparison(validations: Mapping[str, Mapping], unit: str = "J") -> Fi
     return fig
 
 
-def robust_before_after(nominal, robust) -> Figure:
-    """The nominal (before) and the robust (after) optimum's undispersed
-    flights, two SimulationResults, as top views on shared, equal axes."""
+def robust_before_after(nominal, robust,
+                        title: str = "Before (nominal optimum) and after (robust optimum), undispersed") -> Figure:
+    """The nominal (before) and the robust (after) optimum's flights, two
+    SimulationResults (by default the undispersed ones: ``title`` says what
+    they are), as top views on shared, equal axes; losses are marked."""
     from .plot import _PLANES, _extent, _figure_legend, _legend_handles, _plane, _total
 
     if nominal is None or robust is None:
@@ -69,6 +71,7 @@ def robust_before_after(nominal, robust) -> Figure:
     xlim, ylim = _extent([nominal, robust], *_PLANES["top"])
     axes[0].set_xlim(xlim)
     axes[0].set_ylim(ylim)
-    fig.suptitle("Before (nominal optimum) and after (robust optimum), undispersed")
-    _figure_legend(fig, _legend_handles(nominal, "z"))
+    fig.suptitle(title)
+    # The legend's loss entry from whichever flight lost more craft.
+    _figure_legend(fig, _legend_handles(max(nominal, robust, key=lambda r: len(getattr(r, "lost", []))), "z"))
     return fig

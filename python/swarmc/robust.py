@@ -1,6 +1,7 @@
 """The stochastic paper: the nominal and the robust optimum under dispersions.
 
-    python -m swarmc.robust [--out DIR] [--samples S] [--budget N] [--threads N] [--quick]
+    python -m swarmc.robust [--out DIR] [--variant paper|ring|both] [--samples S] [--budget N]
+                            [--ring-budget N] [--threads N] [--quick]
 
 The paper scenario with launch positions dispersed by 0.02 m per axis,
 obstacle positions by 0.5 m and obstacle velocities by 0.02 m/s (MODEL.md
@@ -11,6 +12,12 @@ validates the initial set and both optima on the same 500 independent
 samples, prints the table (nominal fuel, out-of-sample mean and 90 %
 quantile, P(violation) with its 95 % Wilson interval, simulations, wall
 time), and writes results.json and the figures.
+
+The ring variant (issue 13's last job, MODEL.md sections 8 and 9) adds a
+slab of ring particles across the path (:data:`RING_FIELD`, drawn afresh in
+every sample), collisions model "lose" and max_lost = 0, so that a lost
+craft is a violation; the table gains P(lost >= 1) and the mean number of
+craft lost, and ring_results.json and the ring_*.png figures are written.
 """
 
 from __future__ import annotations
@@ -20,25 +27,51 @@ import json
 import os
 import sys
 import time
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
+
+import numpy as np
 
 from . import _core, plot
+from .ensemble import ensemble
 from .optimize import optimize
 from .optimize_result import _json_safe
 from .scenario import Scenario
 from .simulation import simulate
 
-__all__ = ["DISPERSIONS", "stochastic_paper", "out_of_sample"]
+__all__ = ["DISPERSIONS", "RING_FIELD", "VARIANTS", "stochastic_paper", "ring_paper", "out_of_sample",
+           "ring_out_of_sample"]
 
 # The issue's dispersions: sigma per axis [m], [m], [m/s].
 DISPERSIONS = {"launch_position": 0.02, "obstacle_position": 0.5, "obstacle_velocity": 0.02}
 VALIDATION_SAMPLES = 500
 ALPHA = 0.9
+VARIANTS = ("paper", "ring")
+
+# A slab of ring particles the swarm crosses after the paper's obstacles, with
+# time left to re-form before t_f; wider than any formation within the bounds
+# (r <= 15), so no parameter set flies around it. Weak, short-ranged particles
+# (C = 1, L = 0.5) with q = 3 radii: dense enough that the nominal optimum
+# loses craft in a noticeable share of draws, sparse enough that a simulation
+# costs a few paper simulations.
+RING_FIELD = {"count": 50, "box_min": [30.0, -20.0, -20.0], "box_max": [38.0, 20.0, 20.0],
+              "radius_min": 0.05, "radius_max": 1.0, "q": 3.0, "C": 1.0, "L": 0.5, "seed": 1}
 
 
 def stochastic_paper(seed: int = 1) -> Scenario:
     """The paper scenario with the issue's dispersions (its ``[uncertainty]`` seed ``seed``)."""
     return Scenario.paper().replace(uncertainty={**DISPERSIONS, "seed": seed})
+
+
+def ring_paper(seed: int = 1) -> Scenario:
+    """:func:`stochastic_paper` flying through :data:`RING_FIELD` under collisions model
+    "lose" with ``max_lost = 0``: its nominal flight is the field's own draw, every
+    ensemble sample draws the field afresh (MODEL.md section 7)."""
+    return stochastic_paper(seed).replace(obstacle_fields=[RING_FIELD], collisions={"model": "lose"},
+                                          constraints={"max_lost": 0})
+
+
+def _validation_seed(scenario: Scenario, seed: int | None) -> int:
+    return _core.validation_seed(scenario.uncertainty["seed"]) if seed is None else seed
 
 
 def out_of_sample(scenario: Scenario, params: Mapping[str, float] | None = None, *, samples: int,
@@ -48,88 +81,162 @@ def out_of_sample(scenario: Scenario, params: Mapping[str, float] | None = None,
     the keys of ``OptimizeResult.validation`` (mean, quantile and cvar at alpha, p_violation,
     p_violation_interval, by_constraint, the per-sample fuel and violation, ...)."""
     at = scenario.with_parameters(params or {})
-    if seed is None:
-        seed = _core.validation_seed(at.to_dict()["uncertainty"]["seed"])
+    seed = _validation_seed(scenario, seed)
     problem = _core.Problem(at._core)
     record = _core.sample_statistics(problem, problem.initial, samples, seed, alpha, threads)
     record["seed"] = seed
     return record
 
 
-def _row(name: str, params: Mapping[str, float], validation: Mapping[str, Any], sims: int, wall: float) -> dict:
-    nominal = simulate(Scenario.paper().with_parameters(params))
-    return {"name": name, "x": dict(params), "nominal_fuel": nominal.total_fuel, "nominal_feasible": nominal.feasible,
-            "mean": validation["mean"], "quantile_90": validation["quantile"],
-            "p_violation": validation["p_violation"], "p_violation_interval": validation["p_violation_interval"],
-            "simulations": sims, "seconds": wall, "validation": validation}
+def ring_out_of_sample(scenario: Scenario, params: Mapping[str, float] | None = None, *, samples: int,
+                       seed: int | None = None, alpha: float = ALPHA, threads: int | None = None) -> dict:
+    """:func:`out_of_sample`'s statistics of the same samples, from an ensemble, with the
+    craft lost: ``lost`` per sample (NaN when it failed), ``p_lost`` = P(lost >= 1) with its
+    95 % Wilson ``p_lost_interval``, ``mean_lost`` (over the samples that ran)."""
+    seed = _validation_seed(scenario, seed)
+    e = ensemble(scenario, samples=samples, seed=seed, params=params, threads=threads, progress=False)
+    # The max_lost margin is max_lost - lost (MODEL.md section 9).
+    lost = scenario.constraints.get("max_lost", 0) - e.margins["max_lost"]
+    ran = np.isfinite(lost)
+    p_lost, lo, hi = _core.wilson_interval(int(np.count_nonzero(lost[ran] >= 1)), samples)
+    return {"samples": samples, "seed": seed, "alpha": alpha, "mean": e.mean, "quantile": e.quantile(alpha),
+            "cvar": e.cvar(alpha), "p_violation": e.p_violation, "p_violation_interval": e.p_violation_interval,
+            "violating": int(np.count_nonzero(~e.feasible)), "failed": e.failed, "by_constraint": e.violations,
+            "fuel": e.fuel, "violation": e.violation, "seconds": e.seconds, "lost": lost, "p_lost": p_lost,
+            "p_lost_interval": (lo, hi), "mean_lost": float(lost[ran].mean()) if ran.any() else float("nan")}
+
+
+def _row(name: str, scenario: Scenario, params: Mapping[str, float], validation: Mapping[str, Any], sims: int,
+         wall: float) -> dict:
+    nominal = simulate(scenario.with_parameters(params))
+    row = {"name": name, "x": dict(params), "nominal_fuel": nominal.total_fuel, "nominal_feasible": nominal.feasible,
+           "mean": validation["mean"], "quantile_90": validation["quantile"],
+           "p_violation": validation["p_violation"], "p_violation_interval": validation["p_violation_interval"],
+           "simulations": sims, "seconds": wall, "validation": validation}
+    if "p_lost" in validation:
+        row.update(nominal_lost=len(nominal.lost), p_lost=validation["p_lost"],
+                   p_lost_interval=validation["p_lost_interval"], mean_lost=validation["mean_lost"])
+    return row
+
+
+def _interval(p: float, bounds) -> str:
+    return f"{p:.3f} [{bounds[0]:.3f}, {bounds[1]:.3f}]"
 
 
 def _print_table(rows: list[dict], samples: int) -> None:
+    losses = "p_lost" in rows[0]
     header = ("", "nominal fuel [J]", f"mean [J] ({samples} samples)", "90 % quantile [J]",
-              "P(violation) [95 % interval]", "simulations", "wall")
+              "P(violation) [95 % interval]") + (("P(lost >= 1) [95 % interval]", "mean lost") if losses else ()) \
+        + ("simulations", "wall")
     table = [header]
     for r in rows:
-        lo, hi = r["p_violation_interval"]
-        table.append((r["name"], f"{r['nominal_fuel']:.4g}" + ("" if r["nominal_feasible"] else " (infeasible)"),
-                      f"{r['mean']:.4g}", f"{r['quantile_90']:.4g}", f"{r['p_violation']:.3f} [{lo:.3f}, {hi:.3f}]",
-                      str(r["simulations"]), f"{r['seconds']:.1f} s"))
+        nominal = f"{r['nominal_fuel']:.4g}" + ("" if r["nominal_feasible"] else " (infeasible)")
+        cells = [r["name"], nominal, f"{r['mean']:.4g}", f"{r['quantile_90']:.4g}",
+                 _interval(r["p_violation"], r["p_violation_interval"])]
+        if losses:
+            cells += [_interval(r["p_lost"], r["p_lost_interval"]), f"{r['mean_lost']:.3f}"]
+        table.append(tuple(cells + [str(r["simulations"]), f"{r['seconds']:.1f} s"]))
     widths = [max(len(row[k]) for row in table) for k in range(len(header))]
     print()
     for row in table:
         print("  ".join(cell.ljust(w) if k == 0 else cell.rjust(w) for k, (cell, w) in enumerate(zip(row, widths))))
 
 
-def main(argv=None) -> int:
-    """Run the job (see the module's docstring); returns the exit code."""
-    ap = argparse.ArgumentParser(prog="python -m swarmc.robust", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out/robust", help="folder for the figures and results (default: out/robust)")
-    ap.add_argument("--samples", type=int, default=16, help="training samples of the robust run (default 16)")
-    ap.add_argument("--chance", type=float, default=0.05, help="the robust run's chance (default 0.05)")
-    ap.add_argument("--budget", type=int, default=10000, help="the robust run's simulations (default 10000)")
-    ap.add_argument("--seed", type=int, default=1, help="optimiser seed (default 1)")
-    ap.add_argument("--threads", type=int, default=None, help="OpenMP threads (default: OMP_NUM_THREADS)")
-    ap.add_argument("--quick", action="store_true", help="tiny budgets, for a test of the job")
-    args = ap.parse_args(argv)
-
-    sc = stochastic_paper()
-    nominal_budget, robust_budget, samples, validation = 2000, args.budget, args.samples, VALIDATION_SAMPLES
-    if args.quick:
-        nominal_budget, robust_budget, samples, validation = 32, 64, 2, 8
-    print(sc, "with dispersions", DISPERSIONS)
+def _run(sc: Scenario, validate: Callable[..., dict], nominal_budget: int, robust_budget: int, samples: int,
+         validation: int, args) -> tuple[list[dict], Any, Any]:
+    """The initial set, the nominal and the robust ga optimum of ``sc``, each validated by
+    ``validate`` on the same ``validation`` samples: (the table's rows, nominal, robust)."""
     rows = []
     t0 = time.perf_counter()
-    rows.append(_row("initial set", {}, out_of_sample(sc, samples=validation, threads=args.threads), 0,
+    rows.append(_row("initial set", sc, {}, validate(sc, samples=validation, threads=args.threads), 0,
                      time.perf_counter() - t0))
     t0 = time.perf_counter()
     nominal = optimize(sc, "ga", seed=args.seed, max_evaluations=nominal_budget, threads=args.threads,
                        progress=False)
     wall = time.perf_counter() - t0
-    rows.append(_row("nominal ga", nominal.x, out_of_sample(sc, nominal.x, samples=validation, threads=args.threads),
+    rows.append(_row("nominal ga", sc, nominal.x, validate(sc, nominal.x, samples=validation, threads=args.threads),
                      nominal.nfev, wall))
     t0 = time.perf_counter()
     robust = optimize(sc, "ga", seed=args.seed, max_evaluations=robust_budget, threads=args.threads, progress=False,
                       robust={"objective": "mean", "samples": samples, "chance": args.chance, "alpha": ALPHA,
-                              "validation_samples": validation})
-    wall = time.perf_counter() - t0 - robust.validation["seconds"]
-    rows.append(_row(f"robust ga (mean, {samples} samples)", robust.x, robust.validation, robust.nfev, wall))
+                              "validation_samples": 0})
+    wall = time.perf_counter() - t0
+    rows.append(_row(f"robust ga (mean, {samples} samples)", sc, robust.x,
+                     validate(sc, robust.x, samples=validation, threads=args.threads), robust.nfev, wall))
     _print_table(rows, validation)
     print(f"\nsimulations: the optimisers' budgets; the validation ({validation} samples each, the same for every "
           "row) is not counted in them")
     for r in rows[1:]:
         print(f"{r['name']}: x = " + ", ".join(f"{k}={v:.6g}" for k, v in r["x"].items()))
+    return rows, nominal, robust
 
-    os.makedirs(args.out, exist_ok=True)
+
+def _save(out: str, results: dict, name: str, figures: Mapping[str, Any]) -> None:
+    os.makedirs(out, exist_ok=True)
+    for file, fig in figures.items():
+        fig.savefig(os.path.join(out, file), dpi=120)
+    _core.write_file(os.path.join(out, name), json.dumps(_json_safe(results), indent=1).encode())
+    print(f"{', '.join(figures)} and {name} written to {out}/")
+
+
+def _paper_variant(args, quick: bool) -> None:
+    sc = stochastic_paper()
+    budgets = (32, 64, 2, 8) if quick else (2000, args.budget, args.samples, VALIDATION_SAMPLES)
+    print(sc, "with dispersions", DISPERSIONS)
+    rows, nominal, robust = _run(sc, out_of_sample, *budgets, args)
     figures = {
         "robust_comparison.png": plot.robust_comparison({"nominal optimum": rows[1]["validation"],
                                                          "robust optimum": rows[2]["validation"]}),
         "before_after_robust.png": plot.robust_before_after(nominal.result, robust.result),
     }
-    for name, fig in figures.items():
-        fig.savefig(os.path.join(args.out, name), dpi=120)
-    results = {"dispersions": DISPERSIONS, "validation_samples": validation, "rows": rows,
-               "nominal": nominal.to_dict(), "robust": robust.to_dict()}
-    _core.write_file(os.path.join(args.out, "results.json"), json.dumps(_json_safe(results), indent=1).encode())
-    print(f"figures and results.json written to {args.out}/")
+    _save(args.out, {"dispersions": DISPERSIONS, "validation_samples": budgets[3], "rows": rows,
+                     "nominal": nominal.to_dict(), "robust": robust.to_dict()}, "results.json", figures)
+
+
+def _ring_variant(args, quick: bool) -> None:
+    sc = ring_paper()
+    budgets = (32, 64, 2, 8) if quick else (args.ring_budget // 4, args.ring_budget, args.samples,
+                                            VALIDATION_SAMPLES)
+    print(f"\n{sc} with dispersions {DISPERSIONS}, the field redrawn per sample")
+    rows, nominal, robust = _run(sc, ring_out_of_sample, *budgets, args)
+    lost = rows[1]["validation"]["lost"]
+    # The flights through one validation sample: the first the nominal optimum loses craft in.
+    s = int(np.argmax(lost >= 1)) if np.any(lost >= 1) else 0
+    sample = Scenario._wrap(_core.sample_scenario(sc._core, s, rows[1]["validation"]["seed"]))
+    flights = [simulate(sample.with_parameters(r["x"])) for r in rows[1:]]
+    figures = {
+        "ring_robust_comparison.png": plot.robust_comparison({"nominal optimum": rows[1]["validation"],
+                                                              "robust optimum": rows[2]["validation"]}),
+        "ring_before_after.png": plot.robust_before_after(
+            *flights, title=f"Nominal and robust optimum through validation sample {s}'s ring field "
+                            f"(lost: {len(flights[0].lost)} and {len(flights[1].lost)})"),
+    }
+    _save(args.out, {"dispersions": DISPERSIONS, "ring_field": RING_FIELD, "validation_samples": budgets[3],
+                     "figure_sample": s, "rows": rows, "nominal": nominal.to_dict(), "robust": robust.to_dict()},
+          "ring_results.json", figures)
+
+
+def main(argv=None) -> int:
+    """Run the job (see the module's docstring); returns the exit code."""
+    ap = argparse.ArgumentParser(prog="python -m swarmc.robust", description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="out/robust", help="folder for the figures and results (default: out/robust)")
+    ap.add_argument("--variant", choices=(*VARIANTS, "both"), default="both",
+                    help="the paper scenario, its ring-field variant, or both (default)")
+    ap.add_argument("--samples", type=int, default=16, help="training samples of the robust runs (default 16)")
+    ap.add_argument("--chance", type=float, default=0.05, help="the robust runs' chance (default 0.05)")
+    ap.add_argument("--budget", type=int, default=10000, help="the paper's robust run's simulations (default 10000)")
+    ap.add_argument("--ring-budget", type=int, default=4000,
+                    help="the ring's robust run's simulations, its nominal run a quarter of them (default 4000)")
+    ap.add_argument("--seed", type=int, default=1, help="optimiser seed (default 1)")
+    ap.add_argument("--threads", type=int, default=None, help="OpenMP threads (default: OMP_NUM_THREADS)")
+    ap.add_argument("--quick", action="store_true", help="tiny budgets, for a test of the job")
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    if args.variant in ("paper", "both"):
+        _paper_variant(args, args.quick)
+    if args.variant in ("ring", "both"):
+        _ring_variant(args, args.quick)
+    print(f"job: {time.perf_counter() - t0:.0f} s")
     return 0
 
 

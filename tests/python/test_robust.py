@@ -1,6 +1,7 @@
 """Robust optimisation (MODEL.md section 7) from Python: optimize(robust=...),
 its budget in simulations, determinism at any thread count, the validation
-statistics against numpy over its own samples, and the job's --quick run."""
+statistics against numpy over its own samples, and the job's --quick run
+(both variants), the ring variant's scenario, its samples and its losses."""
 
 import json
 import math
@@ -97,8 +98,16 @@ def test_robust_keyword_merges_over_the_table_and_false_turns_it_off():
         swarmc.optimize(tiny(), robust=3, progress=False)
 
 
-def test_the_robust_job_quick(tmp_path):
-    assert swarmc.robust.main(["--out", str(tmp_path), "--quick"]) == 0
+@pytest.fixture(scope="module")
+def quick_job(tmp_path_factory):
+    """The whole job, both variants, at its --quick budgets: its output folder."""
+    out = tmp_path_factory.mktemp("robust_job")
+    assert swarmc.robust.main(["--out", str(out), "--quick"]) == 0
+    return out
+
+
+def test_the_robust_job_quick(quick_job):
+    tmp_path = quick_job
     results = json.loads((tmp_path / "results.json").read_text())
     names = [r["name"] for r in results["rows"]]
     assert names[0] == "initial set" and names[1] == "nominal ga" and names[2].startswith("robust ga")
@@ -109,3 +118,66 @@ def test_the_robust_job_quick(tmp_path):
     assert results["rows"][0]["validation"]["seed"] == results["rows"][2]["validation"]["seed"]
     for name in ("robust_comparison.png", "before_after_robust.png"):
         assert os.path.getsize(tmp_path / name) > 10_000
+
+
+def test_the_ring_scenario_validates_and_its_field_clears_the_launch():
+    sc = swarmc.robust.ring_paper()
+    again = swarmc.Scenario.from_toml(sc.to_toml())
+    assert again.to_dict() == sc.to_dict()
+    assert sc.collisions["model"] == "lose" and sc.constraints.get("max_lost", 0) == 0  # 0: not written
+    assert sc.obstacle_fields[0]["count"] == swarmc.robust.RING_FIELD["count"]
+    assert {k: sc.uncertainty[k] for k in swarmc.robust.DISPERSIONS} == swarmc.robust.DISPERSIONS
+    particles = sc.expand().obstacles[3:]
+    assert len(particles) == swarmc.robust.RING_FIELD["count"]
+    centres = np.array([o["position"] for o in particles])
+    radii = np.array([o["radius"] for o in particles])
+    gaps = np.linalg.norm(centres[:, None, :] - sc.positions[None, :, :], axis=2) - radii[:, None]
+    assert gaps.min() > sc.to_dict()["swarm"]["radius"]  # MODEL.md section 8: no sphere R + rho holds a launch
+    # Wider than any formation within the bounds: no parameter set flies around the slab.
+    assert swarmc.robust.RING_FIELD["box_max"][1] > sc.to_dict()["optimizer"]["bounds"]["r"][1] + 1
+
+
+def test_each_ring_sample_draws_its_field_afresh_and_reproduces_its_row():
+    sc = swarmc.robust.ring_paper()
+    e = swarmc.ensemble(sc, samples=3, seed=5, threads=2, progress=False)
+    box_min, box_max = (np.array(swarmc.robust.RING_FIELD[k]) for k in ("box_min", "box_max"))
+    fields = []
+    for s in range(3):
+        sample = e.scenario(s)
+        assert sample.obstacle_fields == [] and sample.uncertainty is None
+        centres = np.array([o["position"] for o in sample.obstacles[3:]])
+        assert len(centres) == swarmc.robust.RING_FIELD["count"]
+        assert (centres >= box_min).all() and (centres <= box_max).all()
+        fields.append(centres)
+        r = swarmc.simulate(sample, outputs=2)
+        assert r.total_fuel == e.fuel[s] and r.violation == e.violation[s]
+        assert len(r.lost) == -e.margins["max_lost"][s]
+    for a in range(3):
+        for b in range(a + 1, 3):  # no particle in common: each field is a draw of its own
+            assert np.linalg.norm(fields[a][:, None] - fields[b][None], axis=2).min() > 0
+    # The ring job's statistics (through an ensemble) are the engine's sample statistics of the same samples.
+    ring = swarmc.robust.ring_out_of_sample(sc, samples=3, seed=5, threads=2)
+    plain = swarmc.robust.out_of_sample(sc, samples=3, seed=5, threads=2)
+    assert np.array_equal(ring["fuel"], plain["fuel"]) and np.array_equal(ring["violation"], plain["violation"])
+    for key in ("mean", "quantile", "cvar", "p_violation", "violating", "by_constraint"):
+        assert ring[key] == plain[key], key
+    assert np.array_equal(ring["lost"], -e.margins["max_lost"])
+
+
+def test_the_ring_variant_quick(quick_job):
+    results = json.loads((quick_job / "ring_results.json").read_text())
+    rows = results["rows"]
+    assert [r["name"] for r in rows][:2] == ["initial set", "nominal ga"] and rows[2]["name"].startswith("robust ga")
+    assert results["ring_field"] == swarmc.robust.RING_FIELD and rows[2]["simulations"] <= 64
+    for row in rows:
+        v = row["validation"]
+        lost = np.array(v["lost"])
+        assert len(lost) == v["samples"] == 8 and v["seed"] == rows[0]["validation"]["seed"]
+        assert row["p_lost"] == np.mean(lost >= 1) and row["mean_lost"] == pytest.approx(lost.mean(), rel=1e-15)
+        lo, hi = row["p_lost_interval"]
+        assert lo <= row["p_lost"] <= hi
+        # A lost craft violates max_lost = 0: every sample that lost one is among the violating.
+        assert v["by_constraint"]["max_lost"] == np.count_nonzero(lost >= 1) <= v["violating"]
+        assert row["p_lost"] <= row["p_violation"]
+    for name in ("ring_robust_comparison.png", "ring_before_after.png"):
+        assert os.path.getsize(quick_job / name) > 10_000
