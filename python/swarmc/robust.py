@@ -179,9 +179,9 @@ def _save(out: str, results: dict, name: str, figures: Mapping[str, Any]) -> Non
     print(f"{', '.join(figures)} and {name} written to {out}/")
 
 
-def _paper_variant(args, quick: bool) -> None:
+def _paper_variant(args) -> None:
     sc = stochastic_paper()
-    budgets = (32, 64, 2, 8) if quick else (2000, args.budget, args.samples, VALIDATION_SAMPLES)
+    budgets = (32, 64, 2, 8) if args.quick else (2000, args.budget, args.samples, VALIDATION_SAMPLES)
     print(sc, "with dispersions", DISPERSIONS)
     rows, nominal, robust = _run(sc, out_of_sample, *budgets, args)
     figures = {
@@ -193,9 +193,9 @@ def _paper_variant(args, quick: bool) -> None:
                      "nominal": nominal.to_dict(), "robust": robust.to_dict()}, "results.json", figures)
 
 
-def _ring_variant(args, quick: bool) -> None:
+def _ring_variant(args) -> None:
     sc = ring_paper()
-    budgets = (32, 64, 2, 8) if quick else (args.ring_budget // 4, args.ring_budget, args.samples,
+    budgets = (32, 64, 2, 8) if args.quick else (args.ring_budget // 4, args.ring_budget, args.samples,
                                             VALIDATION_SAMPLES)
     print(f"\n{sc} with dispersions {DISPERSIONS}, the field redrawn per sample")
     rows, nominal, robust = _run(sc, ring_out_of_sample, *budgets, args)
@@ -233,9 +233,9 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     if args.variant in ("paper", "both"):
-        _paper_variant(args, args.quick)
+        _paper_variant(args)
     if args.variant in ("ring", "both"):
-        _ring_variant(args, args.quick)
+        _ring_variant(args)
     print(f"job: {time.perf_counter() - t0:.0f} s")
     return 0
 
