@@ -17,11 +17,7 @@ namespace swarmc_python {
 
 void bind_robust(py::module_& m) {
   m.def("robust_objective_names", &swarmc::robust_objective_names);
-  m.def("validation_seed", &swarmc::validation_seed, py::arg("seed"));
-  m.def("wilson_interval", [](std::int64_t k, std::int64_t n) {
-    const swarmc::Proportion p = swarmc::wilson_interval(k, n);
-    return py::make_tuple(p.p, p.lower, p.upper);
-  }, py::arg("k"), py::arg("n"));
+  // validation_seed and wilson_interval are bound with the ensembles (bind_ensemble.cpp).
   // x on samples 0..samples-1 of the problem's [uncertainty] under `seed`
   // (None: the table's), one parallel batch with the GIL released: the
   // statistics' record (sample_statistics_json).
