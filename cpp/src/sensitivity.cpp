@@ -45,7 +45,7 @@ class SensitivityHooks : public IntegrationHooks {
  public:
   SensitivityHooks(const Scenario& scenario, std::vector<std::size_t> wrt)
       : scenario_(scenario), n_(scenario.count()), ns_(wrt.size()), field_(scenario.field, n_, std::move(wrt)),
-        v_(3 * n_), a_(3 * n_), da_(3 * n_), dv_(ns_ * 3 * n_), s_rows_(ns_), out_rows_(ns_), dv_rows_(ns_),
+        a_(3 * n_), da_(3 * n_), dv_(ns_ * 3 * n_), s_rows_(ns_), out_rows_(ns_), dv_rows_(ns_),
         launch_work_(ns_, 0.0), launch_delta_v_(ns_ * n_, 0.0), separation_(ns_, 0.0), clearance_(ns_, 0.0),
         delta_v_(delta_v_wanted(scenario)) {
     for (std::size_t k = 0; k < ns_; ++k) dv_rows_[k] = &dv_[k * 3 * n_];
@@ -55,6 +55,7 @@ class SensitivityHooks : public IntegrationHooks {
     system.hooks_data = this;
     system_ = &system;
     kernel_ = std::make_unique<FieldKernel>(system.rhs.field(), n_, system.rhs.pair_cutoff());
+    point_ = std::make_unique<KernelPoint>(*kernel_);
     charge_launch(v0);
     if (ns_ == 0) return;
     const int ns = static_cast<int>(ns_);
@@ -81,7 +82,7 @@ class SensitivityHooks : public IntegrationHooks {
     check(CVodeSetSensParams(sun.cvode, nullptr, scale_.data(), nullptr), "CVodeSetSensParams", system);
     check(CVodeSensEEtolerances(sun.cvode), "CVodeSensEEtolerances", system);
     check(CVodeSetSensErrCon(sun.cvode, SUNTRUE), "CVodeSetSensErrCon", system);
-    work_ = std::make_unique<WorkGradient>(*kernel_, field_, n_, scenario_.mass);
+    work_ = std::make_unique<WorkGradient>(*point_, field_, n_, scenario_.mass);
     work_->start(position_at_launch().data());
     if (!delta_v_) return;
     // The delta-v integrands' derivatives (a . da) / |a| are continuous, but
@@ -161,7 +162,7 @@ class SensitivityHooks : public IntegrationHooks {
 
   // dv/dp_k = (df/dx) s_k + df/dp_k at (x, t) for every k, into out[k] (s: N_Vectors).
   void velocity_derivatives(double t, const double* x, N_Vector* s, double* const* out) {
-    kernel_->velocity(t, x, v_.data());
+    v_ = point_->velocity(t, x);
     for (std::size_t k = 0; k < ns_; ++k) s_rows_[k] = N_VGetArrayPointer(s[k]);
     field_.velocity_derivatives(*kernel_, t, x, s_rows_.data(), out);
   }
@@ -180,11 +181,11 @@ class SensitivityHooks : public IntegrationHooks {
   int fuel_rhs(double t, const double* x, N_Vector* s, N_Vector* q_dot) {
     const auto t0 = Clock::now();
     velocity_derivatives(t, x, s, dv_rows_.data());
-    kernel_->derivative(v_.data(), 1.0, a_.data());
+    kernel_->derivative(v_, 1.0, a_.data());
     bool finite = true;
     for (std::size_t k = 0; k < ns_; ++k) {
       const double* sk = N_VGetArrayPointer(s[k]);
-      field_.acceleration_derivative(k, t, x, v_.data(), sk, dv_rows_[k], da_.data());
+      field_.acceleration_derivative(k, t, x, v_, sk, dv_rows_[k], da_.data());
       double* q = N_VGetArrayPointer(q_dot[k]);
       for (std::size_t i = 0; i < n_; ++i) {
         const double *a = &a_[3 * i], *da = &da_[3 * i];
@@ -262,8 +263,10 @@ class SensitivityHooks : public IntegrationHooks {
   std::size_t n_, ns_;
   FieldSensitivity field_;
   std::unique_ptr<FieldKernel> kernel_;  // for the sensitivities' callbacks alone
+  std::unique_ptr<KernelPoint> point_;   // kernel_'s point: every velocity() through it
   OdeSystem* system_ = nullptr;
-  std::vector<double> v_, a_, da_;        // scratch, 3N each
+  const double* v_ = nullptr;             // the velocity at point_'s point
+  std::vector<double> a_, da_;            // scratch, 3N each
   std::vector<double> dv_;                // scratch, dv/dp_k for every k (K x 3N)
   std::vector<const double*> s_rows_;     // the sensitivities' arrays in a callback
   std::vector<double*> out_rows_, dv_rows_;  // their derivatives' arrays; dv_'s rows
@@ -300,18 +303,21 @@ std::vector<std::size_t> parameter_indices(const std::vector<std::string>& wrt) 
 }
 
 
-// BDF (Auto's choice here), or Adams where no quadrature sensitivities ride
-// along: CVODES's Adams order change (cvAdjustAdams, 6.x) updates the
-// Nordsieck history of the state, quadratures and sensitivities but not of the
-// quadrature sensitivities, whose new column is then whatever the memory held
-// (runs differ from one call to the next) and which an order decrease leaves unadjusted.
+// Auto: Adams, or BDF where quadrature sensitivities ride along (the delta-v
+// metric or a max_craft_delta_v budget), where Adams is refused: CVODES's
+// Adams order change (cvAdjustAdams, 6.x) updates the Nordsieck history of the
+// state, quadratures and sensitivities but not of the quadrature
+// sensitivities, whose new column is then whatever the memory held (runs
+// differ from one call to the next) and which an order decrease leaves
+// unadjusted. Elsewhere Adams repeats bit for bit, takes fewer steps than BDF
+// and solves no linear systems (BENCHMARKS.md 7c).
 SolverOptions sensitivity_options(const SolverOptions& options, const Scenario& scenario) {
   if (options.integrator == Integrator::Adams && delta_v_wanted(scenario))
     throw std::invalid_argument(
         "integrator = \"adams\": the delta-v sensitivities (the delta_v metric or a max_craft_delta_v budget) need "
         "\"bdf\" (the default for them)");
   SolverOptions o = options;
-  if (o.integrator != Integrator::Adams) o.integrator = Integrator::BDF;
+  if (o.integrator == Integrator::Auto) o.integrator = delta_v_wanted(scenario) ? Integrator::BDF : Integrator::Adams;
   return o;
 }
 }  // namespace

@@ -11,8 +11,8 @@ namespace {
 double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 }  // namespace
 
-WorkGradient::WorkGradient(FieldKernel& kernel, FieldSensitivity& field, std::size_t craft, double mass)
-    : kernel_(kernel),
+WorkGradient::WorkGradient(KernelPoint& point, FieldSensitivity& field, std::size_t craft, double mass)
+    : point_(point),
       field_(field),
       n_(craft),
       mass_(mass),
@@ -20,7 +20,6 @@ WorkGradient::WorkGradient(FieldKernel& kernel, FieldSensitivity& field, std::si
       g_(craft),
       g_step_(craft),
       g_end_(craft),
-      v_(3 * craft),
       a_(3 * craft),
       dv_(field.parameters() * 3 * craft),
       s_rows_(field.parameters()),
@@ -31,18 +30,18 @@ WorkGradient::WorkGradient(FieldKernel& kernel, FieldSensitivity& field, std::si
 }
 
 void WorkGradient::flow_power(double t, const double* x, std::vector<double>& g_out) {
-  kernel_.velocity(t, x, v_.data());
-  kernel_.derivative(v_.data(), 1.0, a_.data());
-  for (std::size_t i = 0; i < n_; ++i) g_out[i] = dot3(&a_[3 * i], &v_[3 * i]);
+  const double* v = point_.velocity(t, x);
+  point_.kernel().derivative(v, 1.0, a_.data());
+  for (std::size_t i = 0; i < n_; ++i) g_out[i] = dot3(&a_[3 * i], &v[3 * i]);
 }
 
 void WorkGradient::endpoint_terms(double t, const double* x, N_Vector* s) {
   const std::size_t ns = field_.parameters();
-  kernel_.velocity(t, x, v_.data());
+  const double* v = point_.velocity(t, x);
   for (std::size_t k = 0; k < ns; ++k) s_rows_[k] = s ? N_VGetArrayPointer(s[k]) : nullptr;
-  field_.velocity_derivatives(kernel_, t, x, s ? s_rows_.data() : nullptr, dv_rows_.data());
+  field_.velocity_derivatives(point_.kernel(), t, x, s ? s_rows_.data() : nullptr, dv_rows_.data());
   for (std::size_t k = 0; k < ns; ++k)
-    for (std::size_t i = 0; i < n_; ++i) d_[i * ns + k] = dot3(&v_[3 * i], &dv_rows_[k][3 * i]);
+    for (std::size_t i = 0; i < n_; ++i) d_[i * ns + k] = dot3(&v[3 * i], &dv_rows_[k][3 * i]);
 }
 
 void WorkGradient::add_terms(std::size_t i, double weight, const std::vector<double>& d) {

@@ -23,6 +23,7 @@
 
 #include "cvodes_system.hpp"
 #include "field_sensitivity.hpp"
+#include "kernel_point.hpp"
 
 namespace swarmc {
 
@@ -30,9 +31,9 @@ inline double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1]
 
 class WorkGradient {
  public:
-  // kernel and field are shared with the sensitivity right-hand sides; any call
-  // here moves the kernel's point (they set theirs before use).
-  WorkGradient(FieldKernel& kernel, FieldSensitivity& field, std::size_t craft, double mass);
+  // point and field are shared with the sensitivity right-hand sides; any call
+  // here may move the kernel's point (they set theirs before use).
+  WorkGradient(KernelPoint& point, FieldSensitivity& field, std::size_t craft, double mass);
 
   // At launch (t = 0, positions x0, s = 0).
   void start(const double* x0);
@@ -56,14 +57,14 @@ class WorkGradient {
   double zero_of(std::size_t i, double lo, double g_lo, double hi, double g_hi, void* cvode, const OdeSystem& system,
                  N_Vector scratch);
 
-  FieldKernel& kernel_;
+  KernelPoint& point_;
   FieldSensitivity& field_;
   std::size_t n_;
   double mass_;
   std::vector<double> sign_;        // sigma_i of the current piece (0 before g_i left 0)
   std::vector<double> g_, g_step_;  // g at the last step's end, at this one's
   std::vector<double> g_end_;       // g at a trial point of zero_of()
-  std::vector<double> v_, a_;       // scratch, 3N
+  std::vector<double> a_;           // scratch, 3N
   std::vector<double> dv_;          // scratch, dv/dp_k for every k (K x 3N)
   std::vector<const double*> s_rows_;
   std::vector<double*> dv_rows_;    // dv_'s rows

@@ -72,6 +72,11 @@ def sensitivity(
     identity), the delta-v's from quadrature sensitivities; finite
     differences are never used.
 
+    integrator: "auto" (the default) is Adams, or BDF where the delta-v
+    sensitivities ride along (the ``delta_v`` metric or a
+    ``max_craft_delta_v`` budget), for which "adams" is refused; "bdf" is
+    always available. Both give the same gradient within the tolerances.
+
     Raises ValueError naming an unknown or repeated name in wrt, and what
     :func:`swarmc.simulate` raises.
     """

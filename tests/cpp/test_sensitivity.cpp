@@ -143,19 +143,23 @@ TEST_CASE("sensitivity: every parameter, the default wrt, and nothing to measure
   CHECK(none.total_fuel > 0.0);
 }
 
-TEST_CASE("sensitivity: BDF and Adams reproducibly, Adams refused with delta-v sensitivities", "[sensitivity]") {
+TEST_CASE("sensitivity: BDF and Adams reproducibly, auto is Adams but BDF with delta-v sensitivities", "[sensitivity]") {
   Scenario s = small_swarm(5, 15.0);
-  const SensitivityResult a = sensitivity(s, tight()), b = sensitivity(s, tight());
+  SolverOptions bdf = tight();
+  bdf.integrator = Integrator::BDF;
+  const SensitivityResult a = sensitivity(s, bdf), b = sensitivity(s, bdf);
   CHECK(a.gradient == b.gradient);  // the same bits
   CHECK(a.result.stats.integrator == "bdf");
   SolverOptions adams = tight();
   adams.integrator = Integrator::Adams;
+  CHECK(sensitivity(s, tight()).gradient == sensitivity(s, adams).gradient);  // auto: Adams here
   const SensitivityResult c = sensitivity(s, adams), d = sensitivity(s, adams);
   CHECK(c.result.stats.integrator == "adams");
   CHECK(c.gradient == d.gradient);
   CHECK(c.formation_error == d.formation_error);
   for (std::size_t k = 0; k < a.gradient.size(); ++k) CHECK(c.gradient[k] == Approx(a.gradient[k]).epsilon(1e-8));
   s.simulation.fuel_metric = FuelMetric::DeltaV;
+  CHECK(sensitivity(s, {"C_h"}, tight()).result.stats.integrator == "bdf");  // auto, with delta-v sensitivities
   CHECK_THROWS_WITH(sensitivity(s, adams), Catch::StartsWith("integrator = \"adams\": the delta-v sensitivities"));
 }
 
