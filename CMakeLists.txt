@@ -109,6 +109,7 @@ add_library(swarmc STATIC
   cpp/src/craft_loss.cpp
   cpp/src/simulate.cpp
   cpp/src/field_sensitivity.cpp
+  cpp/src/formation_derivatives.cpp
   cpp/src/sensitivity.cpp
   cpp/src/work_gradient.cpp
   cpp/src/evaluate.cpp
@@ -182,8 +183,11 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_hybrid.cpp
     tests/cpp/test_checkpoint.cpp
     tests/cpp/test_sensitivity.cpp
+    tests/cpp/test_formation_derivatives.cpp
     tests/cpp/test_uncertainty.cpp
     tests/cpp/test_robust.cpp)
+  # The internal headers too: test_formation_derivatives.cpp holds a private piece to dual numbers.
+  target_include_directories(swarmc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
   target_compile_definitions(swarmc_tests PRIVATE

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "formation_derivatives.hpp"
 #include "swarmc/observables.hpp"
 #include "swarmc/parameters.hpp"
 
@@ -36,11 +37,18 @@ std::size_t differentiable_parameter_index(const std::string& name) {
 
 FieldSensitivity::FieldSensitivity(const Field& field, std::size_t craft, std::vector<std::size_t> wrt)
     : field_(field), n_(craft), wrt_(std::move(wrt)), xm_(3 * craft), vm_(3 * craft), x2_(3 * craft), v2_(3 * craft) {
-  // Parameters of the same terms share an evaluation, of those terms alone.
+  // The formation terms' parameters by hand (formation_derivatives.hpp); the
+  // others on dual numbers, those of the same terms sharing an evaluation of those terms alone.
+  for (std::size_t k = 0; k < wrt_.size(); ++k) {
+    if (!is_formation_parameter(wrt_[k])) continue;
+    formation_.push_back(k);
+    formation_slots_.push_back(wrt_[k]);
+  }
+  formation_out_.resize(formation_.size());
   for (unsigned terms = 1; terms <= kAllTerms; ++terms) {
     std::vector<std::size_t> group;
     for (std::size_t k = 0; k < wrt_.size(); ++k)
-      if (differentiable_parameters()[wrt_[k]].terms == terms) group.push_back(k);
+      if (!is_formation_parameter(wrt_[k]) && differentiable_parameters()[wrt_[k]].terms == terms) group.push_back(k);
     for (std::size_t first = 0; first < group.size(); first += kChunk)
       chunks_.emplace_back(group.begin() + static_cast<std::ptrdiff_t>(first),
                            group.begin() + static_cast<std::ptrdiff_t>(std::min(group.size(), first + kChunk)));
@@ -53,6 +61,10 @@ double FieldSensitivity::value(std::size_t k) const {
 }
 
 void FieldSensitivity::add_parameter_derivatives(double t, const double* x, double* const* out) {
+  for (std::size_t j = 0; j < formation_.size(); ++j) formation_out_[j] = out[formation_[j]];
+  add_formation_parameter_derivatives(field_, n_, t, x, formation_slots_.data(), formation_.size(),
+                                      formation_out_.data());
+  if (chunks_.empty()) return;
   for (std::size_t a = 0; a < 3 * n_; ++a) xm_[a] = M(x[a]);
   for (const std::vector<std::size_t>& chunk : chunks_) {
     FieldParameters<M> p(field_);

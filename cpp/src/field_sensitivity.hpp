@@ -32,9 +32,9 @@ class FieldSensitivity {
   // p_k's value in the field.
   double value(std::size_t k) const;
 
-  // out[k] += df/dp_k at (x, t) (x held fixed) for every parameter k: one
-  // evaluation of the field's terms on multi-directional duals per
-  // kChunk parameters that depend on the same terms.
+  // out[k] += df/dp_k at (x, t) (x held fixed) for every parameter k: the
+  // formation terms' by hand, the others by one evaluation of the field's
+  // terms on multi-directional duals per kChunk parameters of the same terms.
   void add_parameter_derivatives(double t, const double* x, double* const* out);
   // out[k] = dv/dp_k = (df/dx) s[k] + df/dp_k for every k, the kernel's last
   // point being (x, t); s = nullptr: s = 0.
@@ -57,7 +57,9 @@ class FieldSensitivity {
   using D = Dual<double>;
   using DD = Dual<D>;
   using M = MultiDual<static_cast<int>(kChunk)>;
-  std::vector<std::vector<std::size_t>> chunks_;  // positions in wrt_, at most kChunk each, one kind of terms
+  std::vector<std::size_t> formation_, formation_slots_;  // the formation terms' parameters: positions in wrt_, indices
+  std::vector<double*> formation_out_;                  // scratch: their rows of out
+  std::vector<std::vector<std::size_t>> chunks_;  // the others: positions in wrt_, at most kChunk each, one kind of terms
   std::vector<M> xm_, vm_;
   std::vector<DD> x2_, v2_;
 };
