@@ -66,21 +66,27 @@ std::vector<double> differences(const Scenario& s, const std::string& name, std:
 // itself and 0.1 of the largest of its kind: the differences carry the same
 // absolute noise in every component (the fuel's jitter over h, ~1e-6 here),
 // so a component far below the largest is held at that scale.
+// Both integrators: auto (Adams, or BDF with the delta-v sensitivities) and BDF.
 void check_against_differences(const Scenario& s, const std::vector<std::string>& wrt, double relative_step = 2e-4) {
-  const SensitivityResult r = sensitivity(s, wrt, tight());
-  const std::vector<const std::vector<double>*> exact = {&r.gradient, &r.min_separation, &r.min_clearance,
-                                                         &r.formation_error, &r.max_craft_delta_v};
+  SolverOptions bdf = tight();
+  bdf.integrator = Integrator::BDF;
+  const SensitivityResult runs[] = {sensitivity(s, wrt, tight()), sensitivity(s, wrt, bdf)};
   const char* names[] = {"total_fuel", "min_separation", "min_clearance", "formation_error", "max_craft_delta_v"};
   for (std::size_t k = 0; k < wrt.size(); ++k) {
     std::vector<bool> same_active;
     const std::vector<double> fd = differences(s, wrt[k], same_active, relative_step);
-    for (std::size_t m = 0; m < kObserved; ++m) {
-      if (exact[m]->empty() || !same_active[m]) continue;
-      double largest = 0.0;
-      for (double g : *exact[m]) largest = std::max(largest, std::fabs(g));
-      const double g = (*exact[m])[k];
-      INFO(names[m] << " by " << wrt[k] << ": exact " << g << ", differences " << fd[m]);
-      CHECK(std::fabs(g - fd[m]) <= 1e-5 * std::max(std::fabs(g), 0.1 * largest));
+    for (const SensitivityResult& r : runs) {
+      const std::vector<const std::vector<double>*> exact = {&r.gradient, &r.min_separation, &r.min_clearance,
+                                                             &r.formation_error, &r.max_craft_delta_v};
+      for (std::size_t m = 0; m < kObserved; ++m) {
+        if (exact[m]->empty() || !same_active[m]) continue;
+        double largest = 0.0;
+        for (double g : *exact[m]) largest = std::max(largest, std::fabs(g));
+        const double g = (*exact[m])[k];
+        INFO(names[m] << " by " << wrt[k] << " (" << r.result.stats.integrator << "): exact " << g
+                      << ", differences " << fd[m]);
+        CHECK(std::fabs(g - fd[m]) <= 1e-5 * std::max(std::fabs(g), 0.1 * largest));
+      }
     }
   }
 }

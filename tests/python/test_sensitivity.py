@@ -34,13 +34,15 @@ def richardson(scenario, name, observe, rel=2e-4):
 
 def check_fuel_gradient(scenario, wrt):
     """Each component within 1e-5 of the differences, relative to max(|g_k|, 0.1 max|g|)
-    (the differences' noise is absolute, the same in every component)."""
-    s = swarmc.sensitivity(scenario, wrt=wrt, **TIGHT)
-    largest = max(abs(g) for g in s.gradient.values())
+    (the differences' noise is absolute, the same in every component), by the
+    default integrator (Adams, or BDF with the delta-v sensitivities) and by BDF."""
+    runs = [swarmc.sensitivity(scenario, wrt=wrt, integrator=m, **TIGHT) for m in ("auto", "bdf")]
     for name in wrt:
         fd = richardson(scenario, name, lambda r: r.total_fuel)
-        g = s.gradient[name]
-        assert abs(g - fd) <= 1e-5 * max(abs(g), 0.1 * largest), (name, g, fd)
+        for s in runs:
+            largest = max(abs(g) for g in s.gradient.values())
+            g = s.gradient[name]
+            assert abs(g - fd) <= 1e-5 * max(abs(g), 0.1 * largest), (name, s.result.stats["integrator"], g, fd)
 
 
 def test_gradient_matches_differences_with_delta_v_from_rest():
