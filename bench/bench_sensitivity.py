@@ -4,7 +4,7 @@
 
 On the paper scenario, alternately in the same run: swarmc.simulate (its
 default, Adams, and BDF), and swarmc.sensitivity by the seven free parameters
-(BDF, its default, and Adams). Prints the median wall time of each, its ratio
+(its default, Adams here, and BDF). Prints the median wall time of each, its ratio
 to the plain (Adams) simulation, the steps each took (the sensitivities'
 error control changes the step sequence) and where the sensitivity runs spent
 their time (stats: rhs_seconds holds the state and sensitivity right-hand
@@ -24,7 +24,7 @@ def main():
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
     sc = swarmc.Scenario.paper()
-    plain, bdf, sens, sens_adams = [], [], [], []
+    plain, bdf, sens, sens_bdf = [], [], [], []
     for _ in range(args.repeats):
         t0 = time.perf_counter()
         r = swarmc.simulate(sc)
@@ -36,16 +36,17 @@ def main():
         s = swarmc.sensitivity(sc)
         sens.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
-        sa = swarmc.sensitivity(sc, integrator="adams")
-        sens_adams.append(time.perf_counter() - t0)
+        sb = swarmc.sensitivity(sc, integrator="bdf")
+        sens_bdf.append(time.perf_counter() - t0)
     p, pb = statistics.median(plain), statistics.median(bdf)
     print(f"paper scenario, {len(s.wrt)} parameters ({', '.join(s.wrt)}), {os.cpu_count()} cores, "
           f"median of {args.repeats}")
     print(f"simulate     {p * 1e3:9.1f} ms  steps {r.stats['steps']}")
     print(f"  bdf        {pb * 1e3:9.1f} ms  ratio {pb / p:6.2f} x  steps {rb.stats['steps']}")
-    for label, run, times in (("sensitivity", s, sens), ("  adams    ", sa, sens_adams)):
+    for label, run, times in (("sensitivity", s, sens), ("  bdf", sb, sens_bdf)):
         q = statistics.median(times)
-        print(f"{label}  {q * 1e3:9.1f} ms  ratio {q / p:6.2f} x  steps {run.result.stats['steps']}  "
+        print(f"{label:<11}  {q * 1e3:9.1f} ms  ratio {q / p:6.2f} x  steps {run.result.stats['steps']}  "
+              f"{run.result.stats['integrator']}, "
               f"rhs {run.result.stats['rhs_seconds'] * 1e3:.1f} ms, quad {run.result.stats['quad_seconds'] * 1e3:.1f} ms")
 
 
