@@ -66,21 +66,27 @@ std::vector<double> differences(const Scenario& s, const std::string& name, std:
 // itself and 0.1 of the largest of its kind: the differences carry the same
 // absolute noise in every component (the fuel's jitter over h, ~1e-6 here),
 // so a component far below the largest is held at that scale.
+// Both integrators: auto (Adams, or BDF with the delta-v sensitivities) and BDF.
 void check_against_differences(const Scenario& s, const std::vector<std::string>& wrt, double relative_step = 2e-4) {
-  const SensitivityResult r = sensitivity(s, wrt, tight());
-  const std::vector<const std::vector<double>*> exact = {&r.gradient, &r.min_separation, &r.min_clearance,
-                                                         &r.formation_error, &r.max_craft_delta_v};
+  SolverOptions bdf = tight();
+  bdf.integrator = Integrator::BDF;
+  const SensitivityResult runs[] = {sensitivity(s, wrt, tight()), sensitivity(s, wrt, bdf)};
   const char* names[] = {"total_fuel", "min_separation", "min_clearance", "formation_error", "max_craft_delta_v"};
   for (std::size_t k = 0; k < wrt.size(); ++k) {
     std::vector<bool> same_active;
     const std::vector<double> fd = differences(s, wrt[k], same_active, relative_step);
-    for (std::size_t m = 0; m < kObserved; ++m) {
-      if (exact[m]->empty() || !same_active[m]) continue;
-      double largest = 0.0;
-      for (double g : *exact[m]) largest = std::max(largest, std::fabs(g));
-      const double g = (*exact[m])[k];
-      INFO(names[m] << " by " << wrt[k] << ": exact " << g << ", differences " << fd[m]);
-      CHECK(std::fabs(g - fd[m]) <= 1e-5 * std::max(std::fabs(g), 0.1 * largest));
+    for (const SensitivityResult& r : runs) {
+      const std::vector<const std::vector<double>*> exact = {&r.gradient, &r.min_separation, &r.min_clearance,
+                                                             &r.formation_error, &r.max_craft_delta_v};
+      for (std::size_t m = 0; m < kObserved; ++m) {
+        if (exact[m]->empty() || !same_active[m]) continue;
+        double largest = 0.0;
+        for (double g : *exact[m]) largest = std::max(largest, std::fabs(g));
+        const double g = (*exact[m])[k];
+        INFO(names[m] << " by " << wrt[k] << " (" << r.result.stats.integrator << "): exact " << g
+                      << ", differences " << fd[m]);
+        CHECK(std::fabs(g - fd[m]) <= 1e-5 * std::max(std::fabs(g), 0.1 * largest));
+      }
     }
   }
 }
@@ -143,19 +149,23 @@ TEST_CASE("sensitivity: every parameter, the default wrt, and nothing to measure
   CHECK(none.total_fuel > 0.0);
 }
 
-TEST_CASE("sensitivity: BDF and Adams reproducibly, Adams refused with delta-v sensitivities", "[sensitivity]") {
+TEST_CASE("sensitivity: BDF and Adams reproducibly, auto is Adams but BDF with delta-v sensitivities", "[sensitivity]") {
   Scenario s = small_swarm(5, 15.0);
-  const SensitivityResult a = sensitivity(s, tight()), b = sensitivity(s, tight());
+  SolverOptions bdf = tight();
+  bdf.integrator = Integrator::BDF;
+  const SensitivityResult a = sensitivity(s, bdf), b = sensitivity(s, bdf);
   CHECK(a.gradient == b.gradient);  // the same bits
   CHECK(a.result.stats.integrator == "bdf");
   SolverOptions adams = tight();
   adams.integrator = Integrator::Adams;
+  CHECK(sensitivity(s, tight()).gradient == sensitivity(s, adams).gradient);  // auto: Adams here
   const SensitivityResult c = sensitivity(s, adams), d = sensitivity(s, adams);
   CHECK(c.result.stats.integrator == "adams");
   CHECK(c.gradient == d.gradient);
   CHECK(c.formation_error == d.formation_error);
   for (std::size_t k = 0; k < a.gradient.size(); ++k) CHECK(c.gradient[k] == Approx(a.gradient[k]).epsilon(1e-8));
   s.simulation.fuel_metric = FuelMetric::DeltaV;
+  CHECK(sensitivity(s, {"C_h"}, tight()).result.stats.integrator == "bdf");  // auto, with delta-v sensitivities
   CHECK_THROWS_WITH(sensitivity(s, adams), Catch::StartsWith("integrator = \"adams\": the delta-v sensitivities"));
 }
 
