@@ -183,6 +183,10 @@ std::vector<ScenarioKey> make_scenario_keys() {
       with_invalid(optional_integer_key<Scenario>("optimizer.local_runs", "local searches at most (hybrid)", "3",
                                                   [](auto& s) -> auto& { return s.optimizer.local_runs; }),
                    {"0"}),
+      with_invalid(optional_integer_key<Scenario>("optimizer.local_parallel",
+                                                  "local searches at once, their points one batch (hybrid)", "2",
+                                                  [](auto& s) -> auto& { return s.optimizer.local_parallel; }),
+                   {"0"}),
       optimizer_bounds_key(),
   });
   add_robust_keys(keys);

@@ -161,16 +161,17 @@ def optimize(
     method: ``"ga"`` (real-coded GA, the default), ``"paper-ga"`` (the
     paper's binary GA) or ``"hybrid"`` (the ga for ``ga_fraction`` of the
     budget, then NLopt's SLSQP with exact gradients, MODEL.md section 10,
-    from its best distinct points, ``local_runs`` at most; each gradient
-    point is one sensitivity run, one simulation of the budget and one
-    history record; not with ``robust``); default: the scenario's
+    from its best distinct points, ``local_runs`` at most, ``local_parallel``
+    of them side by side; each gradient point is one sensitivity run and one
+    simulation of the budget, each local generation the searches' points;
+    not with ``robust``); default: the scenario's
     ``[optimizer] method``.
     seed: the random seed (default: the scenario's). bounds: the free
     parameters, ``{name: (lower, upper)}`` (replaces the scenario's
     ``[optimizer.bounds]``; the initial set, the scenario's own values, must
     lie inside). options: the method's options (``population``, ``bits``,
     ``mutation_rate``, ``elitism``, ``max_generations``, ``tolerance``,
-    ``ga_fraction``, ``local_runs``, ``max_evaluations``), overriding the scenario's ``[optimizer]`` table.
+    ``ga_fraction``, ``local_runs``, ``local_parallel``, ``max_evaluations``), overriding the scenario's ``[optimizer]`` table.
     callback(record) is called after every generation with its history
     record; returning False stops the run. progress: a tqdm bar (default:
     when stderr is a terminal). threads: OpenMP threads (default:

@@ -48,8 +48,8 @@ GradientEvaluation analytic(const SearchSpace& space, const std::vector<double>&
   return g;
 }
 
-// One ask/tell round, with the gradients when the optimiser wants them.
-void step(Optimizer& opt, const SearchSpace& space) {
+// One ask/tell round, with the gradients when the optimiser wants them; returns the batch.
+std::vector<std::vector<double>> step(Optimizer& opt, const SearchSpace& space) {
   const auto xs = opt.ask();
   REQUIRE_FALSE(xs.empty());
   std::vector<double> fit, vio;
@@ -61,13 +61,18 @@ void step(Optimizer& opt, const SearchSpace& space) {
   }
   if (opt.wants_gradients()) opt.tell_gradients(gs);
   opt.tell(fit, vio);
+  return xs;
 }
+
+// A local generation: the searches' points (at most local_parallel, 2 by default), never a GA population of 16.
+bool local(const GenerationRecord& r) { return r.candidates <= 2; }
 
 OptimizerSettings hybrid_settings() {
   OptimizerSettings s;
   s.method = "hybrid";
   s.seed = 5;
   s.max_evaluations = 400;
+  s.ga_fraction = 0.2;
   return s;
 }
 
@@ -91,7 +96,7 @@ TEST_CASE("hybrid ends on the analytic constrained minimum, within its budget", 
   // The GA phase took its share (20 % of 400) before the first gradient point.
   long first_local = -1;
   for (const GenerationRecord& r : opt->history())
-    if (r.candidates == 1 && first_local < 0) first_local = r.evaluations;
+    if (local(r) && first_local < 0) first_local = r.evaluations;
   CHECK(first_local > 80);
   CHECK(first_local <= 80 + 16 + 1);
 }
@@ -161,5 +166,97 @@ TEST_CASE("hybrid on a short paper scenario: same history on 1 and 2 threads, fe
   for (std::size_t g = 0; g < runs[0].size(); ++g) {
     CHECK(runs[0][g].best == runs[1][g].best);
     CHECK(runs[0][g].best_x == runs[1][g].best_x);
+  }
+}
+
+namespace {
+
+// The local batches of a run to its end, each with how many searches had started when it was asked.
+struct LocalBatch {
+  std::vector<std::vector<double>> points;
+  long started = 0;
+};
+
+std::vector<LocalBatch> local_batches(HybridOptimizer& opt, const SearchSpace& space) {
+  std::vector<LocalBatch> out;
+  while (!opt.done()) {
+    const bool gradients = opt.wants_gradients();
+    const long started = opt.local_runs();
+    std::vector<std::vector<double>> xs = step(opt, space);
+    if (gradients) out.push_back({std::move(xs), started});
+  }
+  return out;
+}
+
+std::unique_ptr<HybridOptimizer> hybrid(const SearchSpace& space, const OptimizerSettings& s) {
+  return std::make_unique<HybridOptimizer>(space, s);
+}
+
+}  // namespace
+
+TEST_CASE("hybrid's concurrent searches: the first one takes the points it takes alone", "[optimize][hybrid]") {
+  const SearchSpace space = box();
+  OptimizerSettings one = hybrid_settings();
+  one.local_parallel = 1;
+  auto alone = hybrid(space, one);
+  const std::vector<LocalBatch> sequential = local_batches(*alone, space);
+  auto side_by_side = hybrid(space, hybrid_settings());  // local_parallel 2 by default
+  const std::vector<LocalBatch> parallel = local_batches(*side_by_side, space);
+  // Alone, the first search's points are the batches asked while it was the only one started.
+  std::vector<std::vector<double>> first;
+  for (const LocalBatch& b : sequential) {
+    REQUIRE(b.points.size() == 1);
+    if (b.started == 1) first.push_back(b.points.front());
+  }
+  REQUIRE(first.size() >= 3);
+  REQUIRE(parallel.size() >= first.size());
+  // Side by side, it leads every batch (it started first) until it ends; two searches ran at once from the first batch.
+  CHECK(parallel.front().started == 2);
+  CHECK(parallel.front().points.size() == 2);
+  for (std::size_t k = 0; k < first.size(); ++k) CHECK(parallel[k].points.front() == first[k]);
+  CHECK(side_by_side->evaluations() <= 400);
+  CHECK(side_by_side->converged());
+  CHECK(side_by_side->best().fitness == Approx(0.01).epsilon(1e-4));
+  // Fewer batches than the same points one at a time: the two searches shared them.
+  CHECK(parallel.size() < sequential.size());
+}
+
+TEST_CASE("hybrid's concurrent searches use the budget to its last simulation", "[optimize][hybrid]") {
+  const SearchSpace space = box();
+  OptimizerSettings s = hybrid_settings();
+  s.max_evaluations = 88;  // the GA phase ends at 83 simulations (some candidates repeat): 5 left for batches of 2
+  s.ga_fraction = 0.8;
+  auto opt = hybrid(space, s);
+  const std::vector<LocalBatch> batches = local_batches(*opt, space);
+  REQUIRE(batches.size() == 3);
+  CHECK(batches[0].points.size() == 2);
+  CHECK(batches[1].points.size() == 2);
+  CHECK(batches[2].points.size() == 1);  // what the budget still allows: the first search's point
+  CHECK(batches[2].points.front() != batches[1].points.front());
+  CHECK(opt->evaluations() == 88);
+  CHECK_FALSE(opt->converged());
+  CHECK_THAT(opt->message(), Catch::StartsWith("simulation budget used (88 of max_evaluations = 88"));
+}
+
+TEST_CASE("hybrid resumes from its checkpoint state at every local batch of its concurrent searches",
+          "[optimize][hybrid]") {
+  const SearchSpace space = box();
+  auto whole = hybrid(space, hybrid_settings());
+  const std::vector<LocalBatch> batches = local_batches(*whole, space);
+  REQUIRE(batches.size() >= 3);
+  for (std::size_t stop = 0; stop < batches.size(); ++stop) {
+    auto first = hybrid(space, hybrid_settings());
+    while (!first->wants_gradients()) step(*first, space);
+    for (std::size_t k = 0; k < stop; ++k) step(*first, space);
+    const nlohmann::json state = first->save_state();
+    first.reset();
+    auto resumed = hybrid(space, hybrid_settings());
+    resumed->restore_state(state);
+    const std::vector<LocalBatch> rest = local_batches(*resumed, space);
+    REQUIRE(rest.size() == batches.size() - stop);
+    for (std::size_t k = 0; k < rest.size(); ++k) CHECK(rest[k].points == batches[stop + k].points);
+    CHECK(resumed->history().back().best_x == whole->history().back().best_x);
+    CHECK(resumed->evaluations() == whole->evaluations());
+    CHECK(resumed->message() == whole->message());
   }
 }

@@ -31,9 +31,12 @@ def test_deterministic_at_any_thread_count_and_within_budget(hybrid_run):
     assert again.history == [dict(h, seconds=g["seconds"]) for h, g in zip(hybrid_run.history, again.history)]
     assert again.fun == hybrid_run.fun and again.x == hybrid_run.x
     assert hybrid_run.nfev <= 60
-    # The local phase ran: one-candidate generations after the GA's share (30 simulations).
-    local = [h for h in hybrid_run.history if h["candidates"] == 1]
+    # The local phase ran: generations of the searches' points (local_parallel = 2 at most, the
+    # population is 8) after the GA's share (30 simulations).
+    local = [h for h in hybrid_run.history if h["candidates"] <= 2]
     assert local and local[0]["evaluations"] > 30
+    # Both searches ran side by side: their points shared the batches from the first on.
+    assert local[0]["candidates"] == 2
 
 
 def test_feasible_and_at_least_as_low_as_ga_on_the_same_budget(hybrid_run):
@@ -60,7 +63,7 @@ def test_ask_tell_with_gradients_is_the_same_run():
 
 def test_checkpoint_resumes_mid_local_phase(tmp_path, hybrid_run):
     path = tmp_path / "hybrid.ckpt"
-    stop_after = next(h["generation"] for h in hybrid_run.history if h["candidates"] == 1) + 2
+    stop_after = next(h["generation"] for h in hybrid_run.history if h["candidates"] <= 2) + 2
     first = swarmc.optimize(small_scenario(), seed=3, progress=False, checkpoint=path,
                             callback=lambda h: h["generation"] < stop_after)
     assert not first.converged
@@ -72,6 +75,7 @@ def test_checkpoint_resumes_mid_local_phase(tmp_path, hybrid_run):
 @pytest.mark.parametrize("options, text", [
     ({"ga_fraction": 1.5}, "optimizer.ga_fraction = 1.5: must be in [0, 1]"),
     ({"local_runs": 0}, "optimizer.local_runs = 0: must be at least 1"),
+    ({"local_parallel": 0}, "optimizer.local_parallel = 0: must be at least 1"),
     ({"robust": {}}, "optimizer.method = \"hybrid\": cannot run with [optimizer.robust]"),
 ])
 def test_bad_options(options, text):
@@ -91,3 +95,15 @@ def test_cli_optimize_hybrid_matches_python(tmp_path, hybrid_run):
     assert p.returncode == 0, p.stderr
     d = json.loads(out.read_text())
     assert d["method"] == "hybrid" and d["fun"] == hybrid_run.fun and d["nfev"] == hybrid_run.nfev
+
+
+def test_one_search_at_a_time(hybrid_run):
+    """local_parallel = 1: the same GA phase, then the searches one after the other, each
+    point its own batch (tests/cpp/test_hybrid.cpp checks the first search's points)."""
+    alone = swarmc.optimize(small_scenario(local_parallel=1), seed=3, progress=False, threads=2)
+    assert alone.nfev <= 60 and alone.feasible
+    ga_phase = [h for h in hybrid_run.history if h["candidates"] > 2]
+    assert alone.history[:len(ga_phase)] == [dict(h, seconds=g["seconds"]) for h, g in
+                                             zip(ga_phase, alone.history)]
+    local = alone.history[len(ga_phase):]
+    assert local and all(h["candidates"] == 1 for h in local)

@@ -23,7 +23,8 @@ struct GradientEvaluation {
   double seconds = 0;  // the sensitivity run's wall time
 };
 
-// Each candidate by one sensitivity run of problem.scenario_at(x), in parallel
+// Each candidate by one sensitivity run of problem.scenario_at(x) (an Auto
+// integrator is Adams unless delta-v sensitivities need BDF), in parallel
 // over `threads` OpenMP threads (0: OpenMP's default), in the candidates'
 // order and the same bits at any thread count. Never throws for a failed
 // run (it is a failed Evaluation); throws ScenarioError for a robust problem,

@@ -131,6 +131,7 @@ struct OptimizerSettings {
   std::optional<double> mutation_rate, tolerance;
   std::optional<double> ga_fraction;      // hybrid: the GA phase's share of max_evaluations
   std::optional<std::int64_t> local_runs;  // hybrid: local searches at most
+  std::optional<std::int64_t> local_parallel;  // hybrid: local searches at once (one batch of their points)
   std::vector<Bound> bounds;  // the free parameters, in parameter_names() order
   std::optional<RobustSettings> robust;  // none: nominal optimisation (no [optimizer.robust] table)
 };

@@ -20,6 +20,39 @@ constexpr double kInactive = -1.0;
 // is smooth to about the integrator's rtol, so tighter ones only chase noise.
 constexpr double kFtolRel = 1e-7, kXtolRel = 1e-5;
 
+// A search ends once its best feasible fuel has gained less than kStallGain
+// (relative) over its last kStallPoints points: SLSQP's own tests, on steps of
+// the smooth model, go on creeping at well under what tells two designs apart.
+constexpr std::size_t kStallPoints = 5;
+constexpr double kStallGain = 1e-5;
+
+using Log = std::vector<std::pair<std::vector<double>, LocalAnswer>>;
+
+bool feasible(const LocalAnswer& a) {
+  return !a.failed && std::all_of(a.constraints.begin(), a.constraints.end(),
+                                  [](double g) { return g <= kConstraintMargin; });
+}
+
+// The logged point with the lowest feasible objective (none: the last one).
+const std::vector<double>& best_point(const Log& log) {
+  std::size_t best = log.size() - 1;
+  for (std::size_t k = 0; k < log.size(); ++k)
+    if (feasible(log[k].second) && (!feasible(log[best].second) || log[k].second.objective < log[best].second.objective))
+      best = k;
+  return log[best].first;
+}
+
+bool stalled(const Log& log) {
+  if (log.size() <= kStallPoints) return false;
+  double before = INFINITY, now = INFINITY;
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    if (!feasible(log[k].second)) continue;
+    now = std::min(now, log[k].second.objective);
+    if (k + kStallPoints < log.size()) before = now;
+  }
+  return std::isfinite(before) && before - now <= kStallGain * std::fabs(now);
+}
+
 double max_distance(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0.0;
   for (std::size_t j = 0; j < a.size(); ++j) d = std::max(d, std::fabs(a[j] - b[j]));
@@ -69,21 +102,39 @@ HybridOptimizer::HybridOptimizer(const SearchSpace& space, const OptimizerSettin
     : RealGA(space, nominal(s), kName),
       ga_budget_(static_cast<long>(std::floor(real_option(kName, s, "ga_fraction", space.dimension()) *
                                               static_cast<double>(s.max_evaluations)))),
-      max_local_runs_(integer_option(kName, s, "local_runs", space.dimension())) {}
+      max_local_runs_(integer_option(kName, s, "local_runs", space.dimension())),
+      max_parallel_(integer_option(kName, s, "local_parallel", space.dimension())),
+      max_evaluations_(s.max_evaluations) {}
 
 HybridOptimizer::~HybridOptimizer() = default;
 
 void HybridOptimizer::tell_gradients(const std::vector<GradientEvaluation>& batch) {
   if (!local_phase_) RealGA::tell_gradients(batch);  // throws: the GA phase wants none
-  if (batch.size() != 1)
+  if (static_cast<long>(batch.size()) != batch_size_)
     throw std::invalid_argument("tell_gradients() got " + std::to_string(batch.size()) +
-                                " evaluations for a batch of 1");
+                                " evaluations for a batch of " + std::to_string(batch_size_));
   told_ = batch;
 }
 
 std::vector<std::vector<double>> HybridOptimizer::propose() {
   if (!local_phase_) return RealGA::propose();
-  return {from_unit(next_)};
+  // The searches' points in their order, each distinct x once, as many as the
+  // budget holds (the rest wait for the next batch, which the budget ends).
+  const long room = std::max(1L, max_evaluations_ - evaluations());
+  std::vector<std::vector<double>> batch;
+  for (ActiveSearch& a : active_) {
+    std::vector<double> x = from_unit(a.next);
+    const auto same = std::find(batch.begin(), batch.end(), x);
+    a.slot = same != batch.end() ? same - batch.begin() : static_cast<long>(batch.size());
+    if (same != batch.end()) continue;
+    if (static_cast<long>(batch.size()) >= room) {
+      a.slot = -1;
+      continue;
+    }
+    batch.push_back(std::move(x));
+  }
+  batch_size_ = static_cast<long>(batch.size());
+  return batch;
 }
 
 void HybridOptimizer::update(const std::vector<Candidate>& batch) {
@@ -96,8 +147,14 @@ void HybridOptimizer::update(const std::vector<Candidate>& batch) {
     advance();
     return;
   }
-  if (told_.size() != 1) throw std::logic_error("hybrid: a local point told without its gradients");
-  search_->answer(answer_of(told_.front()));
+  if (static_cast<long>(told_.size()) != batch_size_)
+    throw std::logic_error("hybrid: a local batch told without its gradients");
+  // All answered first: the searches take their next steps side by side.
+  for (ActiveSearch& a : active_)
+    if (a.slot >= 0) {
+      a.search->answer(answer_of(told_[static_cast<std::size_t>(a.slot)]));
+      a.next.clear();
+    }
   told_.clear();
   advance();
 }
@@ -136,63 +193,78 @@ bool HybridOptimizer::start_search() {
     const auto near = [&](const std::vector<double>& p) { return max_distance(p, u) < kDistinct; };
     if (std::any_of(starts_.begin(), starts_.end(), near) || std::any_of(ends_.begin(), ends_.end(), near)) continue;
     starts_.push_back(u);
-    search_ = make_search(u);
+    active_.push_back({starts_.size() - 1, make_search(u), {}, -1});
     return true;
   }
   return false;
 }
 
 void HybridOptimizer::advance() {
-  for (;;) {
-    if (!search_ && !start_search()) {
-      finish(true, "local searches done: " + std::to_string(starts_.size()) +
-                       " SLSQP run(s) from distinct GA points (local_runs = " + std::to_string(max_local_runs_) +
-                       ")");
-      return;
+  do {
+    for (auto a = active_.begin(); a != active_.end();) {
+      if (!a->next.empty()) {
+        ++a;
+      } else if (stalled(a->search->log())) {
+        ends_.push_back(best_point(a->search->log()));
+        a = active_.erase(a);  // its thread is stopped and joined
+      } else if (const std::optional<std::vector<double>> point = a->search->next_point()) {
+        (a++)->next = *point;
+      } else {
+        ends_.push_back(a->search->last());
+        a = active_.erase(a);
+      }
     }
-    if (const std::optional<std::vector<double>> point = search_->next_point()) {
-      next_ = *point;
-      return;
-    }
-    ends_.push_back(search_->last());
-    search_.reset();
-  }
+  } while (static_cast<long>(active_.size()) < max_parallel_ && start_search());
+  if (active_.empty())
+    finish(true, "local searches done: " + std::to_string(starts_.size()) +
+                     " SLSQP run(s) from distinct GA points (local_runs = " + std::to_string(max_local_runs_) + ")");
 }
 
 nlohmann::json HybridOptimizer::save_method_state() const {
-  nlohmann::json log = nlohmann::json::array();
-  if (search_)
-    for (const auto& [x, a] : search_->log()) log.push_back({{"x", exact_json(x)}, {"answer", answer_json(a)}});
+  nlohmann::json active = nlohmann::json::array();
+  for (const ActiveSearch& a : active_) {
+    nlohmann::json log = nlohmann::json::array();
+    for (const auto& [x, answer] : a.search->log())
+      log.push_back({{"x", exact_json(x)}, {"answer", answer_json(answer)}});
+    active.push_back({{"start", a.start}, {"next", exact_json(a.next)}, {"slot", a.slot}, {"log", log}});
+  }
   return {{"ga", RealGA::save_method_state()}, {"local_phase", local_phase_}, {"scale", exact_json(scale_)},
-          {"starts", exact_json(starts_)},     {"ends", exact_json(ends_)},   {"searching", search_ != nullptr},
-          {"next", exact_json(next_)},         {"log", log}};
+          {"starts", exact_json(starts_)},     {"ends", exact_json(ends_)},   {"active", active},
+          {"batch_size", batch_size_}};
 }
 
 void HybridOptimizer::restore_method_state(const nlohmann::json& j) {
   const std::size_t n = space_.dimension(), m = constraint_rules().size();
-  const bool local_phase = j.at("local_phase").get<bool>(), searching = j.at("searching").get<bool>();
+  const bool local_phase = j.at("local_phase").get<bool>();
   const double scale = exact_double(j.at("scale"), "scale");
   std::vector<std::vector<double>> starts = exact_points(j.at("starts"), "starts", n);
   std::vector<std::vector<double>> ends = exact_points(j.at("ends"), "ends", n);
-  std::vector<double> next = exact_doubles(j.at("next"), "next");
-  std::vector<std::pair<std::vector<double>, LocalAnswer>> log;
-  for (const nlohmann::json& entry : j.at("log"))
-    log.emplace_back(exact_doubles(entry.at("x"), "log x", n), answer_from_json(entry.at("answer"), n, m));
-  expect_state(!searching || (local_phase && !starts.empty() && next.size() == n), "a search without its start");
-  // The search replays its log from its start: it must stand at the pending point again.
-  std::unique_ptr<LocalSearch> search;
-  if (searching) {
-    search = make_search(starts.back(), std::move(log));
-    const std::optional<std::vector<double>> point = search->next_point();
-    expect_state(point && *point == next, "the local search does not replay to its pending point");
+  const long batch_size = j.at("batch_size").get<long>();
+  std::vector<ActiveSearch> active;
+  for (const nlohmann::json& entry : j.at("active")) {
+    ActiveSearch a;
+    a.start = entry.at("start").get<std::size_t>();
+    a.next = exact_doubles(entry.at("next"), "next", n);
+    a.slot = entry.at("slot").get<long>();
+    expect_state(local_phase && a.start < starts.size() && a.slot >= -1 && a.slot < batch_size,
+                 "a search without its start or its batch slot");
+    std::vector<std::pair<std::vector<double>, LocalAnswer>> log;
+    for (const nlohmann::json& step : entry.at("log"))
+      log.emplace_back(exact_doubles(step.at("x"), "log x", n), answer_from_json(step.at("answer"), n, m));
+    // The search replays its log from its start: it must stand at the pending point again.
+    a.search = make_search(starts[a.start], std::move(log));
+    const std::optional<std::vector<double>> point = a.search->next_point();
+    expect_state(point && *point == a.next, "a local search does not replay to its pending point");
+    active.push_back(std::move(a));
   }
+  expect_state(batch_size >= 0 && (active.empty() || batch_size > 0), "batch_size: not the searches' batch");
   RealGA::restore_method_state(j.at("ga"));
   local_phase_ = local_phase;
   scale_ = scale;
   starts_ = std::move(starts);
   ends_ = std::move(ends);
-  next_ = std::move(next);
-  search_ = std::move(search);
+  active_ = std::move(active);
+  batch_size_ = batch_size;
   told_.clear();
 }
 

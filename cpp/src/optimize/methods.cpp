@@ -98,6 +98,8 @@ const std::vector<OptimizerOption>& optimizer_options() {
        read_field<&S::ga_fraction>, write_field<&S::ga_fraction>},
       {"local_runs", T::integer, 1, kNone, "local searches at most (the best GA point, then the next-best distinct)",
        read_field<&S::local_runs>, write_field<&S::local_runs>},
+      {"local_parallel", T::integer, 1, kNone, "local searches at once (hybrid): their points form one batch",
+       read_field<&S::local_parallel>, write_field<&S::local_parallel>},
   };
   return options;
 }
@@ -136,8 +138,11 @@ const std::vector<OptimizerMethod>& optimizer_methods() {
           {"mutation_rate", DefaultKind::per_parameter, 1},
           {"elitism", DefaultKind::value, 1},
           {"tolerance", DefaultKind::value, 1e-3},
-          {"ga_fraction", DefaultKind::value, 0.2},
-          {"local_runs", DefaultKind::value, 3},
+          // The GA is within 2 % of its final fuel after about 200 of 2,000 simulations;
+          // two searches side by side fill two cores (BENCHMARKS.md 7f).
+          {"ga_fraction", DefaultKind::value, 0.1},
+          {"local_runs", DefaultKind::value, 2},
+          {"local_parallel", DefaultKind::value, 2},
           seed,
           budget}},
     };

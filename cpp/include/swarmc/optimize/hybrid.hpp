@@ -1,11 +1,14 @@
 // Method "hybrid": the real-coded GA (ga.hpp) for a share of the budget
 // (ga_fraction of max_evaluations), then SLSQP (NLopt, local_search.hpp) with
 // the exact gradients of the fuel and of the constraints (g <= 0, MODEL.md
-// section 10) from the GA's best point, then from the next-best distinct
-// members of its final population, up to local_runs searches, while the
-// budget lasts. In the local phase every batch is one point that wants its
-// gradients: one sensitivity run, one simulation of the budget, one
-// generation of the history.
+// section 10) from the GA's best point and the next-best distinct members of
+// its final population, up to local_runs searches while the budget lasts; a
+// search ends when SLSQP stops or its best feasible fuel has stalled.
+// Up to local_parallel searches run at once, each in its own handoff thread:
+// every batch of the local phase is the point each of them waits on (one
+// sensitivity run each, evaluated in parallel; one simulation of the budget
+// each), in the order the searches started. A search's points depend only on
+// its own answers, so the run is the same at any thread count.
 #pragma once
 
 #include <memory>
@@ -36,21 +39,30 @@ class HybridOptimizer : public RealGA {
   void restore_method_state(const nlohmann::json& state) override;
 
  private:
-  // The search's next point (next_ set), else the next search's first point;
-  // finishes the run when no search is left.
+  // A search under way, waiting on `next` (unit coordinates).
+  struct ActiveSearch {
+    std::size_t start = 0;  // its index in starts_
+    std::unique_ptr<LocalSearch> search;
+    std::vector<double> next;  // empty until the search has asked for its next point
+    long slot = -1;            // next's index in the pending batch; -1: left for a later batch
+  };
+
+  // Collects the next point of every search that has none, retires the ended
+  // ones and starts new ones while slots and runs remain; finishes the run when
+  // no search is left.
   void advance();
   // Starts a search from the best population member distinct from every
   // earlier start and end; false when there is none (or local_runs are used).
   bool start_search();
   LocalAnswer answer_of(const GradientEvaluation& g) const;
 
-  long ga_budget_, max_local_runs_;
+  long ga_budget_, max_local_runs_, max_parallel_, max_evaluations_;
   bool local_phase_ = false;
   double scale_ = 1;                        // the objective's divisor: |fuel| of the GA's best
   std::vector<std::vector<double>> starts_, ends_;  // unit coordinates of each search
-  std::vector<double> next_;                // the point the search waits on (unit)
+  std::vector<ActiveSearch> active_;        // in the order they started
+  long batch_size_ = 0;                     // distinct points of the pending batch
   std::vector<GradientEvaluation> told_;    // the pending batch's gradients
-  std::unique_ptr<LocalSearch> search_;
 };
 
 }  // namespace swarmc
