@@ -52,7 +52,10 @@ def ask_tell(opt, generations):
 def test_a_stopped_run_resumes_to_the_uninterrupted_result(tmp_path, method):
     # C_h up to 1e4 with a small step budget: some simulations fail, so the
     # first failure's message must survive the checkpoint too.
-    sc = short_scenario(bounds={"C_h": [0.1, 1e4], "r": [5.0, 15.0]})
+    # hybrid's GA phase held at two generations (its share before the default became 0.1):
+    # the stop after generation 1 then falls before the local phase has ended the run.
+    phase = {"ga_fraction": 0.2} if method == "hybrid" else {}
+    sc = short_scenario(bounds={"C_h": [0.1, 1e4], "r": [5.0, 15.0]}, **phase)
     kwargs = dict(seed=4, progress=False, max_steps=3000)
     whole = swarmc.optimize(sc, method, threads=2, **kwargs)
     path = tmp_path / "run.ckpt"
