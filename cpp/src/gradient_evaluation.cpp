@@ -35,23 +35,13 @@ void set_constraints(GradientEvaluation& g, const SensitivityResult& s, const Co
   }
 }
 
-// The gradient runs' integrator: Auto is Adams (fewer steps, no linear solves)
-// where no delta-v quadrature sensitivities ride along, which need BDF.
-SolverOptions gradient_options(const Problem& problem) {
-  SolverOptions o = problem.options();
-  const Scenario& s = problem.scenario();
-  const bool delta_v = s.simulation.fuel_metric == FuelMetric::DeltaV || s.constraints.max_craft_delta_v.has_value();
-  if (o.integrator == Integrator::Auto && !delta_v) o.integrator = Integrator::Adams;
-  return o;
-}
-
 // One sensitivity run; never throws (a bad candidate is a failure too).
 GradientEvaluation gradient_evaluation(const Problem& problem, const std::vector<double>& x) {
   GradientEvaluation g;
   g.constraint_excess.assign(constraint_rules().size(), -std::numeric_limits<double>::infinity());
   g.constraint_gradients.resize(constraint_rules().size());
   try {
-    const SensitivityResult s = sensitivity(problem.scenario_at(x), problem.space().names, gradient_options(problem));
+    const SensitivityResult s = sensitivity(problem.scenario_at(x), problem.space().names, problem.options());
     g.evaluation.fitness = s.total_fuel;
     g.evaluation.violation = s.result.violation;
     g.evaluation.observables = s.result;
