@@ -390,8 +390,7 @@ void FieldKernel::jacobian(double* J, std::size_t ld) const {
   }
   for (std::size_t o = 0; !obstacle_index_ && o < field_.obstacles.size(); ++o)
     for (std::size_t i = 0; i < n_; ++i) add_block(i, i, obstacle_, o * stride_ + i, I, 1.0);
-  for (std::size_t k = 0; obstacle_index_ && k < obstacle_index_->size(); ++k)
-    add_block(obstacle_index_->craft()[k], obstacle_index_->craft()[k], near_obstacle_, k, I, 1.0);
+  if (obstacle_index_) add_indexed_obstacle_jacobian(J, ld);
 }
 
 }  // namespace swarmc

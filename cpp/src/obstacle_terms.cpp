@@ -5,9 +5,16 @@
 // Each rebuild of the index copies its entries' obstacle data (position,
 // velocity, constants) into arrays by entry, so that the sweeps run
 // vectorised over each craft's entries (contiguous in the index) as the
-// all-obstacles sweep runs over craft, and sum them in a fixed order.
+// all-obstacles sweep runs over craft, and sum them in a fixed order. Each
+// craft's entries are ordered by how far they were outside their cutoffs, so
+// that a sweep stops where no entry can have come within reach since; the
+// velocity() sweep sums each craft's Jacobian block, from which the
+// derivatives and the Jacobian follow without a pass over the entries.
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
 
 #include "simd.hpp"
 #include "swarmc/model.hpp"
@@ -15,8 +22,23 @@
 namespace swarmc {
 namespace {
 
-// The entry arrays: position, velocity (p(t) = p + w t), cutoff, C / L, 1 / L.
-enum EntryArray { kPx, kPy, kPz, kWx, kWy, kWz, kCutoff, kStrength, kInverseLength, kEntryArrays };
+// The entry arrays: position, velocity (p(t) = p + w t), cutoff, C / L, 1 / L,
+// and the margin (distance - cutoff) where the craft's entries were gathered.
+enum EntryArray { kPx, kPy, kPz, kWx, kWy, kWz, kCutoff, kStrength, kInverseLength, kMargin, kEntryArrays };
+
+// Each craft's sums kept by a velocity() sweep: its terms' Jacobian block
+// (symmetric: six entries), then that block applied to the obstacles'
+// velocities (moving obstacles only).
+enum CraftSum { kJxx, kJyy, kJzz, kJxy, kJxz, kJyz, kJWx, kJWy, kJWz, kCraftSums };
+constexpr std::size_t kJacobianSums = kJWx;
+
+// Distance added to the bound on how far an entry came since its margin was
+// measured: covers the rounding of the distances compared.
+constexpr double kMarginSlack = 1e-9;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Entries per vectorised block: a block's scratch (up to 14 arrays) stays in L1.
+constexpr std::size_t kEntryBlock = 128;
 
 // The sum of a[0 .. len), in a fixed order (eight running sums, then the
 // tail): the same bits however the craft are spread over threads.
@@ -47,34 +69,80 @@ void FieldKernel::set_up_obstacles(const std::vector<double>& cutoffs) {
     obstacles_move_ = obstacles_move_ || o.velocity != Vec3::Zero();
   }
   obstacle_cutoffs_ = cutoffs;
+  near_jacobian_.assign(kCraftSums * n_, 0.0);
   obstacle_index_.emplace(std::move(positions), std::move(velocities), cutoffs);
 }
 
-void FieldKernel::gather_entries() {
+void FieldKernel::gather_entries(double t, const double* x) {
   const ObstacleIndex& index = *obstacle_index_;
   const std::size_t count = index.size();
+  const std::size_t previous_stride = entry_stride_;
+  std::swap(entries_, previous_entries_);
   entry_stride_ = round_up8(count);
   entries_.resize(kEntryArrays * entry_stride_);
-  near_obstacle_.resize(count);
+  gathered_x_.resize(3 * n_);
+  gathered_t_.resize(n_);
+  listed_speed_.resize(n_);
   double* a[kEntryArrays];
   for (std::size_t k = 0; k < kEntryArrays; ++k) a[k] = entries_.data() + k * entry_stride_;
-  const std::uint32_t* obstacle = index.obstacle().data();
-  for (std::size_t e = 0; e < count; ++e) {
-    const Obstacle& o = field_.obstacles[obstacle[e]];
-    for (int c = 0; c < 3; ++c) {
-      a[kPx + c][e] = o.position[c];
-      a[kWx + c][e] = o.velocity[c];
+  const std::vector<std::uint32_t>& obstacle = index.obstacle();
+  const std::vector<std::size_t>& begin = index.begin();
+  std::vector<std::pair<double, std::uint32_t>> by_margin;  // (distance - cutoff, obstacle), ties by obstacle
+  for (std::size_t i = 0; i < n_; ++i) {
+    const auto first = obstacle.begin() + static_cast<std::ptrdiff_t>(begin[i]);
+    const auto last = obstacle.begin() + static_cast<std::ptrdiff_t>(begin[i + 1]);
+    // A craft whose list is unchanged keeps its entries (their order, margins
+    // and where they were measured): the sums do not depend on when the index
+    // was rebuilt for the other craft.
+    if (!gathered_begin_.empty() &&
+        std::equal(first, last, gathered_obstacle_.begin() + static_cast<std::ptrdiff_t>(gathered_begin_[i]),
+                   gathered_obstacle_.begin() + static_cast<std::ptrdiff_t>(gathered_begin_[i + 1]))) {
+      for (std::size_t k = 0; k < kEntryArrays; ++k)
+        std::copy_n(previous_entries_.data() + k * previous_stride + gathered_begin_[i], begin[i + 1] - begin[i],
+                    a[k] + begin[i]);
+      continue;
     }
-    a[kCutoff][e] = obstacle_cutoffs_[obstacle[e]];
-    a[kStrength][e] = o.C / o.L;
-    a[kInverseLength][e] = 1.0 / o.L;
+    const Vec3 xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+    by_margin.clear();
+    for (auto m = first; m != last; ++m)
+      by_margin.emplace_back((xi - field_.obstacles[*m].position_at(t)).norm() - obstacle_cutoffs_[*m], *m);
+    std::sort(by_margin.begin(), by_margin.end());
+    listed_speed_[i] = 0.0;
+    for (std::size_t k = 0; k < by_margin.size(); ++k) {
+      const std::size_t e = begin[i] + k;
+      const Obstacle& o = field_.obstacles[by_margin[k].second];
+      for (int c = 0; c < 3; ++c) {
+        a[kPx + c][e] = o.position[c];
+        a[kWx + c][e] = o.velocity[c];
+      }
+      a[kCutoff][e] = obstacle_cutoffs_[by_margin[k].second];
+      a[kStrength][e] = o.C / o.L;
+      a[kInverseLength][e] = 1.0 / o.L;
+      a[kMargin][e] = by_margin[k].first;
+      listed_speed_[i] = std::max(listed_speed_[i], o.velocity.norm());
+    }
+    std::copy_n(x + 3 * i, 3, gathered_x_.begin() + static_cast<std::ptrdiff_t>(3 * i));
+    gathered_t_[i] = t;
   }
+  gathered_obstacle_ = obstacle;
+  gathered_begin_ = begin;
+}
+
+std::size_t FieldKernel::live_entries_end(std::size_t i, const double* xi, double t) const {
+  const std::size_t first = obstacle_index_->begin()[i], last = obstacle_index_->begin()[i + 1];
+  const double* g = gathered_x_.data() + 3 * i;
+  const double moved = std::sqrt((xi[0] - g[0]) * (xi[0] - g[0]) + (xi[1] - g[1]) * (xi[1] - g[1]) +
+                                 (xi[2] - g[2]) * (xi[2] - g[2]));
+  const double reach = moved + listed_speed_[i] * std::fabs(t - gathered_t_[i]) + kMarginSlack;
+  if (!(reach < kInfinity)) return last;  // a non-finite state: every entry (CVODES rejects the result)
+  const double* margin = entries_.data() + kMargin * entry_stride_;
+  return static_cast<std::size_t>(std::lower_bound(margin + first, margin + last, reach) - margin);
 }
 
 template <bool Keep>
 void FieldKernel::indexed_obstacles(double t, const double* x) {
   ObstacleIndex& index = *obstacle_index_;
-  if (index.update(t, x, n_, 0.0, obstacle_skin_)) gather_entries();
+  if (index.update(t, x, n_, 0.0, obstacle_skin_)) gather_entries(t, x);
   if (obstacles_move_)
     indexed_obstacle_sweep<Keep, true>(t);
   else
@@ -83,25 +151,32 @@ void FieldKernel::indexed_obstacles(double t, const double* x) {
 
 // Craft by craft, each craft's entries in blocks: a craft's position is the
 // same for the whole block, and its terms are summed where they are computed.
+// With Keep the sweep also sums each craft's Jacobian block (and, for moving
+// obstacles, that block applied to the obstacles' velocities): the obstacle
+// terms of craft i depend on x_i alone, so their derivative along any
+// direction is that one 3x3 block times it, and no per-entry data is kept.
 template <bool Keep, bool Moving>
 void FieldKernel::indexed_obstacle_sweep(double t) {
+  constexpr std::size_t kSums = 3 + (Keep ? (Moving ? std::size_t(kCraftSums) : kJacobianSums) : 0);
   const std::size_t* begin = obstacle_index_->begin().data();
   const double* E = entries_.data();
   const std::size_t es = entry_stride_;
   simd::for_blocks(parallel_, n_, kBlock, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t i = lo; i < hi; ++i) {
       const double xi[3] = {xs_[i], xs_[stride_ + i], xs_[2 * stride_ + i]};
-      double v[3] = {0.0, 0.0, 0.0};
-      for (std::size_t e0 = begin[i]; e0 < begin[i + 1]; e0 += kBlock) {
-        const std::size_t len = std::min(kBlock, begin[i + 1] - e0);
-        alignas(64) double w0[kBlock], w1[kBlock], w2[kBlock], d[kBlock], e[kBlock];
+      const std::size_t end = live_entries_end(i, xi, t);
+      double sum[kSums] = {};
+      for (std::size_t e0 = begin[i]; e0 < end; e0 += kEntryBlock) {
+        const std::size_t len = std::min(kEntryBlock, end - e0);
+        alignas(64) double d[kEntryBlock], e[kEntryBlock], term[kSums][kEntryBlock];
 #pragma omp simd
         for (std::size_t k = 0; k < len; ++k) {
           const std::size_t entry = e0 + k;
-          w0[k] = xi[0] - (Moving ? E[kPx * es + entry] + E[kWx * es + entry] * t : E[kPx * es + entry]);
-          w1[k] = xi[1] - (Moving ? E[kPy * es + entry] + E[kWy * es + entry] * t : E[kPy * es + entry]);
-          w2[k] = xi[2] - (Moving ? E[kPz * es + entry] + E[kWz * es + entry] * t : E[kPz * es + entry]);
-          d[k] = std::sqrt(w0[k] * w0[k] + w1[k] * w1[k] + w2[k] * w2[k]);
+          for (std::size_t a = 0; a < 3; ++a) {
+            const double p = E[(kPx + a) * es + entry];
+            term[a][k] = xi[a] - (Moving ? p + E[(kWx + a) * es + entry] * t : p);  // the separation, for now
+          }
+          d[k] = std::sqrt(term[0][k] * term[0][k] + term[1][k] * term[1][k] + term[2][k] * term[2][k]);
           e[k] = -d[k] * E[kInverseLength * es + entry];
         }
         simd::scaled_exp(e, len, 1.0);
@@ -111,23 +186,29 @@ void FieldKernel::indexed_obstacle_sweep(double t) {
           const bool counted = d[k] < E[kCutoff * es + entry] && d[k] > 0.0;
           const double inv = counted ? 1.0 / d[k] : 0.0;
           const double phi = E[kStrength * es + entry] * e[k];
-          const double f = phi * inv;
+          const double phi_r = phi * inv;
           if constexpr (Keep) {
-            near_obstacle_.u(0)[entry] = w0[k] * inv;
-            near_obstacle_.u(1)[entry] = w1[k] * inv;
-            near_obstacle_.u(2)[entry] = w2[k] * inv;
-            near_obstacle_.dphi()[entry] = counted ? -phi * E[kInverseLength * es + entry] : 0.0;
-            near_obstacle_.phi_r()[entry] = f;
+            // The term's Jacobian: phi_r I + c u u^T, u = w / |w|, c = phi' - phi_r.
+            const double u[3] = {term[0][k] * inv, term[1][k] * inv, term[2][k] * inv};
+            const double c = counted ? -phi * E[kInverseLength * es + entry] - phi_r : 0.0;
+            term[3 + kJxx][k] = phi_r + c * u[0] * u[0];
+            term[3 + kJyy][k] = phi_r + c * u[1] * u[1];
+            term[3 + kJzz][k] = phi_r + c * u[2] * u[2];
+            term[3 + kJxy][k] = c * u[0] * u[1];
+            term[3 + kJxz][k] = c * u[0] * u[2];
+            term[3 + kJyz][k] = c * u[1] * u[2];
+            if constexpr (Moving) {
+              const double wv[3] = {E[kWx * es + entry], E[kWy * es + entry], E[kWz * es + entry]};
+              const double cuw = c * (u[0] * wv[0] + u[1] * wv[1] + u[2] * wv[2]);
+              for (std::size_t a = 0; a < 3; ++a) term[3 + kJWx + a][k] = phi_r * wv[a] + cuw * u[a];
+            }
           }
-          w0[k] *= f;  // the term, in place of the separation
-          w1[k] *= f;
-          w2[k] *= f;
+          for (std::size_t a = 0; a < 3; ++a) term[a][k] *= phi_r;  // the term, in place of the separation
         }
-        v[0] += block_sum(w0, len);
-        v[1] += block_sum(w1, len);
-        v[2] += block_sum(w2, len);
+        for (std::size_t s = 0; s < kSums; ++s) sum[s] += block_sum(term[s], len);
       }
-      for (std::size_t a = 0; a < 3; ++a) out_[a * stride_ + i] += v[a];
+      for (std::size_t a = 0; a < 3; ++a) out_[a * stride_ + i] += sum[a];
+      if constexpr (Keep) std::copy(sum + 3, sum + kSums, near_jacobian_.begin() + kCraftSums * i);
     }
   });
 }
@@ -137,37 +218,24 @@ template void FieldKernel::indexed_obstacles<false>(double, const double*);
 
 void FieldKernel::indexed_obstacle_derivative(const double* ds, double dt, double* out, std::size_t lo,
                                               std::size_t hi) const {
-  const std::size_t* begin = obstacle_index_->begin().data();
-  const double* E = entries_.data();
-  const std::size_t es = entry_stride_;
-  const double* U[3] = {near_obstacle_.u(0), near_obstacle_.u(1), near_obstacle_.u(2)};
-  const double* dphi = near_obstacle_.dphi();
-  const double* phi_r = near_obstacle_.phi_r();
-  const bool moving = obstacles_move_;  // static obstacles: no explicit time dependence (and no reads)
   for (std::size_t i = lo; i < hi; ++i) {
-    const double di[3] = {ds[i], ds[stride_ + i], ds[2 * stride_ + i]};
-    double o[3] = {0.0, 0.0, 0.0};
-    for (std::size_t e0 = begin[i]; e0 < begin[i + 1]; e0 += kBlock) {
-      const std::size_t len = std::min(kBlock, begin[i + 1] - e0);
-      alignas(64) double g0[kBlock], g1[kBlock], g2[kBlock];
-#pragma omp simd
-      for (std::size_t k = 0; k < len; ++k) {
-        const std::size_t entry = e0 + k;
-        const double d[3] = {moving ? di[0] - E[kWx * es + entry] * dt : di[0],
-                             moving ? di[1] - E[kWy * es + entry] * dt : di[1],
-                             moving ? di[2] - E[kWz * es + entry] * dt : di[2]};
-        const double u[3] = {U[0][entry], U[1][entry], U[2][entry]};
-        const double ud = (u[0] * d[0] + u[1] * d[1] + u[2] * d[2]) * (dphi[entry] - phi_r[entry]);
-        g0[k] = phi_r[entry] * d[0] + ud * u[0];
-        g1[k] = phi_r[entry] * d[1] + ud * u[1];
-        g2[k] = phi_r[entry] * d[2] + ud * u[2];
-      }
-      o[0] += block_sum(g0, len);
-      o[1] += block_sum(g1, len);
-      o[2] += block_sum(g2, len);
-    }
-    for (std::size_t a = 0; a < 3; ++a) out[a * stride_ + i] += o[a];
+    const double* J = near_jacobian_.data() + kCraftSums * i;
+    const double d[3] = {ds[i], ds[stride_ + i], ds[2 * stride_ + i]};
+    // Moving obstacles: the explicit time dependence is -J w, summed in the sweep.
+    const double jw[3] = {obstacles_move_ ? J[kJWx] * dt : 0.0, obstacles_move_ ? J[kJWy] * dt : 0.0,
+                          obstacles_move_ ? J[kJWz] * dt : 0.0};
+    out[i] += J[kJxx] * d[0] + J[kJxy] * d[1] + J[kJxz] * d[2] - jw[0];
+    out[stride_ + i] += J[kJxy] * d[0] + J[kJyy] * d[1] + J[kJyz] * d[2] - jw[1];
+    out[2 * stride_ + i] += J[kJxz] * d[0] + J[kJyz] * d[1] + J[kJzz] * d[2] - jw[2];
   }
+}
+
+void FieldKernel::add_indexed_obstacle_jacobian(double* J, std::size_t ld) const {
+  constexpr int kSymmetric[3][3] = {{kJxx, kJxy, kJxz}, {kJxy, kJyy, kJyz}, {kJxz, kJyz, kJzz}};
+  for (std::size_t i = 0; i < n_; ++i)
+    for (std::size_t a = 0; a < 3; ++a)
+      for (std::size_t b = 0; b < 3; ++b)
+        J[(3 * i + b) * ld + 3 * i + a] += near_jacobian_[kCraftSums * i + static_cast<std::size_t>(kSymmetric[a][b])];
 }
 
 }  // namespace swarmc

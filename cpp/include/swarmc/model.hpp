@@ -232,13 +232,20 @@ class FieldKernel {
   // The indexed obstacle terms (obstacle_terms.cpp): added into out_ for
   // every craft, and their derivative along ds (by axis) for craft [lo, hi).
   void set_up_obstacles(const std::vector<double>& cutoffs);
-  // Copies the index's entries' obstacle data into entries_ (after each rebuild).
-  void gather_entries();
+  // Copies the index's entries' obstacle data into entries_ (after each
+  // rebuild at t, x), each craft's entries by their margin (distance minus
+  // cutoff) there, closest to being counted first.
+  void gather_entries(double t, const double* x);
+  // The end of craft i's entries that can be within their cutoffs at xi, t:
+  // the rest had a margin larger than craft and obstacle can have closed since.
+  std::size_t live_entries_end(std::size_t i, const double* xi, double t) const;
   template <bool Keep>
   void indexed_obstacles(double t, const double* x);
   template <bool Keep, bool Moving>
   void indexed_obstacle_sweep(double t);
   void indexed_obstacle_derivative(const double* ds, double dt, double* out, std::size_t lo, std::size_t hi) const;
+  // Adds each craft's indexed obstacle Jacobian block to J (the jacobian()'s layout).
+  void add_indexed_obstacle_jacobian(double* J, std::size_t ld) const;
   // Lists each craft's pair ends (pair_begin_, pair_end_) for gather_pairs.
   void index_pairs();
   // out_i += sum of +g_k over the pairs k = (i, j) and of -g_k over k = (j, i),
@@ -265,10 +272,15 @@ class FieldKernel {
   std::optional<ObstacleIndex> obstacle_index_;      // none: every obstacle, every craft
   std::vector<double> obstacle_cutoffs_;             // with the index: each obstacle's cutoff
   double obstacle_skin_ = 0.0;                       // the index's skin
-  Radials near_obstacle_;                            // per index entry (craft, obstacle)
+  std::vector<double> near_jacobian_;                // per craft: its indexed terms' Jacobian sums (obstacle_terms.cpp)
   AlignedBuffer entries_;                            // the entries' obstacle data by array (obstacle_terms.cpp)
   bool obstacles_move_ = false;                      // any obstacle with a velocity
   std::size_t entry_stride_ = 0;                     // the entry arrays' stride (0: not gathered yet)
+  AlignedBuffer previous_entries_;                   // the last gather's entries (kept for unchanged craft)
+  std::vector<std::uint32_t> gathered_obstacle_;     // the index's lists at the last gather
+  std::vector<std::size_t> gathered_begin_;
+  std::vector<double> gathered_x_, gathered_t_;      // per craft: where and when its entries were gathered
+  std::vector<double> listed_speed_;                 // per craft: the fastest of its entries' obstacles
 };
 
 }  // namespace swarmc
