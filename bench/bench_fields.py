@@ -15,7 +15,7 @@ push grows as count x C x L^2), a field the swarm flies through. Then, at
 --compare particles, the index against every obstacle (obstacle_search="all")
 in the same run: the ratio of their times and the differences of fuel and
 clearance. --craft 1000 flies Scenario.scaled(1000) instead (the field's box
-moved to where that swarm flies; --t-final shortens the run).
+widened in y and z to that swarm's launch circle; --t-final shortens the run).
 The machine may be shared: the CPU time and the ratio are the figures to read.
 """
 
@@ -29,13 +29,14 @@ PAPER_BOX = ([8.0, -30.0, -30.0], [80.0, 30.0, 30.0])
 
 
 def field_box(base):
-    """The paper's box for the paper's swarm; for another, the same box shifted to its launch centre."""
+    """The paper's box for the paper's swarm; for a larger one the same x range
+    with y and z widened to the launch circle's radius plus the paper's 30 m,
+    so that every craft starts its flight through the field."""
     if base.count == 20:
         return PAPER_BOX
-    centre = base.positions.mean(axis=0)
     lo, hi = PAPER_BOX
-    return ([lo[0] + centre[0], lo[1] + centre[1], lo[2] + centre[2]],
-            [hi[0] + centre[0], hi[1] + centre[1], hi[2] + centre[2]])
+    half = float(abs(base.positions[:, 1:]).max()) + 30.0
+    return ([lo[0], -half, -half], [hi[0], half, half])
 
 
 def field_scenario(count, craft, length=1.0, t_final=None):
