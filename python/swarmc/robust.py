@@ -1,7 +1,7 @@
 """The stochastic paper: the nominal and the robust optimum under dispersions.
 
     python -m swarmc.robust [--out DIR] [--variant paper|ring|both] [--samples S] [--budget N]
-                            [--ring-budget N] [--threads N] [--quick]
+                            [--ring-samples S] [--ring-budget N] [--threads N] [--quick]
 
 The paper scenario with launch positions dispersed by 0.02 m per axis,
 obstacle positions by 0.5 m and obstacle velocities by 0.02 m/s (MODEL.md
@@ -16,7 +16,9 @@ time), and writes results.json and the figures.
 The ring variant (issue 13's last job, MODEL.md sections 8 and 9) adds a
 slab of ring particles across the path (:data:`RING_FIELD`, drawn afresh in
 every sample), collisions model "lose" and max_lost = 0, so that a lost
-craft is a violation; the table gains P(lost >= 1) and the mean number of
+craft is a violation; its robust run trains on --ring-samples samples
+(default 32: a loss is a rare event, and 16 loss-free draws are too easily
+found by chance); the table gains P(lost >= 1) and the mean number of
 craft lost, and ring_results.json and the ring_*.png figures are written.
 """
 
@@ -49,12 +51,13 @@ VARIANTS = ("paper", "ring")
 
 # A slab of ring particles the swarm crosses after the paper's obstacles, with
 # time left to re-form before t_f; wider than any formation within the bounds
-# (r <= 15), so no parameter set flies around it. Weak, short-ranged particles
-# (C = 1, L = 0.5) with q = 3 radii: dense enough that the nominal optimum
-# loses craft in a noticeable share of draws, sparse enough that a simulation
-# costs a few paper simulations.
+# (r <= 15), so no parameter set flies around it. Particles of C = 1.5,
+# L = 0.75 with q = 3 radii: at C = 1, L = 0.5 they barely deflect a craft, so
+# no parameter set keeps losses rare; at C = 2 the soft formations the fuel
+# favours lose none, so there is no risk to design against (BENCHMARKS.md 7e).
+# Sparse enough that a simulation costs a few paper simulations.
 RING_FIELD = {"count": 50, "box_min": [30.0, -20.0, -20.0], "box_max": [38.0, 20.0, 20.0],
-              "radius_min": 0.05, "radius_max": 1.0, "q": 3.0, "C": 1.0, "L": 0.5, "seed": 1}
+              "radius_min": 0.05, "radius_max": 1.0, "q": 3.0, "C": 1.5, "L": 0.75, "seed": 1}
 
 
 def stochastic_paper(seed: int = 1) -> Scenario:
@@ -195,7 +198,7 @@ def _paper_variant(args) -> None:
 
 def _ring_variant(args) -> None:
     sc = ring_paper()
-    budgets = (32, 64, 2, 8) if args.quick else (args.ring_budget // 4, args.ring_budget, args.samples,
+    budgets = (32, 64, 2, 8) if args.quick else (args.ring_budget // 4, args.ring_budget, args.ring_samples,
                                             VALIDATION_SAMPLES)
     print(f"\n{sc} with dispersions {DISPERSIONS}, the field redrawn per sample")
     rows, nominal, robust = _run(sc, ring_out_of_sample, *budgets, args)
@@ -222,9 +225,11 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="out/robust", help="folder for the figures and results (default: out/robust)")
     ap.add_argument("--variant", choices=(*VARIANTS, "both"), default="both",
                     help="the paper scenario, its ring-field variant, or both (default)")
-    ap.add_argument("--samples", type=int, default=16, help="training samples of the robust runs (default 16)")
+    ap.add_argument("--samples", type=int, default=16, help="training samples of the paper's robust run (default 16)")
     ap.add_argument("--chance", type=float, default=0.05, help="the robust runs' chance (default 0.05)")
     ap.add_argument("--budget", type=int, default=10000, help="the paper's robust run's simulations (default 10000)")
+    ap.add_argument("--ring-samples", type=int, default=32,
+                    help="training samples of the ring's robust run (default 32)")
     ap.add_argument("--ring-budget", type=int, default=4000,
                     help="the ring's robust run's simulations, its nominal run a quarter of them (default 4000)")
     ap.add_argument("--seed", type=int, default=1, help="optimiser seed (default 1)")
