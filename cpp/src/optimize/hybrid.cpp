@@ -26,15 +26,13 @@ constexpr double kFtolRel = 1e-7, kXtolRel = 1e-5;
 constexpr std::size_t kStallPoints = 5;
 constexpr double kStallGain = 1e-5;
 
-using Log = std::vector<std::pair<std::vector<double>, LocalAnswer>>;
-
 bool feasible(const LocalAnswer& a) {
   return !a.failed && std::all_of(a.constraints.begin(), a.constraints.end(),
                                   [](double g) { return g <= kConstraintMargin; });
 }
 
 // The logged point with the lowest feasible objective (none: the last one).
-const std::vector<double>& best_point(const Log& log) {
+const std::vector<double>& best_point(const LocalLog& log) {
   std::size_t best = log.size() - 1;
   for (std::size_t k = 0; k < log.size(); ++k)
     if (feasible(log[k].second) && (!feasible(log[best].second) || log[k].second.objective < log[best].second.objective))
@@ -42,7 +40,7 @@ const std::vector<double>& best_point(const Log& log) {
   return log[best].first;
 }
 
-bool stalled(const Log& log) {
+bool stalled(const LocalLog& log) {
   if (log.size() <= kStallPoints) return false;
   double before = INFINITY, now = INFINITY;
   for (std::size_t k = 0; k < log.size(); ++k) {
@@ -80,7 +78,7 @@ LocalAnswer answer_from_json(const nlohmann::json& j, std::size_t n, std::size_t
 }
 
 std::unique_ptr<LocalSearch> make_search(const std::vector<double>& start,
-                                         std::vector<std::pair<std::vector<double>, LocalAnswer>> replay = {}) {
+                                         LocalLog replay = {}) {
   LocalSettings settings;
   settings.constraints = constraint_rules().size();
   settings.ftol_rel = kFtolRel;
@@ -103,8 +101,7 @@ HybridOptimizer::HybridOptimizer(const SearchSpace& space, const OptimizerSettin
       ga_budget_(static_cast<long>(std::floor(real_option(kName, s, "ga_fraction", space.dimension()) *
                                               static_cast<double>(s.max_evaluations)))),
       max_local_runs_(integer_option(kName, s, "local_runs", space.dimension())),
-      max_parallel_(integer_option(kName, s, "local_parallel", space.dimension())),
-      max_evaluations_(s.max_evaluations) {}
+      max_parallel_(integer_option(kName, s, "local_parallel", space.dimension())) {}
 
 HybridOptimizer::~HybridOptimizer() = default;
 
@@ -120,7 +117,7 @@ std::vector<std::vector<double>> HybridOptimizer::propose() {
   if (!local_phase_) return RealGA::propose();
   // The searches' points in their order, each distinct x once, as many as the
   // budget holds (the rest wait for the next batch, which the budget ends).
-  const long room = std::max(1L, max_evaluations_ - evaluations());
+  const long room = std::max(1L, max_evaluations() - evaluations());
   std::vector<std::vector<double>> batch;
   for (ActiveSearch& a : active_) {
     std::vector<double> x = from_unit(a.next);
@@ -248,7 +245,7 @@ void HybridOptimizer::restore_method_state(const nlohmann::json& j) {
     a.slot = entry.at("slot").get<long>();
     expect_state(local_phase && a.start < starts.size() && a.slot >= -1 && a.slot < batch_size,
                  "a search without its start or its batch slot");
-    std::vector<std::pair<std::vector<double>, LocalAnswer>> log;
+    LocalLog log;
     for (const nlohmann::json& step : entry.at("log"))
       log.emplace_back(exact_doubles(step.at("x"), "log x", n), answer_from_json(step.at("answer"), n, m));
     // The search replays its log from its start: it must stand at the pending point again.

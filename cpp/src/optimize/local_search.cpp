@@ -34,7 +34,7 @@ struct LocalCallbacks {
 };
 
 LocalSearch::LocalSearch(std::vector<double> start, LocalSettings settings,
-                         std::vector<std::pair<std::vector<double>, LocalAnswer>> replay)
+                         LocalLog replay)
     : settings_(settings), log_(std::move(replay)) {
   for (std::size_t k = 0; k < log_.size(); ++k) logged_.emplace(log_[k].first, k);
   thread_ = std::thread(&LocalSearch::search, this, std::move(start));

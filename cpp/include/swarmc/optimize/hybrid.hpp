@@ -56,7 +56,7 @@ class HybridOptimizer : public RealGA {
   bool start_search();
   LocalAnswer answer_of(const GradientEvaluation& g) const;
 
-  long ga_budget_, max_local_runs_, max_parallel_, max_evaluations_;
+  long ga_budget_, max_local_runs_, max_parallel_;
   bool local_phase_ = false;
   double scale_ = 1;                        // the objective's divisor: |fuel| of the GA's best
   std::vector<std::vector<double>> starts_, ends_;  // unit coordinates of each search

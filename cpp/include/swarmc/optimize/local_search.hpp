@@ -30,13 +30,16 @@ struct LocalSettings {
   double ftol_rel = 1e-7, xtol_rel = 1e-6;
 };
 
+// Every point a search asked and its answer, in order.
+using LocalLog = std::vector<std::pair<std::vector<double>, LocalAnswer>>;
+
 class LocalSearch {
  public:
   // Starts SLSQP from `start` in the box [0, 1]^n. The points of `replay`
   // (a log() of an earlier search from the same start) are answered from it
   // without a handoff, so a restored search goes on exactly where it stood.
   LocalSearch(std::vector<double> start, LocalSettings settings,
-              std::vector<std::pair<std::vector<double>, LocalAnswer>> replay = {});
+              LocalLog replay = {});
   ~LocalSearch();  // stops the search (if it still runs) and joins its thread
   LocalSearch(const LocalSearch&) = delete;
   LocalSearch& operator=(const LocalSearch&) = delete;
@@ -46,7 +49,7 @@ class LocalSearch {
   // The answer at the point next_point() returned.
   void answer(const LocalAnswer& a);
   // Every point answered, in order (repeats are answered from it, not asked).
-  const std::vector<std::pair<std::vector<double>, LocalAnswer>>& log() const { return log_; }
+  const LocalLog& log() const { return log_; }
   // Once ended: NLopt's result code and where it ended.
   int status() const { return status_; }
   const std::vector<double>& last() const { return last_; }
@@ -58,7 +61,7 @@ class LocalSearch {
   friend struct LocalCallbacks;
 
   LocalSettings settings_;
-  std::vector<std::pair<std::vector<double>, LocalAnswer>> log_;
+  LocalLog log_;
   std::map<std::vector<double>, std::size_t> logged_;  // x -> its log index
   std::mutex mutex_;
   std::condition_variable changed_;

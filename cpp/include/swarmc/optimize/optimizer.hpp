@@ -79,6 +79,8 @@ class Optimizer {
   bool converged() const { return converged_; }
   const std::string& message() const { return message_; }
   const Candidate& best() const { return best_; }
+  // The budget in simulations.
+  long max_evaluations() const { return max_evaluations_; }
   // Simulations told so far: candidates times simulations_per_candidate().
   long evaluations() const { return evaluations_; }
   // What one candidate costs of max_evaluations: 1, or a robust candidate's
