@@ -30,7 +30,13 @@ int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
   auto* p = static_cast<OdeSystem*>(data);
   const auto t0 = Clock::now();
   double* out = N_VGetArrayPointer(ydot);
-  p->rhs.velocity_only(t, N_VGetArrayPointer(y), out);
+  if (p->rhs_through_point) {
+    const double* v = p->rhs_point.velocity(t, N_VGetArrayPointer(y));
+    std::copy(v, v + 3 * p->n, out);
+  } else {
+    p->rhs.velocity_only(t, N_VGetArrayPointer(y), out);
+    p->rhs_point.forget();
+  }
   p->stats->rhs_seconds += seconds_since(t0);
   return all_finite(out, 3 * p->n) ? 0 : 1;  // recoverable: CVODES retries a smaller step
 }
@@ -39,12 +45,12 @@ int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
 int quad_fn(sunrealtype t, N_Vector y, N_Vector qdot, void* data) {
   auto* p = static_cast<OdeSystem*>(data);
   const auto t0 = Clock::now();
-  p->rhs.velocity(t, N_VGetArrayPointer(y), p->v.data());
-  p->rhs.derivative(p->v.data(), 1.0, p->a.data());
+  const double* vs = p->rhs_point.velocity(t, N_VGetArrayPointer(y));
+  const double* as = p->rhs_point.acceleration();
   double* q = N_VGetArrayPointer(qdot);
   for (std::size_t i = 0; i < p->n; ++i) {
-    const double* a = &p->a[3 * i];
-    const double* v = &p->v[3 * i];
+    const double* a = &as[3 * i];
+    const double* v = &vs[3 * i];
     q[i] = p->mass * std::fabs(a[0] * v[0] + a[1] * v[1] + a[2] * v[2]);
     q[p->n + i] = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
   }
@@ -134,10 +140,10 @@ OdeSystem::OdeSystem(const Field& field, std::size_t craft, double cutoff, doubl
                      SolverStats& solver_stats, const std::vector<double>& obstacle_cutoffs)
     : rhs(field, craft, cutoff, obstacle_cutoffs),
       jac(field, craft, cutoff, obstacle_cutoffs),
+      rhs_point(rhs),
       n(craft),
       mass(craft_mass),
       v(3 * craft),
-      a(3 * craft),
       stats(&solver_stats) {}
 
 void check(int flag, const char* what, const OdeSystem& system) {

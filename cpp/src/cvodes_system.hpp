@@ -11,6 +11,7 @@
 #include <sundials/sundials_matrix.h>
 #include <sundials/sundials_nonlinearsolver.h>
 
+#include "kernel_point.hpp"
 #include "swarmc/simulate.hpp"
 
 namespace swarmc {
@@ -18,16 +19,24 @@ namespace swarmc {
 class ContactWatch;
 
 // Everything the CVODES callbacks need. The rhs kernel serves the right-hand
-// side, the quadrature and the outputs; the Jacobian kernel keeps its point
-// between the Jacobian-times-vector setup and the products.
+// side, the quadrature and the outputs (its point: rhs_point, through which
+// every velocity() of it goes); the Jacobian kernel keeps its point between
+// the Jacobian-times-vector setup and the products.
 struct OdeSystem {
   OdeSystem(const Field& field, std::size_t craft, double cutoff, double craft_mass, SolverStats& solver_stats,
             const std::vector<double>& obstacle_cutoffs = {});
+  OdeSystem(const OdeSystem&) = delete;  // rhs_point refers to rhs
+  OdeSystem& operator=(const OdeSystem&) = delete;
 
   FieldKernel rhs, jac;
+  KernelPoint rhs_point;
+  // The right-hand side through rhs_point too (a sensitivity run: the state's
+  // value at a step's converged point then serves the quadrature and the
+  // sensitivities); otherwise the cheaper velocity_only().
+  bool rhs_through_point = false;
   std::size_t n;
   double mass;
-  std::vector<double> v, a;  // scratch for the quadrature
+  std::vector<double> v;  // scratch: the Jacobian kernel's velocity
   SolverStats* stats;
   ContactWatch* watch = nullptr;  // collisions model "lose": the contacts as CVODES roots
   std::string error;  // the last CVODES error message

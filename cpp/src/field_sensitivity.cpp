@@ -36,7 +36,18 @@ std::size_t differentiable_parameter_index(const std::string& name) {
 }
 
 FieldSensitivity::FieldSensitivity(const Field& field, std::size_t craft, std::vector<std::size_t> wrt)
-    : field_(field), n_(craft), wrt_(std::move(wrt)), xm_(3 * craft), vm_(3 * craft), x2_(3 * craft), v2_(3 * craft) {
+    : field_(field),
+      n_(craft),
+      wrt_(std::move(wrt)),
+      fp_(wrt_.size() * 3 * craft),
+      fp_rows_(wrt_.size()),
+      s_(static_cast<Eigen::Index>(3 * craft), static_cast<Eigen::Index>(wrt_.size())),
+      js_(s_.rows(), s_.cols()),
+      xm_(3 * craft),
+      vm_(3 * craft),
+      x2_(3 * craft),
+      v2_(3 * craft) {
+  for (std::size_t k = 0; k < wrt_.size(); ++k) fp_rows_[k] = &fp_[k * 3 * craft];
   // The formation terms' parameters by hand (formation_derivatives.hpp); the
   // others on dual numbers, those of the same terms sharing an evaluation of those terms alone.
   for (std::size_t k = 0; k < wrt_.size(); ++k) {
@@ -77,16 +88,31 @@ void FieldSensitivity::add_parameter_derivatives(double t, const double* x, doub
   }
 }
 
-void FieldSensitivity::velocity_derivatives(const FieldKernel& kernel, double t, const double* x,
-                                            const double* const* s, double* const* out) {
-  for (std::size_t k = 0; k < wrt_.size(); ++k) {
-    if (s) {
-      kernel.derivative(s[k], 0.0, out[k]);
-    } else {
-      std::fill(out[k], out[k] + 3 * n_, 0.0);
+void FieldSensitivity::velocity_derivatives(KernelPoint& point, double t, const double* x, const double* const* s,
+                                            double* const* out) {
+  const std::size_t ns = wrt_.size(), dim = 3 * n_;
+  point.velocity(t, x);
+  if (fp_generation_ != point.generation()) {
+    std::fill(fp_.begin(), fp_.end(), 0.0);
+    add_parameter_derivatives(t, x, fp_rows_.data());
+    fp_generation_ = point.generation();
+  }
+  if (s && n_ <= kDenseCraft && ns > 1) {
+    const auto rows = static_cast<Eigen::Index>(dim);
+    for (std::size_t k = 0; k < ns; ++k) s_.col(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::VectorXd>(s[k], rows);
+    js_.noalias() = point.jacobian() * s_;
+    for (std::size_t k = 0; k < ns; ++k) Eigen::Map<Eigen::VectorXd>(out[k], rows) = js_.col(static_cast<Eigen::Index>(k));
+  } else {
+    for (std::size_t k = 0; k < ns; ++k) {
+      if (s) {
+        point.kernel().derivative(s[k], 0.0, out[k]);
+      } else {
+        std::fill(out[k], out[k] + dim, 0.0);
+      }
     }
   }
-  add_parameter_derivatives(t, x, out);
+  for (std::size_t k = 0; k < ns; ++k)
+    for (std::size_t a = 0; a < dim; ++a) out[k][a] += fp_rows_[k][a];
 }
 
 void FieldSensitivity::acceleration_derivative(std::size_t k, double t, const double* x, const double* v,

@@ -1,8 +1,13 @@
 // A field kernel held at one point (t, x), evaluated again only when the point
-// moves. CVODES's staggered corrector calls the sensitivities' right-hand side
-// repeatedly at the same converged state, and the work gradient reads the
-// step's end there too: the value sweep (every exp and sqrt) is done once.
+// moves, with what follows from the point computed once there. In a
+// sensitivity run CVODES evaluates the right-hand side, the fuel quadrature
+// and the sensitivities' right-hand side (repeatedly, in the staggered
+// corrector) at each step's converged state, and the work gradient reads the
+// step's end there too: one value sweep (every exp and sqrt), one
+// acceleration and one Jacobian serve them all.
 #pragma once
+
+#include <Eigen/Core>
 
 #include <algorithm>
 #include <cstddef>
@@ -15,25 +20,55 @@ namespace swarmc {
 class KernelPoint {
  public:
   explicit KernelPoint(FieldKernel& kernel) : kernel_(kernel), x_(3 * kernel.craft()), v_(3 * kernel.craft()) {}
+  KernelPoint(const KernelPoint&) = delete;
+  KernelPoint& operator=(const KernelPoint&) = delete;
 
   // v = f(x, t), the kernel's point being (x, t) for derivative() afterwards.
-  // Every move of the kernel's point goes through here (the cache would be stale otherwise).
+  // Every velocity() of the kernel goes through here, and every
+  // velocity_only() is followed by forget() (the cache would be stale otherwise).
   const double* velocity(double t, const double* x) {
     if (!(valid_ && t == t_ && std::equal(x_.begin(), x_.end(), x))) {
       kernel_.velocity(t, x, v_.data());
       std::copy(x, x + x_.size(), x_.begin());
       t_ = t;
       valid_ = true;
+      ++generation_;
     }
     return v_.data();
   }
+  // The kernel's point has moved without velocity().
+  void forget() { valid_ = false; }
+
+  // a = (df/dx) v + df/dt at the point (the acceleration along the flow).
+  const double* acceleration() {
+    if (acceleration_generation_ != generation_) {
+      a_.resize(v_.size());
+      kernel_.derivative(v_.data(), 1.0, a_.data());
+      acceleration_generation_ = generation_;
+    }
+    return a_.data();
+  }
+  // df/dx at the point, dense (3n x 3n).
+  const Eigen::MatrixXd& jacobian() {
+    if (jacobian_generation_ != generation_) {
+      jacobian_.resize(static_cast<Eigen::Index>(v_.size()), static_cast<Eigen::Index>(v_.size()));
+      kernel_.jacobian(jacobian_.data(), v_.size());
+      jacobian_generation_ = generation_;
+    }
+    return jacobian_;
+  }
+  // Changes whenever the point moves: what is derived from the point is current while it holds.
+  unsigned long generation() const { return generation_; }
+
   const FieldKernel& kernel() const { return kernel_; }
 
  private:
   FieldKernel& kernel_;
   double t_ = 0.0;
-  std::vector<double> x_, v_;
+  std::vector<double> x_, v_, a_;
+  Eigen::MatrixXd jacobian_;
   bool valid_ = false;
+  unsigned long generation_ = 0, acceleration_generation_ = 0, jacobian_generation_ = 0;
 };
 
 }  // namespace swarmc

@@ -45,7 +45,7 @@ class SensitivityHooks : public IntegrationHooks {
  public:
   SensitivityHooks(const Scenario& scenario, std::vector<std::size_t> wrt)
       : scenario_(scenario), n_(scenario.count()), ns_(wrt.size()), field_(scenario.field, n_, std::move(wrt)),
-        a_(3 * n_), da_(3 * n_), dv_(ns_ * 3 * n_), s_rows_(ns_), out_rows_(ns_), dv_rows_(ns_),
+        da_(3 * n_), dv_(ns_ * 3 * n_), s_rows_(ns_), out_rows_(ns_), dv_rows_(ns_),
         launch_work_(ns_, 0.0), launch_delta_v_(ns_ * n_, 0.0), separation_(ns_, 0.0), clearance_(ns_, 0.0),
         delta_v_(delta_v_wanted(scenario)) {
     for (std::size_t k = 0; k < ns_; ++k) dv_rows_[k] = &dv_[k * 3 * n_];
@@ -54,8 +54,8 @@ class SensitivityHooks : public IntegrationHooks {
   void set_up(Sundials& sun, OdeSystem& system, const RunSettings&, const double* v0) override {
     system.hooks_data = this;
     system_ = &system;
-    kernel_ = std::make_unique<FieldKernel>(system.rhs.field(), n_, system.rhs.pair_cutoff());
-    point_ = std::make_unique<KernelPoint>(*kernel_);
+    point_ = &system.rhs_point;
+    system.rhs_through_point = true;
     charge_launch(v0);
     if (ns_ == 0) return;
     const int ns = static_cast<int>(ns_);
@@ -164,7 +164,7 @@ class SensitivityHooks : public IntegrationHooks {
   void velocity_derivatives(double t, const double* x, N_Vector* s, double* const* out) {
     v_ = point_->velocity(t, x);
     for (std::size_t k = 0; k < ns_; ++k) s_rows_[k] = N_VGetArrayPointer(s[k]);
-    field_.velocity_derivatives(*kernel_, t, x, s_rows_.data(), out);
+    field_.velocity_derivatives(*point_, t, x, s_rows_.data(), out);
   }
 
   int sensitivity_rhs(double t, const double* x, N_Vector* s, N_Vector* s_dot) {
@@ -181,14 +181,14 @@ class SensitivityHooks : public IntegrationHooks {
   int fuel_rhs(double t, const double* x, N_Vector* s, N_Vector* q_dot) {
     const auto t0 = Clock::now();
     velocity_derivatives(t, x, s, dv_rows_.data());
-    kernel_->derivative(v_, 1.0, a_.data());
+    const double* a_all = point_->acceleration();
     bool finite = true;
     for (std::size_t k = 0; k < ns_; ++k) {
       const double* sk = N_VGetArrayPointer(s[k]);
       field_.acceleration_derivative(k, t, x, v_, sk, dv_rows_[k], da_.data());
       double* q = N_VGetArrayPointer(q_dot[k]);
       for (std::size_t i = 0; i < n_; ++i) {
-        const double *a = &a_[3 * i], *da = &da_[3 * i];
+        const double *a = &a_all[3 * i], *da = &da_[3 * i];
         q[i] = 0.0;
         q[n_ + i] = norm_derivative(a, da);
       }
@@ -210,7 +210,7 @@ class SensitivityHooks : public IntegrationHooks {
   void charge_launch(const double* v0) {
     if (!scenario_.simulation.launch_from_rest) return;
     const std::vector<double> x0 = position_at_launch();
-    field_.velocity_derivatives(*kernel_, 0.0, x0.data(), nullptr, dv_rows_.data());
+    field_.velocity_derivatives(*point_, 0.0, x0.data(), nullptr, dv_rows_.data());
     for (std::size_t k = 0; k < ns_; ++k) {
       for (std::size_t i = 0; i < n_; ++i) {
         launch_work_[k] += scenario_.mass * dot3(&v0[3 * i], &dv_rows_[k][3 * i]);
@@ -262,11 +262,10 @@ class SensitivityHooks : public IntegrationHooks {
   const Scenario& scenario_;
   std::size_t n_, ns_;
   FieldSensitivity field_;
-  std::unique_ptr<FieldKernel> kernel_;  // for the sensitivities' callbacks alone
-  std::unique_ptr<KernelPoint> point_;   // kernel_'s point: every velocity() through it
+  KernelPoint* point_ = nullptr;           // the system's rhs kernel at its point, shared with the state's callbacks
   OdeSystem* system_ = nullptr;
   const double* v_ = nullptr;             // the velocity at point_'s point
-  std::vector<double> a_, da_;            // scratch, 3N each
+  std::vector<double> da_;                // scratch, 3N
   std::vector<double> dv_;                // scratch, dv/dp_k for every k (K x 3N)
   std::vector<const double*> s_rows_;     // the sensitivities' arrays in a callback
   std::vector<double*> out_rows_, dv_rows_;  // their derivatives' arrays; dv_'s rows

@@ -20,7 +20,6 @@ WorkGradient::WorkGradient(KernelPoint& point, FieldSensitivity& field, std::siz
       g_(craft),
       g_step_(craft),
       g_end_(craft),
-      a_(3 * craft),
       dv_(field.parameters() * 3 * craft),
       s_rows_(field.parameters()),
       dv_rows_(field.parameters()),
@@ -31,15 +30,15 @@ WorkGradient::WorkGradient(KernelPoint& point, FieldSensitivity& field, std::siz
 
 void WorkGradient::flow_power(double t, const double* x, std::vector<double>& g_out) {
   const double* v = point_.velocity(t, x);
-  point_.kernel().derivative(v, 1.0, a_.data());
-  for (std::size_t i = 0; i < n_; ++i) g_out[i] = dot3(&a_[3 * i], &v[3 * i]);
+  const double* a = point_.acceleration();
+  for (std::size_t i = 0; i < n_; ++i) g_out[i] = dot3(&a[3 * i], &v[3 * i]);
 }
 
 void WorkGradient::endpoint_terms(double t, const double* x, N_Vector* s) {
   const std::size_t ns = field_.parameters();
   const double* v = point_.velocity(t, x);
   for (std::size_t k = 0; k < ns; ++k) s_rows_[k] = s ? N_VGetArrayPointer(s[k]) : nullptr;
-  field_.velocity_derivatives(point_.kernel(), t, x, s ? s_rows_.data() : nullptr, dv_rows_.data());
+  field_.velocity_derivatives(point_, t, x, s ? s_rows_.data() : nullptr, dv_rows_.data());
   for (std::size_t k = 0; k < ns; ++k)
     for (std::size_t i = 0; i < n_; ++i) d_[i * ns + k] = dot3(&v[3 * i], &dv_rows_[k][3 * i]);
 }

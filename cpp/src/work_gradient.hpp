@@ -64,7 +64,6 @@ class WorkGradient {
   std::vector<double> sign_;        // sigma_i of the current piece (0 before g_i left 0)
   std::vector<double> g_, g_step_;  // g at the last step's end, at this one's
   std::vector<double> g_end_;       // g at a trial point of zero_of()
-  std::vector<double> a_;           // scratch, 3N
   std::vector<double> dv_;          // scratch, dv/dp_k for every k (K x 3N)
   std::vector<const double*> s_rows_;
   std::vector<double*> dv_rows_;    // dv_'s rows
