@@ -61,7 +61,7 @@ endfunction()
 # The field kernel: its loops vectorise only if sqrt need not set errno
 # (nothing reads it). model.cpp does not compile without the flag.
 add_library(swarmc_field_kernel OBJECT
-  cpp/src/model.cpp cpp/src/obstacle_terms.cpp)
+  cpp/src/model.cpp cpp/src/kernel_jacobian.cpp cpp/src/obstacle_terms.cpp)
 swarmc_engine_part(swarmc_field_kernel)
 target_compile_options(swarmc_field_kernel PRIVATE -fno-math-errno)
 # Its exponentials use glibc's vector math library where there is one.

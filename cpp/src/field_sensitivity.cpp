@@ -41,8 +41,6 @@ FieldSensitivity::FieldSensitivity(const Field& field, std::size_t craft, std::v
       wrt_(std::move(wrt)),
       fp_(wrt_.size() * 3 * craft),
       fp_rows_(wrt_.size()),
-      s_(static_cast<Eigen::Index>(3 * craft), static_cast<Eigen::Index>(wrt_.size())),
-      js_(s_.rows(), s_.cols()),
       xm_(3 * craft),
       vm_(3 * craft),
       x2_(3 * craft),
@@ -97,19 +95,10 @@ void FieldSensitivity::velocity_derivatives(KernelPoint& point, double t, const 
     add_parameter_derivatives(t, x, fp_rows_.data());
     fp_generation_ = point.generation();
   }
-  if (s && n_ <= kDenseCraft && ns > 1) {
-    const auto rows = static_cast<Eigen::Index>(dim);
-    for (std::size_t k = 0; k < ns; ++k) s_.col(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::VectorXd>(s[k], rows);
-    js_.noalias() = point.jacobian() * s_;
-    for (std::size_t k = 0; k < ns; ++k) Eigen::Map<Eigen::VectorXd>(out[k], rows) = js_.col(static_cast<Eigen::Index>(k));
+  if (s) {
+    point.kernel().derivatives(s, ns, out);
   } else {
-    for (std::size_t k = 0; k < ns; ++k) {
-      if (s) {
-        point.kernel().derivative(s[k], 0.0, out[k]);
-      } else {
-        std::fill(out[k], out[k] + dim, 0.0);
-      }
-    }
+    for (std::size_t k = 0; k < ns; ++k) std::fill(out[k], out[k] + dim, 0.0);
   }
   for (std::size_t k = 0; k < ns; ++k)
     for (std::size_t a = 0; a < dim; ++a) out[k][a] += fp_rows_[k][a];

@@ -39,8 +39,7 @@ class FieldSensitivity {
   void add_parameter_derivatives(double t, const double* x, double* const* out);
   // out[k] = dv/dp_k = (df/dx) s[k] + df/dp_k for every k at (x, t), the
   // point's kernel moved there; s = nullptr: s = 0. df/dp is computed once
-  // per point, and for a small swarm (df/dx) s by one product with the
-  // point's dense Jacobian (cheaper than a directional derivative per k).
+  // per point (the staggered corrector asks again with new s).
   void velocity_derivatives(KernelPoint& point, double t, const double* x, const double* const* s,
                             double* const* out);
   // The total derivative by p_k of the acceleration along the flow,
@@ -63,12 +62,9 @@ class FieldSensitivity {
   std::vector<std::size_t> formation_, formation_slots_;  // the formation terms' parameters: positions in wrt_, indices
   std::vector<double*> formation_out_;                  // scratch: their rows of out
   std::vector<std::vector<std::size_t>> chunks_;  // the others: positions in wrt_, at most kChunk each, one kind of terms
-  // Swarms up to this many craft take (df/dx) s from the dense Jacobian.
-  static constexpr std::size_t kDenseCraft = 64;
   std::vector<double> fp_;                 // df/dp_k at the point of generation fp_generation_ (K x 3N)
   std::vector<double*> fp_rows_;
   unsigned long fp_generation_ = 0;
-  Eigen::MatrixXd s_, js_;                 // scratch: the s_k as columns, (df/dx) s_k
   std::vector<M> xm_, vm_;
   std::vector<DD> x2_, v2_;
 };

@@ -3,11 +3,9 @@
 // sensitivity run CVODES evaluates the right-hand side, the fuel quadrature
 // and the sensitivities' right-hand side (repeatedly, in the staggered
 // corrector) at each step's converged state, and the work gradient reads the
-// step's end there too: one value sweep (every exp and sqrt), one
-// acceleration and one Jacobian serve them all.
+// step's end there too: one value sweep (every exp and sqrt) and one
+// acceleration serve them all.
 #pragma once
-
-#include <Eigen/Core>
 
 #include <algorithm>
 #include <cstddef>
@@ -48,15 +46,6 @@ class KernelPoint {
     }
     return a_.data();
   }
-  // df/dx at the point, dense (3n x 3n).
-  const Eigen::MatrixXd& jacobian() {
-    if (jacobian_generation_ != generation_) {
-      jacobian_.resize(static_cast<Eigen::Index>(v_.size()), static_cast<Eigen::Index>(v_.size()));
-      kernel_.jacobian(jacobian_.data(), v_.size());
-      jacobian_generation_ = generation_;
-    }
-    return jacobian_;
-  }
   // Changes whenever the point moves: what is derived from the point is current while it holds.
   unsigned long generation() const { return generation_; }
 
@@ -66,9 +55,8 @@ class KernelPoint {
   FieldKernel& kernel_;
   double t_ = 0.0;
   std::vector<double> x_, v_, a_;
-  Eigen::MatrixXd jacobian_;
   bool valid_ = false;
-  unsigned long generation_ = 0, acceleration_generation_ = 0, jacobian_generation_ = 0;
+  unsigned long generation_ = 0, acceleration_generation_ = 0;
 };
 
 }  // namespace swarmc

@@ -1,5 +1,6 @@
 // The hand-derived field kernel (FieldKernel, model.hpp): value sweeps by axis
-// over craft and pairs, their directional derivatives and the dense Jacobian.
+// over craft and pairs and their directional derivatives (the dense Jacobian
+// and several directions at once: kernel_jacobian.cpp).
 #include "swarmc/model.hpp"
 
 #include <cmath>
@@ -69,6 +70,7 @@ void FieldKernel::velocity_only(double t, const double* x, double* v) { evaluate
 
 template <bool Keep>
 void FieldKernel::evaluate(double t, const double* x, double* v) {
+  craft_blocks_current_ = false;
   // The passes read and write by axis, so that they run vectorised over craft and pairs.
   for_blocks(parallel_, n_, kBlock, [&](std::size_t lo, std::size_t hi) {
     to_axes(x, stride_, lo, hi, xs_.data());
@@ -356,53 +358,6 @@ void FieldKernel::derivative(const double* dx, double dt, double* result) const 
     }
     from_axes(out, stride_, lo, hi, result);
   });
-}
-
-void FieldKernel::jacobian(double* J, std::size_t ld) const {
-  const std::size_t dim = 3 * n_;
-  // Every off-diagonal block is one pair's when every pair is listed; otherwise the rest stay 0.
-  if (2 * pair_i_.size() != n_ * (n_ - 1))
-    for (std::size_t col = 0; col < dim; ++col) std::fill(J + col * ld, J + col * ld + dim, 0.0);
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  const Eigen::Matrix3d P = I - k_hat_ * k_hat_.transpose();
-  // Entry (a, b) of entry e's block: phi_r B + (dphi - phi_r) u u^T, B = I or P.
-  auto term = [](const Radials& R, std::size_t e, const Eigen::Matrix3d& B, int a, int b) {
-    const double phi_r = R.phi_r()[e], c = R.dphi()[e] - phi_r;
-    return phi_r * B(a, b) + c * R.u(a)[e] * R.u(b)[e];
-  };
-  // The diagonal blocks, each summed from 0 in one order: the formation
-  // terms, the craft's pairs in list order, the obstacles.
-  for (std::size_t i = 0; i < n_; ++i) {
-    double d[3][3];
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) {
-        d[a][b] = 0.0 + term(exp_, i, I, a, b);
-        d[a][b] += term(hyp_, i, P, a, b);
-        d[a][b] += axial_[i] * k_[a] * k_[b];
-      }
-    for (std::size_t e = pair_begin_[i]; e < pair_begin_[i + 1]; ++e)
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) d[a][b] += term(pair_, pair_end_[e] >> 1, I, a, b);
-    for (std::size_t o = 0; !obstacle_index_ && o < field_.obstacles.size(); ++o)
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) d[a][b] += term(obstacle_, o * stride_ + i, I, a, b);
-    for (std::size_t b = 0; b < 3; ++b)
-      for (std::size_t a = 0; a < 3; ++a) J[(3 * i + b) * ld + 3 * i + a] = d[a][b];
-  }
-  // A pair's off-diagonal blocks: minus its term, as if subtracted from 0.
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    const std::size_t i = pair_i_[k], j = pair_j_[k];
-    for (int b = 0; b < 3; ++b) {
-      double* col_i = J + (3 * i + static_cast<std::size_t>(b)) * ld;
-      double* col_j = J + (3 * j + static_cast<std::size_t>(b)) * ld;
-      for (int a = 0; a < 3; ++a) {
-        const double e = term(pair_, k, I, a, b);
-        col_j[3 * i + static_cast<std::size_t>(a)] = 0.0 - e;
-        col_i[3 * j + static_cast<std::size_t>(a)] = 0.0 - e;
-      }
-    }
-  }
-  if (obstacle_index_) add_indexed_obstacle_jacobian(J, ld);
 }
 
 }  // namespace swarmc

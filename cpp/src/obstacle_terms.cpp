@@ -230,12 +230,16 @@ void FieldKernel::indexed_obstacle_derivative(const double* ds, double dt, doubl
   }
 }
 
-void FieldKernel::add_indexed_obstacle_jacobian(double* J, std::size_t ld) const {
+double FieldKernel::indexed_obstacle_entry(std::size_t i, int a, int b) const {
   constexpr int kSymmetric[3][3] = {{kJxx, kJxy, kJxz}, {kJxy, kJyy, kJyz}, {kJxz, kJyz, kJzz}};
+  return near_jacobian_[kCraftSums * i + static_cast<std::size_t>(kSymmetric[a][b])];
+}
+
+void FieldKernel::add_indexed_obstacle_jacobian(double* J, std::size_t ld) const {
   for (std::size_t i = 0; i < n_; ++i)
-    for (std::size_t a = 0; a < 3; ++a)
-      for (std::size_t b = 0; b < 3; ++b)
-        J[(3 * i + b) * ld + 3 * i + a] += near_jacobian_[kCraftSums * i + static_cast<std::size_t>(kSymmetric[a][b])];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        J[(3 * i + static_cast<std::size_t>(b)) * ld + 3 * i + static_cast<std::size_t>(a)] += indexed_obstacle_entry(i, a, b);
 }
 
 }  // namespace swarmc

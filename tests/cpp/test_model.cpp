@@ -109,6 +109,33 @@ TEST_CASE("hand-derived kernel equals the templated field and its dual derivativ
   }
 }
 
+TEST_CASE("several directions at once: each its own derivative", "[model]") {
+  // Counts on both sides of the lanes' width (8), cutoff pairs and obstacles included.
+  const Field f = busy_field();
+  const std::size_t n = 11;
+  const auto x = random_positions(n, 4);
+  for (const double cutoff : {double(INFINITY), 2.0}) {
+    FieldKernel kernel(f, n, cutoff);
+    std::vector<double> v(3 * n);
+    kernel.velocity(0.9, x.data(), v.data());
+    for (const std::size_t count : {1, 3, 8, 11, 17}) {
+      std::vector<std::vector<double>> dx, out(count, std::vector<double>(3 * n));
+      std::vector<const double*> dx_rows;
+      std::vector<double*> out_rows;
+      for (std::size_t k = 0; k < count; ++k) dx.push_back(random_positions(n, 200 + static_cast<unsigned>(k), 1.0));
+      for (std::size_t k = 0; k < count; ++k) dx_rows.push_back(dx[k].data()), out_rows.push_back(out[k].data());
+      kernel.derivatives(dx_rows.data(), count, out_rows.data());
+      for (std::size_t k = 0; k < count; ++k) {
+        // The same terms as derivative() (the cutoff's pairs), and all of them the dual field's.
+        std::vector<double> one(3 * n);
+        kernel.derivative(dx[k].data(), 0.0, one.data());
+        CHECK(max_diff(out[k], one) <= 1e-13 * max_abs(one));
+        if (std::isinf(cutoff)) CHECK(max_diff(out[k], dual_derivative(f, x, 0.9, dx[k], 0.0)) <= 1e-12 * max_abs(one));
+      }
+    }
+  }
+}
+
 TEST_CASE("the kernel's values do not depend on where its buffers lie", "[model]") {
   // Vectorised loops treat the elements before the first aligned one apart:
   // kernels built among allocations of every size must agree to the bit.

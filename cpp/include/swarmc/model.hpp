@@ -200,6 +200,10 @@ class FieldKernel {
   void derivative(const double* dx, double dt, double* out) const;
   // Dense dv/dx at the last point: 3n x 3n, column-major, leading dimension ld.
   void jacobian(double* J, std::size_t ld) const;
+  // out[k] = (dv/dx) dx[k] for count directions at the last point: as
+  // derivative(dx[k], 0, out[k]) (to rounding), the directions side by side
+  // in the lanes of one vector, so each term's factors are read once for all.
+  void derivatives(const double* const* dx, std::size_t count, double* const* out) const;
 
  private:
   // Radial terms phi(|w|) w/|w|, one entry per craft, pair or craft x obstacle,
@@ -246,6 +250,10 @@ class FieldKernel {
   void indexed_obstacle_derivative(const double* ds, double dt, double* out, std::size_t lo, std::size_t hi) const;
   // Adds each craft's indexed obstacle Jacobian block to J (the jacobian()'s layout).
   void add_indexed_obstacle_jacobian(double* J, std::size_t ld) const;
+  // Entry (a, b) of craft i's indexed obstacle Jacobian block.
+  double indexed_obstacle_entry(std::size_t i, int a, int b) const;
+  // craft_blocks_ for the last point, if they are not yet.
+  void update_craft_blocks() const;
   // Lists each craft's pair ends (pair_begin_, pair_end_) for gather_pairs.
   void index_pairs();
   // out_i += sum of +g_k over the pairs k = (i, j) and of -g_k over k = (j, i),
@@ -267,6 +275,13 @@ class FieldKernel {
   // Scratch by axis (x at stride_ * a + i): the positions or displacements
   // read, and the velocity or derivative written.
   mutable AlignedBuffer xs_, out_;
+  // derivatives(): each craft's own 3x3 Jacobian block (every term but the
+  // pairs', row-major), current until the next evaluation; the directions by lane.
+  static constexpr std::size_t kLanes = 8;
+  using Lanes = Eigen::Array<double, kLanes, 1>;
+  mutable AlignedBuffer craft_blocks_;
+  mutable bool craft_blocks_current_ = false;
+  mutable std::vector<Lanes> lanes_in_, lanes_out_;
   mutable AlignedBuffer force_;                      // scratch: one 3-vector per pair, padded to 4 (the 4th lane is summed and dropped)
   bool parallel_;                                    // OpenMP over craft and pairs
   std::optional<ObstacleIndex> obstacle_index_;      // none: every obstacle, every craft
