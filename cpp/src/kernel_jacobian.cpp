@@ -62,16 +62,22 @@ void FieldKernel::update_craft_blocks() const {
   if (craft_blocks_current_) return;
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   const Eigen::Matrix3d P = I - k_hat_ * k_hat_.transpose();
+  const Eigen::Matrix3d axial = k_ * k_.transpose();
+  // phi_r B + (dphi - phi_r) u u^T of entry e.
+  auto block = [](const Radials& R, std::size_t e, const Eigen::Matrix3d& B) -> Eigen::Matrix3d {
+    const Vec3 u(R.u(0)[e], R.u(1)[e], R.u(2)[e]);
+    const double phi_r = R.phi_r()[e];
+    return phi_r * B + ((R.dphi()[e] - phi_r) * u) * u.transpose();
+  };
   craft_blocks_.resize(9 * n_);
-  for (std::size_t i = 0; i < n_; ++i)
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) {
-        double d = term(exp_, i, I, a, b) + term(hyp_, i, P, a, b) + axial_[i] * k_[a] * k_[b];
-        for (std::size_t o = 0; !obstacle_index_ && o < field_.obstacles.size(); ++o)
-          d += term(obstacle_, o * stride_ + i, I, a, b);
-        if (obstacle_index_) d += indexed_obstacle_entry(i, a, b);
-        craft_blocks_[9 * i + static_cast<std::size_t>(3 * a + b)] = d;
-      }
+  for (std::size_t i = 0; i < n_; ++i) {
+    Eigen::Matrix3d d = block(exp_, i, I) + block(hyp_, i, P) + axial_[i] * axial;
+    for (std::size_t o = 0; !obstacle_index_ && o < field_.obstacles.size(); ++o) d += block(obstacle_, o * stride_ + i, I);
+    for (int a = 0; obstacle_index_ && a < 3; ++a)
+      for (int b = 0; b < 3; ++b) d(a, b) += indexed_obstacle_entry(i, a, b);
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> row_major(&craft_blocks_[9 * i]);
+    row_major = d;
+  }
   craft_blocks_current_ = true;
 }
 
