@@ -1,5 +1,6 @@
 #include "formation_derivatives.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace swarmc {
@@ -27,6 +28,8 @@ void add_formation_parameter_derivatives(const Field& field, std::size_t n, doub
   const Vec3 c = field.center_at(t);
   const double exp_scale = 2.0 * p.mu * p.C_e / p.L_e;
   const Eigen::Matrix3d project = Eigen::Matrix3d::Identity() - k_hat * k_hat.transpose();
+  // The motion's derivatives (through y = x - c0 - u_c t) only where asked for.
+  const bool motion = std::any_of(params, params + count, [](std::size_t m) { return m >= kUx && m <= kUz; });
   Vec3 d[kSlots];  // d f_i / d p by slot, for one craft
   for (std::size_t i = 0; i < n; ++i) {
     for (Vec3& v : d) v.setZero();
@@ -70,7 +73,7 @@ void add_formation_parameter_derivatives(const Field& field, std::size_t n, doub
       }
     }
     // u_c: directly, and through y = x - c0 - u_c t: e_j - t (d f / d y) e_j.
-    for (std::size_t j = 0; j < 3; ++j) {
+    for (std::size_t j = 0; motion && j < 3; ++j) {
       const Vec3 e = Vec3::Unit(static_cast<Eigen::Index>(j));
       const Vec3 by_y = radial_along(u_e, phi_e_r, dphi_e, e) - p.C_h * dg * k[j] * k -
                         radial_along(u_h, phi_h_r, dphi_h, project * e);
