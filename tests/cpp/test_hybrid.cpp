@@ -1,51 +1,21 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "hybrid_box.hpp"
 #include "swarmc/evaluate.hpp"
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/hybrid.hpp"
 #include "swarmc/optimize/methods.hpp"
 #include "swarmc/optimize/registry.hpp"
+#include "swarmc/simulate.hpp"
 
 using namespace swarmc;
 
 namespace {
 
-// f = |u - u*|^2 over the unit box of three parameters, u* = (0.3, 0.6, 0.5),
-// held to u_0 <= 0.2 through the formation_tolerance rule (an upper bound):
-// the constrained minimum is u = (0.2, 0.6, 0.5), f = 0.01, found by hand.
-SearchSpace box() {
-  SearchSpace s;
-  s.names = {"a", "C_h", "r"};
-  s.lower = {-1.0, 0.1, 5.0};
-  s.upper = {1.0, 3.0, 15.0};
-  s.initial = {0.0, 1.0, 10.0};
-  return s;
-}
-
+SearchSpace box() { return hybrid_box(); }
 GradientEvaluation analytic(const SearchSpace& space, const std::vector<double>& x) {
-  const double target[3] = {0.3, 0.6, 0.5};
-  GradientEvaluation g;
-  g.evaluation.failed = false;
-  g.evaluation.fitness = 0.0;
-  g.fuel_gradient.assign(3, 0.0);
-  for (std::size_t j = 0; j < 3; ++j) {
-    const double w = space.upper[j] - space.lower[j], d = (x[j] - space.lower[j]) / w - target[j];
-    g.evaluation.fitness += d * d;
-    g.fuel_gradient[j] = 2.0 * d / w;
-  }
-  const std::size_t rules = constraint_rules().size();
-  g.constraint_excess.assign(rules, -INFINITY);
-  g.constraint_gradients.assign(rules, {});
-  const double w0 = space.upper[0] - space.lower[0];
-  const double excess = (x[0] - space.lower[0]) / w0 - 0.2;
-  for (std::size_t k = 0; k < rules; ++k)
-    if (std::string(constraint_rules()[k].name) == "formation_tolerance") {
-      g.constraint_excess[k] = excess;
-      g.constraint_gradients[k] = {1.0 / w0, 0.0, 0.0};
-    }
-  g.evaluation.violation = std::max(0.0, excess);
-  return g;
+  return hybrid_box_gradients(space, x);
 }
 
 // One ask/tell round, with the gradients when the optimiser wants them; returns the batch.
@@ -67,14 +37,7 @@ std::vector<std::vector<double>> step(Optimizer& opt, const SearchSpace& space) 
 // A local generation: the searches' points (at most local_parallel, 2 by default), never a GA population of 16.
 bool local(const GenerationRecord& r) { return r.candidates <= 2; }
 
-OptimizerSettings hybrid_settings() {
-  OptimizerSettings s;
-  s.method = "hybrid";
-  s.seed = 5;
-  s.max_evaluations = 400;
-  s.ga_fraction = 0.2;
-  return s;
-}
+OptimizerSettings hybrid_settings() { return hybrid_box_settings(); }
 
 }  // namespace
 
@@ -143,15 +106,14 @@ TEST_CASE("hybrid refuses a robust problem and checks its options", "[optimize][
 
 TEST_CASE("hybrid on a short paper scenario: same history on 1 and 2 threads, feasible, budget kept",
           "[optimize][hybrid][simulate][slow]") {
-  // Slow (about 30 s: sensitivity runs of 20 craft); tests/python/test_hybrid.py covers the same on 6 craft.
+  // Slow (sensitivity runs of 20 craft); tests/python/test_hybrid.py covers the same on 6 craft.
   Scenario s = Scenario::paper();
   s.simulation.t_final = 20.0;
   s.constraints.formation_tolerance = 5.0;
   s.optimizer.method = "hybrid";
   s.optimizer.max_evaluations = 40;
   s.optimizer.population = 8;
-  s.optimizer.ga_fraction = 0.5;
-  s.optimizer.local_runs = 1;
+  s.optimizer.ga_fraction = 0.5;  // local_runs and local_parallel: the defaults (2 and 2)
   const Problem problem(s);
   std::vector<std::vector<GenerationRecord>> runs;
   for (int threads : {1, 2}) {
@@ -159,10 +121,14 @@ TEST_CASE("hybrid on a short paper scenario: same history on 1 and 2 threads, fe
     run(*opt, problem, {}, threads);
     CHECK(opt->evaluations() <= 40);
     CHECK(opt->best().feasible());
+    // The optimum is a plain simulation's, bit for bit (the local phase's are sensitivity runs).
+    CHECK(simulate(problem.scenario_at(opt->best().x), problem.options()).total_fuel == opt->best().fitness);
     runs.push_back(opt->history());
   }
   REQUIRE(runs[0].size() == runs[1].size());
-  REQUIRE(runs[0].back().candidates == 1);  // it reached the local phase
+  // It reached the local phase: batches of the two searches' points (the GA's have 8), then the plain one.
+  REQUIRE(runs[0].back().candidates <= 2);
+  REQUIRE(runs[0][runs[0].size() - 2].candidates <= 2);
   for (std::size_t g = 0; g < runs[0].size(); ++g) {
     CHECK(runs[0][g].best == runs[1][g].best);
     CHECK(runs[0][g].best_x == runs[1][g].best_x);
@@ -224,8 +190,10 @@ TEST_CASE("hybrid's concurrent searches: the first one takes the points it takes
 TEST_CASE("hybrid's concurrent searches use the budget to its last simulation", "[optimize][hybrid]") {
   const SearchSpace space = box();
   OptimizerSettings s = hybrid_settings();
-  s.max_evaluations = 88;  // the GA phase ends at 83 simulations (some candidates repeat): 5 left for batches of 2
-  s.ga_fraction = 0.8;
+  // The GA phase ends at 83 simulations (some candidates repeat): 5 left for batches of 2, and
+  // local_parallel (2) kept for the plain simulations of the searches' best points.
+  s.max_evaluations = 90;
+  s.ga_fraction = 0.78;  // a GA phase of 70 simulations, as 0.8 of 88 was
   auto opt = hybrid(space, s);
   const std::vector<LocalBatch> batches = local_batches(*opt, space);
   REQUIRE(batches.size() == 3);
@@ -233,9 +201,13 @@ TEST_CASE("hybrid's concurrent searches use the budget to its last simulation", 
   CHECK(batches[1].points.size() == 2);
   CHECK(batches[2].points.size() == 1);  // what the budget still allows: the first search's point
   CHECK(batches[2].points.front() != batches[1].points.front());
-  CHECK(opt->evaluations() == 88);
+  CHECK(opt->history()[opt->history().size() - 2].evaluations == 88);  // the last gradient batch
   CHECK_FALSE(opt->converged());
-  CHECK_THAT(opt->message(), Catch::StartsWith("simulation budget used (88 of max_evaluations = 88"));
+  CHECK_THAT(opt->message(), Catch::StartsWith("simulation budget used (88 of max_evaluations = 90, 2 kept"));
+  // Then the plain batch: the two best points of the sensitivity runs, simulated again where
+  // they have no plain record (here one is a search's start, a GA member: looked up).
+  CHECK(opt->history().back().candidates == 2);
+  CHECK(opt->evaluations() == 89);
 }
 
 TEST_CASE("hybrid resumes from its checkpoint state at every local batch of its concurrent searches",

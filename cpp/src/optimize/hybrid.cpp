@@ -115,9 +115,14 @@ void HybridOptimizer::tell_gradients(const std::vector<GradientEvaluation>& batc
 
 std::vector<std::vector<double>> HybridOptimizer::propose() {
   if (!local_phase_) return RealGA::propose();
+  if (resimulating_) {
+    std::vector<std::vector<double>> batch;
+    for (const Candidate& c : finalists_) batch.push_back(c.x);
+    return batch;
+  }
   // The searches' points in their order, each distinct x once, as many as the
   // budget holds (the rest wait for the next batch, which the budget ends).
-  const long room = std::max(1L, max_evaluations() - evaluations());
+  const long room = std::max(1L, local_room());
   std::vector<std::vector<double>> batch;
   for (ActiveSearch& a : active_) {
     std::vector<double> x = from_unit(a.next);
@@ -144,8 +149,23 @@ void HybridOptimizer::update(const std::vector<Candidate>& batch) {
     advance();
     return;
   }
+  if (resimulating_) {
+    finish(converged_end_, end_message_ + "; the optimum by plain simulations of the searches' best " +
+                               std::to_string(batch.size()) + " point(s)");
+    return;
+  }
   if (static_cast<long>(told_.size()) != batch_size_)
     throw std::logic_error("hybrid: a local batch told without its gradients");
+  for (std::size_t k = 0; k < batch.size(); ++k) {
+    const Evaluation& e = told_[k].evaluation;
+    Candidate c;
+    c.x = batch[k].x;
+    if (!e.failed && std::isfinite(e.fitness) && std::isfinite(e.violation)) {
+      c.fitness = e.fitness;
+      c.violation = e.violation;
+    }
+    keep_finalist(c);
+  }
   // All answered first: the searches take their next steps side by side.
   for (ActiveSearch& a : active_)
     if (a.slot >= 0) {
@@ -212,9 +232,34 @@ void HybridOptimizer::advance() {
       }
     }
   } while (static_cast<long>(active_.size()) < max_parallel_ && start_search());
-  if (active_.empty())
-    finish(true, "local searches done: " + std::to_string(starts_.size()) +
-                     " SLSQP run(s) from distinct GA points (local_runs = " + std::to_string(max_local_runs_) + ")");
+  if (active_.empty()) {
+    resimulate_finalists(true, "local searches done: " + std::to_string(starts_.size()) +
+                                   " SLSQP run(s) from distinct GA points (local_runs = " +
+                                   std::to_string(max_local_runs_) + ")");
+  } else if (local_room() <= 0) {
+    active_.clear();  // their threads are stopped and joined
+    resimulate_finalists(false, "simulation budget used (" + std::to_string(evaluations()) +
+                                    " of max_evaluations = " + std::to_string(max_evaluations()) + ", " +
+                                    std::to_string(max_parallel_) + " kept for the plain simulations)");
+  }
+}
+
+void HybridOptimizer::keep_finalist(const Candidate& c) {
+  const auto same = [&](const Candidate& f) { return f.x == c.x; };
+  if (std::any_of(finalists_.begin(), finalists_.end(), same)) return;  // its first run stands
+  const auto after = [&](const Candidate& f) { return better(c, f); };
+  finalists_.insert(std::find_if(finalists_.begin(), finalists_.end(), after), c);
+  if (static_cast<long>(finalists_.size()) > max_parallel_) finalists_.pop_back();
+}
+
+void HybridOptimizer::resimulate_finalists(bool converged, const std::string& why) {
+  if (finalists_.empty()) {
+    finish(converged, why);
+    return;
+  }
+  resimulating_ = true;
+  converged_end_ = converged;
+  end_message_ = why;
 }
 
 nlohmann::json HybridOptimizer::save_method_state() const {
@@ -227,7 +272,8 @@ nlohmann::json HybridOptimizer::save_method_state() const {
   }
   return {{"ga", RealGA::save_method_state()}, {"local_phase", local_phase_}, {"scale", exact_json(scale_)},
           {"starts", exact_json(starts_)},     {"ends", exact_json(ends_)},   {"active", active},
-          {"batch_size", batch_size_}};
+          {"batch_size", batch_size_}, {"finalists", candidates_json(finalists_)},
+          {"resimulating", resimulating_}, {"converged_end", converged_end_}, {"end_message", end_message_}};
 }
 
 void HybridOptimizer::restore_method_state(const nlohmann::json& j) {
@@ -237,6 +283,14 @@ void HybridOptimizer::restore_method_state(const nlohmann::json& j) {
   std::vector<std::vector<double>> starts = exact_points(j.at("starts"), "starts", n);
   std::vector<std::vector<double>> ends = exact_points(j.at("ends"), "ends", n);
   const long batch_size = j.at("batch_size").get<long>();
+  // A state written before the plain simulations of the end: none kept so far.
+  std::vector<Candidate> finalists;
+  if (j.contains("finalists")) finalists = candidates_from_json(j.at("finalists"), "finalists", n);
+  const bool resimulating = j.contains("resimulating") && j.at("resimulating").get<bool>();
+  const bool converged_end = j.contains("converged_end") && j.at("converged_end").get<bool>();
+  const std::string end_message = j.contains("end_message") ? j.at("end_message").get<std::string>() : "";
+  expect_state(static_cast<long>(finalists.size()) <= max_parallel_ && (!resimulating || !finalists.empty()),
+               "finalists: more than local_parallel, or none to simulate");
   std::vector<ActiveSearch> active;
   for (const nlohmann::json& entry : j.at("active")) {
     ActiveSearch a;
@@ -262,6 +316,10 @@ void HybridOptimizer::restore_method_state(const nlohmann::json& j) {
   ends_ = std::move(ends);
   active_ = std::move(active);
   batch_size_ = batch_size;
+  finalists_ = std::move(finalists);
+  resimulating_ = resimulating;
+  converged_end_ = converged_end;
+  end_message_ = end_message;
   told_.clear();
 }
 

@@ -39,9 +39,11 @@ void Optimizer::prepare_generation() {
     generation_ = propose();
     asked_at_ = std::chrono::steady_clock::now();
     // Only candidates never simulated, each once: a repeated x is looked up.
-    // A batch that wants gradients is simulated all the same: the record has none.
+    // A batch that wants gradients is simulated all the same: the record has none;
+    // a plain batch simulates an x known only from a sensitivity run.
     for (const std::vector<double>& x : generation_)
-      if ((wants_gradients() || !seen_.count(x)) && std::find(pending_.begin(), pending_.end(), x) == pending_.end())
+      if ((wants_gradients() || !seen_.count(x) || sensitivity_only_.count(x)) &&
+          std::find(pending_.begin(), pending_.end(), x) == pending_.end())
         pending_.push_back(x);
     const long needed = simulations_per_candidate_ * static_cast<long>(pending_.size());
     if (evaluations_ + needed > max_evaluations_) {
@@ -67,6 +69,7 @@ void Optimizer::tell(const std::vector<double>& fitness, const std::vector<doubl
       throw std::invalid_argument("violation[" + std::to_string(k) + "] = " + show_number(violation[k]) +
                                   ": must not be negative");
   long failed = 0;
+  const bool sensitivity_runs = wants_gradients();
   for (std::size_t k = 0; k < pending_.size(); ++k) {
     Candidate c;
     c.x = pending_[k];
@@ -76,8 +79,13 @@ void Optimizer::tell(const std::vector<double>& fitness, const std::vector<doubl
       c.fitness = fitness[k];
       c.violation = violation[k];
     }
-    // A candidate simulated again for its gradients keeps its first record.
-    if (!seen_.emplace(pending_[k], std::move(c)).second) ++resimulated_;
+    // A candidate simulated again for its gradients keeps its first record; a
+    // plain simulation replaces a sensitivity run's record.
+    const auto [entry, added] = seen_.emplace(pending_[k], c);
+    if (added && sensitivity_runs) sensitivity_only_.insert(pending_[k]);
+    if (added) continue;
+    ++resimulated_;
+    if (!sensitivity_runs && sensitivity_only_.erase(pending_[k])) entry->second = std::move(c);
   }
   evaluations_ += simulations_per_candidate_ * static_cast<long>(pending_.size());
   failed *= simulations_per_candidate_;  // simulations, as the budget counts them
@@ -108,7 +116,8 @@ void Optimizer::complete_generation(long failed) {
       ++finite;
       rec.worst = std::max(rec.worst, c.fitness);
     }
-    if (best_.x.empty() || better(c, best_)) best_ = c;
+    // The incumbent is a plain simulation's: what simulate() gives at its x, bit for bit.
+    if (!sensitivity_only_.count(x) && (best_.x.empty() || better(c, best_))) best_ = c;
   }
   rec.evaluations = evaluations_;
   rec.mean = finite ? sum / static_cast<double>(finite) : std::nan("");

@@ -185,6 +185,8 @@ nlohmann::json Optimizer::save_state() const {
           {"method_state", save_method_state()}};
   // Only methods that want gradients write these: other methods' states stay as they were.
   if (resimulated_ > 0) state["resimulated"] = resimulated_;
+  if (!sensitivity_only_.empty())
+    state["sensitivity_only"] = exact_json(std::vector<std::vector<double>>(sensitivity_only_.begin(), sensitivity_only_.end()));
   if (wants_gradients()) state["wants_gradients"] = true;
   return state;
 }
@@ -208,13 +210,19 @@ void Optimizer::restore_state(const nlohmann::json& j) {
   std::map<std::vector<double>, Candidate> seen;
   for (const Candidate& c : candidates_from_json(field(j, "seen"), "seen", n)) seen.emplace(c.x, c);
   const long resimulated = j.contains("resimulated") ? state_count(j, "resimulated") : 0;
+  std::set<std::vector<double>> sensitivity_only;
+  if (j.contains("sensitivity_only"))
+    for (const std::vector<double>& x : exact_points(field(j, "sensitivity_only"), "sensitivity_only", n)) {
+      expect_state(seen.count(x) && !(best.x == x), "sensitivity_only: a candidate not simulated, or the incumbent");
+      sensitivity_only.insert(x);
+    }
   // A pending batch that wants gradients may hold candidates simulated before.
   const bool gradients = j.contains("wants_gradients") && typed<bool>(j, "wants_gradients");
   expect_state(static_cast<long>(seen.size()) + resimulated == evaluations, "seen: one entry per simulation expected");
   const bool done = typed<bool>(j, "done"), converged = typed<bool>(j, "converged"), started = typed<bool>(j, "started");
   const std::string message = typed<std::string>(j, "message");
   for (const std::vector<double>& x : pending)
-    expect_state((gradients || !seen.count(x)) && std::count(pending.begin(), pending.end(), x) == 1 &&
+    expect_state((gradients || !seen.count(x) || sensitivity_only.count(x)) && std::count(pending.begin(), pending.end(), x) == 1 &&
                      std::find(generation.begin(), generation.end(), x) != generation.end(),
                  "pending: a candidate simulated, repeated or not proposed");
   expect_state(done || !started || !generation.empty(), "generation: a running optimiser has one proposed");
@@ -232,6 +240,7 @@ void Optimizer::restore_state(const nlohmann::json& j) {
   evaluations_ = evaluations;
   failures_ = failures;
   resimulated_ = resimulated;
+  sensitivity_only_ = std::move(sensitivity_only);
   done_ = done;
   converged_ = converged;
   started_ = started;

@@ -9,9 +9,14 @@
 // sensitivity run each, evaluated in parallel; one simulation of the budget
 // each), in the order the searches started. A search's points depend only on
 // its own answers, so the run is the same at any thread count.
+// The optimum is a plain simulation's (optimizer.hpp: a sensitivity run's record
+// is never the incumbent): when the searches end, their best local_parallel
+// points by the sensitivity runs' values are simulated plainly as one last
+// batch, whose simulations the local phase leaves in the budget for it.
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "swarmc/optimize/ga.hpp"
@@ -27,7 +32,7 @@ class HybridOptimizer : public RealGA {
   HybridOptimizer(const SearchSpace& space, const OptimizerSettings& settings);
   ~HybridOptimizer() override;
   const char* name() const override { return kName; }
-  bool wants_gradients() const override { return local_phase_; }
+  bool wants_gradients() const override { return local_phase_ && !resimulating_; }
   void tell_gradients(const std::vector<GradientEvaluation>& batch) override;
   // Local searches started so far.
   long local_runs() const { return static_cast<long>(starts_.size()); }
@@ -55,6 +60,12 @@ class HybridOptimizer : public RealGA {
   // earlier start and end; false when there is none (or local_runs are used).
   bool start_search();
   LocalAnswer answer_of(const GradientEvaluation& g) const;
+  // The simulations the local phase may still take: the budget less what the plain batch keeps.
+  long local_room() const { return max_evaluations() - evaluations() - max_parallel_; }
+  // Keeps c among the best sensitivity-run points (by the feasibility rules) when it is one of them.
+  void keep_finalist(const Candidate& c);
+  // The searches are over (`why`): simulates the finalists plainly, or finishes when there are none.
+  void resimulate_finalists(bool converged, const std::string& why);
 
   long ga_budget_, max_local_runs_, max_parallel_;
   bool local_phase_ = false;
@@ -63,6 +74,12 @@ class HybridOptimizer : public RealGA {
   std::vector<ActiveSearch> active_;        // in the order they started
   long batch_size_ = 0;                     // distinct points of the pending batch
   std::vector<GradientEvaluation> told_;    // the pending batch's gradients
+  // The best local_parallel distinct points of the sensitivity runs, best first;
+  // resimulating_: the pending batch is their plain simulation, then the run
+  // ends with converged_end_ and end_message_.
+  std::vector<Candidate> finalists_;
+  bool resimulating_ = false, converged_end_ = false;
+  std::string end_message_;
 };
 
 }  // namespace swarmc

@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <set>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
@@ -67,7 +68,10 @@ class Optimizer {
   // True when the pending batch needs its gradients: the driver then evaluates
   // it with evaluate_gradients() (each a sensitivity run, one simulation of the
   // budget) and calls tell_gradients() before tell(). Such a batch is simulated
-  // even where a candidate was simulated before (without its gradients).
+  // even where a candidate was simulated before (without its gradients). Its
+  // records count in the history's generation but never become best(): the
+  // incumbent is always a plain simulation's (a later plain batch with the same
+  // x simulates it again and takes that record).
   virtual bool wants_gradients() const { return false; }
   // The pending batch's gradient evaluations, in ask()'s order (throws
   // std::logic_error for a method that never wants them).
@@ -137,6 +141,9 @@ class Optimizer {
   Candidate best_;
   std::vector<std::vector<double>> generation_, pending_;  // proposed; of those, to simulate
   std::map<std::vector<double>, Candidate> seen_;         // every simulated candidate
+  // Of seen_, those known only from a sensitivity run (its step sequence is not a
+  // plain simulation's): never the incumbent, simulated by a plain batch that has them.
+  std::set<std::vector<double>> sensitivity_only_;
   std::chrono::steady_clock::time_point asked_at_;
   std::vector<GenerationRecord> history_;
 };
