@@ -48,6 +48,33 @@ def test_feasible_and_at_least_as_low_as_ga_on_the_same_budget(hybrid_run):
     assert hybrid_run.result.total_fuel == pytest.approx(hybrid_run.fun, rel=1e-5)
 
 
+def test_the_optimum_is_a_plain_simulation_bit_for_bit(hybrid_run):
+    """fun, feasible and the history's best are plain simulations' values (the local phase's
+    sensitivity runs integrate on another step sequence): the last generation re-simulates
+    the searches' best local_parallel points plainly, inside the budget."""
+    plain = swarmc.simulate(small_scenario(), params=hybrid_run.x)
+    assert plain.total_fuel.hex() == hybrid_run.fun.hex()
+    assert hybrid_run.result.total_fuel.hex() == hybrid_run.fun.hex()
+    assert hybrid_run.feasible == (plain.violation == 0.0)
+    last = hybrid_run.history[-1]
+    assert last["candidates"] <= 2 and last["evaluations"] == hybrid_run.nfev <= 60
+    assert "the optimum by plain simulations of the searches' best" in hybrid_run.message
+    # The history's incumbent at every generation is a plain simulation's too.
+    for h in hybrid_run.history[-4:]:
+        assert swarmc.simulate(small_scenario(), params=h["best_x"]).total_fuel.hex() == float(h["best"]).hex()
+
+
+def test_checkpoint_resumes_at_the_plain_batch(tmp_path, hybrid_run):
+    path = tmp_path / "hybrid.ckpt"
+    last_local = hybrid_run.history[-2]["generation"]  # the last batch of sensitivity runs
+    first = swarmc.optimize(small_scenario(), seed=3, progress=False, checkpoint=path,
+                            callback=lambda h: h["generation"] < last_local)
+    assert not first.converged and first.ngen == last_local + 1
+    resumed = swarmc.optimize(small_scenario(), seed=3, progress=False, checkpoint=path, threads=2)
+    assert resumed.fun.hex() == hybrid_run.fun.hex() and resumed.x == hybrid_run.x
+    assert resumed.nfev == hybrid_run.nfev and resumed.message == hybrid_run.message
+
+
 def test_ask_tell_with_gradients_is_the_same_run():
     opt = swarmc.Optimizer(small_scenario(), seed=3)
     saw_gradients = False
