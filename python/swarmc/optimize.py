@@ -164,6 +164,8 @@ def optimize(
     from its best distinct points, ``local_runs`` at most, ``local_parallel``
     of them side by side; each gradient point is one sensitivity run and one
     simulation of the budget, each local generation the searches' points;
+    the searches' best ``local_parallel`` points are then simulated plainly,
+    so ``fun`` is a plain simulation's like every method's;
     not with ``robust``); default: the scenario's
     ``[optimizer] method``.
     seed: the random seed (default: the scenario's). bounds: the free

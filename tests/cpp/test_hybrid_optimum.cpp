@@ -86,6 +86,11 @@ TEST_CASE("hybrid resumes its plain batch from the checkpoint state to the same 
   first->ask();
   const nlohmann::json state = first->save_state();
   first.reset();
+  // The sensitivity runs' points are in the state; one that names the incumbent is corrupt.
+  REQUIRE(state.contains("sensitivity_only"));
+  nlohmann::json corrupt = state;
+  corrupt["sensitivity_only"].push_back(state["best"]["x"]);
+  CHECK_THROWS_AS(make_optimizer(hybrid_box(), settings())->restore_state(corrupt), CheckpointError);
   auto resumed = make_optimizer(space, settings());
   resumed->restore_state(state);
   REQUIRE_FALSE(resumed->wants_gradients());
