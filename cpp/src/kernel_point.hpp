@@ -56,7 +56,8 @@ class KernelPoint {
   double t_ = 0.0;
   std::vector<double> x_, v_, a_;
   bool valid_ = false;
-  unsigned long generation_ = 0, acceleration_generation_ = 0;
+  unsigned long generation_ = 0;
+  unsigned long acceleration_generation_ = ~0ul;  // none yet
 };
 
 }  // namespace swarmc
