@@ -82,7 +82,7 @@ class SensitivityHooks : public IntegrationHooks {
     check(CVodeSetSensParams(sun.cvode, nullptr, scale_.data(), nullptr), "CVodeSetSensParams", system);
     check(CVodeSensEEtolerances(sun.cvode), "CVodeSensEEtolerances", system);
     check(CVodeSetSensErrCon(sun.cvode, SUNTRUE), "CVodeSetSensErrCon", system);
-    work_ = std::make_unique<WorkGradient>(*point_, field_, n_, scenario_.mass);
+    work_ = std::make_unique<WorkGradient>(*point_, field_, n_, scenario_.mass, sun.y);
     work_->start(position_at_launch().data());
     if (!delta_v_) return;
     // The delta-v integrands' derivatives (a . da) / |a| are continuous, but
@@ -135,6 +135,7 @@ class SensitivityHooks : public IntegrationHooks {
   }
 
   void release() override {
+    work_.reset();  // its vectors, before the context goes
     const int ns = static_cast<int>(ns_);
     if (sens_) N_VDestroyVectorArray(sens_, ns);
     if (sens_out_) N_VDestroyVectorArray(sens_out_, ns);

@@ -11,7 +11,8 @@ namespace {
 double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 }  // namespace
 
-WorkGradient::WorkGradient(KernelPoint& point, FieldSensitivity& field, std::size_t craft, double mass)
+WorkGradient::WorkGradient(KernelPoint& point, FieldSensitivity& field, std::size_t craft, double mass,
+                           N_Vector like)
     : point_(point),
       field_(field),
       n_(craft),
@@ -26,6 +27,18 @@ WorkGradient::WorkGradient(KernelPoint& point, FieldSensitivity& field, std::siz
       d_(craft * field.parameters()),
       gradient_(field.parameters(), 0.0) {
   for (std::size_t k = 0; k < field.parameters(); ++k) dv_rows_[k] = &dv_[k * 3 * craft];
+  rate_ = N_VClone(like);
+  rate_change_ = N_VClone(like);
+  if (!rate_ || !rate_change_) {
+    if (rate_) N_VDestroy(rate_);
+    if (rate_change_) N_VDestroy(rate_change_);
+    throw SimulationError("work gradient vectors: allocation failed");
+  }
+}
+
+WorkGradient::~WorkGradient() {
+  if (rate_) N_VDestroy(rate_);
+  if (rate_change_) N_VDestroy(rate_change_);
 }
 
 void WorkGradient::flow_power(double t, const double* x, std::vector<double>& g_out) {
@@ -58,20 +71,67 @@ void WorkGradient::start(const double* x0) {
   }
 }
 
+bool WorkGradient::interpolated_guess(std::size_t i, double lo, double hi, void* cvode, double& t, double& slope) {
+  // g_i ~ x_i'' . x_i' on the step's polynomial; its order may be below 2 (then no guess).
+  auto power = [&](double s, double& out) {
+    if (CVodeGetDky(cvode, s, 1, rate_) != CV_SUCCESS || CVodeGetDky(cvode, s, 2, rate_change_) != CV_SUCCESS)
+      return false;
+    out = dot3(&N_VGetArrayPointer(rate_)[3 * i], &N_VGetArrayPointer(rate_change_)[3 * i]);
+    return std::isfinite(out);
+  };
+  double p_lo = 0.0, p_hi = 0.0;
+  if (!power(lo, p_lo) || !power(hi, p_hi) || sign(p_lo) * sign(p_hi) >= 0.0) return false;
+  const double width = 1e-6 * (hi - lo);  // its zero is itself only within about 1e-3 of the step of g_i's
+  int kept = 0;
+  for (int iteration = 0; iteration < 60 && hi - lo > width; ++iteration) {
+    double s = (lo * p_hi - hi * p_lo) / (p_hi - p_lo);
+    if (!(s > lo && s < hi)) s = 0.5 * (lo + hi);
+    double p = 0.0;
+    if (!power(s, p)) return false;
+    if (p == 0.0) lo = hi = s;
+    else if (sign(p) == sign(p_hi)) {
+      hi = s, p_hi = p;
+      if (kept == 1) p_lo *= 0.5;
+      kept = 1;
+    } else {
+      lo = s, p_lo = p;
+      if (kept == -1) p_hi *= 0.5;
+      kept = -1;
+    }
+  }
+  t = 0.5 * (lo + hi);
+  // The slope over a small interval about the guess (the bracket's ends carry Illinois's halved values).
+  const double h = std::max(width, 1e-7 * std::fabs(t));
+  double p_minus = 0.0, p_plus = 0.0;
+  slope = power(t - h, p_minus) && power(t + h, p_plus) ? (p_plus - p_minus) / (2.0 * h) : 0.0;
+  return true;
+}
+
 double WorkGradient::zero_of(std::size_t i, double lo, double g_lo, double hi, double g_hi, void* cvode,
                              const OdeSystem& system, N_Vector scratch) {
-  // Illinois: regula falsi, halving the value kept twice in a row (superlinear, and bracketed).
-  const double tolerance = 4.0 * DBL_EPSILON * std::max(std::fabs(lo), std::fabs(hi));
+  // Safeguarded secant on the exact g_i: the first trial point and slope from
+  // the step's polynomial, then secant steps through the last two exact
+  // values while they stay inside the bracket, Illinois (regula falsi,
+  // halving the value kept twice in a row) where they would not.
+  // Located to a 1e-10th of the step (or to rounding): below that g_i's
+  // rounding noise moves the secant, and the gradient's terms move by
+  // D_i' dt, ten orders below D_i.
+  const double tolerance = std::max(4.0 * DBL_EPSILON * std::max(std::fabs(lo), std::fabs(hi)), 1e-10 * (hi - lo));
+  double next = std::nan(""), slope = 0.0;
+  if (!interpolated_guess(i, lo, hi, cvode, next, slope)) next = std::nan("");
+  double t = std::nan(""), g = 0.0, t_before = std::nan(""), g_before = 0.0;
   int kept = 0;
-  double t = lo;
   for (int iteration = 0; iteration < 100 && hi - lo > tolerance; ++iteration) {
-    const double previous = t;
-    t = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
-    if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
-    if (iteration > 0 && std::fabs(t - previous) <= tolerance) break;
+    if (!(next > lo && next < hi)) {
+      next = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    }
+    if (std::fabs(next - t) <= tolerance) return next;
+    t_before = t, g_before = g;
+    t = next;
     check(CVodeGetDky(cvode, t, 0, scratch), "CVodeGetDky", system);
     flow_power(t, N_VGetArrayPointer(scratch), g_end_);
-    const double g = g_end_[i];
+    g = g_end_[i];
     if (g == 0.0) return t;
     if (sign(g) == sign(g_hi)) {
       hi = t, g_hi = g;
@@ -82,8 +142,10 @@ double WorkGradient::zero_of(std::size_t i, double lo, double g_lo, double hi, d
       if (kept == -1) g_hi *= 0.5;
       kept = -1;
     }
+    if (std::isfinite(t_before) && g != g_before) next = t - g * (t - t_before) / (g - g_before);
+    else next = slope != 0.0 ? t - g / slope : std::nan("");
   }
-  return t;
+  return std::isfinite(t) ? t : 0.5 * (lo + hi);
 }
 
 void WorkGradient::after_step(void* cvode, const OdeSystem& system, N_Vector scratch, N_Vector* sens, double t_begin,

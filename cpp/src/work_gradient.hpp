@@ -33,7 +33,11 @@ class WorkGradient {
  public:
   // point and field are shared with the sensitivity right-hand sides; any call
   // here may move the kernel's point (they set theirs before use).
-  WorkGradient(KernelPoint& point, FieldSensitivity& field, std::size_t craft, double mass);
+  // like: a state-sized vector to clone the scratch from.
+  WorkGradient(KernelPoint& point, FieldSensitivity& field, std::size_t craft, double mass, N_Vector like);
+  ~WorkGradient();
+  WorkGradient(const WorkGradient&) = delete;
+  WorkGradient& operator=(const WorkGradient&) = delete;
 
   // At launch (t = 0, positions x0, s = 0).
   void start(const double* x0);
@@ -53,9 +57,13 @@ class WorkGradient {
   void endpoint_terms(double t, const double* x, N_Vector* s);
   // gradient_[k] += weight * d_[i * K + k].
   void add_terms(std::size_t i, double weight, const std::vector<double>& d);
-  // The zero of g_i in (lo, hi), where its sign changes: Illinois on the exact g_i.
+  // The zero of g_i in (lo, hi), where its sign changes, on the exact g_i.
   double zero_of(std::size_t i, double lo, double g_lo, double hi, double g_hi, void* cvode, const OdeSystem& system,
                  N_Vector scratch);
+  // A first guess of that zero and g_i's slope there, from the step's
+  // interpolating polynomial alone (x_i'' . x_i'); false where it has no
+  // second derivative or no sign change in (lo, hi).
+  bool interpolated_guess(std::size_t i, double lo, double hi, void* cvode, double& t, double& slope);
 
   KernelPoint& point_;
   FieldSensitivity& field_;
@@ -70,6 +78,7 @@ class WorkGradient {
   std::vector<double> d_, d0_;      // D_i by p_k: scratch, at launch
   std::vector<double> gradient_;    // per parameter, summed over craft
   std::size_t zeros_ = 0;
+  N_Vector rate_ = nullptr, rate_change_ = nullptr;  // scratch: the polynomial's first and second derivatives
 };
 
 }  // namespace swarmc
