@@ -72,8 +72,13 @@ void WorkGradient::start(const double* x0) {
 }
 
 bool WorkGradient::interpolated_guess(std::size_t i, double lo, double hi, void* cvode, double& t, double& slope) {
-  // g_i ~ x_i'' . x_i' on the step's polynomial; its order may be below 2 (then no guess).
+  // g_i ~ x_i'' . x_i' on the step's polynomial, asked only within the step
+  // and for a second derivative it has (so CVODES reports no error).
+  int order = 0;
+  if (CVodeGetLastOrder(cvode, &order) != CV_SUCCESS || order < 2) return false;
+  const double first = lo, last = hi;
   auto power = [&](double s, double& out) {
+    s = std::min(last, std::max(first, s));
     if (CVodeGetDky(cvode, s, 1, rate_) != CV_SUCCESS || CVodeGetDky(cvode, s, 2, rate_change_) != CV_SUCCESS)
       return false;
     out = dot3(&N_VGetArrayPointer(rate_)[3 * i], &N_VGetArrayPointer(rate_change_)[3 * i]);
@@ -103,7 +108,8 @@ bool WorkGradient::interpolated_guess(std::size_t i, double lo, double hi, void*
   // The slope over a small interval about the guess (the bracket's ends carry Illinois's halved values).
   const double h = std::max(width, 1e-7 * std::fabs(t));
   double p_minus = 0.0, p_plus = 0.0;
-  slope = power(t - h, p_minus) && power(t + h, p_plus) ? (p_plus - p_minus) / (2.0 * h) : 0.0;
+  const double below = std::max(first, t - h), above = std::min(last, t + h);
+  slope = above > below && power(below, p_minus) && power(above, p_plus) ? (p_plus - p_minus) / (above - below) : 0.0;
   return true;
 }
 
