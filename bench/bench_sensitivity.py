@@ -11,7 +11,7 @@ their time (stats: rhs_seconds holds the state and sensitivity right-hand
 sides, quad_seconds the fuel quadratures and any quadrature sensitivities).
 
 --nearby K then repeats the default pair (simulate, sensitivity) at K
-parameter sets a few ulps apart (C_h = 1 + j 1e-12): the step sequences
+parameter sets 1e-12 apart (C_h = 1 + j 1e-12): the step sequences
 depend on rounding, so the ratio at one point is one draw of a spread.
 """
 
@@ -26,7 +26,7 @@ import swarmc
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--nearby", type=int, default=0, help="parameter sets a few ulps apart to repeat the ratio at")
+    ap.add_argument("--nearby", type=int, default=0, help="parameter sets 1e-12 apart to repeat the ratio at")
     args = ap.parse_args()
     sc = swarmc.Scenario.paper()
     plain, bdf, sens, sens_bdf = [], [], [], []

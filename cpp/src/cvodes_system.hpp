@@ -34,6 +34,11 @@ struct OdeSystem {
   // value at a step's converged point then serves the quadrature and the
   // sensitivities); otherwise the cheaper velocity_only().
   bool rhs_through_point = false;
+  // v = f(x, t) through rhs_point, as a copy (3n).
+  std::vector<double> velocity_at(double t, const double* x) {
+    const double* v = rhs_point.velocity(t, x);
+    return std::vector<double>(v, v + 3 * n);
+  }
   std::size_t n;
   double mass;
   std::vector<double> v;  // scratch: the Jacobian kernel's velocity

@@ -90,9 +90,10 @@ void FieldSensitivity::velocity_derivatives(KernelPoint& point, double t, const 
                                             double* const* out) {
   const std::size_t ns = wrt_.size(), dim = 3 * n_;
   point.velocity(t, x);
-  if (fp_generation_ != point.generation()) {
+  if (fp_point_ != &point || fp_generation_ != point.generation()) {
     std::fill(fp_.begin(), fp_.end(), 0.0);
     add_parameter_derivatives(t, x, fp_rows_.data());
+    fp_point_ = &point;
     fp_generation_ = point.generation();
   }
   if (s) {

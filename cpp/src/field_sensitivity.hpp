@@ -62,8 +62,9 @@ class FieldSensitivity {
   std::vector<std::size_t> formation_, formation_slots_;  // the formation terms' parameters: positions in wrt_, indices
   std::vector<double*> formation_out_;                  // scratch: their rows of out
   std::vector<std::vector<std::size_t>> chunks_;  // the others: positions in wrt_, at most kChunk each, one kind of terms
-  std::vector<double> fp_;                 // df/dp_k at the point of generation fp_generation_ (K x 3N)
+  std::vector<double> fp_;                 // df/dp_k (K x 3N), at fp_point_ in its generation fp_generation_
   std::vector<double*> fp_rows_;
+  const KernelPoint* fp_point_ = nullptr;
   unsigned long fp_generation_ = 0;
   std::vector<M> xm_, vm_;
   std::vector<DD> x2_, v2_;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <stdexcept>
 #include <vector>
 
 #include "swarmc/model.hpp"
@@ -34,11 +35,15 @@ class KernelPoint {
     }
     return v_.data();
   }
-  // The kernel's point has moved without velocity().
-  void forget() { valid_ = false; }
+  // The kernel's point has moved without velocity(): what was derived from it goes too.
+  void forget() {
+    valid_ = false;
+    ++generation_;
+  }
 
   // a = (df/dx) v + df/dt at the point (the acceleration along the flow).
   const double* acceleration() {
+    if (!valid_) throw std::logic_error("KernelPoint::acceleration: no point (velocity() first)");
     if (acceleration_generation_ != generation_) {
       a_.resize(v_.size());
       kernel_.derivative(v_.data(), 1.0, a_.data());
@@ -56,8 +61,7 @@ class KernelPoint {
   double t_ = 0.0;
   std::vector<double> x_, v_, a_;
   bool valid_ = false;
-  unsigned long generation_ = 0;
-  unsigned long acceleration_generation_ = ~0ul;  // none yet
+  unsigned long generation_ = 0, acceleration_generation_ = 0;
 };
 
 }  // namespace swarmc

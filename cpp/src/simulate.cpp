@@ -26,8 +26,7 @@ struct LaunchImpulse {
 LaunchImpulse launch_impulse(OdeSystem& system, const Scenario& scenario, const double* y0) {
   const std::size_t n = scenario.count();
   LaunchImpulse launch{std::vector<double>(3 * n), std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
-  const double* v = system.rhs_point.velocity(0.0, y0);
-  std::copy(v, v + 3 * n, launch.velocity.begin());
+  launch.velocity = system.velocity_at(0.0, y0);
   if (scenario.simulation.launch_from_rest) {
     const double* v0 = launch.velocity.data();
     for (std::size_t i = 0; i < n; ++i) {
@@ -238,8 +237,7 @@ class Integration {
     if (ids.empty()) return;
     flight_ = std::make_unique<Flight>(scenario_, settings_, res_, std::move(ids), StartState{t, x0.data(), q0.data()});
     Flight& next = *flight_;
-    const double* v = next.system.rhs_point.velocity(t, next.state());
-    restart_velocity_.assign(v, v + 3 * next.n);
+    restart_velocity_ = next.system.velocity_at(t, next.state());
     next.tracker.observe(t, t, next.state(), restart_velocity_.data(), nullptr);
     next.watch->start(next.state(), restart_velocity_.data());
   }
@@ -314,8 +312,7 @@ class Integration {
       double tq = 0.0;
       check(CVodeGetQuad(f.sun.cvode, &tq, f.sun.q), "CVodeGetQuad", f.system);
       q.assign(N_VGetArrayPointer(f.sun.q), N_VGetArrayPointer(f.sun.q) + 2 * f.n);
-      const double* velocity = f.system.rhs_point.velocity(t_final_, f.state());
-      v.assign(velocity, velocity + 3 * f.n);
+      v = f.system.velocity_at(t_final_, f.state());
       for (std::size_t i = 0; i < f.n; ++i)
         std::copy(v.begin() + 3 * i, v.begin() + 3 * i + 3, res_.final_velocities.begin() + 3 * f.craft[i]);
     }

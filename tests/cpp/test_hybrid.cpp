@@ -105,8 +105,8 @@ TEST_CASE("hybrid refuses a robust problem and checks its options", "[optimize][
 }
 
 TEST_CASE("hybrid on a short paper scenario: same history on 1 and 2 threads, feasible, budget kept",
-          "[optimize][hybrid][simulate][slow]") {
-  // Slow (sensitivity runs of 20 craft); tests/python/test_hybrid.py covers the same on 6 craft.
+          "[optimize][hybrid][simulate]") {
+  // Sensitivity runs of 20 craft, about a second; tests/python/test_hybrid.py covers the same on 6 craft.
   Scenario s = Scenario::paper();
   s.simulation.t_final = 20.0;
   s.constraints.formation_tolerance = 5.0;
@@ -187,7 +187,7 @@ TEST_CASE("hybrid's concurrent searches: the first one takes the points it takes
   CHECK(parallel.size() < sequential.size());
 }
 
-TEST_CASE("hybrid's concurrent searches use the budget to its last simulation", "[optimize][hybrid]") {
+TEST_CASE("hybrid's concurrent searches fill the budget but the plain simulations' share", "[optimize][hybrid]") {
   const SearchSpace space = box();
   OptimizerSettings s = hybrid_settings();
   // The GA phase ends at 83 simulations (some candidates repeat): 5 left for batches of 2, and
@@ -208,6 +208,20 @@ TEST_CASE("hybrid's concurrent searches use the budget to its last simulation", 
   // they have no plain record (here one is a search's start, a GA member: looked up).
   CHECK(opt->history().back().candidates == 2);
   CHECK(opt->evaluations() == 89);
+}
+
+TEST_CASE("hybrid says so where its GA leaves no room for a local search", "[optimize][hybrid]") {
+  const SearchSpace space = box();
+  OptimizerSettings s = hybrid_settings();
+  s.max_evaluations = 30;
+  s.ga_fraction = 0.8;
+  auto opt = make_optimizer(space, s);
+  while (!opt->done()) step(*opt, space);
+  CHECK(opt->evaluations() <= 30);
+  CHECK_FALSE(opt->converged());
+  CHECK_THAT(opt->message(), Catch::Contains("no room for a local search after the GA"));
+  CHECK_THAT(opt->message(), !Catch::Contains("kept for the plain simulations"));
+  for (const GenerationRecord& r : opt->history()) CHECK_FALSE(local(r));  // GA generations only
 }
 
 TEST_CASE("hybrid resumes from its checkpoint state at every local batch of its concurrent searches",

@@ -1,12 +1,14 @@
 // The hand-derived kernel against the templated field, and the dual-number
 // derivatives against finite differences (the only place FD is used).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <omp.h>
 #include <set>
 
 #include "helpers.hpp"
+#include "kernel_point.hpp"
 #include "swarmc/dual.hpp"
 #include "swarmc/model.hpp"
 
@@ -134,6 +136,69 @@ TEST_CASE("several directions at once: each its own derivative", "[model]") {
       }
     }
   }
+}
+
+TEST_CASE("several directions at once after the kernel moved; the Jacobian where pairs are left out", "[model]") {
+  // Each craft's kept block must follow the kernel's point: a far move (the
+  // neighbour list rebuilt), and velocity_only() in between.
+  const Field f = busy_field();
+  const std::size_t n = 11, dim = 3 * n;
+  auto agree = [&](FieldKernel& kernel, unsigned seed) {
+    std::vector<std::vector<double>> dx, out(9, std::vector<double>(dim));
+    std::vector<const double*> dx_rows;
+    std::vector<double*> out_rows;
+    for (unsigned k = 0; k < 9; ++k) dx.push_back(random_positions(n, seed + k, 1.0));
+    for (std::size_t k = 0; k < 9; ++k) dx_rows.push_back(dx[k].data()), out_rows.push_back(out[k].data());
+    kernel.derivatives(dx_rows.data(), 9, out_rows.data());
+    for (std::size_t k = 0; k < 9; ++k) {
+      std::vector<double> one(dim);
+      kernel.derivative(dx[k].data(), 0.0, one.data());
+      CHECK(max_diff(out[k], one) <= 1e-13 * max_abs(one));
+    }
+  };
+  FieldKernel kernel(f, n, 2.0);
+  std::vector<double> v(dim);
+  const auto x = random_positions(n, 4), far = random_positions(n, 5), other = random_positions(n, 6);
+  kernel.velocity(0.9, x.data(), v.data());
+  agree(kernel, 300);
+  kernel.velocity(1.7, far.data(), v.data());
+  agree(kernel, 400);
+  kernel.velocity_only(2.1, other.data(), v.data());
+  kernel.velocity(2.3, x.data(), v.data());
+  agree(kernel, 500);
+  // The cutoff leaves pairs out: their blocks are 0 whatever the buffer held.
+  std::vector<double> J(dim * dim, std::nan(""));
+  kernel.jacobian(J.data(), dim);
+  for (std::size_t c = 0; c < dim; ++c) {
+    std::vector<double> e(dim, 0.0), col(dim), jc(J.begin() + static_cast<std::ptrdiff_t>(c * dim),
+                                                  J.begin() + static_cast<std::ptrdiff_t>((c + 1) * dim));
+    e[c] = 1.0;
+    kernel.derivative(e.data(), 0.0, col.data());
+    CHECK(std::all_of(jc.begin(), jc.end(), [](double d) { return std::isfinite(d); }));  // max_diff skips NaN
+    CHECK(max_diff(jc, col) <= 1e-13 * std::max(1.0, max_abs(col)));
+  }
+}
+
+TEST_CASE("a kernel point: evaluated once per point, its acceleration with it", "[model]") {
+  const Field f = busy_field();
+  const std::size_t n = 5;
+  FieldKernel kernel(f, n);
+  KernelPoint point(kernel);
+  CHECK_THROWS_AS(point.acceleration(), std::logic_error);
+  const auto x = random_positions(n, 7), y = random_positions(n, 8);
+  const double* v = point.velocity(0.5, x.data());
+  const unsigned long first = point.generation();
+  CHECK(point.velocity(0.5, x.data()) == v);  // the same point: no new evaluation
+  CHECK(point.generation() == first);
+  std::vector<double> a(point.acceleration(), point.acceleration() + 3 * n);
+  CHECK(max_diff(a, dual_derivative(f, x, 0.5, std::vector<double>(v, v + 3 * n), 1.0)) <= 1e-12 * max_abs(a));
+  point.velocity(0.5, y.data());
+  CHECK(point.generation() != first);
+  point.forget();  // the kernel moved elsewhere: the next velocity() evaluates again
+  const unsigned long forgotten = point.generation();
+  CHECK_THROWS_AS(point.acceleration(), std::logic_error);
+  point.velocity(0.5, y.data());
+  CHECK(point.generation() != forgotten);
 }
 
 TEST_CASE("the kernel's values do not depend on where its buffers lie", "[model]") {

@@ -208,17 +208,17 @@ TEST_CASE("indexed obstacle terms: within the tolerance of all of them; exact de
   indexed.derivative(w.data(), 0.0, dw.data());
   for (std::size_t k = 0; k < dim; ++k) CHECK(jw[k] == Approx(dw[k]).margin(1e-12));
   // Several directions at once: each the derivative along it.
-  std::vector<std::vector<double>> ws(5, w), outs(5, std::vector<double>(dim));
+  std::vector<double> ws(5 * dim), outs(5 * dim);  // five directions, one after another
   std::vector<const double*> w_rows;
   std::vector<double*> out_rows;
-  for (std::size_t d = 0; d < ws.size(); ++d) {
-    for (std::size_t k = 0; k < dim; ++k) ws[d][k] *= 1.0 + 0.1 * static_cast<double>(d * k % 7);
-    w_rows.push_back(ws[d].data()), out_rows.push_back(outs[d].data());
+  for (std::size_t d = 0; d < 5; ++d) {
+    for (std::size_t k = 0; k < dim; ++k) ws[d * dim + k] = w[k] * (1.0 + 0.1 * static_cast<double>(d * k % 7));
+    w_rows.push_back(&ws[d * dim]), out_rows.push_back(&outs[d * dim]);
   }
-  indexed.derivatives(w_rows.data(), ws.size(), out_rows.data());
-  for (std::size_t d = 0; d < ws.size(); ++d) {
-    indexed.derivative(ws[d].data(), 0.0, dw.data());
-    for (std::size_t k = 0; k < dim; ++k) CHECK(outs[d][k] == Approx(dw[k]).margin(1e-12));
+  indexed.derivatives(w_rows.data(), 5, out_rows.data());
+  for (std::size_t d = 0; d < 5; ++d) {
+    indexed.derivative(w_rows[d], 0.0, dw.data());
+    for (std::size_t k = 0; k < dim; ++k) CHECK(out_rows[d][k] == Approx(dw[k]).margin(1e-12));
   }
   indexed.derivative(w.data(), 0.0, dw.data());
   // The acceleration along the flow against central differences of the same field.

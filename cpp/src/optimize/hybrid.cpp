@@ -238,9 +238,12 @@ void HybridOptimizer::advance() {
                                    std::to_string(max_local_runs_) + ")");
   } else if (local_room() <= 0) {
     active_.clear();  // their threads are stopped and joined
-    resimulate_finalists(false, "simulation budget used (" + std::to_string(evaluations()) +
-                                    " of max_evaluations = " + std::to_string(max_evaluations()) + ", " +
-                                    std::to_string(max_parallel_) + " kept for the plain simulations)");
+    const std::string used = "simulation budget used (" + std::to_string(evaluations()) +
+                             " of max_evaluations = " + std::to_string(max_evaluations());
+    // No finalist: the GA left no room for a search's first point, so nothing is re-simulated.
+    resimulate_finalists(false, finalists_.empty()
+                                    ? used + "; no room for a local search after the GA)"
+                                    : used + ", " + std::to_string(max_parallel_) + " kept for the plain simulations)");
   }
 }
 
