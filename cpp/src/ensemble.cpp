@@ -17,6 +17,14 @@ std::vector<double> EnsembleResult::fuel() const {
   return v;
 }
 
+std::vector<double> EnsembleResult::lost() const {
+  std::vector<double> v;
+  v.reserve(samples.size());
+  for (const EnsembleSample& s : samples)
+    v.push_back(s.failed ? std::numeric_limits<double>::quiet_NaN() : static_cast<double>(s.observables.craft_lost));
+  return v;
+}
+
 std::int64_t EnsembleResult::violating() const {
   return std::count_if(samples.begin(), samples.end(), [](const EnsembleSample& s) { return !s.feasible; });
 }

@@ -5,6 +5,7 @@
 #include "swarmc/robust.hpp"
 #include "swarmc/uncertainty.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -302,11 +303,13 @@ nlohmann::ordered_json ensemble_json(const EnsembleResult& e) {
   for (const auto& [name, value] : e.params) params[name] = value;
   json per_sample = json::object();
   for (const char* key : {"fuel", "delta_v", "violation", "feasible", "min_separation", "min_clearance",
-                          "formation_error", "error"})
+                          "formation_error", "lost", "error"})
     per_sample[key] = json::array();
   json margins = json::object();
   for (const ConstraintRule& rule : constraint_rules()) margins[rule.name] = json::array();
-  for (const EnsembleSample& s : e.samples) {
+  const std::vector<double> lost = e.lost();
+  for (std::size_t k = 0; k < e.samples.size(); ++k) {
+    const EnsembleSample& s = e.samples[k];
     per_sample["fuel"].push_back(s.fuel);
     per_sample["delta_v"].push_back(s.delta_v);
     per_sample["violation"].push_back(s.violation);
@@ -315,6 +318,7 @@ nlohmann::ordered_json ensemble_json(const EnsembleResult& e) {
     per_sample["min_separation"].push_back(s.failed ? nan : s.observables.min_separation.value);
     per_sample["min_clearance"].push_back(s.failed ? nan : s.observables.min_clearance.value);
     per_sample["formation_error"].push_back(s.failed ? nan : s.observables.formation_error);
+    per_sample["lost"].push_back(lost[k]);
     per_sample["error"].push_back(s.failed ? json(s.error) : json());
     const json m = s.failed ? json() : margins_json(s.observables, e.scenario.constraints);
     for (const ConstraintRule& rule : constraint_rules())
@@ -359,6 +363,12 @@ std::string ensemble_summary(const EnsembleResult& e) {
        static_cast<long long>(e.violating()), e.samples.size());
   for (const auto& [name, count] : e.violations_by_constraint())
     line("  %-20s %lld violating\n", name.c_str(), static_cast<long long>(count));
+  if (e.scenario.collision_model == CollisionModel::Lose) {  // only then can a sample lose craft
+    const std::vector<double> lost = e.lost();
+    const auto losing = std::count_if(lost.begin(), lost.end(), [](double n) { return n >= 1.0; });
+    line("craft lost       mean %.4g a sample; %lld of %zu samples lost any\n", mean(lost),
+         static_cast<long long>(losing), lost.size());
+  }
   return text;
 }
 

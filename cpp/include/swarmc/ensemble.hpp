@@ -43,6 +43,9 @@ struct EnsembleResult {
   std::int64_t seed() const { return scenario.uncertainty->seed; }
   // Per-sample fuel (NaN for a failed sample).
   std::vector<double> fuel() const;
+  // Per-sample number of craft lost (observables' craft_lost: 0 unless the
+  // collisions model is "lose"; NaN for a failed sample, as fuel).
+  std::vector<double> lost() const;
   // Failed or infeasible samples.
   std::int64_t violating() const;
   std::int64_t failed() const;
