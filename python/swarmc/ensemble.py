@@ -7,7 +7,7 @@
     swarmc.simulate(e.scenario(3))      # row 3, bit for bit
 
 Every statistic is the engine's (statistics.hpp), computed over the finite
-fuels: a failed sample has NaN fuel, and counts as violating.
+fuels: a failed sample has NaN fuel (and NaN ``lost``), and counts as violating.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from .scenario import Scenario
 
 __all__ = ["ensemble", "EnsembleResult"]
 
-_PER_SAMPLE = ("fuel", "delta_v", "violation", "min_separation", "min_clearance", "formation_error")
+_PER_SAMPLE = ("fuel", "delta_v", "violation", "min_separation", "min_clearance", "formation_error", "lost")
 # simulate()'s options but outputs: an ensemble keeps no series.
 _OPTIONS = tuple(k for k in batch._OPTIONS if k != "outputs")
 
@@ -99,7 +99,8 @@ class EnsembleResult:
     """An ensemble's per-sample outcomes (numpy arrays of S) and their statistics.
 
     Attributes: ``fuel``, ``delta_v``, ``violation``, ``feasible``,
-    ``min_separation``, ``min_clearance``, ``formation_error``, ``margins``
+    ``min_separation``, ``min_clearance``, ``formation_error``, ``lost``
+    (craft lost under collisions model "lose", 0 under "none"), ``margins``
     (constraint -> array; NaN where not set or failed), ``errors`` (None or
     why a sample failed), ``samples``, ``seed``, ``params``, ``mean``,
     ``std``, ``p_violation`` with ``p_violation_interval`` (95 % Wilson),
@@ -109,8 +110,10 @@ class EnsembleResult:
 
     def __init__(self, d: Mapping[str, Any]):
         self._d = dict(d)
+        # Files written before the column: how many craft were lost is unknown.
+        self._d.setdefault("lost", [None] * len(d["fuel"]))
         for key in _PER_SAMPLE:
-            self._d[key] = np.asarray([np.nan if v is None else v for v in d[key]], dtype=float)
+            self._d[key] = np.asarray([np.nan if v is None else v for v in self._d[key]], dtype=float)
         self._d["feasible"] = np.asarray(d["feasible"], dtype=bool)
         self._d["margins"] = {k: np.asarray([np.nan if x is None else x for x in v], dtype=float)
                               for k, v in d["margins"].items()}
@@ -126,6 +129,8 @@ class EnsembleResult:
     min_separation = property(lambda self: self._d["min_separation"], doc="Closest craft approach of each sample.")
     min_clearance = property(lambda self: self._d["min_clearance"], doc="Closest obstacle approach of each sample.")
     formation_error = property(lambda self: self._d["formation_error"], doc="Final formation error of each sample.")
+    lost = property(lambda self: self._d["lost"],
+                    doc="Craft each sample lost (collisions model \"lose\"; 0 otherwise; NaN: failed).")
     margins = property(lambda self: dict(self._d["margins"]), doc="Constraint -> each sample's margin (>= 0 holds).")
     errors = property(lambda self: list(self._d["error"]), doc="None, or why each sample failed.")
 

@@ -98,8 +98,7 @@ def ring_out_of_sample(scenario: Scenario, params: Mapping[str, float] | None = 
     95 % Wilson ``p_lost_interval``, ``mean_lost`` (over the samples that ran)."""
     seed = _validation_seed(scenario, seed)
     e = ensemble(scenario, samples=samples, seed=seed, params=params, threads=threads, progress=False)
-    # The max_lost margin is max_lost - lost (MODEL.md section 9).
-    lost = scenario.constraints.get("max_lost", 0) - e.margins["max_lost"]
+    lost = e.lost
     ran = np.isfinite(lost)
     p_lost, lo, hi = _core.wilson_interval(int(np.count_nonzero(lost[ran] >= 1)), samples)
     return {"samples": samples, "seed": seed, "alpha": alpha, "mean": e.mean, "quantile": e.quantile(alpha),

@@ -245,6 +245,7 @@ def test_an_ensemble_chunk_that_raises_fails_its_samples_only(local_ensemble):
         install(None)
     assert e.failed == 2 and e.errors[:2] == ["chunk failed on the executor: RuntimeError: injected fault"] * 2
     assert e.fuel[2:].tobytes() == local_ensemble.fuel[2:].tobytes() and np.isnan(e.fuel[:2]).all()
+    assert e.lost[2:].tobytes() == local_ensemble.lost[2:].tobytes() and np.isnan(e.lost[:2]).all()
     assert e.mean == float(np.mean(local_ensemble.fuel[2:]))  # the statistics are over the rows that ran
 
 

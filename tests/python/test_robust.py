@@ -162,6 +162,7 @@ def test_each_ring_sample_draws_its_field_afresh_and_reproduces_its_row():
     for key in ("mean", "quantile", "cvar", "p_violation", "violating", "by_constraint"):
         assert ring[key] == plain[key], key
     assert np.array_equal(ring["lost"], -e.margins["max_lost"])
+    assert np.array_equal(ring["lost"], e.lost)  # the ensemble's own column
 
 
 def test_the_ring_variant_quick(quick_job):
