@@ -9,6 +9,29 @@
 namespace swarmc {
 namespace {
 double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+// A sign change of a function in [lo, hi] and its values there, narrowed by
+// Illinois: regula falsi, halving the value kept twice in a row (superlinear, and bracketed).
+struct Bracket {
+  double lo, f_lo, hi, f_hi;
+  int kept = 0;
+  bool holds(double t) const { return t > lo && t < hi; }
+  double falsi() const {
+    const double t = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    return holds(t) ? t : 0.5 * (lo + hi);
+  }
+  void narrow(double t, double f) {
+    if (sign(f) == sign(f_hi)) {
+      hi = t, f_hi = f;
+      if (kept == 1) f_lo *= 0.5;
+      kept = 1;
+    } else {
+      lo = t, f_lo = f;
+      if (kept == -1) f_hi *= 0.5;
+      kept = -1;
+    }
+  }
+};
 }  // namespace
 
 WorkGradient::WorkGradient(KernelPoint& point, FieldSensitivity& field, std::size_t craft, double mass,
@@ -76,9 +99,8 @@ bool WorkGradient::interpolated_guess(std::size_t i, double lo, double hi, void*
   // and for a second derivative it has (so CVODES reports no error).
   int order = 0;
   if (CVodeGetLastOrder(cvode, &order) != CV_SUCCESS || order < 2) return false;
-  const double first = lo, last = hi;
   auto power = [&](double s, double& out) {
-    s = std::min(last, std::max(first, s));
+    s = std::min(hi, std::max(lo, s));
     if (CVodeGetDky(cvode, s, 1, rate_) != CV_SUCCESS || CVodeGetDky(cvode, s, 2, rate_change_) != CV_SUCCESS)
       return false;
     out = dot3(&N_VGetArrayPointer(rate_)[3 * i], &N_VGetArrayPointer(rate_change_)[3 * i]);
@@ -87,28 +109,22 @@ bool WorkGradient::interpolated_guess(std::size_t i, double lo, double hi, void*
   double p_lo = 0.0, p_hi = 0.0;
   if (!power(lo, p_lo) || !power(hi, p_hi) || sign(p_lo) * sign(p_hi) >= 0.0) return false;
   const double width = 1e-6 * (hi - lo);  // its zero is itself only within about 1e-3 of the step of g_i's
-  int kept = 0;
-  for (int iteration = 0; iteration < 60 && hi - lo > width; ++iteration) {
-    double s = (lo * p_hi - hi * p_lo) / (p_hi - p_lo);
-    if (!(s > lo && s < hi)) s = 0.5 * (lo + hi);
+  Bracket b{lo, p_lo, hi, p_hi};
+  for (int iteration = 0; iteration < 60 && b.hi - b.lo > width; ++iteration) {
+    const double s = b.falsi();
     double p = 0.0;
     if (!power(s, p)) return false;
-    if (p == 0.0) lo = hi = s;
-    else if (sign(p) == sign(p_hi)) {
-      hi = s, p_hi = p;
-      if (kept == 1) p_lo *= 0.5;
-      kept = 1;
+    if (p == 0.0) {
+      b.lo = b.hi = s;
     } else {
-      lo = s, p_lo = p;
-      if (kept == -1) p_hi *= 0.5;
-      kept = -1;
+      b.narrow(s, p);
     }
   }
-  t = 0.5 * (lo + hi);
+  t = 0.5 * (b.lo + b.hi);
   // The slope over a small interval about the guess (the bracket's ends carry Illinois's halved values).
   const double h = std::max(width, 1e-7 * std::fabs(t));
   double p_minus = 0.0, p_plus = 0.0;
-  const double below = std::max(first, t - h), above = std::min(last, t + h);
+  const double below = std::max(lo, t - h), above = std::min(hi, t + h);
   slope = above > below && power(below, p_minus) && power(above, p_plus) ? (p_plus - p_minus) / (above - below) : 0.0;
   return true;
 }
@@ -126,12 +142,9 @@ double WorkGradient::zero_of(std::size_t i, double lo, double g_lo, double hi, d
   double next = std::nan(""), slope = 0.0;
   if (!interpolated_guess(i, lo, hi, cvode, next, slope)) next = std::nan("");
   double t = std::nan(""), g = 0.0, t_before = std::nan(""), g_before = 0.0;
-  int kept = 0;
-  for (int iteration = 0; iteration < 100 && hi - lo > tolerance; ++iteration) {
-    if (!(next > lo && next < hi)) {
-      next = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
-      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    }
+  Bracket b{lo, g_lo, hi, g_hi};
+  for (int iteration = 0; iteration < 100 && b.hi - b.lo > tolerance; ++iteration) {
+    if (!b.holds(next)) next = b.falsi();
     if (std::fabs(next - t) <= tolerance) return next;
     t_before = t, g_before = g;
     t = next;
@@ -139,19 +152,11 @@ double WorkGradient::zero_of(std::size_t i, double lo, double g_lo, double hi, d
     flow_power(t, N_VGetArrayPointer(scratch), g_end_);
     g = g_end_[i];
     if (g == 0.0) return t;
-    if (sign(g) == sign(g_hi)) {
-      hi = t, g_hi = g;
-      if (kept == 1) g_lo *= 0.5;
-      kept = 1;
-    } else {
-      lo = t, g_lo = g;
-      if (kept == -1) g_hi *= 0.5;
-      kept = -1;
-    }
+    b.narrow(t, g);
     if (std::isfinite(t_before) && g != g_before) next = t - g * (t - t_before) / (g - g_before);
     else next = slope != 0.0 ? t - g / slope : std::nan("");
   }
-  return std::isfinite(t) ? t : 0.5 * (lo + hi);
+  return std::isfinite(t) ? t : 0.5 * (b.lo + b.hi);
 }
 
 void WorkGradient::after_step(void* cvode, const OdeSystem& system, N_Vector scratch, N_Vector* sens, double t_begin,
