@@ -25,8 +25,7 @@ struct LaunchImpulse {
 
 LaunchImpulse launch_impulse(OdeSystem& system, const Scenario& scenario, const double* y0) {
   const std::size_t n = scenario.count();
-  LaunchImpulse launch{std::vector<double>(3 * n), std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
-  launch.velocity = system.velocity_at(0.0, y0);
+  LaunchImpulse launch{system.velocity_at(0.0, y0), std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
   if (scenario.simulation.launch_from_rest) {
     const double* v0 = launch.velocity.data();
     for (std::size_t i = 0; i < n; ++i) {

@@ -33,26 +33,43 @@ inline double max_craft_speed(const double* v, std::size_t n) {
   return std::sqrt(s2);
 }
 
-// The rate's sign change in [lo, hi] (rate(lo) < 0 <= rate(hi)) by the
-// Illinois variant of regula falsi; rate_at records each point it visits.
+inline double sign_of(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+// A sign change of a function in [lo, hi] and its values there, narrowed by
+// the Illinois variant of regula falsi: halving the value kept twice in a
+// row (superlinear, and bracketed).
+struct Bracket {
+  double lo, f_lo, hi, f_hi;
+  int kept = 0;
+  bool holds(double t) const { return t > lo && t < hi; }
+  // The next trial point: regula falsi, or the midpoint where that falls outside.
+  double falsi() const {
+    const double t = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    return holds(t) ? t : 0.5 * (lo + hi);
+  }
+  // f at t replaces the end of f's sign (lo where f = 0).
+  void narrow(double t, double f) {
+    if (sign_of(f) == sign_of(f_hi)) {
+      hi = t, f_hi = f;
+      if (kept == 1) f_lo *= 0.5;
+      kept = 1;
+    } else {
+      lo = t, f_lo = f;
+      if (kept == -1) f_hi *= 0.5;
+      kept = -1;
+    }
+  }
+};
+
+// The rate's sign change in [lo, hi] (rate(lo) < 0 <= rate(hi)) by Bracket;
+// rate_at records each point it visits.
 template <class RateAt>
 void refine(double lo, double hi, RateAt&& rate_at) {
-  double f_lo = rate_at(lo), f_hi = rate_at(hi);
-  int side = 0;
-  for (int it = 0; it < 100 && f_lo < 0.0 && f_hi > 0.0 && hi - lo > 1e-13 * std::max(1.0, std::fabs(hi));
+  Bracket b{lo, rate_at(lo), hi, rate_at(hi)};
+  for (int it = 0; it < 100 && b.f_lo < 0.0 && b.f_hi > 0.0 && b.hi - b.lo > 1e-13 * std::max(1.0, std::fabs(b.hi));
        ++it) {
-    double mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-    if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
-    const double f = rate_at(mid);
-    if (f < 0.0) {
-      lo = mid, f_lo = f;
-      if (side == -1) f_hi *= 0.5;
-      side = -1;
-    } else {
-      hi = mid, f_hi = f;
-      if (side == 1) f_lo *= 0.5;
-      side = 1;
-    }
+    const double mid = b.falsi();
+    b.narrow(mid, rate_at(mid));
   }
 }
 

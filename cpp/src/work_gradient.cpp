@@ -6,33 +6,9 @@
 #include <cfloat>
 #include <cmath>
 
-namespace swarmc {
-namespace {
-double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+#include "step_geometry.hpp"
 
-// A sign change of a function in [lo, hi] and its values there, narrowed by
-// Illinois: regula falsi, halving the value kept twice in a row (superlinear, and bracketed).
-struct Bracket {
-  double lo, f_lo, hi, f_hi;
-  int kept = 0;
-  bool holds(double t) const { return t > lo && t < hi; }
-  double falsi() const {
-    const double t = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-    return holds(t) ? t : 0.5 * (lo + hi);
-  }
-  void narrow(double t, double f) {
-    if (sign(f) == sign(f_hi)) {
-      hi = t, f_hi = f;
-      if (kept == 1) f_lo *= 0.5;
-      kept = 1;
-    } else {
-      lo = t, f_lo = f;
-      if (kept == -1) f_hi *= 0.5;
-      kept = -1;
-    }
-  }
-};
-}  // namespace
+namespace swarmc {
 
 WorkGradient::WorkGradient(KernelPoint& point, FieldSensitivity& field, std::size_t craft, double mass,
                            N_Vector like)
@@ -89,7 +65,7 @@ void WorkGradient::start(const double* x0) {
   d0_ = d_;
   flow_power(0.0, x0, g_);
   for (std::size_t i = 0; i < n_; ++i) {
-    sign_[i] = sign(g_[i]);
+    sign_[i] = sign_of(g_[i]);
     add_terms(i, -mass_ * sign_[i], d0_);
   }
 }
@@ -107,7 +83,7 @@ bool WorkGradient::interpolated_guess(std::size_t i, double lo, double hi, void*
     return std::isfinite(out);
   };
   double p_lo = 0.0, p_hi = 0.0;
-  if (!power(lo, p_lo) || !power(hi, p_hi) || sign(p_lo) * sign(p_hi) >= 0.0) return false;
+  if (!power(lo, p_lo) || !power(hi, p_hi) || sign_of(p_lo) * sign_of(p_hi) >= 0.0) return false;
   const double width = 1e-6 * (hi - lo);  // its zero is itself only within about 1e-3 of the step of g_i's
   Bracket b{lo, p_lo, hi, p_hi};
   for (int iteration = 0; iteration < 60 && b.hi - b.lo > width; ++iteration) {
@@ -139,8 +115,8 @@ double WorkGradient::zero_of(std::size_t i, double lo, double g_lo, double hi, d
   // rounding noise moves the secant, and the gradient's terms move by
   // D_i' dt, ten orders below D_i.
   const double tolerance = std::max(4.0 * DBL_EPSILON * std::max(std::fabs(lo), std::fabs(hi)), 1e-10 * (hi - lo));
-  double next = std::nan(""), slope = 0.0;
-  if (!interpolated_guess(i, lo, hi, cvode, next, slope)) next = std::nan("");
+  double next = std::nan(""), slope = 0.0;  // both stay so without a guess
+  interpolated_guess(i, lo, hi, cvode, next, slope);
   double t = std::nan(""), g = 0.0, t_before = std::nan(""), g_before = 0.0;
   Bracket b{lo, g_lo, hi, g_hi};
   for (int iteration = 0; iteration < 100 && b.hi - b.lo > tolerance; ++iteration) {
@@ -165,7 +141,7 @@ void WorkGradient::after_step(void* cvode, const OdeSystem& system, N_Vector scr
   std::vector<double>& g_step = g_step_;
   flow_power(t, N_VGetArrayPointer(scratch), g_step);
   for (std::size_t i = 0; i < n_; ++i) {
-    const double now = sign(g_step[i]);
+    const double now = sign_of(g_step[i]);
     if (now == 0.0 || now == sign_[i]) continue;
     if (sign_[i] == 0.0) {  // g_i leaves 0 (it was 0 at launch): its first piece begins
       sign_[i] = now;
