@@ -86,10 +86,10 @@ void FieldSensitivity::add_parameter_derivatives(double t, const double* x, doub
   }
 }
 
-void FieldSensitivity::velocity_derivatives(KernelPoint& point, double t, const double* x, const double* const* s,
-                                            double* const* out) {
+const double* FieldSensitivity::velocity_derivatives(KernelPoint& point, double t, const double* x,
+                                                     const double* const* s, double* const* out) {
   const std::size_t ns = wrt_.size(), dim = 3 * n_;
-  point.velocity(t, x);
+  const double* v = point.velocity(t, x);
   if (fp_point_ != &point || fp_generation_ != point.generation()) {
     std::fill(fp_.begin(), fp_.end(), 0.0);
     add_parameter_derivatives(t, x, fp_rows_.data());
@@ -103,6 +103,7 @@ void FieldSensitivity::velocity_derivatives(KernelPoint& point, double t, const 
   }
   for (std::size_t k = 0; k < ns; ++k)
     for (std::size_t a = 0; a < dim; ++a) out[k][a] += fp_rows_[k][a];
+  return v;
 }
 
 void FieldSensitivity::acceleration_derivative(std::size_t k, double t, const double* x, const double* v,

@@ -39,9 +39,9 @@ class FieldSensitivity {
   void add_parameter_derivatives(double t, const double* x, double* const* out);
   // out[k] = dv/dp_k = (df/dx) s[k] + df/dp_k for every k at (x, t), the
   // point's kernel moved there; s = nullptr: s = 0. df/dp is computed once
-  // per point (the staggered corrector asks again with new s).
-  void velocity_derivatives(KernelPoint& point, double t, const double* x, const double* const* s,
-                            double* const* out);
+  // per point (the staggered corrector asks again with new s). Returns v = f(x, t).
+  const double* velocity_derivatives(KernelPoint& point, double t, const double* x, const double* const* s,
+                                     double* const* out);
   // The total derivative by p_k of the acceleration along the flow,
   // a = (df/dx) f + df/dt, where x moves by s = dx/dp_k and v = f(x, t) by
   // dv = dv/dp_k: a second derivative of the field, by nested dual numbers.

@@ -163,9 +163,8 @@ class SensitivityHooks : public IntegrationHooks {
 
   // dv/dp_k = (df/dx) s_k + df/dp_k at (x, t) for every k, into out[k] (s: N_Vectors).
   void velocity_derivatives(double t, const double* x, N_Vector* s, double* const* out) {
-    v_ = point_->velocity(t, x);
     for (std::size_t k = 0; k < ns_; ++k) s_rows_[k] = N_VGetArrayPointer(s[k]);
-    field_.velocity_derivatives(*point_, t, x, s_rows_.data(), out);
+    v_ = field_.velocity_derivatives(*point_, t, x, s_rows_.data(), out);
   }
 
   int sensitivity_rhs(double t, const double* x, N_Vector* s, N_Vector* s_dot) {

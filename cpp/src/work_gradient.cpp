@@ -48,9 +48,8 @@ void WorkGradient::flow_power(double t, const double* x, std::vector<double>& g_
 
 void WorkGradient::endpoint_terms(double t, const double* x, N_Vector* s) {
   const std::size_t ns = field_.parameters();
-  const double* v = point_.velocity(t, x);
   for (std::size_t k = 0; k < ns; ++k) s_rows_[k] = s ? N_VGetArrayPointer(s[k]) : nullptr;
-  field_.velocity_derivatives(point_, t, x, s ? s_rows_.data() : nullptr, dv_rows_.data());
+  const double* v = field_.velocity_derivatives(point_, t, x, s ? s_rows_.data() : nullptr, dv_rows_.data());
   for (std::size_t k = 0; k < ns; ++k)
     for (std::size_t i = 0; i < n_; ++i) d_[i * ns + k] = dot3(&v[3 * i], &dv_rows_[k][3 * i]);
 }
