@@ -46,100 +46,9 @@ find_package(CLI11 2 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(NLopt 2.7 REQUIRED)  # SLSQP, the local phase of method "hybrid"
 
-# What every part of the engine is compiled with: the public headers, Eigen
-# and OpenMP, position-independent code (the Python module links the engine)
-# and the warnings. Parallelism is ours (over candidates); Eigen's own would
-# make results depend on threads.
-function(swarmc_engine_part target)
-  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
-  target_link_libraries(${target} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
-  target_compile_definitions(${target} PUBLIC EIGEN_DONT_PARALLELIZE)
-  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
-endfunction()
-
-# The field kernel: its loops vectorise only if sqrt need not set errno
-# (nothing reads it). model.cpp does not compile without the flag.
-add_library(swarmc_field_kernel OBJECT
-  cpp/src/model.cpp cpp/src/kernel_jacobian.cpp cpp/src/obstacle_terms.cpp)
-swarmc_engine_part(swarmc_field_kernel)
-target_compile_options(swarmc_field_kernel PRIVATE -fno-math-errno)
-# Its exponentials use glibc's vector math library where there is one.
-find_library(SWARMC_LIBMVEC mvec)
-if(SWARMC_LIBMVEC)
-  target_compile_definitions(swarmc_field_kernel PRIVATE SWARMC_HAVE_LIBMVEC)
-  target_link_libraries(swarmc_field_kernel PUBLIC ${SWARMC_LIBMVEC})
-endif()
-
-# SUNDIALS's vector and matrix arithmetic, and the LU solver that works with
-# it, bit for bit: no fused multiply-adds. The bit-for-bit tests in
-# tests/cpp/test_sundials_kernels.cpp fail without the flag.
-add_library(swarmc_sundials_kernels OBJECT
-  cpp/src/sundials_serial_vector.cpp
-  cpp/src/sundials_dense_matrix.cpp
-  cpp/src/sundials_dense_lu.cpp)
-swarmc_engine_part(swarmc_sundials_kernels)
-target_compile_options(swarmc_sundials_kernels PRIVATE -ffp-contract=off)
-target_link_libraries(swarmc_sundials_kernels PUBLIC SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared)
-
-# The engine, linked into the CLI, the Python module and the tests.
-add_library(swarmc STATIC
-  cpp/src/toml_reader.cpp
-  cpp/src/parameters.cpp
-  cpp/src/fuel_metric.cpp
-  cpp/src/collision_model.cpp
-  cpp/src/scenario_keys.cpp
-  cpp/src/obstacle_field.cpp
-  cpp/src/obstacle_index.cpp
-  cpp/src/shaped_keys.cpp
-  cpp/src/uncertainty_keys.cpp
-  cpp/src/robust_keys.cpp
-  cpp/src/launch_positions.cpp
-  cpp/src/output_times.cpp
-  cpp/src/scenario.cpp
-  cpp/src/scenario_file.cpp
-  cpp/src/run_budget.cpp
-  cpp/src/solver_options.cpp
-  cpp/src/observables.cpp
-  cpp/src/cvodes_system.cpp
-  cpp/src/step_polynomial.cpp
-  cpp/src/approach_tracker.cpp
-  cpp/src/encounter_guard.cpp
-  cpp/src/contact_watch.cpp
-  cpp/src/craft_loss.cpp
-  cpp/src/simulate.cpp
-  cpp/src/field_sensitivity.cpp
-  cpp/src/formation_derivatives.cpp
-  cpp/src/sensitivity.cpp
-  cpp/src/work_gradient.cpp
-  cpp/src/evaluate.cpp
-  cpp/src/uncertainty.cpp
-  cpp/src/statistics.cpp
-  cpp/src/ensemble.cpp
-  cpp/src/robust.cpp
-  cpp/src/optimize/genetic_operators.cpp
-  cpp/src/optimize/methods.cpp
-  cpp/src/optimize/optimizer.cpp
-  cpp/src/optimize/paper_ga.cpp
-  cpp/src/optimize/registry.cpp
-  cpp/src/optimize/ga.cpp
-  cpp/src/optimize/optimizer_state.cpp
-  cpp/src/optimize/checkpoint.cpp
-  cpp/src/optimize/local_search.cpp
-  cpp/src/optimize/hybrid.cpp
-  cpp/src/gradient_evaluation.cpp
-  cpp/src/output_file.cpp
-  cpp/src/report.cpp)
-swarmc_engine_part(swarmc)
-target_link_libraries(swarmc
-  PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-  PRIVATE swarmc_field_kernel swarmc_sundials_kernels
-          SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
-          SUNDIALS::sunlinsolspgmr_shared
-          SUNDIALS::sunnonlinsolfixedpoint_shared
-          NLopt::nlopt)
-# One version: the project's, also swarmc.__version__ (a test holds pyproject.toml to it).
-target_compile_definitions(swarmc PUBLIC SWARMC_VERSION="${PROJECT_VERSION}")
+# The engine: one static library per layer, built by cpp/src/CMakeLists.txt,
+# and `swarmc`, all of them, for the CLI, the Python module and the tests.
+add_subdirectory(cpp/src)
 
 add_executable(swarmc_cli cpp/cli/main.cpp cpp/cli/common.cpp cpp/cli/simulate_command.cpp
   cpp/cli/optimize_command.cpp cpp/cli/cluster.cpp cpp/cli/ensemble_command.cpp cpp/cli/expand_command.cpp
@@ -212,6 +121,19 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
   else()
     catch_discover_tests(swarmc_tests)
   endif()
+  # The layers hold: a file of the scenario layer that includes a header of
+  # the optimize layer does not build (swarmc_layer_view in cpp/src), while
+  # the same file against the optimize layer's view does.
+  foreach(view scenario optimize)
+    add_library(swarmc_layer_probe_${view} OBJECT EXCLUDE_FROM_ALL tests/cpp/layer_probe.cpp)
+    target_include_directories(swarmc_layer_probe_${view} PRIVATE ${PROJECT_BINARY_DIR}/layer_views/${view})
+    target_link_libraries(swarmc_layer_probe_${view} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json
+                          tomlplusplus::tomlplusplus)
+    add_test(NAME layers_${view}_view
+             COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target swarmc_layer_probe_${view})
+  endforeach()
+  set_tests_properties(layers_scenario_view PROPERTIES
+    PASS_REGULAR_EXPRESSION "swarmc/optimize/registry.hpp: No such file or directory")
   # A caller built for the baseline instruction set (the last -march wins).
   add_executable(swarmc_portable_caller tests/cpp/portable_caller.cpp)
   target_link_libraries(swarmc_portable_caller PRIVATE swarmc)

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "swarmc/scenario_toml.hpp"
+#include "swarmc/scenario/scenario_toml.hpp"
 
 namespace swarmc_cli {
 namespace {

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "swarmc/scenario.hpp"
-#include "swarmc/simulate.hpp"
-#include "swarmc/solver_options.hpp"
+#include "swarmc/scenario/scenario.hpp"
+#include "swarmc/simulate/simulate.hpp"
+#include "swarmc/scenario/solver_options.hpp"
 
 namespace swarmc_cli {
 

@@ -7,11 +7,11 @@
 #include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
-#include "swarmc/ensemble.hpp"
-#include "swarmc/evaluate.hpp"
-#include "swarmc/output_file.hpp"
-#include "swarmc/report.hpp"
-#include "swarmc/uncertainty.hpp"
+#include "swarmc/analysis/ensemble.hpp"
+#include "swarmc/analysis/evaluate.hpp"
+#include "swarmc/base/output_file.hpp"
+#include "swarmc/io/report.hpp"
+#include "swarmc/scenario/uncertainty.hpp"
 
 namespace swarmc_cli {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
-#include "swarmc/output_file.hpp"
+#include "swarmc/base/output_file.hpp"
 
 namespace swarmc_cli {
 

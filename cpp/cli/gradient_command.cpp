@@ -6,9 +6,9 @@
 
 #include "commands.hpp"
 #include "common.hpp"
-#include "swarmc/output_file.hpp"
-#include "swarmc/report.hpp"
-#include "swarmc/sensitivity.hpp"
+#include "swarmc/base/output_file.hpp"
+#include "swarmc/io/report.hpp"
+#include "swarmc/analysis/sensitivity.hpp"
 
 namespace swarmc_cli {
 namespace {

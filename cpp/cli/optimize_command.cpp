@@ -9,14 +9,14 @@
 #include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
-#include "swarmc/evaluate.hpp"
+#include "swarmc/analysis/evaluate.hpp"
 #include "swarmc/optimize/checkpoint.hpp"
-#include "swarmc/optimize/methods.hpp"
+#include "swarmc/scenario/optimizer_methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/optimize/registry.hpp"
-#include "swarmc/output_file.hpp"
-#include "swarmc/report.hpp"
-#include "swarmc/robust.hpp"
+#include "swarmc/base/output_file.hpp"
+#include "swarmc/io/report.hpp"
+#include "swarmc/analysis/robust.hpp"
 
 namespace swarmc_cli {
 namespace {

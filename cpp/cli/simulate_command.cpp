@@ -4,8 +4,8 @@
 
 #include "commands.hpp"
 #include "common.hpp"
-#include "swarmc/output_file.hpp"
-#include "swarmc/report.hpp"
+#include "swarmc/base/output_file.hpp"
+#include "swarmc/io/report.hpp"
 
 namespace swarmc_cli {
 

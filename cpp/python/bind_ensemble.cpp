@@ -6,10 +6,10 @@
 
 #include "bind.hpp"
 #include "convert.hpp"
-#include "swarmc/ensemble.hpp"
-#include "swarmc/report.hpp"
-#include "swarmc/statistics.hpp"
-#include "swarmc/uncertainty.hpp"
+#include "swarmc/analysis/ensemble.hpp"
+#include "swarmc/io/report.hpp"
+#include "swarmc/base/statistics.hpp"
+#include "swarmc/scenario/uncertainty.hpp"
 
 #include <algorithm>
 #include <iterator>

@@ -2,8 +2,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "swarmc/obstacle_field.hpp"
-#include "swarmc/scenario.hpp"
+#include "swarmc/scenario/obstacle_field.hpp"
+#include "swarmc/scenario/scenario.hpp"
 
 #include "bind.hpp"
 

@@ -5,7 +5,7 @@
 
 #include "bind.hpp"
 #include "convert.hpp"
-#include "swarmc/gradient_evaluation.hpp"
+#include "swarmc/analysis/gradient_evaluation.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 
 namespace py = pybind11;

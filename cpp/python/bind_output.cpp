@@ -4,7 +4,7 @@
 #include <string>
 
 #include "bind.hpp"
-#include "swarmc/output_file.hpp"
+#include "swarmc/base/output_file.hpp"
 
 namespace swarmc_python {
 

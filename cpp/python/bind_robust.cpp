@@ -2,11 +2,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "swarmc/evaluate.hpp"
-#include "swarmc/report.hpp"
-#include "swarmc/robust.hpp"
-#include "swarmc/statistics.hpp"
-#include "swarmc/uncertainty.hpp"
+#include "swarmc/analysis/evaluate.hpp"
+#include "swarmc/io/report.hpp"
+#include "swarmc/analysis/robust.hpp"
+#include "swarmc/base/statistics.hpp"
+#include "swarmc/scenario/uncertainty.hpp"
 
 #include "bind.hpp"
 #include "convert.hpp"

@@ -2,7 +2,7 @@
 // python/swarmc/sensitivity.py wraps them.
 #include <pybind11/stl.h>
 
-#include "swarmc/sensitivity.hpp"
+#include "swarmc/analysis/sensitivity.hpp"
 
 #include "bind.hpp"
 #include "convert.hpp"

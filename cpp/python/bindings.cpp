@@ -7,16 +7,16 @@
 #include <cmath>
 #include <limits>
 
-#include "swarmc/evaluate.hpp"
+#include "swarmc/analysis/evaluate.hpp"
 #include "swarmc/optimize/checkpoint.hpp"
-#include "swarmc/optimize/methods.hpp"
+#include "swarmc/scenario/optimizer_methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/optimize/registry.hpp"
-#include "swarmc/output_file.hpp"
-#include "swarmc/report.hpp"
-#include "swarmc/scenario.hpp"
-#include "swarmc/scenario_toml.hpp"
-#include "swarmc/simulate.hpp"
+#include "swarmc/base/output_file.hpp"
+#include "swarmc/io/report.hpp"
+#include "swarmc/scenario/scenario.hpp"
+#include "swarmc/scenario/scenario_toml.hpp"
+#include "swarmc/simulate/simulate.hpp"
 
 #include "bind.hpp"
 #include "convert.hpp"

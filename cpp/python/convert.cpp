@@ -7,9 +7,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "swarmc/evaluate.hpp"
-#include "swarmc/parameters.hpp"
-#include "swarmc/report.hpp"
+#include "swarmc/analysis/evaluate.hpp"
+#include "swarmc/scenario/parameters.hpp"
+#include "swarmc/io/report.hpp"
 
 namespace swarmc_python {
 

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "swarmc/optimize/optimizer.hpp"
-#include "swarmc/scenario.hpp"
-#include "swarmc/simulate.hpp"
-#include "swarmc/solver_options.hpp"
+#include "swarmc/scenario/scenario.hpp"
+#include "swarmc/simulate/simulate.hpp"
+#include "swarmc/scenario/solver_options.hpp"
 
 namespace swarmc_python {
 

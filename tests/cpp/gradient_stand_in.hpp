@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "swarmc/gradient_evaluation.hpp"
-#include "swarmc/observables.hpp"
+#include "swarmc/analysis/gradient_evaluation.hpp"
+#include "swarmc/simulate/observables.hpp"
 
 template <class F>
 inline std::vector<swarmc::GradientEvaluation> analytic_gradients(const swarmc::SearchSpace& space,

@@ -2,8 +2,8 @@
 #include <random>
 #include <vector>
 
-#include "swarmc/model.hpp"
-#include "swarmc/scenario.hpp"
+#include "swarmc/model/model.hpp"
+#include "swarmc/scenario/scenario.hpp"
 
 // A field with every term switched on: a tilted axis, a moving frame and a moving obstacle.
 inline swarmc::Field busy_field() {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "swarmc/gradient_evaluation.hpp"
-#include "swarmc/observables.hpp"
+#include "swarmc/analysis/gradient_evaluation.hpp"
+#include "swarmc/simulate/observables.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 
 inline swarmc::SearchSpace hybrid_box() {

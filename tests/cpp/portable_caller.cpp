@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "swarmc/model.hpp"
+#include "swarmc/model/model.hpp"
 
 int main() {
   swarmc::Field f;

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "swarmc/scenario.hpp"
+#include "swarmc/scenario/scenario.hpp"
 
 TEST_CASE("every shared bad input is refused naming its key and value", "[scenario]") {
   std::ifstream in(SWARMC_BAD_INPUTS_JSON);

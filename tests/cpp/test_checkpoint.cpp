@@ -11,7 +11,7 @@
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/ga.hpp"
 #include "swarmc/optimize/registry.hpp"
-#include "swarmc/scenario_toml.hpp"
+#include "swarmc/scenario/scenario_toml.hpp"
 
 using namespace swarmc;
 using Catch::Matchers::Contains;

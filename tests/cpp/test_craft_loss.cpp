@@ -4,9 +4,9 @@
 #include <cmath>
 #include <string>
 
-#include "swarmc/observables.hpp"
-#include "swarmc/scenario.hpp"
-#include "swarmc/simulate.hpp"
+#include "swarmc/simulate/observables.hpp"
+#include "swarmc/scenario/scenario.hpp"
+#include "swarmc/simulate/simulate.hpp"
 
 using namespace swarmc;
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "swarmc/scenario.hpp"
-#include "swarmc/simulate.hpp"
+#include "swarmc/scenario/scenario.hpp"
+#include "swarmc/simulate/simulate.hpp"
 
 using namespace swarmc;
 

@@ -5,10 +5,10 @@
 
 #include <cmath>
 
-#include "swarmc/ensemble.hpp"
-#include "swarmc/report.hpp"
-#include "swarmc/simulate.hpp"
-#include "swarmc/uncertainty.hpp"
+#include "swarmc/analysis/ensemble.hpp"
+#include "swarmc/io/report.hpp"
+#include "swarmc/simulate/simulate.hpp"
+#include "swarmc/scenario/uncertainty.hpp"
 
 using namespace swarmc;
 

@@ -7,10 +7,10 @@
 #include <random>
 #include <vector>
 
-#include "field_sensitivity.hpp"
-#include "formation_derivatives.hpp"
-#include "swarmc/dual.hpp"
-#include "swarmc/scenario.hpp"
+#include "analysis/field_sensitivity.hpp"
+#include "swarmc/model/formation_derivatives.hpp"
+#include "swarmc/base/dual.hpp"
+#include "swarmc/scenario/scenario.hpp"
 
 using namespace swarmc;
 

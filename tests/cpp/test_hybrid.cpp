@@ -2,12 +2,12 @@
 #include <cmath>
 
 #include "hybrid_box.hpp"
-#include "swarmc/evaluate.hpp"
+#include "swarmc/analysis/evaluate.hpp"
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/hybrid.hpp"
-#include "swarmc/optimize/methods.hpp"
+#include "swarmc/scenario/optimizer_methods.hpp"
 #include "swarmc/optimize/registry.hpp"
-#include "swarmc/simulate.hpp"
+#include "swarmc/simulate/simulate.hpp"
 
 using namespace swarmc;
 

@@ -8,8 +8,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "swarmc/run_budget.hpp"
-#include "swarmc/simulate.hpp"
+#include "swarmc/scenario/run_budget.hpp"
+#include "swarmc/simulate/simulate.hpp"
 #include "test_scenario_error_of.hpp"
 
 using namespace swarmc;

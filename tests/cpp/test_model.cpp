@@ -8,9 +8,9 @@
 #include <set>
 
 #include "helpers.hpp"
-#include "kernel_point.hpp"
-#include "swarmc/dual.hpp"
-#include "swarmc/model.hpp"
+#include "swarmc/model/kernel_point.hpp"
+#include "swarmc/base/dual.hpp"
+#include "swarmc/model/model.hpp"
 
 using namespace swarmc;
 using D = Dual<double>;

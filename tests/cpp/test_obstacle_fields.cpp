@@ -7,11 +7,11 @@
 #include <cmath>
 #include <string>
 
-#include "swarmc/obstacle_field.hpp"
-#include "swarmc/scenario.hpp"
-#include "swarmc/scenario_keys.hpp"
-#include "swarmc/simulate.hpp"
-#include "swarmc/solver_options.hpp"
+#include "swarmc/scenario/obstacle_field.hpp"
+#include "swarmc/scenario/scenario.hpp"
+#include "swarmc/scenario/scenario_keys.hpp"
+#include "swarmc/simulate/simulate.hpp"
+#include "swarmc/scenario/solver_options.hpp"
 #include "test_scenario_error_of.hpp"
 
 using namespace swarmc;

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <set>
 
-#include "swarmc/evaluate.hpp"
+#include "swarmc/analysis/evaluate.hpp"
 #include "swarmc/optimize/genetic_operators.hpp"
-#include "swarmc/optimize/methods.hpp"
+#include "swarmc/scenario/optimizer_methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/optimize/paper_ga.hpp"
 #include "swarmc/optimize/registry.hpp"

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <numeric>
 
-#include "swarmc/evaluate.hpp"
+#include "swarmc/analysis/evaluate.hpp"
 #include "swarmc/optimize/registry.hpp"
-#include "swarmc/report.hpp"
-#include "swarmc/robust.hpp"
-#include "swarmc/uncertainty.hpp"
+#include "swarmc/io/report.hpp"
+#include "swarmc/analysis/robust.hpp"
+#include "swarmc/scenario/uncertainty.hpp"
 
 using namespace swarmc;
 

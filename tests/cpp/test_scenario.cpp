@@ -2,7 +2,7 @@
 #include <cmath>
 #include <string>
 
-#include "swarmc/scenario.hpp"
+#include "swarmc/scenario/scenario.hpp"
 #include "test_scenario_error_of.hpp"
 
 using namespace swarmc;

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "swarmc/scenario.hpp"
+#include "swarmc/scenario/scenario.hpp"
 
 // The error message for a scenario text, or "" when it loads.
 inline std::string error_of(const std::string& text) {

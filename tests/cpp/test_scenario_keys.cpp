@@ -6,9 +6,9 @@
 #include <set>
 #include <string>
 
-#include "swarmc/scenario.hpp"
+#include "swarmc/scenario/scenario.hpp"
 #include "test_scenario_error_of.hpp"
-#include "swarmc/scenario_keys.hpp"
+#include "swarmc/scenario/scenario_keys.hpp"
 
 using namespace swarmc;
 

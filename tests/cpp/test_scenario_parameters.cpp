@@ -4,9 +4,9 @@
 #include <cmath>
 #include <string>
 
-#include "swarmc/evaluate.hpp"
-#include "swarmc/parameters.hpp"
-#include "swarmc/scenario.hpp"
+#include "swarmc/analysis/evaluate.hpp"
+#include "swarmc/scenario/parameters.hpp"
+#include "swarmc/scenario/scenario.hpp"
 
 using namespace swarmc;
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "swarmc/parameters.hpp"
-#include "swarmc/scenario.hpp"
-#include "swarmc/sensitivity.hpp"
+#include "swarmc/scenario/parameters.hpp"
+#include "swarmc/scenario/scenario.hpp"
+#include "swarmc/analysis/sensitivity.hpp"
 
 using namespace swarmc;
 

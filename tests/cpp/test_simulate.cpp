@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "swarmc/scenario.hpp"
-#include "swarmc/simulate.hpp"
+#include "swarmc/scenario/scenario.hpp"
+#include "swarmc/simulate/simulate.hpp"
 
 using namespace swarmc;
 

@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "swarmc/sundials_kernels.hpp"
+#include "swarmc/simulate/sundials_kernels.hpp"
 
 using namespace swarmc;
 

@@ -7,10 +7,10 @@
 #include <numeric>
 #include <random>
 
-#include "swarmc/ensemble.hpp"
-#include "swarmc/evaluate.hpp"
-#include "swarmc/statistics.hpp"
-#include "swarmc/uncertainty.hpp"
+#include "swarmc/analysis/ensemble.hpp"
+#include "swarmc/analysis/evaluate.hpp"
+#include "swarmc/base/statistics.hpp"
+#include "swarmc/scenario/uncertainty.hpp"
 #include "test_scenario_error_of.hpp"
 
 using namespace swarmc;

@@ -6,10 +6,10 @@
 #include <iterator>
 #include <sstream>
 
-#include "swarmc/optimize/methods.hpp"
-#include "swarmc/output_file.hpp"
-#include "swarmc/scenario_toml.hpp"
-#include "swarmc/solver_options.hpp"
+#include "swarmc/scenario/optimizer_methods.hpp"
+#include "swarmc/base/output_file.hpp"
+#include "swarmc/scenario/scenario_toml.hpp"
+#include "swarmc/scenario/solver_options.hpp"
 
 namespace swarmc {
 namespace {

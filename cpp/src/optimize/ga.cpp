@@ -6,7 +6,7 @@
 
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/genetic_operators.hpp"
-#include "swarmc/optimize/methods.hpp"
+#include "swarmc/scenario/optimizer_methods.hpp"
 
 namespace swarmc {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "swarmc/optimize/checkpoint.hpp"
-#include "swarmc/optimize/methods.hpp"
+#include "swarmc/scenario/optimizer_methods.hpp"
 
 namespace swarmc {
 namespace {

@@ -5,7 +5,7 @@
 #include <numeric>
 
 #include "swarmc/optimize/checkpoint.hpp"
-#include "swarmc/optimize/methods.hpp"
+#include "swarmc/scenario/optimizer_methods.hpp"
 
 namespace swarmc {
 namespace {

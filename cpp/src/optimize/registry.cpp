@@ -5,7 +5,7 @@
 
 #include "swarmc/optimize/ga.hpp"
 #include "swarmc/optimize/hybrid.hpp"
-#include "swarmc/optimize/methods.hpp"
+#include "swarmc/scenario/optimizer_methods.hpp"
 #include "swarmc/optimize/paper_ga.hpp"
 
 namespace swarmc {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "swarmc/evaluate.hpp"
+#include "swarmc/analysis/evaluate.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 
 namespace swarmc {

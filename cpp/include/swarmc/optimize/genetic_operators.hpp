@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "swarmc/optimize/optimizer.hpp"
-#include "swarmc/optimize/random.hpp"
+#include "swarmc/base/random.hpp"
 
 namespace swarmc {
 

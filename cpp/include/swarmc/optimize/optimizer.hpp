@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include "swarmc/evaluate.hpp"
-#include "swarmc/gradient_evaluation.hpp"
-#include "swarmc/optimize/random.hpp"
-#include "swarmc/scenario.hpp"
+#include "swarmc/analysis/evaluate.hpp"
+#include "swarmc/analysis/gradient_evaluation.hpp"
+#include "swarmc/base/random.hpp"
+#include "swarmc/scenario/scenario.hpp"
 
 namespace swarmc {
 

@@ -1,0 +1,40 @@
+// Robust candidates (MODEL.md section 7): a parameter set's samples reduced
+// to the statistics the feasibility rules compare, and the optimum's
+// out-of-sample validation.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "swarmc/analysis/evaluate.hpp"
+
+namespace swarmc {
+
+// The statistics of one parameter set's sample evaluations (in sample order;
+// at least one), its fuel quantile and CVaR at `alpha`.
+SampleStatistics sample_statistics(const std::vector<Evaluation>& samples, double alpha, const Constraints& c);
+
+// The samples' worst observables, constraint by constraint (the smallest
+// separation and clearance, the largest formation error and craft delta-v),
+// over the samples that ran; defaults when none did.
+Observables worst_observables(const std::vector<Evaluation>& samples);
+
+// The objective's value over the statistics: their mean, quantile or CVaR.
+double robust_fitness(const SampleStatistics& stats, RobustObjective objective);
+
+// A robust candidate from its training samples: fitness the objective over
+// them; violation 0 when the fraction p of violating samples is <= chance,
+// else (p - chance) + mean_violation (a failed sample is violating, so p >
+// chance keeps the violation positive even when it is the only one); the
+// observables the worst ones. Failed (infinite) when every sample failed.
+Evaluation robust_evaluation(const std::vector<Evaluation>& samples, const RobustSettings& robust,
+                             const Constraints& c);
+
+// x re-evaluated on an independent ensemble: robust.validation_samples
+// samples under validation_seed(uncertainty.seed), in one parallel batch.
+// None for a nominal problem or validation_samples = 0.
+std::optional<SampleStatistics> validate_optimum(const Problem& problem, const std::vector<double>& x,
+                                                 int threads = 0);
+
+}  // namespace swarmc

@@ -1,0 +1,74 @@
+#include "swarmc/analysis/gradient_evaluation.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+
+#include "swarmc/analysis/sensitivity.hpp"
+
+namespace swarmc {
+namespace {
+
+// The observable's derivatives of a rule (empty for a rule without any).
+const std::vector<double>& observed_gradient(const SensitivityResult& s, const std::string& rule) {
+  static const std::vector<double> none;
+  if (rule == "min_separation") return s.min_separation;
+  if (rule == "min_clearance") return s.min_clearance;
+  if (rule == "formation_tolerance") return s.formation_error;
+  if (rule == "max_craft_delta_v") return s.max_craft_delta_v;
+  return none;
+}
+
+// The constraints in the g <= 0 form, rule by rule.
+void set_constraints(GradientEvaluation& g, const SensitivityResult& s, const Constraints& c) {
+  const std::vector<ConstraintRule>& rules = constraint_rules();
+  g.constraint_excess.assign(rules.size(), -std::numeric_limits<double>::infinity());
+  g.constraint_gradients.assign(rules.size(), {});
+  for (std::size_t k = 0; k < rules.size(); ++k) {
+    const std::optional<double> bound = rules[k].bound(c);
+    const double observed = rules[k].observed(s.result);
+    if (!bound || !std::isfinite(observed)) continue;
+    const double sign = rules[k].at_most ? 1.0 : -1.0;
+    g.constraint_excess[k] = sign * (observed - *bound);
+    for (double d : observed_gradient(s, rules[k].name)) g.constraint_gradients[k].push_back(sign * d);
+  }
+}
+
+// One sensitivity run; never throws (a bad candidate is a failure too).
+GradientEvaluation gradient_evaluation(const Problem& problem, const std::vector<double>& x) {
+  GradientEvaluation g;
+  g.constraint_excess.assign(constraint_rules().size(), -std::numeric_limits<double>::infinity());
+  g.constraint_gradients.resize(constraint_rules().size());
+  try {
+    const SensitivityResult s = sensitivity(problem.scenario_at(x), problem.space().names, problem.options());
+    g.evaluation.fitness = s.total_fuel;
+    g.evaluation.violation = s.result.violation;
+    g.evaluation.observables = s.result;
+    g.evaluation.failed = false;
+    g.fuel_gradient = s.gradient;
+    set_constraints(g, s, problem.scenario().constraints);
+    g.seconds = s.seconds;
+  } catch (const std::exception& err) {
+    g.evaluation.error = err.what();
+  }
+  return g;
+}
+
+}  // namespace
+
+std::vector<GradientEvaluation> evaluate_gradients(const Problem& problem,
+                                                   const std::vector<std::vector<double>>& candidates, int threads) {
+  if (problem.robust())
+    throw ScenarioError("optimizer.robust = {...}: gradients of a robust candidate (a chance constraint over "
+                        "samples) are not defined");
+  if (threads != 0) checked_threads(threads);
+  std::vector<GradientEvaluation> out(candidates.size());
+  const long count = static_cast<long>(candidates.size());
+  const int team = threads > 0 ? threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
+  for (long k = 0; k < count; ++k) out[static_cast<std::size_t>(k)] = gradient_evaluation(problem, candidates[k]);
+  return out;
+}
+
+}  // namespace swarmc

@@ -1,0 +1,97 @@
+#include "swarmc/analysis/robust.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "swarmc/simulate/observables.hpp"
+#include "swarmc/scenario/uncertainty.hpp"
+
+namespace swarmc {
+
+SampleStatistics sample_statistics(const std::vector<Evaluation>& samples, double alpha, const Constraints& c) {
+  if (samples.empty()) throw std::invalid_argument("sample_statistics: no samples");
+  const std::vector<ConstraintRule>& rules = constraint_rules();
+  SampleStatistics st;
+  st.samples = static_cast<std::int64_t>(samples.size());
+  st.alpha = alpha;
+  st.by_constraint.assign(rules.size(), 0);
+  double violation_sum = 0;
+  for (const Evaluation& e : samples) {
+    st.fuel.push_back(e.fitness);
+    st.violation.push_back(e.violation);
+    if (e.failed) {
+      ++st.failed;
+      ++st.violating;
+      if (st.first_error.empty()) st.first_error = e.error;
+      continue;
+    }
+    if (e.violation > 0.0) ++st.violating;
+    violation_sum += e.violation;
+    for (std::size_t r = 0; r < rules.size(); ++r) st.by_constraint[r] += rules[r].violation(c, e.observables) > 0.0;
+  }
+  const std::int64_t ran = st.samples - st.failed;
+  st.mean_violation = ran > 0 ? violation_sum / static_cast<double>(ran) : std::nan("");
+  st.mean = mean(st.fuel);
+  st.quantile = quantile(st.fuel, alpha);
+  st.cvar = cvar(st.fuel, alpha);
+  st.p_violation = wilson_interval(st.violating, st.samples);
+  return st;
+}
+
+Observables worst_observables(const std::vector<Evaluation>& samples) {
+  Observables worst;
+  bool any = false;
+  for (const Evaluation& e : samples) {
+    if (e.failed) continue;
+    const Observables& o = e.observables;
+    if (!any) {
+      worst = o;
+      any = true;
+      continue;
+    }
+    if (o.min_separation.value < worst.min_separation.value) worst.min_separation = o.min_separation;
+    if (o.min_clearance.value < worst.min_clearance.value) worst.min_clearance = o.min_clearance;
+    worst.formation_error = std::max(worst.formation_error, o.formation_error);
+    worst.max_craft_delta_v = std::max(worst.max_craft_delta_v, o.max_craft_delta_v);
+  }
+  return worst;
+}
+
+double robust_fitness(const SampleStatistics& stats, RobustObjective objective) {
+  switch (objective) {
+    case RobustObjective::Mean: return stats.mean;
+    case RobustObjective::Quantile: return stats.quantile;
+    case RobustObjective::Cvar: return stats.cvar;
+  }
+  throw std::logic_error("robust objective " + std::to_string(static_cast<int>(objective)) + ": no such objective");
+}
+
+Evaluation robust_evaluation(const std::vector<Evaluation>& samples, const RobustSettings& robust,
+                             const Constraints& c) {
+  Evaluation e;
+  SampleStatistics st = sample_statistics(samples, robust.alpha, c);
+  if (st.failed == st.samples) {
+    e.error = st.first_error;
+    e.statistics = std::move(st);
+    return e;
+  }
+  e.failed = false;
+  e.fitness = robust_fitness(st, robust.objective);
+  const double p = st.p_violation.p;
+  e.violation = p <= robust.chance ? 0.0 : (p - robust.chance) + st.mean_violation;
+  e.observables = worst_observables(samples);
+  e.statistics = std::move(st);
+  return e;
+}
+
+std::optional<SampleStatistics> validate_optimum(const Problem& problem, const std::vector<double>& x, int threads) {
+  const RobustSettings* robust = problem.robust();
+  if (!robust || robust->validation_samples == 0) return std::nullopt;
+  const std::int64_t seed = validation_seed(problem.scenario().uncertainty->seed);
+  const std::vector<std::vector<Evaluation>> samples =
+      evaluate_samples(problem, {x}, robust->validation_samples, seed, threads);
+  return sample_statistics(samples.front(), robust->alpha, problem.scenario().constraints);
+}
+
+}  // namespace swarmc
