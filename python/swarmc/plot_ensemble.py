@@ -11,7 +11,9 @@ import numbers
 import numpy as np
 from matplotlib.figure import Figure
 
-from .simulation import fuel_unit
+from . import _core
+from .batch import simulate_many
+from .simulation import fuel_unit, simulate
 
 __all__ = ["ensemble", "ensemble_trajectories"]
 
@@ -23,8 +25,6 @@ def _fuel_unit(e) -> str:
 def ensemble(e, alpha: float = 0.9) -> Figure:
     """Left: the fuel histogram with the mean, the alpha-quantile and CVaR_alpha
     marked. Right: P(violation) by constraint (and over all) with 95 % Wilson intervals."""
-    from . import _core
-
     fig = Figure(figsize=(11, 4.5), layout="constrained")
     hist, bars = fig.subplots(1, 2, width_ratios=(3, 2))
     fuel = e.fuel[np.isfinite(e.fuel)]
@@ -57,9 +57,6 @@ def ensemble(e, alpha: float = 0.9) -> Figure:
 def ensemble_trajectories(e, k: int = 20, threads: int | None = None) -> Figure:
     """The first k samples' trajectories (re-simulated with output samples; thin)
     over the nominal scenario's (black, dashed), in 3D; obstacles at t = 0 in each sample."""
-    from .batch import simulate_many
-    from .simulation import simulate
-
     if isinstance(k, bool) or not isinstance(k, numbers.Integral) or k < 1:
         raise ValueError(f"k = {k!r}: expected a positive int")
     k = min(int(k), e.samples)

@@ -7,7 +7,8 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from .plot import _new_axes
+from .interop import _objective
+from .plot_flight import _new_axes
 from .simulation import fuel_unit
 
 __all__ = ["pareto"]
@@ -36,8 +37,6 @@ def pareto(result, ax=None, nominal: bool = True, knee: bool = True) -> Figure:
         ax.plot(*front[k], "*", ms=16, color="tab:orange", label="knee")
     if nominal:
         row = problem.evaluate_rows(problem.initial)[0]
-        from .interop import _objective
-
         point = np.array([_objective(row, n) for n in names]) * sign
         ax.plot(*point, "s", ms=10, color="tab:red", label="nominal (the scenario's parameters)")
     unit = fuel_unit(problem.scenario.simulation["fuel_metric"])

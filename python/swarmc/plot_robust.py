@@ -10,6 +10,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from . import _core
+from .plot_flight import _PLANES, _extent, _figure_legend, _legend_handles, _plane, _total
 
 __all__ = ["robust_comparison", "robust_before_after"]
 
@@ -60,8 +61,6 @@ def robust_before_after(nominal, robust,
     """The nominal (before) and the robust (after) optimum's flights, two
     SimulationResults (by default the undispersed ones: ``title`` says what
     they are), as top views on shared, equal axes; losses are marked."""
-    from .plot import _PLANES, _extent, _figure_legend, _legend_handles, _plane, _total
-
     if nominal is None or robust is None:
         raise ValueError("robust_before_after(): both optima need a successful simulation")
     fig = Figure(figsize=(13, 5.5), layout="constrained")
