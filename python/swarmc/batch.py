@@ -18,20 +18,13 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 
 from . import _core, executors
-from .optimize import _threads
 from .scenario import Scenario, parameter_names
-from .simulation import FailedSimulation, _wrap_result
+from .simulation import _OBSERVED, _VERDICT, SOLVER_OPTIONS, SWEEP_OUTPUTS, FailedSimulation, _sweep_row, _wrap_result
 
 __all__ = ["simulate_many", "sweep", "SWEEP_OUTPUTS"]
 
-# The summary outputs of a sweep's table, beside its inputs: these observables,
-# a margin column a constraint, then the verdict and the solver's figures.
-_OBSERVED = ("total_fuel", "total_delta_v", "min_separation", "min_clearance", "formation_error", "max_craft_delta_v")
-_VERDICT = ("violation", "feasible", "steps", "seconds", "error")
-SWEEP_OUTPUTS = _OBSERVED + _VERDICT
-
-_OPTIONS = ("rtol", "atol", "outputs", "integrator", "linear_solver", "max_steps", "pair_search", "pair_tolerance",
-            "obstacle_search", "obstacle_tolerance")
+# simulate()'s solver options, which every run of a batch takes.
+_OPTIONS = SOLVER_OPTIONS
 
 
 def simulate_many(
@@ -190,12 +183,12 @@ def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk
     unknown = set(options) - set(_OPTIONS)
     if unknown:
         raise TypeError(f"unknown option(s) {', '.join(sorted(unknown))}: expected {', '.join(_OPTIONS)}")
-    nthreads = _threads(threads)
+    _core.check_threads(threads)
     if executor is not None:
-        return _run_on(executors.Pool(executor), scenarios, param_sets, nthreads, progress, options,
+        return _run_on(executors.Pool(executor), scenarios, param_sets, threads, progress, options,
                        executors.checked_chunk_size(chunk_size), kind)
     # Chunks a few times the thread count: the bar moves and the threads stay busy.
-    size = 4 * (nthreads or os.cpu_count() or 1)
+    size = 4 * (threads or os.cpu_count() or 1)
     out: list = [None] * len(scenarios)
     bar = _bar(progress, len(scenarios))
     try:
@@ -211,7 +204,7 @@ def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk
     finally:
         if bar is not None:
             bar.close()
-    return out if kind == "simulate" else [_outputs(r) for r in out]
+    return out if kind == "simulate" else [_sweep_row(r) for r in out]
 
 
 def _run_on(pool, scenarios, param_sets, threads, progress, options, size, kind):
@@ -275,12 +268,3 @@ def _points(grid) -> list[dict]:
     if not all(isinstance(p, Mapping) for p in grid):
         raise TypeError(f"grid = {grid!r}: expected a dict key -> values or a list of points")
     return points
-
-
-def _outputs(r) -> dict:
-    if r.failed:
-        return {k: np.nan for k in SWEEP_OUTPUTS} | {"feasible": False, "error": r.error}
-    row = {k: getattr(r, k) for k in _OBSERVED}
-    row.update({f"{k}_margin": (np.nan if v is None else v) for k, v in r.margins.items()})
-    return row | {"violation": r.violation, "feasible": r.feasible, "steps": r.stats["steps"],
-                  "seconds": r.stats["seconds"], "error": None}

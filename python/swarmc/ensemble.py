@@ -20,15 +20,15 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from . import _core, batch, executors
-from .optimize import _threads
+from . import _core, executors
 from .scenario import Scenario
+from .simulation import SOLVER_OPTIONS
 
 __all__ = ["ensemble", "EnsembleResult"]
 
 _PER_SAMPLE = ("fuel", "delta_v", "violation", "min_separation", "min_clearance", "formation_error", "lost")
 # simulate()'s options but outputs: an ensemble keeps no series.
-_OPTIONS = tuple(k for k in batch._OPTIONS if k != "outputs")
+_OPTIONS = tuple(k for k in SOLVER_OPTIONS if k != "outputs")
 
 
 def ensemble(
@@ -69,7 +69,7 @@ def ensemble(
         raise TypeError(f"unknown option(s) {', '.join(sorted(unknown))}: expected {', '.join(_OPTIONS)}")
     if not isinstance(progress, bool):
         raise TypeError(f"progress = {progress!r}: expected True or False")
-    _threads(threads)
+    _core.check_threads(threads)
     bar = None
     if progress:
         from tqdm.auto import tqdm

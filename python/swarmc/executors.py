@@ -30,6 +30,7 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from . import _core
+from .simulation import FailedSimulation, _sweep_row, _wrap_result
 
 __all__ = ["Chunk", "run_chunk", "SchedulerLost", "DEFAULT_CHUNK_SIZE", "fault_hook"]
 
@@ -126,8 +127,6 @@ def run_chunk(chunk: Chunk) -> dict:
         fitness, violation, errors = problem.evaluate_batch(rows, threads)
         return {"fitness": fitness, "violation": violation, "failed": np.array([bool(e) for e in errors]),
                 "errors": list(errors)}
-    from .simulation import _wrap_result
-
     scenario = _core.Scenario.parse(chunk.scenario, "<chunk>")
     outcomes = _core.simulate_many([(scenario, list(chunk.names), rows)], threads=threads, **options)
     results = [None if core is None else _wrap_result(core, ran, options) for core, ran, _ in outcomes]
@@ -138,10 +137,7 @@ def run_chunk(chunk: Chunk) -> dict:
 
 
 def _summary_row(result, error: str) -> dict:
-    from .batch import _outputs
-    from .simulation import FailedSimulation
-
-    return _outputs(result if result is not None else FailedSimulation(error, None))
+    return _sweep_row(result if result is not None else FailedSimulation(error, None))
 
 
 def failed_outcome(chunk: Chunk, error: str) -> dict:

@@ -26,7 +26,8 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from . import _core
-from .optimize import _configured, _threads
+from .batch import _run
+from .optimize import _configured
 from .scenario import Scenario
 
 __all__ = ["pygmo_problem", "SwarmFuelProblem", "pymoo_problem", "OBJECTIVES"]
@@ -44,7 +45,8 @@ class SwarmFuelProblem:
     def __init__(self, scenario: Scenario, bounds: Mapping[str, Sequence[float]] | None = None,
                  threads: int | None = None, max_steps: int | None = None):
         self.scenario = _configured(scenario, None, None, bounds, {})
-        self.threads = _threads(threads)
+        _core.check_threads(threads)
+        self.threads = threads
         self.max_steps = max_steps
         self._build()
 
@@ -153,8 +155,6 @@ def pymoo_problem(scenario: Scenario, objectives: Sequence[str] = ("fuel", "min_
 
         def evaluate_rows(self, X):
             """The sweep rows (:data:`swarmc.SWEEP_OUTPUTS` and the margins) of the candidates X."""
-            from .batch import _run
-
             X = np.atleast_2d(np.asarray(X, dtype=float))
             params = [dict(zip(names, map(float, x))) for x in X]
             options = {} if max_steps is None else {"max_steps": max_steps}

@@ -97,7 +97,7 @@ class Optimizer:
         the incumbent are simulated once more, for the record's margins (and a robust
         incumbent validated, over ``threads`` OpenMP threads).
         failure: the first failed simulation's message, if any; seconds: the run's wall time."""
-        record = _core.optimize_record(self._core, self._problem, failure or "", seconds, _threads(threads))
+        record = _core.optimize_record(self._core, self._problem, failure or "", seconds, threads)
         return OptimizeResult(record, initial=initial)
 
     def save_checkpoint(self, path: str | os.PathLike) -> None:
@@ -130,10 +130,9 @@ class Optimizer:
         optimiser, so that the tell() that follows completes the step."""
         X = np.atleast_2d(np.asarray(candidates, dtype=float))
         if self.wants_gradients:
-            fitness, violation, errors, _seconds = _core.evaluate_gradients(self._core, self._problem, X,
-                                                                             _threads(threads))
+            fitness, violation, errors, _seconds = _core.evaluate_gradients(self._core, self._problem, X, threads)
             return fitness, violation, errors
-        return self._problem.evaluate_batch(X, _threads(threads))
+        return self._problem.evaluate_batch(X, threads)
 
     def __repr__(self) -> str:
         return (f"swarmc.Optimizer({self.method!r}, free={self.names}, generations={self.generations}, "
@@ -207,7 +206,7 @@ def optimize(
         raise TypeError(f"callback = {callback!r}: expected a callable or None")
     if progress is not None and not isinstance(progress, bool):
         raise TypeError(f"progress = {progress!r}: expected True, False or None")
-    nthreads = _threads(threads)
+    _core.check_threads(threads)  # now, not at the first batch
     saved = None if checkpoint is None else _checkpoint_file(checkpoint, opt)
     if saved is not None:
         saved.resume(opt._core)
@@ -238,9 +237,9 @@ def optimize(
     t0 = time.perf_counter()
     try:
         if executor is None:
-            failure = _core.run(opt._core, opt._problem, on_generation, nthreads, saved)
+            failure = _core.run(opt._core, opt._problem, on_generation, threads, saved)
         else:
-            failure = executors.drive(opt, executor, on_generation, threads=nthreads, chunk_size=chunk_size,
+            failure = executors.drive(opt, executor, on_generation, threads=threads, chunk_size=chunk_size,
                                       max_steps=max_steps, checkpoint=saved)
     except executors.SchedulerLost as lost:
         lost.result = opt.result(seconds=time.perf_counter() - t0, initial=initial)
@@ -254,7 +253,7 @@ def optimize(
             bar.close()
     seconds = time.perf_counter() - t0
 
-    return opt.result(failure=failure, seconds=seconds, initial=initial, threads=nthreads)
+    return opt.result(failure=failure, seconds=seconds, initial=initial, threads=threads)
 
 
 def _configured(scenario, method, seed, bounds, options, robust=None) -> Scenario:
@@ -291,9 +290,3 @@ def _checkpoint_file(path, opt: Optimizer):
     if not isinstance(path, (str, os.PathLike)):
         raise TypeError(f"checkpoint = {path!r}: expected a path (str or os.PathLike)")
     return _core.Checkpoint(os.fspath(path), opt._core, opt._problem)
-
-
-def _threads(threads):
-    """A thread count, checked by the engine now rather than at the first batch (None: OMP_NUM_THREADS)."""
-    _core.check_threads(threads)
-    return threads

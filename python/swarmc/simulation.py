@@ -258,10 +258,34 @@ class FailedSimulation:
         return f"FailedSimulation(error={self.error!r}, params={self.params!r})"
 
 
+# A result's one-row summary, the outputs of a sweep's table beside its inputs:
+# these observables, a margin column a constraint, then the verdict and the
+# solver's figures (a row of swarmc.sweep, made here and on executors' workers).
+_OBSERVED = ("total_fuel", "total_delta_v", "min_separation", "min_clearance", "formation_error", "max_craft_delta_v")
+_VERDICT = ("violation", "feasible", "steps", "seconds", "error")
+SWEEP_OUTPUTS = _OBSERVED + _VERDICT
+
+
+def _sweep_row(r: "SimulationResult | FailedSimulation") -> dict:
+    """The result's sweep row (a failed one's outputs NaN, its error said)."""
+    if r.failed:
+        return {k: np.nan for k in SWEEP_OUTPUTS} | {"feasible": False, "error": r.error}
+    row = {k: getattr(r, k) for k in _OBSERVED}
+    row.update({f"{k}_margin": (np.nan if v is None else v) for k, v in r.margins.items()})
+    return row | {"violation": r.violation, "feasible": r.feasible, "steps": r.stats["steps"],
+                  "seconds": r.stats["seconds"], "error": None}
+
+
 def _html_table(title: str, rows: Sequence[tuple[str, str]]) -> str:
     cells = "".join(f"<tr><th style='text-align:left'>{html.escape(k)}</th><td style='text-align:left'>"
                     f"{html.escape(v)}</td></tr>" for k, v in rows)
     return f"<table><caption style='text-align:left'><b>{html.escape(title)}</b></caption>{cells}</table>"
+
+
+# simulate()'s solver options (its keywords but scenario and params), which the
+# batches, sweeps and ensembles take for every run.
+SOLVER_OPTIONS = ("rtol", "atol", "outputs", "integrator", "linear_solver", "max_steps", "pair_search",
+                  "pair_tolerance", "obstacle_search", "obstacle_tolerance")
 
 
 def simulate(
