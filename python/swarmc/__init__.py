@@ -30,7 +30,7 @@ from .optimize import METHODS, OptimizeResult, Optimizer, optimize
 from .optimize import CheckpointError
 from .batch import simulate_many, sweep
 from . import executors
-from .executors import SchedulerLost
+from .executors import ChunkTimeout, SchedulerLost
 from .ensemble import EnsembleResult, ensemble
 from .sensitivity import SensitivityResult, sensitivity
 
@@ -38,6 +38,6 @@ from . import _core
 
 __version__ = _core.version
 __all__ = ["Scenario", "SimulationResult", "FailedSimulation", "Loss", "simulate", "simulate_many", "sweep",
-           "parameter_names", "optimize", "executors", "SchedulerLost", "OptimizeResult", "Optimizer", "METHODS",
-           "ensemble", "EnsembleResult", "sensitivity", "SensitivityResult", "CheckpointError",
+           "parameter_names", "optimize", "executors", "SchedulerLost", "ChunkTimeout", "OptimizeResult", "Optimizer",
+           "METHODS", "ensemble", "EnsembleResult", "sensitivity", "SensitivityResult", "CheckpointError",
            "__version__"]

@@ -17,7 +17,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from . import _core, executors
+from . import _core, executor_pool
 from .scenario import Scenario, parameter_names
 from .simulation import _OBSERVED, _VERDICT, SOLVER_OPTIONS, SWEEP_OUTPUTS, FailedSimulation, _sweep_row, _wrap_result
 
@@ -35,6 +35,7 @@ def simulate_many(
     progress: bool = False,
     executor: Any = None,
     chunk_size: int | None = None,
+    timeout: float | None = None,
     **options: Any,
 ) -> list:
     """Simulate many parameter sets (or scenarios) in parallel, in input order.
@@ -51,7 +52,9 @@ def simulate_many(
     ``chunk_size`` simulations (default
     :data:`swarmc.executors.DEFAULT_CHUNK_SIZE`), ``threads`` OpenMP threads
     each on its worker (see :mod:`swarmc.executors`); the results are the
-    same bits as without (the series travel back with them).
+    same bits as without (the series travel back with them). timeout: seconds
+    to wait for each chunk (None: no limit; only with an executor); past it
+    :class:`swarmc.executors.ChunkTimeout` is raised.
 
     Each entry is a :class:`SimulationResult`, bit for bit what
     :func:`swarmc.simulate` gives whatever the thread count, or, when that
@@ -61,7 +64,7 @@ def simulate_many(
     and bad options raise at once.
     """
     scenarios, param_sets = _batch_inputs(scenario, params)
-    return _run(scenarios, param_sets, threads, progress, options, executor, chunk_size)
+    return _run(scenarios, param_sets, threads, progress, options, executor, chunk_size, timeout=timeout)
 
 
 def sweep(
@@ -72,6 +75,7 @@ def sweep(
     threads: int | None = None,
     executor: Any = None,
     chunk_size: int | None = None,
+    timeout: float | None = None,
     **options: Any,
 ):
     """Run a grid (or a list of points) and tabulate inputs and outputs.
@@ -82,7 +86,7 @@ def sweep(
     ``simulate(params=...)``) or a dotted scenario key (``"swarm.count"``,
     ``"simulation.t_final"``, ``"potential.r"``: as :meth:`Scenario.replace`
     and ``swarmc_cli --set``). options: :func:`swarmc.simulate`'s, for every
-    run; threads, progress, executor, chunk_size: as :func:`simulate_many`
+    run; threads, progress, executor, chunk_size, timeout: as :func:`simulate_many`
     (on an executor only each point's outputs travel back).
 
     Returns a pandas.DataFrame, one row a point in order: the input columns,
@@ -109,7 +113,7 @@ def sweep(
             built[cache_key] = _apply_scenario_keys(scenario, keys)
         runs.append((built[cache_key], {k: v for k, v in point.items() if _is_parameter(k)}))
     outputs = _run([sc for sc, _ in runs], [p for _, p in runs], threads, progress, options, executor, chunk_size,
-                   kind="summarise")
+                   kind="summarise", timeout=timeout)
     rows = [dict(point, **row) for point, row in zip(points, outputs)]
     columns = list(dict.fromkeys(k for point in points for k in point))
     succeeded = [row for row in outputs if row["error"] is None]
@@ -177,16 +181,18 @@ def _real(params, index, name):
     return float(value)
 
 
-def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk_size=None, kind="simulate"):
+def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk_size=None, kind="simulate",
+         timeout=None):
     """Every run's SimulationResult or FailedSimulation, in order (kind "simulate"),
     or its sweep row (kind "summarise"), locally or on the executor."""
     unknown = set(options) - set(_OPTIONS)
     if unknown:
         raise TypeError(f"unknown option(s) {', '.join(sorted(unknown))}: expected {', '.join(_OPTIONS)}")
     _core.check_threads(threads)
+    executor_pool.check_timeout_with(executor, timeout)
     if executor is not None:
-        return _run_on(executors.Pool(executor), scenarios, param_sets, threads, progress, options,
-                       executors.checked_chunk_size(chunk_size), kind)
+        return _run_on(executor_pool.Pool(executor, timeout), scenarios, param_sets, threads, progress, options,
+                       executor_pool.checked_chunk_size(chunk_size), kind)
     # Chunks a few times the thread count: the bar moves and the threads stay busy.
     size = 4 * (threads or os.cpu_count() or 1)
     out: list = [None] * len(scenarios)
@@ -210,7 +216,7 @@ def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk
 def _run_on(pool, scenarios, param_sets, threads, progress, options, size, kind):
     """_run on an executor: every chunk submitted at once, outcomes placed by index."""
     chunks = list(_chunks(scenarios, param_sets, size))
-    outcomes = pool.outcomes(executors.simulation_chunks(kind, chunks, options, threads))
+    outcomes = pool.outcomes(executor_pool.simulation_chunks(kind, chunks, options, threads))
     out: list = [None] * len(scenarios)
     bar = _bar(progress, len(scenarios))
     try:

@@ -20,8 +20,8 @@ import sys
 import tomllib
 
 from . import _core
+from .executor_pool import ensemble as ensemble_on
 from .executors import SchedulerLost
-from .executors import ensemble as ensemble_on
 from .optimize import optimize
 from .scenario import Scenario
 from .simulation import simulate

@@ -20,7 +20,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from . import _core, executors
+from . import _core, executor_pool
 from .scenario import Scenario
 from .simulation import SOLVER_OPTIONS
 
@@ -41,6 +41,7 @@ def ensemble(
     progress: bool = True,
     executor: Any = None,
     chunk_size: int | None = None,
+    timeout: float | None = None,
     **options: Any,
 ) -> "EnsembleResult":
     """Simulate samples 0..S-1 of the scenario's ``[uncertainty]`` in parallel.
@@ -61,6 +62,8 @@ def ensemble(
     threads each on their worker, and come back as rows whose statistics are
     computed here, once: the same result, bit for bit, as locally (but
     ``seconds``). A chunk that raised fails its samples with its message.
+    timeout: seconds to wait for each chunk (None: no limit; only with an
+    executor); past it :class:`swarmc.executors.ChunkTimeout` is raised.
     """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario = {scenario!r}: expected a swarmc.Scenario")
@@ -70,6 +73,7 @@ def ensemble(
     if not isinstance(progress, bool):
         raise TypeError(f"progress = {progress!r}: expected True or False")
     _core.check_threads(threads)
+    executor_pool.check_timeout_with(executor, timeout)
     bar = None
     if progress:
         from tqdm.auto import tqdm
@@ -84,8 +88,9 @@ def ensemble(
 
     try:
         if executor is not None:
-            d, *_ = executors.ensemble(executor, scenario, samples=samples, seed=seed, params=params, threads=threads,
-                                      chunk_size=chunk_size, options=options, progress=report)
+            d, *_ = executor_pool.ensemble(executor, scenario, samples=samples, seed=seed, params=params,
+                                           threads=threads, chunk_size=chunk_size, options=options, progress=report,
+                                           timeout=timeout)
         else:
             d = _core.ensemble(scenario._core, samples=samples, seed=seed, params=params, threads=threads,
                                progress=report, **options)

@@ -13,26 +13,29 @@ back as arrays, in order, so a run gives the same bits whatever the executor:
 the optimiser draws all its random numbers on the caller's thread.
 
 Faults: a Dask worker that dies mid-batch has its tasks rescheduled (the
-result is unchanged); a chunk that raises marks its candidates failed with
-the message and the run goes on; a lost scheduler (or a broken process pool)
-raises :class:`SchedulerLost`, which carries the best result so far.
+result is unchanged); a chunk that raises, or whose result is malformed,
+marks its candidates failed with the message and the run goes on; an
+executor that is gone (a lost scheduler, a closed client or cluster, a
+broken process pool) raises :class:`SchedulerLost`, and a chunk that takes
+longer than ``timeout=`` (where given) :class:`ChunkTimeout`, a
+SchedulerLost; both carry the best result so far. Ctrl-C while a chunk is
+awaited stops the run with the best so far, as it does locally. The
+caller's side is :mod:`swarmc.executor_pool`.
 """
 
 from __future__ import annotations
 
-import concurrent.futures
 import functools
-import sys
-import time
+import numbers
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Mapping
 
 import numpy as np
 
 from . import _core
-from .simulation import FailedSimulation, _sweep_row, _wrap_result
+from .simulation import FailedSimulation, SimulationResult, _sweep_row, _wrap_result
 
-__all__ = ["Chunk", "run_chunk", "SchedulerLost", "DEFAULT_CHUNK_SIZE", "fault_hook"]
+__all__ = ["Chunk", "run_chunk", "SchedulerLost", "ChunkTimeout", "DEFAULT_CHUNK_SIZE", "fault_hook"]
 
 # Candidates a chunk by default: with 64-candidate generations on two
 # single-threaded workers, 8 a chunk balanced uneven simulation times and kept
@@ -41,8 +44,9 @@ DEFAULT_CHUNK_SIZE = 8
 
 # Test hook: when set (in the process that runs the chunk: for Dask, through
 # client.run), called with every chunk before it runs; what it raises is that
-# chunk's failure. Never set in normal use.
-fault_hook: Callable[["Chunk"], None] | None = None
+# chunk's failure, and what it returns, unless None, the chunk's result in
+# place of the run's (a malformed one, say). Never set in normal use.
+fault_hook: Callable[["Chunk"], Any] | None = None
 
 _KINDS = ("evaluate", "simulate", "summarise", "ensemble")
 
@@ -57,6 +61,12 @@ class SchedulerLost(RuntimeError):
         super().__init__(message)
         self.address = address
         self.result = result
+
+
+class ChunkTimeout(SchedulerLost):
+    """A chunk did not come back within ``timeout=`` seconds: the executor is
+    treated as lost (a stuck worker would hold the run forever). As
+    :class:`SchedulerLost`, ``result`` is the best so far."""
 
 
 @dataclass(frozen=True)
@@ -106,7 +116,9 @@ def run_chunk(chunk: Chunk) -> dict:
     columns a row); for ``"ensemble"``: ``rows`` (an ``_core.EnsembleSample``
     a row, the statistics' input)."""
     if fault_hook is not None:
-        fault_hook(chunk)
+        injected = fault_hook(chunk)
+        if injected is not None:
+            return injected
     if chunk.kind not in _KINDS:
         raise ValueError(f"kind = {chunk.kind!r}: expected one of {', '.join(_KINDS)}")
     if (chunk.samples is not None) != (chunk.kind == "ensemble"):
@@ -153,165 +165,26 @@ def failed_outcome(chunk: Chunk, error: str) -> dict:
     return {"rows": [_summary_row(None, error)] * n}
 
 
-# --- the caller's side --------------------------------------------------------
-
-def _is_dask_client(executor) -> bool:
-    distributed = sys.modules.get("distributed")
-    return distributed is not None and isinstance(executor, distributed.Client)
-
-
-class Pool:
-    """An executor as swarmc uses it: chunks out, outcomes back in order."""
-
-    def __init__(self, executor):
-        self.executor = executor
-        self.dask = _is_dask_client(executor)
-        if not self.dask and not isinstance(executor, concurrent.futures.Executor):
-            raise TypeError(f"executor = {executor!r}: expected a concurrent.futures.Executor "
-                            "or a dask.distributed.Client")
-        self.address = (getattr(executor.scheduler, "address", None) or repr(executor)) if self.dask \
-            else type(executor).__name__
-
-    def lost_message(self, detail: str) -> str:
-        where = f"the Dask scheduler at {self.address}" if self.dask else f"the {self.address}"
-        return f"{where} was lost: {detail}"
-
-    def run(self, chunks: Sequence[Chunk]) -> list[dict]:
-        """Every chunk's outcome, in order; a chunk that raised is marked failed
-        with its message. Raises SchedulerLost when the executor is gone."""
-        return list(self.outcomes(chunks))
-
-    def outcomes(self, chunks: Sequence[Chunk]):
-        """As run(), one outcome at a time as they arrive in order (every chunk submitted first)."""
-        if self.dask and self.executor.status != "running":  # a client reconnecting would hold the tasks
-            raise SchedulerLost(self.lost_message(f"the client is {self.executor.status}"), self.address)
-        try:
-            if self.dask:
-                futures = [self.executor.submit(run_chunk, c, pure=False) for c in chunks]
-            else:
-                futures = [self.executor.submit(run_chunk, c) for c in chunks]
-        except Exception as e:  # a closed client or a shut-down pool refuses work
-            raise SchedulerLost(self.lost_message(f"{type(e).__name__}: {e}"), self.address) from e
-        try:
-            for f, c in zip(futures, chunks):
-                yield self._outcome(f, c)
-        except BaseException:
-            for f in futures:
-                f.cancel()
-            raise
-
-    def _outcome(self, future, chunk: Chunk) -> dict:
-        try:
-            return future.result()
-        except (KeyboardInterrupt, SystemExit):
-            raise
-        except concurrent.futures.process.BrokenProcessPool as e:
-            raise SchedulerLost(self.lost_message(str(e)), self.address) from e
-        except BaseException as e:  # noqa: BLE001 (a worker's error of any type fails its chunk only)
-            if self.dask and self.executor.status != "running":
-                raise SchedulerLost(self.lost_message(f"{type(e).__name__}: {e}"), self.address) from e
-            if isinstance(e, concurrent.futures.CancelledError) and self.dask:
-                raise SchedulerLost(self.lost_message("its tasks were cancelled"), self.address) from e
-            return failed_outcome(chunk, f"chunk failed on the executor: {type(e).__name__}: {e}")
+# What each kind's outcome holds: its keys, one entry a row each, and what an entry is.
+_OUTCOMES = {
+    "evaluate": {"fitness": numbers.Real, "violation": numbers.Real, "failed": (bool, np.bool_), "errors": str},
+    "simulate": {"results": (SimulationResult, type(None)), "errors": str},
+    "summarise": {"rows": dict},
+    "ensemble": {"rows": _core.EnsembleSample},
+}
 
 
-def _split(rows: np.ndarray, size: int):
-    for start in range(0, len(rows), size):
-        yield start, rows[start:start + size]
-
-
-def checked_chunk_size(chunk_size) -> int:
-    """The chunk size asked for (None: DEFAULT_CHUNK_SIZE), checked."""
-    if chunk_size is None:
-        return DEFAULT_CHUNK_SIZE
-    if isinstance(chunk_size, bool) or not isinstance(chunk_size, (int, np.integer)) or chunk_size < 1:
-        raise ValueError(f"chunk_size = {chunk_size!r}: expected a positive integer")
-    return int(chunk_size)
-
-
-def evaluate(pool: Pool, toml: str, names: Sequence[str], candidates: np.ndarray, *, chunk_size: int,
-             options: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray, list[str]]:
-    """An optimiser's candidates evaluated on the pool: (fitness, violation, errors) in order."""
-    chunks = [Chunk("evaluate", toml, tuple(names), part, None, dict(options))
-              for _, part in _split(np.asarray(candidates, dtype=float), chunk_size)]
-    outcomes = pool.run(chunks)
-    if not outcomes:
-        return np.empty(0), np.empty(0), []
-    return (np.concatenate([o["fitness"] for o in outcomes]), np.concatenate([o["violation"] for o in outcomes]),
-            [e for o in outcomes for e in o["errors"]])
-
-
-def drive(opt, executor, on_generation: Callable[[dict], Any], *, threads, chunk_size, max_steps,
-          checkpoint=None) -> str:
-    """The ask/tell loop of ``optimize(..., executor=...)``, as the engine's run()
-    drives it locally: every generation evaluated on the executor, the callback
-    after each tell, preceded by the checkpoint's write when there is one.
-    Returns the first failure's message ("" if none)."""
-    pool = Pool(executor)
-    size = checked_chunk_size(chunk_size)
-    toml = opt.scenario.to_toml()
-    options = {"max_steps": max_steps, "threads": threads}
-    first_failure = ""
-    while not opt.done:
-        candidates = opt.ask()
-        if len(candidates) == 0:
-            break
-        try:
-            if opt.wants_gradients:  # one sensitivity run (hybrid's local phase): here, not shipped
-                fitness, violation, errors = opt.evaluate(candidates, threads)
-            else:
-                fitness, violation, errors = evaluate(pool, toml, opt.names, candidates, chunk_size=size,
-                                                      options=options)
-        except SchedulerLost:
-            opt.stop(f"{pool.lost_message('stopped')} after generation {opt.generations - 1}")
-            raise
-        first_failure = first_failure or next((e for e in errors if e), "")
-        opt.tell(fitness, violation)
-        if checkpoint is not None:
-            checkpoint.write(opt._core)
-        keep_going = on_generation(opt.history[-1])
-        if not (keep_going is None or bool(keep_going)):
-            opt.stop(f"stopped by the caller after generation {opt.generations - 1}")
-    return first_failure
-
-
-def simulation_chunks(kind: str, chunks, options: Mapping[str, Any], threads) -> list[Chunk]:
-    """The batch's (scenario, names, rows, indices) chunks as Chunks, each scenario's TOML written once."""
-    tomls: dict = {}
-    plain = {k: (np.asarray(v, dtype=float).tolist() if isinstance(v, (np.ndarray, list, tuple)) else v)
-             for k, v in options.items()}
-    plain["threads"] = threads
-    out = []
-    for sc, names, rows, _ in chunks:
-        toml = tomls.setdefault(id(sc), sc.to_toml())
-        out.append(Chunk(kind, toml, tuple(names), rows, None, plain))
-    return out
-
-
-def ensemble(executor, scenario, *, samples, seed, params, threads, chunk_size, options,
-             progress: Callable[[int, int], Any] | None = None) -> tuple[dict, str, str]:
-    """``ensemble(..., executor=...)``: the samples cut into "ensemble" chunks
-    (the scenario's TOML, the params as each row, sample indices, the seed,
-    the options), run on the executor, and their rows gathered in sample
-    order into the engine's statistics: (ensemble_json's dict, the CLI's
-    summary text, the CLI's --json text). progress(done, total) after each chunk arrives. A chunk
-    that raised gives failed rows with its message."""
-    pool = Pool(executor)
-    size = checked_chunk_size(chunk_size)
-    plain = dict(options)
-    total = _core.ensemble_size(scenario._core, samples, seed, params, plain)
-    names = tuple(params or {})
-    values = np.array([[float(v) for v in (params or {}).values()]], dtype=float).reshape(1, len(names))
-    toml = scenario.to_toml()
-    indices = np.arange(total, dtype=np.int64)
-    chunks = [Chunk("ensemble", toml, names, np.repeat(values, len(part), axis=0), part,
-                    {**plain, "threads": threads}, seed)
-              for _, part in _split(indices, size)]
-    start = time.perf_counter()
-    rows = []
-    for outcome in pool.outcomes(chunks):
-        rows.extend(outcome["rows"])
-        if progress is not None:
-            progress(len(rows), total)
-    seconds = time.perf_counter() - start
-    return _core.ensemble_gather(scenario._core, samples, seed, params, rows, seconds, plain)
+def _malformed(outcome, chunk: Chunk) -> str:
+    """Why a chunk's outcome cannot be used ("" when it can): a worker running
+    other code (another swarmc, a hook) fails its chunk, not the run."""
+    if not isinstance(outcome, dict):
+        return f"a malformed result: {type(outcome).__name__}, expected a dict"
+    for key, kind in _OUTCOMES[chunk.kind].items():
+        value = outcome.get(key)
+        if not isinstance(value, (list, tuple, np.ndarray)):
+            return f"a malformed result: {key} = {value!r:.60}, expected {len(chunk)} entries"
+        if len(value) != len(chunk):
+            return f"a malformed result: {key} has {len(value)} entries, expected {len(chunk)}"
+        if not all(isinstance(v, kind) for v in value):
+            return f"a malformed result: {key} holds entries of another type than expected"
+    return ""

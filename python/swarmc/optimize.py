@@ -18,7 +18,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from . import _core, executors
+from . import _core, executor_pool, executors
 from .scenario import Scenario
 from .optimize_result import OptimizeResult
 from .simulation import SimulationResult, simulate
@@ -151,6 +151,7 @@ def optimize(
     max_steps: int | None = None,
     executor: Any = None,
     chunk_size: int | None = None,
+    timeout: float | None = None,
     checkpoint: str | os.PathLike | None = None,
     robust: Mapping[str, Any] | bool | None = None,
     **options: Any,
@@ -185,7 +186,11 @@ def optimize(
     threads each on its worker; the same seed gives the same history as
     without. A chunk that raises fails its candidates; a lost scheduler
     raises :class:`swarmc.executors.SchedulerLost` with the best so far as
-    its ``result`` (see :mod:`swarmc.executors`).
+    its ``result`` (see :mod:`swarmc.executors`), and so does a closed client
+    or cluster; timeout: seconds to wait for each chunk (None: no limit),
+    past which :class:`swarmc.executors.ChunkTimeout` (a SchedulerLost) is
+    raised the same way. Ctrl-C while a generation is out keeps the best so
+    far, the message naming the generation cut short.
     checkpoint: a file for the optimiser's whole state, written atomically
     after every generation; when it exists at the start and was made for the
     same run (scenario, method, options, seed, integration settings, swarmc
@@ -207,6 +212,7 @@ def optimize(
     if progress is not None and not isinstance(progress, bool):
         raise TypeError(f"progress = {progress!r}: expected True, False or None")
     _core.check_threads(threads)  # now, not at the first batch
+    executor_pool.check_timeout_with(executor, timeout)
     saved = None if checkpoint is None else _checkpoint_file(checkpoint, opt)
     if saved is not None:
         saved.resume(opt._core)
@@ -239,8 +245,8 @@ def optimize(
         if executor is None:
             failure = _core.run(opt._core, opt._problem, on_generation, threads, saved)
         else:
-            failure = executors.drive(opt, executor, on_generation, threads=threads, chunk_size=chunk_size,
-                                      max_steps=max_steps, checkpoint=saved)
+            failure = executor_pool.drive(opt, executor, on_generation, threads=threads, chunk_size=chunk_size,
+                                          max_steps=max_steps, checkpoint=saved, timeout=timeout)
     except executors.SchedulerLost as lost:
         lost.result = opt.result(seconds=time.perf_counter() - t0, initial=initial)
         raise

@@ -27,15 +27,6 @@ RUN = dict(method="ga", seed=3, max_evaluations=64, progress=False)
 
 
 @pytest.fixture(scope="module")
-def client():
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
-    c = distributed.Client(cluster)
-    yield c
-    c.close()
-    cluster.close()
-
-
-@pytest.fixture(scope="module")
 def process_pool():
     spawn = multiprocessing.get_context("spawn")  # libgomp is not fork-safe
     with concurrent.futures.ProcessPoolExecutor(2, mp_context=spawn) as pool:
