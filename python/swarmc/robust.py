@@ -1,7 +1,7 @@
 """The stochastic paper: the nominal and the robust optimum under dispersions.
 
     python -m swarmc.robust [--out DIR] [--variant paper|ring|both] [--samples S] [--budget N]
-                            [--ring-samples S] [--ring-budget N] [--threads N] [--quick]
+                            [--ring-samples S] [--ring-budget N] [--chance P] [--seed N] [--threads N] [--quick]
 
 The paper scenario with launch positions dispersed by 0.02 m per axis,
 obstacle positions by 0.5 m and obstacle velocities by 0.02 m/s (MODEL.md
@@ -20,6 +20,11 @@ craft is a violation; its robust run trains on --ring-samples samples
 (default 32: a loss is a rare event, and 16 loss-free draws are too easily
 found by chance); the table gains P(lost >= 1) and the mean number of
 craft lost, and ring_results.json and the ring_*.png figures are written.
+
+Every flag is checked before any work (the optimisers of the job are built
+first): a bad value, a budget too small for one generation or an --out that
+is not a folder ends in one line on stderr and exit code 2; a failure later
+(an unwritable file), exit code 1; Ctrl-C, 130.
 """
 
 from __future__ import annotations
@@ -35,7 +40,7 @@ import numpy as np
 
 from . import _core, plot
 from .ensemble import ensemble
-from .optimize import optimize
+from .optimize import Optimizer, optimize
 from .optimize_result import _json_safe
 from .scenario import Scenario
 from .simulation import simulate
@@ -48,6 +53,11 @@ DISPERSIONS = {"launch_position": 0.02, "obstacle_position": 0.5, "obstacle_velo
 VALIDATION_SAMPLES = 500
 ALPHA = 0.9
 VARIANTS = ("paper", "ring")
+# --quick's budgets, a test of the job: nominal and robust simulations, training and validation samples.
+QUICK = (32, 64, 2, 8)
+# The flags that set what --quick sets (given with it, they are refused), and their defaults.
+BUDGET_FLAGS = {"samples": 16, "budget": 10000, "ring_samples": 32, "ring_budget": 4000}
+BAD_INPUT, FAILED, INTERRUPTED = 2, 1, 130
 
 # A slab of ring particles the swarm crosses after the paper's obstacles, with
 # time left to re-form before t_f; wider than any formation within the bounds
@@ -160,8 +170,7 @@ def _run(sc: Scenario, validate: Callable[..., dict], nominal_budget: int, robus
                      nominal.nfev, wall))
     t0 = time.perf_counter()
     robust = optimize(sc, "ga", seed=args.seed, max_evaluations=robust_budget, threads=args.threads, progress=False,
-                      robust={"objective": "mean", "samples": samples, "chance": args.chance, "alpha": ALPHA,
-                              "validation_samples": 0})
+                      robust=_robust_table(samples, args.chance))
     wall = time.perf_counter() - t0
     rows.append(_row(f"robust ga (mean, {samples} samples)", sc, robust.x,
                      validate(sc, robust.x, samples=validation, threads=args.threads), robust.nfev, wall))
@@ -171,6 +180,20 @@ def _run(sc: Scenario, validate: Callable[..., dict], nominal_budget: int, robus
     for r in rows[1:]:
         print(f"{r['name']}: x = " + ", ".join(f"{k}={v:.6g}" for k, v in r["x"].items()))
     return rows, nominal, robust
+
+
+def _robust_table(samples: int, chance: float) -> dict:
+    """The robust runs' [optimizer.robust]: the mean fuel over the training samples, validated by the job."""
+    return {"objective": "mean", "samples": samples, "chance": chance, "alpha": ALPHA, "validation_samples": 0}
+
+
+def _budgets(args, variant: str) -> tuple[int, int, int, int]:
+    """(nominal budget, robust budget, training samples, validation samples) of a variant."""
+    if args.quick:
+        return QUICK
+    if variant == "paper":
+        return 2000, args.budget, args.samples, VALIDATION_SAMPLES
+    return args.ring_budget // 4, args.ring_budget, args.ring_samples, VALIDATION_SAMPLES
 
 
 def _save(out: str, results: dict, name: str, figures: Mapping[str, Any]) -> None:
@@ -183,7 +206,7 @@ def _save(out: str, results: dict, name: str, figures: Mapping[str, Any]) -> Non
 
 def _paper_variant(args) -> None:
     sc = stochastic_paper()
-    budgets = (32, 64, 2, 8) if args.quick else (2000, args.budget, args.samples, VALIDATION_SAMPLES)
+    budgets = _budgets(args, "paper")
     print(sc, "with dispersions", DISPERSIONS)
     rows, nominal, robust = _run(sc, out_of_sample, *budgets, args)
     figures = {
@@ -197,8 +220,7 @@ def _paper_variant(args) -> None:
 
 def _ring_variant(args) -> None:
     sc = ring_paper()
-    budgets = (32, 64, 2, 8) if args.quick else (args.ring_budget // 4, args.ring_budget, args.ring_samples,
-                                            VALIDATION_SAMPLES)
+    budgets = _budgets(args, "ring")
     print(f"\n{sc} with dispersions {DISPERSIONS}, the field redrawn per sample")
     rows, nominal, robust = _run(sc, ring_out_of_sample, *budgets, args)
     lost = rows[1]["validation"]["lost"]
@@ -218,28 +240,101 @@ def _ring_variant(args) -> None:
           "ring_results.json", figures)
 
 
-def main(argv=None) -> int:
-    """Run the job (see the module's docstring); returns the exit code."""
-    ap = argparse.ArgumentParser(prog="python -m swarmc.robust", description=__doc__.splitlines()[0])
+class _BadInput(Exception):
+    """A command line refused before any work: its message is the one line printed."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise _BadInput(message)
+
+
+def _count(text: str) -> int:
+    """A positive integer flag value."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a positive integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value}: expected a positive integer")
+    return value
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = _Parser(prog="python -m swarmc.robust", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out/robust", help="folder for the figures and results (default: out/robust)")
     ap.add_argument("--variant", choices=(*VARIANTS, "both"), default="both",
                     help="the paper scenario, its ring-field variant, or both (default)")
-    ap.add_argument("--samples", type=int, default=16, help="training samples of the paper's robust run (default 16)")
-    ap.add_argument("--chance", type=float, default=0.05, help="the robust runs' chance (default 0.05)")
-    ap.add_argument("--budget", type=int, default=10000, help="the paper's robust run's simulations (default 10000)")
-    ap.add_argument("--ring-samples", type=int, default=32,
-                    help="training samples of the ring's robust run (default 32)")
-    ap.add_argument("--ring-budget", type=int, default=4000,
+    ap.add_argument("--samples", type=_count, help="training samples of the paper's robust run (default 16)")
+    ap.add_argument("--chance", type=float, default=0.05, help="the robust runs' chance, in [0, 1] (default 0.05)")
+    ap.add_argument("--budget", type=_count, help="the paper's robust run's simulations (default 10000)")
+    ap.add_argument("--ring-samples", type=_count, help="training samples of the ring's robust run (default 32)")
+    ap.add_argument("--ring-budget", type=_count,
                     help="the ring's robust run's simulations, its nominal run a quarter of them (default 4000)")
     ap.add_argument("--seed", type=int, default=1, help="optimiser seed (default 1)")
     ap.add_argument("--threads", type=int, default=None, help="OpenMP threads (default: OMP_NUM_THREADS)")
-    ap.add_argument("--quick", action="store_true", help="tiny budgets, for a test of the job")
-    args = ap.parse_args(argv)
+    ap.add_argument("--quick", action="store_true",
+                    help=f"tiny budgets, for a test of the job (nominal {QUICK[0]} and robust {QUICK[1]} "
+                         f"simulations, {QUICK[2]} training and {QUICK[3]} validation samples): "
+                         "--samples, --budget, --ring-samples and --ring-budget are refused with it")
+    return ap
+
+
+def _arguments(argv) -> argparse.Namespace:
+    """The command line, checked before any work: its flags, then every optimiser the job will run."""
+    args = _parser().parse_args(argv)
+    given = [k for k in BUDGET_FLAGS if getattr(args, k) is not None]
+    if args.quick and given:
+        raise _BadInput(f"--quick sets the budgets: {', '.join('--' + k.replace('_', '-') for k in given)} "
+                        "cannot be given with it")
+    for key, default in BUDGET_FLAGS.items():
+        if getattr(args, key) is None:
+            setattr(args, key, default)
+    try:
+        _core.check_threads(args.threads)
+    except ValueError as e:
+        raise _BadInput(f"--{e}") from None
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+        raise _BadInput(f"--out {args.out}: exists and is not a folder")
+    try:
+        os.makedirs(args.out, exist_ok=True)  # an unwritable place fails here, not after the work
+    except OSError as e:
+        raise _BadInput(f"--out {args.out}: {e.strerror or e}") from None
+    if not os.access(args.out, os.W_OK | os.X_OK):
+        raise _BadInput(f"--out {args.out}: not writable")
+    for variant in VARIANTS if args.variant == "both" else (args.variant,):
+        sc = stochastic_paper() if variant == "paper" else ring_paper()
+        nominal, robust, samples, _ = _budgets(args, variant)
+        flags = ("--budget, --samples" if variant == "paper" else "--ring-budget, --ring-samples") + ", --chance"
+        runs = ((f"the {variant} variant's nominal run ({nominal} simulations)", nominal, None),
+                (f"the {variant} variant's robust run ({flags})", robust, _robust_table(samples, args.chance)))
+        for what, budget, table in runs:
+            try:  # what the run will build: the same checks, at no cost
+                Optimizer(sc, "ga", seed=args.seed, max_evaluations=budget, robust=table)
+            except (ValueError, TypeError) as e:
+                raise _BadInput(f"{what}: {e}") from None
+    return args
+
+
+def main(argv=None) -> int:
+    """Run the job (see the module's docstring); returns the exit code."""
+    try:
+        args = _arguments(argv)
+    except _BadInput as e:
+        print(f"python -m swarmc.robust: error: {e}", file=sys.stderr)
+        return BAD_INPUT
     t0 = time.perf_counter()
-    if args.variant in ("paper", "both"):
-        _paper_variant(args)
-    if args.variant in ("ring", "both"):
-        _ring_variant(args)
+    try:
+        if args.variant in ("paper", "both"):
+            _paper_variant(args)
+        if args.variant in ("ring", "both"):
+            _ring_variant(args)
+    except (OSError, RuntimeError, ValueError) as e:
+        print(f"python -m swarmc.robust: error: {e}", file=sys.stderr)
+        return FAILED
+    except KeyboardInterrupt:
+        print("python -m swarmc.robust: error: interrupted", file=sys.stderr)
+        return INTERRUPTED
     print(f"job: {time.perf_counter() - t0:.0f} s")
     return 0
 

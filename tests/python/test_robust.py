@@ -6,6 +6,8 @@ statistics against numpy over its own samples, and the job's --quick run
 import json
 import math
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -113,6 +115,10 @@ def test_the_robust_job_quick(quick_job):
     assert names[0] == "initial set" and names[1] == "nominal ga" and names[2].startswith("robust ga")
     for row in results["rows"]:
         assert 0 <= row["p_violation"] <= 1 and math.isfinite(row["mean"])
+        # The table's 90 % quantile is numpy's of the row's validation fuels, not their CVaR or mean.
+        fuel = np.array(row["validation"]["fuel"], dtype=float)
+        assert row["quantile_90"] == pytest.approx(np.quantile(fuel[np.isfinite(fuel)], 0.9), rel=1e-14)
+        assert row["quantile_90"] != row["validation"]["cvar"]
     assert results["rows"][2]["simulations"] <= 64
     # Both optima validated on the same samples: the initial set's are those of out_of_sample.
     assert results["rows"][0]["validation"]["seed"] == results["rows"][2]["validation"]["seed"]
@@ -182,3 +188,45 @@ def test_the_ring_variant_quick(quick_job):
         assert row["p_lost"] <= row["p_violation"]
     for name in ("ring_robust_comparison.png", "ring_before_after.png"):
         assert os.path.getsize(quick_job / name) > 10_000
+
+
+# --- python -m swarmc.robust: bad command lines end in one line, before any work ---
+
+@pytest.mark.parametrize("argv, message", [
+    (["--quick", "--ring-samples", "0", "--ring-budget", "-1"], "argument --ring-samples: 0: expected a positive"),
+    (["--quick", "--ring-samples", "4", "--budget", "99"], "--quick sets the budgets: --budget, --ring-samples "
+                                                           "cannot be given with it"),
+    (["--ring-budget", "40"], "the ring variant's nominal run (10 simulations): optimizer.max_evaluations = 10: "
+                              "smaller than one generation"),
+    (["--variant", "paper", "--budget", "100"], "the paper variant's robust run (--budget, --samples, --chance): "
+                                                "optimizer.max_evaluations = 100: smaller than one generation"),
+    (["--chance", "1.5"], "optimizer.robust.chance = 1.5: must be in [0, 1]"),
+    (["--seed", "-1"], "optimizer.seed = -1: must not be negative"),
+    (["--threads", "0"], "--threads = 0"),
+    (["--samples", "2.5"], "argument --samples: '2.5': expected a positive integer"),
+    (["--variant", "moon"], "argument --variant: invalid choice: 'moon'"),
+])
+def test_the_job_refuses_a_bad_command_line_in_one_line(tmp_path, capsys, argv, message):
+    out = tmp_path / "out"
+    assert swarmc.robust.main(["--out", str(out), *argv]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.count("\n") == 1  # nothing ran
+    assert captured.err.startswith("python -m swarmc.robust: error: ") and message in captured.err, captured.err
+
+
+def test_an_existing_file_as_out_is_refused_without_a_traceback(tmp_path):
+    existing = tmp_path / "results.json"
+    existing.write_text("{}")
+    run = subprocess.run([sys.executable, "-m", "swarmc.robust", "--quick", "--out", str(existing)],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2 and run.stdout == ""
+    assert run.stderr == f"python -m swarmc.robust: error: --out {existing}: exists and is not a folder\n"
+    assert existing.read_text() == "{}"
+
+
+def test_help_says_what_quick_refuses(capsys):
+    with pytest.raises(SystemExit) as done:
+        swarmc.robust.main(["--help"])
+    assert done.value.code == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--samples, --budget, --ring-samples and --ring-budget are refused with it" in text
