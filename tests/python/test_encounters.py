@@ -34,11 +34,15 @@ def test_moving_obstacle_at_default_tolerances_matches_the_tight_reference(speed
     run = swarmc.simulate(scenario)
     reference = swarmc.simulate(scenario, rtol=1e-12)
     assert reference.total_fuel > 1.2 * paper_fuel  # the encounter matters
-    assert run.total_fuel == pytest.approx(reference.total_fuel, rel=1e-3)
+    # Measured over the six cases at the default rtol 1e-8: fuel within 2.9e-7 relative,
+    # clearance within 6.4e-8 m and its time within 7.3e-9 s of rtol 1e-12's. The bounds are a
+    # few times that, so that an encounter stepped over or tracked loosely fails them.
+    assert run.total_fuel == pytest.approx(reference.total_fuel, rel=1e-6)
     # The clearance tracking sees the same encounter: the new obstacle, index 3.
     assert run.min_clearance_craft_obstacle[1] == 3 == reference.min_clearance_craft_obstacle[1]
-    assert run.min_clearance == pytest.approx(reference.min_clearance, abs=1e-3)
-    assert run.min_clearance_time == pytest.approx(t_cross, abs=0.5)
+    assert run.min_clearance == pytest.approx(reference.min_clearance, abs=3e-7)
+    assert run.min_clearance_time == pytest.approx(reference.min_clearance_time, abs=3e-8)
+    assert run.min_clearance_time == pytest.approx(t_cross, abs=0.5)  # where the obstacle crosses z = 0
 
 
 @pytest.mark.parametrize("position, velocity", [
@@ -51,9 +55,11 @@ def test_a_fast_obstacle_is_not_stepped_over(position, velocity, paper_fuel):
     run = swarmc.simulate(scenario)
     reference = swarmc.simulate(scenario, rtol=1e-12)
     assert run.total_fuel > 1.05 * paper_fuel
-    assert run.total_fuel == pytest.approx(reference.total_fuel, rel=1e-3)
+    # Measured: within 2.3e-7 of rtol 1e-12's fuel at the default rtol 1e-8, and BDF at 1e-10
+    # within 4.6e-9; a few times that (a stepped-over encounter costs over 5 %).
+    assert run.total_fuel == pytest.approx(reference.total_fuel, rel=1e-6)
     assert swarmc.simulate(scenario, integrator="bdf", rtol=1e-10).total_fuel == pytest.approx(
-        reference.total_fuel, rel=1e-3)
+        reference.total_fuel, rel=2e-8)
 
 
 def test_a_moving_obstacle_that_never_comes_near_adds_no_step():
