@@ -3,7 +3,6 @@ against central differences of swarmc.simulate, and the API around them."""
 
 import json
 import math
-import os
 import subprocess
 
 import pytest
@@ -85,6 +84,28 @@ def test_max_craft_delta_v_gradient_with_a_budget():
         assert plain.gradient[name] == pytest.approx(s.gradient[name], rel=1e-8)
 
 
+def test_geometric_constraint_gradients_match_differences():
+    """Each observable's gradient, the active pair's derivative held at its time, against
+    Richardson differences of what simulate() measures. Eight craft pulled into a ring of
+    r = 4, tighter than their launch circle, so that the closest approach falls mid-flight
+    (at t = 12.5 s: at launch it would not depend on the parameters). Each component within
+    1e-6 of the differences, relative to max(|g_k|, 0.1 max|g|) as in check_fuel_gradient:
+    measured at most 1.5e-7 (the differences' noise), so 1e-6 leaves room for other
+    compilers while a sign, a swapped component or a factor stays far outside."""
+    sc = small(count=8, t_final=15.0).replace(potential={"r": 4.0})
+    wrt = ["C_h", "r", "a", "L_e"]
+    s = swarmc.sensitivity(sc, wrt=wrt, **TIGHT)
+    assert 0 < s.result.min_separation_time < 15.0  # mid-flight: a pair the parameters move
+    for observable in ("min_separation", "min_clearance", "formation_error"):
+        gradient = s.constraint_gradients[observable]
+        assert list(gradient) == wrt
+        largest = max(abs(g) for g in gradient.values())
+        for name in wrt:
+            fd = richardson(sc, name, lambda r: getattr(r, observable))
+            g = gradient[name]
+            assert abs(g - fd) <= 1e-6 * max(abs(g), 0.1 * largest), (observable, name, g, fd)
+
+
 def test_params_apply_and_nothing_to_measure_is_none():
     sc = small(count=1, t_final=4.0).replace(obstacles=[])
     s = swarmc.sensitivity(sc, params={"C_h": 0.7}, wrt=["C_h", "mu"])
@@ -132,6 +153,5 @@ def test_cli_gradient_unknown_parameter_is_one_line(tmp_path):
     assert r.stderr.count("\n") == 1 and "wrt = zz: unknown parameter" in r.stderr
 
 
-@pytest.mark.skipif(os.environ.get("SWARMC_SLOW") != "1", reason="the full paper scenario (SWARMC_SLOW=1)")
-def test_paper_gradient_matches_differences():
+def test_paper_gradient_matches_differences():  # the full paper scenario: about 1.5 s, in the default suite
     check_fuel_gradient(swarmc.Scenario.paper(), ["a", "b", "c", "C_h", "C_e", "L_e", "r"])
