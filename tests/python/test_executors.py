@@ -1,6 +1,6 @@
 """Executors: the same bits locally, on thread and process pools and on a real
 Dask LocalCluster (2 worker processes, one thread each); a worker killed
-mid-run, a chunk that raises, a lost scheduler (slow: SWARMC_SLOW=1);
+mid-run, a chunk that raises, a lost scheduler (a scheduler process killed);
 ensembles on executors and through swarmc_cli ensemble --scheduler."""
 
 import concurrent.futures
@@ -87,6 +87,30 @@ def test_simulate_many_and_sweep_on_dask(client):
     assert a.equals(b)
 
 
+def test_the_solver_options_travel_with_every_chunk(client):
+    """Each kind of chunk runs with the options given, as the local batch does: not the
+    defaults (the paper scenario's 601 outputs at rtol 1e-8 by Adams, no step limit)."""
+    sc = swarmc.Scenario.paper()
+    options = dict(outputs=3, rtol=1e-6, integrator="bdf")
+    default = swarmc.simulate(sc, params={"C_h": 0.5})
+    here = swarmc.simulate_many(sc, params=[{"C_h": 0.5}], **options)[0]
+    there = swarmc.simulate_many(sc, params=[{"C_h": 0.5}], executor=client, **options)[0]
+    assert len(there.t) == 3 and there.stats["integrator"] == "bdf"
+    assert there.total_fuel == here.total_fuel != default.total_fuel and there.stats["steps"] == here.stats["steps"]
+    a = swarmc.sweep(sc, {"C_h": [0.5]}, progress=False, **options).drop(columns="seconds")
+    b = swarmc.sweep(sc, {"C_h": [0.5]}, progress=False, executor=client, **options).drop(columns="seconds")
+    assert a.equals(b) and b["steps"][0] == here.stats["steps"] != default.stats["steps"]
+    loose = dict(params={"C_h": 0.6}, progress=False, rtol=1e-6, integrator="bdf")
+    e_here, e_there = swarmc.ensemble(DISPERSED, **loose), swarmc.ensemble(DISPERSED, **loose, executor=client)
+    assert ensemble_bits(e_there) == ensemble_bits(e_here)
+    assert e_there.fuel[0] != swarmc.ensemble(DISPERSED, params={"C_h": 0.6}, progress=False).fuel[0]
+    # An optimiser's chunks carry max_steps: 900 steps fail about half the paper's candidates.
+    short = dict(RUN, max_evaluations=32, max_steps=900)
+    local = swarmc.optimize(sc, **short)
+    same_run(local, swarmc.optimize(sc, **short, executor=client))
+    assert 0 < local.nfail < local.nfev and "steps" in local.failure
+
+
 def test_a_killed_worker_leaves_the_result_unchanged(local, client):
     client.run(install, slow_chunks)  # every chunk takes 0.15 s: the kill lands mid-generation
     try:
@@ -124,8 +148,7 @@ def test_a_chunk_that_raises_fails_its_candidates_only(client):
     assert on_dask.nfail == res.nfail
 
 
-@pytest.mark.slow
-def test_a_lost_scheduler_ends_the_run_with_the_best_so_far():
+def test_a_lost_scheduler_ends_the_run_with_the_best_so_far():  # about 2 s: in the default suite
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "scheduler.json")
         scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--port", "0",
