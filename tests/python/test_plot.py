@@ -127,3 +127,35 @@ def test_animate_with_a_given_frame_count(tmp_path, paper):
 def test_animate_bad_frames(tmp_path, paper):
     with pytest.raises(ValueError, match="frames = 0"):
         plot.animate(paper, tmp_path / "x.gif", frames=0)
+
+
+def test_time_markers_are_interpolated_between_output_samples():
+    r = swarmc.simulate(swarmc.Scenario.paper(), outputs=8)  # a sample every 60/7 s: the markers fall between
+    times = np.arange(5.0, 60.0 + 1e-9, 5.0)
+    assert np.min(np.abs(times[:-1, None] - r.t[None, :])) > 0.5  # only t = 60 s is on a sample
+    # An independent linear interpolation of every craft's coordinates, (T, N, 3) as the markers are laid out.
+    expected = np.stack([np.stack([np.interp(times, r.t, r.positions[:, c, k]) for k in range(3)], axis=-1)
+                         for c in range(r.scenario.count)], axis=1)
+    top = plot.top_view(r).axes[0].collections[0].get_offsets()
+    np.testing.assert_allclose(top, expected[..., :2].reshape(-1, 2), rtol=0, atol=1e-9)
+    side = plot.side_view(r).axes[0].collections[0].get_offsets()
+    np.testing.assert_allclose(side, expected[..., [0, 2]].reshape(-1, 2), rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["top_view", "side_view", "overview"])
+@pytest.mark.parametrize("which", ["paper", "moving"])
+def test_obstacles_are_drawn_at_their_radius_where_they_end(name, which, request):
+    """Each obstacle a filled circle of its radius at its last position (a moving one also a
+    dotted one where it started), in each plane the figure shows."""
+    result = request.getfixturevalue(which)
+    fig = getattr(plot, name)(result)
+    planes = {"top_view": [(0, 1)], "side_view": [(0, 2)], "overview": [(0, 1), (0, 2)]}[name]
+    t_end = result.t[-1]
+    for ax, (i, j) in zip(fig.axes, planes):
+        filled = sorted((tuple(np.round(c.center, 9)), c.radius) for c in ax.patches if c.get_fill())
+        at_end = [np.asarray(o["position"]) + t_end * np.asarray(o["velocity"]) for o in result.scenario.obstacles]
+        assert filled == sorted((tuple(np.round(p[[i, j]], 9)), o["radius"])
+                                for o, p in zip(result.scenario.obstacles, at_end))
+        starts = sorted((tuple(np.round(c.center, 9)), c.radius) for c in ax.patches if not c.get_fill())
+        assert starts == ([(tuple(np.round(np.array(MOVING["position"])[[i, j]], 9)), MOVING["radius"])]
+                          if which == "moving" else [])
