@@ -170,3 +170,21 @@ def test_failed_samples_are_reported_and_count_as_violating(dispersed):
     assert e.p_violation == 1.0 and np.isnan(e.mean) and np.isnan(e.quantile(0.5))
     assert sum(e.violations.values()) == 0  # by constraint: the samples that ran
     assert pickle.loads(pickle.dumps(e)).errors == e.errors
+
+
+def test_a_failed_sample_s_margins_are_nan_however_it_arrives(dispersed, tmp_path):
+    """A failed sample measured nothing: each margin NaN (a 0 would read as a constraint that
+    just holds), from the engine, from swarmc_cli's JSON (which writes null) and saved again."""
+    path, written = tmp_path / "dispersed.toml", tmp_path / "cli.json"
+    dispersed.save(path)
+    run = subprocess.run(["swarmc_cli", "ensemble", str(path), "--samples", "3", "--max-steps", "5",
+                          "--json", str(written)], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    assert set(map(tuple, json.loads(written.read_text())["margins"].values())) == {(None, None, None)}
+    here = swarmc.ensemble(dispersed, samples=3, max_steps=5, progress=False)
+    loaded = swarmc.EnsembleResult.load(written)
+    here.save(tmp_path / "saved.json")
+    for e in (here, loaded, swarmc.EnsembleResult.load(tmp_path / "saved.json"), pickle.loads(pickle.dumps(loaded))):
+        assert e.failed == 3 and set(e.margins) == set(here.margins) and len(e.margins) >= 4
+        for name, margin in e.margins.items():
+            assert len(margin) == 3 and np.isnan(margin).all(), (name, margin)

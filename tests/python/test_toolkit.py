@@ -97,6 +97,8 @@ def test_sweep_over_points_with_a_failure():
     table = swarmc.sweep(sc, [{"C_h": 0.5}, {"L_e": -2.0}, {"simulation.t_final": 10.0}], progress=False)
     assert table["error"].isna().tolist() == [True, False, True]
     assert math.isnan(table["total_fuel"][1]) and not table["feasible"][1]
+    margins = table.filter(like="_margin")
+    assert len(margins.columns) >= 3 and margins.iloc[1].isna().all()  # measured nothing: NaN, never 0
     assert table["total_fuel"][2] == swarmc.simulate(sc.replace(simulation={"t_final": 10.0})).total_fuel
     with pytest.raises(ValueError, match="dotted scenario key"):
         swarmc.sweep(sc, {"count": [3]}, progress=False)
