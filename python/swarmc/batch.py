@@ -17,21 +17,14 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from . import _core, executors
-from .optimize import _threads
+from . import _core, executor_pool
 from .scenario import Scenario, parameter_names
-from .simulation import FailedSimulation, _wrap_result
+from .simulation import _OBSERVED, _VERDICT, SOLVER_OPTIONS, SWEEP_OUTPUTS, FailedSimulation, _sweep_row, _wrap_result
 
 __all__ = ["simulate_many", "sweep", "SWEEP_OUTPUTS"]
 
-# The summary outputs of a sweep's table, beside its inputs: these observables,
-# a margin column a constraint, then the verdict and the solver's figures.
-_OBSERVED = ("total_fuel", "total_delta_v", "min_separation", "min_clearance", "formation_error", "max_craft_delta_v")
-_VERDICT = ("violation", "feasible", "steps", "seconds", "error")
-SWEEP_OUTPUTS = _OBSERVED + _VERDICT
-
-_OPTIONS = ("rtol", "atol", "outputs", "integrator", "linear_solver", "max_steps", "pair_search", "pair_tolerance",
-            "obstacle_search", "obstacle_tolerance")
+# simulate()'s solver options, which every run of a batch takes.
+_OPTIONS = SOLVER_OPTIONS
 
 
 def simulate_many(
@@ -42,6 +35,7 @@ def simulate_many(
     progress: bool = False,
     executor: Any = None,
     chunk_size: int | None = None,
+    timeout: float | None = None,
     **options: Any,
 ) -> list:
     """Simulate many parameter sets (or scenarios) in parallel, in input order.
@@ -58,7 +52,9 @@ def simulate_many(
     ``chunk_size`` simulations (default
     :data:`swarmc.executors.DEFAULT_CHUNK_SIZE`), ``threads`` OpenMP threads
     each on its worker (see :mod:`swarmc.executors`); the results are the
-    same bits as without (the series travel back with them).
+    same bits as without (the series travel back with them). timeout: seconds
+    to wait for each chunk (None: no limit; only with an executor); past it
+    :class:`swarmc.executors.ChunkTimeout` is raised.
 
     Each entry is a :class:`SimulationResult`, bit for bit what
     :func:`swarmc.simulate` gives whatever the thread count, or, when that
@@ -68,7 +64,7 @@ def simulate_many(
     and bad options raise at once.
     """
     scenarios, param_sets = _batch_inputs(scenario, params)
-    return _run(scenarios, param_sets, threads, progress, options, executor, chunk_size)
+    return _run(scenarios, param_sets, threads, progress, options, executor, chunk_size, timeout=timeout)
 
 
 def sweep(
@@ -79,6 +75,7 @@ def sweep(
     threads: int | None = None,
     executor: Any = None,
     chunk_size: int | None = None,
+    timeout: float | None = None,
     **options: Any,
 ):
     """Run a grid (or a list of points) and tabulate inputs and outputs.
@@ -89,7 +86,7 @@ def sweep(
     ``simulate(params=...)``) or a dotted scenario key (``"swarm.count"``,
     ``"simulation.t_final"``, ``"potential.r"``: as :meth:`Scenario.replace`
     and ``swarmc_cli --set``). options: :func:`swarmc.simulate`'s, for every
-    run; threads, progress, executor, chunk_size: as :func:`simulate_many`
+    run; threads, progress, executor, chunk_size, timeout: as :func:`simulate_many`
     (on an executor only each point's outputs travel back).
 
     Returns a pandas.DataFrame, one row a point in order: the input columns,
@@ -116,7 +113,7 @@ def sweep(
             built[cache_key] = _apply_scenario_keys(scenario, keys)
         runs.append((built[cache_key], {k: v for k, v in point.items() if _is_parameter(k)}))
     outputs = _run([sc for sc, _ in runs], [p for _, p in runs], threads, progress, options, executor, chunk_size,
-                   kind="summarise")
+                   kind="summarise", timeout=timeout)
     rows = [dict(point, **row) for point, row in zip(points, outputs)]
     columns = list(dict.fromkeys(k for point in points for k in point))
     succeeded = [row for row in outputs if row["error"] is None]
@@ -184,18 +181,20 @@ def _real(params, index, name):
     return float(value)
 
 
-def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk_size=None, kind="simulate"):
+def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk_size=None, kind="simulate",
+         timeout=None):
     """Every run's SimulationResult or FailedSimulation, in order (kind "simulate"),
     or its sweep row (kind "summarise"), locally or on the executor."""
     unknown = set(options) - set(_OPTIONS)
     if unknown:
         raise TypeError(f"unknown option(s) {', '.join(sorted(unknown))}: expected {', '.join(_OPTIONS)}")
-    nthreads = _threads(threads)
+    _core.check_threads(threads)
+    executor_pool.check_timeout_with(executor, timeout)
     if executor is not None:
-        return _run_on(executors.Pool(executor), scenarios, param_sets, nthreads, progress, options,
-                       executors.checked_chunk_size(chunk_size), kind)
+        return _run_on(executor_pool.Pool(executor, timeout), scenarios, param_sets, threads, progress, options,
+                       executor_pool.checked_chunk_size(chunk_size), kind)
     # Chunks a few times the thread count: the bar moves and the threads stay busy.
-    size = 4 * (nthreads or os.cpu_count() or 1)
+    size = 4 * (threads or os.cpu_count() or 1)
     out: list = [None] * len(scenarios)
     bar = _bar(progress, len(scenarios))
     try:
@@ -211,13 +210,13 @@ def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk
     finally:
         if bar is not None:
             bar.close()
-    return out if kind == "simulate" else [_outputs(r) for r in out]
+    return out if kind == "simulate" else [_sweep_row(r) for r in out]
 
 
 def _run_on(pool, scenarios, param_sets, threads, progress, options, size, kind):
     """_run on an executor: every chunk submitted at once, outcomes placed by index."""
     chunks = list(_chunks(scenarios, param_sets, size))
-    outcomes = pool.outcomes(executors.simulation_chunks(kind, chunks, options, threads))
+    outcomes = pool.outcomes(executor_pool.simulation_chunks(kind, chunks, options, threads))
     out: list = [None] * len(scenarios)
     bar = _bar(progress, len(scenarios))
     try:
@@ -275,12 +274,3 @@ def _points(grid) -> list[dict]:
     if not all(isinstance(p, Mapping) for p in grid):
         raise TypeError(f"grid = {grid!r}: expected a dict key -> values or a list of points")
     return points
-
-
-def _outputs(r) -> dict:
-    if r.failed:
-        return {k: np.nan for k in SWEEP_OUTPUTS} | {"feasible": False, "error": r.error}
-    row = {k: getattr(r, k) for k in _OBSERVED}
-    row.update({f"{k}_margin": (np.nan if v is None else v) for k, v in r.margins.items()})
-    return row | {"violation": r.violation, "feasible": r.feasible, "steps": r.stats["steps"],
-                  "seconds": r.stats["seconds"], "error": None}
