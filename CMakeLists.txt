@@ -96,7 +96,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_formation_derivatives.cpp
     tests/cpp/test_uncertainty.cpp
     tests/cpp/test_robust.cpp
-    tests/cpp/test_ensemble_losses.cpp)
+    tests/cpp/test_ensemble_losses.cpp
+    tests/cpp/test_observables.cpp)
   # The internal headers too: test_formation_derivatives.cpp holds a private piece to dual numbers.
   target_include_directories(swarmc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
   target_link_libraries(swarmc_tests PRIVATE swarmc Catch2::Catch2 SUNDIALS::nvecserial_shared

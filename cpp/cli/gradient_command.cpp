@@ -20,11 +20,10 @@ struct Row {
 };
 
 std::vector<Row> rows(const swarmc::SensitivityResult& r) {
-  return {{"total_fuel", &r.gradient},
-          {"min_separation", &r.min_separation},
-          {"min_clearance", &r.min_clearance},
-          {"formation_error", &r.formation_error},
-          {"max_craft_delta_v", &r.max_craft_delta_v}};
+  std::vector<Row> out = {{"total_fuel", &r.gradient}};
+  for (const swarmc::ObservableInfo& info : swarmc::observable_table())
+    if (info.differentiable) out.push_back({info.name, &r.gradient_of(info.name)});
+  return out;
 }
 
 nlohmann::ordered_json by_name(const swarmc::SensitivityResult& r, const std::vector<double>& values) {

@@ -38,15 +38,16 @@ Approach approach_of(const py::handle& h) {
   return Approach{t[0].cast<double>(), t[1].cast<double>(), t[2].cast<int>(), t[3].cast<int>()};
 }
 
+// The observables travel by name (observable_table()), each as its approach
+// (value, time, i, j): a new observable needs nothing here.
 py::tuple sample_state(const EnsembleSample& s) {
-  const Observables& o = s.observables;
-  return py::make_tuple(s.fuel, s.delta_v, s.violation, s.feasible, s.failed, s.error,
-                        approach_state(o.min_separation), approach_state(o.min_clearance), o.formation_error,
-                        o.max_craft_delta_v, o.craft_lost);
+  py::dict observed;
+  for (const ObservableInfo& info : observable_table()) observed[info.name] = approach_state(info.get(s.observables));
+  return py::make_tuple(s.fuel, s.delta_v, s.violation, s.feasible, s.failed, s.error, observed);
 }
 
 EnsembleSample sample_of(const py::tuple& t) {
-  if (t.size() != 11) throw std::invalid_argument("EnsembleSample state: expected 11 values");
+  if (t.size() != 7) throw std::invalid_argument("EnsembleSample state: expected 7 values");
   EnsembleSample s;
   s.fuel = t[0].cast<double>();
   s.delta_v = t[1].cast<double>();
@@ -54,11 +55,9 @@ EnsembleSample sample_of(const py::tuple& t) {
   s.feasible = t[3].cast<bool>();
   s.failed = t[4].cast<bool>();
   s.error = t[5].cast<std::string>();
-  s.observables.min_separation = approach_of(t[6]);
-  s.observables.min_clearance = approach_of(t[7]);
-  s.observables.formation_error = t[8].cast<double>();
-  s.observables.max_craft_delta_v = t[9].cast<double>();
-  s.observables.craft_lost = t[10].cast<std::size_t>();
+  const py::dict observed = t[6].cast<py::dict>();
+  for (const ObservableInfo& info : observable_table())
+    if (observed.contains(info.name)) info.set(s.observables, approach_of(observed[info.name]));
   return s;
 }
 

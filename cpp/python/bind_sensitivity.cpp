@@ -35,10 +35,8 @@ void bind_sensitivity(py::module_& m) {
         }
         SensitivityResult r = interruptible(o, [&](const SolverOptions& run) { return sensitivity(s, wrt, run); });
         py::dict constraints;
-        constraints["min_separation"] = derivatives(r.wrt, r.min_separation);
-        constraints["min_clearance"] = derivatives(r.wrt, r.min_clearance);
-        constraints["formation_error"] = derivatives(r.wrt, r.formation_error);
-        constraints["max_craft_delta_v"] = derivatives(r.wrt, r.max_craft_delta_v);
+        for (const ObservableInfo& info : observable_table())
+          if (info.differentiable) constraints[info.name] = derivatives(r.wrt, r.gradient_of(info.name));
         py::dict out;
         out["wrt"] = r.wrt;
         out["total_fuel"] = r.total_fuel;

@@ -16,6 +16,7 @@
 #include "swarmc/io/report.hpp"
 #include "swarmc/scenario/scenario.hpp"
 #include "swarmc/scenario/scenario_toml.hpp"
+#include "swarmc/simulate/observables.hpp"
 #include "swarmc/simulate/simulate.hpp"
 
 #include "bind.hpp"
@@ -34,6 +35,21 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError);
   py::register_exception<ScenarioTypeError>(m, "ScenarioTypeError", PyExc_TypeError);
   py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+  // The observable table (observables.hpp), which the package's columns, reports and plots loop over.
+  py::list observables;
+  for (const ObservableInfo& o : observable_table()) {
+    py::dict d;
+    d["name"] = o.name;
+    d["unit"] = o.unit;
+    d["description"] = o.description;
+    d["label"] = o.label;
+    d["larger_is_worse"] = o.larger_is_worse;
+    d["in_summary"] = o.in_summary;
+    d["differentiable"] = o.differentiable;
+    d["bound_key"] = o.bound_key ? py::object(py::str(o.bound_key)) : py::object(py::none());
+    observables.append(d);
+  }
+  m.attr("OBSERVABLES") = py::tuple(observables);
   m.attr("MAX_THREADS") = kMaxThreads;
   m.def("check_threads", &threads_arg, py::arg("threads"));
   // Python's saves go through the engine's writer: checked first, written whole or not at all.

@@ -22,11 +22,12 @@ import numpy as np
 
 from . import _core, executor_pool
 from .scenario import Scenario
-from .simulation import SOLVER_OPTIONS
+from .simulation import OBSERVABLES, SOLVER_OPTIONS
 
 __all__ = ["ensemble", "EnsembleResult"]
 
-_PER_SAMPLE = ("fuel", "delta_v", "violation", "min_separation", "min_clearance", "formation_error", "lost")
+# Each sample's fuel, delta-v and violation, and every observable (the engine's table).
+_PER_SAMPLE = ("fuel", "delta_v", "violation") + tuple(o["name"] for o in OBSERVABLES)
 # simulate()'s options but outputs: an ensemble keeps no series.
 _OPTIONS = tuple(k for k in SOLVER_OPTIONS if k != "outputs")
 
@@ -103,9 +104,11 @@ def ensemble(
 class EnsembleResult:
     """An ensemble's per-sample outcomes (numpy arrays of S) and their statistics.
 
-    Attributes: ``fuel``, ``delta_v``, ``violation``, ``feasible``,
-    ``min_separation``, ``min_clearance``, ``formation_error``, ``lost``
-    (craft lost under collisions model "lose", 0 under "none"), ``margins``
+    Attributes: ``fuel``, ``delta_v``, ``violation``, ``feasible``, one
+    array per observable (:data:`swarmc.simulation.OBSERVABLES`:
+    ``min_separation``, ``min_clearance``, ``formation_error``,
+    ``max_craft_delta_v``, ``lost``: craft lost under collisions model
+    "lose", 0 under "none"), ``margins``
     (constraint -> array; NaN where not set or failed), ``errors`` (None or
     why a sample failed), ``samples``, ``seed``, ``params``, ``mean``,
     ``std``, ``p_violation`` with ``p_violation_interval`` (95 % Wilson),
@@ -115,8 +118,9 @@ class EnsembleResult:
 
     def __init__(self, d: Mapping[str, Any]):
         self._d = dict(d)
-        # Files written before the column: how many craft were lost is unknown.
-        self._d.setdefault("lost", [None] * len(d["fuel"]))
+        # Files written before a column (lost, max_craft_delta_v): its values are unknown.
+        for key in _PER_SAMPLE:
+            self._d.setdefault(key, [None] * len(d["fuel"]))
         for key in _PER_SAMPLE:
             self._d[key] = np.asarray([np.nan if v is None else v for v in self._d[key]], dtype=float)
         self._d["feasible"] = np.asarray(d["feasible"], dtype=bool)
@@ -131,11 +135,6 @@ class EnsembleResult:
     delta_v = property(lambda self: self._d["delta_v"], doc="Total delta-v of each sample [m/s].")
     violation = property(lambda self: self._d["violation"], doc="Constraint violation of each sample (inf: failed).")
     feasible = property(lambda self: self._d["feasible"], doc="Whether each sample meets every constraint.")
-    min_separation = property(lambda self: self._d["min_separation"], doc="Closest craft approach of each sample.")
-    min_clearance = property(lambda self: self._d["min_clearance"], doc="Closest obstacle approach of each sample.")
-    formation_error = property(lambda self: self._d["formation_error"], doc="Final formation error of each sample.")
-    lost = property(lambda self: self._d["lost"],
-                    doc="Craft each sample lost (collisions model \"lose\"; 0 otherwise; NaN: failed).")
     margins = property(lambda self: dict(self._d["margins"]), doc="Constraint -> each sample's margin (>= 0 holds).")
     errors = property(lambda self: list(self._d["error"]), doc="None, or why each sample failed.")
 
@@ -205,6 +204,19 @@ class EnsembleResult:
         return (f"EnsembleResult(samples={self.samples}, seed={self.seed}, mean={self.mean:.6g}, "
                 f"std={self.std:.3g}, quantile_90={self.quantile(0.9):.6g}, cvar_90={self.cvar(0.9):.6g}, "
                 f"p_violation={self.p_violation:.3g} [{lo:.3g}, {hi:.3g}], failed={self.failed})")
+
+
+
+def _per_sample(name: str, doc: str) -> property:
+    return property(lambda self: self._d[name], doc=doc)
+
+
+# One array per observable, as the table describes it.
+for _o in OBSERVABLES:
+    setattr(EnsembleResult, _o["name"], _per_sample(
+        _o["name"], f"Each sample's {_o['label']}: {_o['description']}" + (f" [{_o['unit']}]" if _o["unit"] else "")
+        + " (NaN: failed)."))
+del _o
 
 
 def _real(key: str, value) -> float:

@@ -14,6 +14,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from . import _core
+from .renamed import Statistics
 from .scenario import Scenario
 from .simulation import SimulationResult, _html_table, fuel_unit, simulate
 
@@ -54,7 +55,7 @@ class OptimizeResult:
     ``validation`` the optimum on the independent validation ensemble:
     ``samples``, ``seed``, ``mean``, ``quantile`` and ``cvar`` (at
     ``alpha``), ``p_violation`` and ``p_violation_interval`` (95 % Wilson),
-    ``violating``, ``failed``, ``by_constraint`` (violating samples per
+    ``violating``, ``failed``, ``violations`` (violating samples per
     constraint), the per-sample ``fuel`` and ``violation``, and ``seconds``
     (those simulations are not in ``nfev``). Both are None for a nominal run.
 
@@ -66,6 +67,12 @@ class OptimizeResult:
     def __init__(self, record: Mapping[str, Any], *, initial: SimulationResult | None = None,
                  result: SimulationResult | None = None):
         self._record = dict(record)
+        # Statistics records read their keys of before the rename too (renamed.py).
+        if self._record.get("validation"):
+            self._record["validation"] = Statistics(self._record["validation"])
+        robust = self._record.get("robust")
+        if robust and robust.get("training"):
+            self._record["robust"] = dict(robust, training=Statistics(robust["training"]))
         self.__dict__.update(self._record)
         self._initial_scenario = Scenario.from_toml(self.provenance["scenario"], "<optimisation record>")
         self._max_steps = self.provenance["tolerances"]["max_steps"]

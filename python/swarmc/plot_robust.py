@@ -28,7 +28,7 @@ def robust_comparison(validations: Mapping[str, Mapping], unit: str = "J") -> Fi
     fuels = [np.asarray(v["fuel"], dtype=float) for v in validations.values()]
     finite = np.concatenate([f[np.isfinite(f)] for f in fuels])
     edges = np.histogram_bin_edges(finite, bins=40) if finite.size else 10
-    names = list(next(iter(validations.values()))["by_constraint"]) + ["any"]
+    names = list(next(iter(validations.values()))["violations"]) + ["any"]
     width = 0.8 / len(validations)
     for k, (label, v) in enumerate(validations.items()):
         color = f"C{k}"
@@ -38,7 +38,7 @@ def robust_comparison(validations: Mapping[str, Mapping], unit: str = "J") -> Fi
         hist.axvline(v["mean"], color=color, lw=1.5)
         hist.axvline(v["quantile"], color=color, lw=1.2, ls="--")
         n = v["samples"]
-        counts = [v["by_constraint"][c] for c in names[:-1]] + [v["violating"]]
+        counts = [v["violations"][c] for c in names[:-1]] + [v["violating"]]
         props = np.array([_core.wilson_interval(int(c), n) for c in counts])
         x = np.arange(len(names)) + (k - (len(validations) - 1) / 2) * width
         bars.bar(x, props[:, 0], width, color=color, label=label,

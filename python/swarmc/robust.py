@@ -42,6 +42,7 @@ from . import _core, plot
 from .ensemble import ensemble
 from .optimize import Optimizer, optimize
 from .optimize_result import _json_safe
+from .renamed import Statistics
 from .scenario import Scenario
 from .simulation import simulate
 
@@ -92,13 +93,13 @@ def out_of_sample(scenario: Scenario, params: Mapping[str, float] | None = None,
     """The statistics of ``params`` on samples 0..samples-1 of the scenario's ``[uncertainty]``
     under ``seed`` (default: the validation seed of the table's, as a robust run validates):
     the keys of ``OptimizeResult.validation`` (mean, quantile and cvar at alpha, p_violation,
-    p_violation_interval, by_constraint, the per-sample fuel and violation, ...)."""
+    p_violation_interval, violations, the per-sample fuel and violation, ...)."""
     at = scenario.with_parameters(params or {})
     seed = _validation_seed(scenario, seed)
     problem = _core.Problem(at._core)
     record = _core.sample_statistics(problem, problem.initial, samples, seed, alpha, threads)
     record["seed"] = seed
-    return record
+    return Statistics(record)
 
 
 def ring_out_of_sample(scenario: Scenario, params: Mapping[str, float] | None = None, *, samples: int,
@@ -111,20 +112,21 @@ def ring_out_of_sample(scenario: Scenario, params: Mapping[str, float] | None = 
     lost = e.lost
     ran = np.isfinite(lost)
     p_lost, lo, hi = _core.wilson_interval(int(np.count_nonzero(lost[ran] >= 1)), samples)
-    return {"samples": samples, "seed": seed, "alpha": alpha, "mean": e.mean, "quantile": e.quantile(alpha),
+    return Statistics({"samples": samples, "seed": seed, "alpha": alpha, "mean": e.mean, "quantile": e.quantile(alpha),
             "cvar": e.cvar(alpha), "p_violation": e.p_violation, "p_violation_interval": e.p_violation_interval,
-            "violating": int(np.count_nonzero(~e.feasible)), "failed": e.failed, "by_constraint": e.violations,
+            "violating": int(np.count_nonzero(~e.feasible)), "failed": e.failed, "violations": e.violations,
             "fuel": e.fuel, "violation": e.violation, "seconds": e.seconds, "lost": lost, "p_lost": p_lost,
-            "p_lost_interval": (lo, hi), "mean_lost": float(lost[ran].mean()) if ran.any() else float("nan")}
+            "p_lost_interval": (lo, hi), "mean_lost": float(lost[ran].mean()) if ran.any() else float("nan")})
 
 
 def _row(name: str, scenario: Scenario, params: Mapping[str, float], validation: Mapping[str, Any], sims: int,
          wall: float) -> dict:
     nominal = simulate(scenario.with_parameters(params))
-    row = {"name": name, "x": dict(params), "nominal_fuel": nominal.total_fuel, "nominal_feasible": nominal.feasible,
-           "mean": validation["mean"], "quantile_90": validation["quantile"],
-           "p_violation": validation["p_violation"], "p_violation_interval": validation["p_violation_interval"],
-           "simulations": sims, "seconds": wall, "validation": validation}
+    row = Statistics({"name": name, "x": dict(params), "nominal_fuel": nominal.total_fuel,
+                      "nominal_feasible": nominal.feasible, "mean": validation["mean"],
+                      "quantile": validation["quantile"], "alpha": validation["alpha"],
+                      "p_violation": validation["p_violation"], "p_violation_interval": validation["p_violation_interval"],
+                      "simulations": sims, "seconds": wall, "validation": validation})
     if "p_lost" in validation:
         row.update(nominal_lost=len(nominal.lost), p_lost=validation["p_lost"],
                    p_lost_interval=validation["p_lost_interval"], mean_lost=validation["mean_lost"])
@@ -137,13 +139,13 @@ def _interval(p: float, bounds) -> str:
 
 def _print_table(rows: list[dict], samples: int) -> None:
     losses = "p_lost" in rows[0]
-    header = ("", "nominal fuel [J]", f"mean [J] ({samples} samples)", "90 % quantile [J]",
+    header = ("", "nominal fuel [J]", f"mean [J] ({samples} samples)", f"{rows[0]['alpha']:.0%} quantile [J]",
               "P(violation) [95 % interval]") + (("P(lost >= 1) [95 % interval]", "mean lost") if losses else ()) \
         + ("simulations", "wall")
     table = [header]
     for r in rows:
         nominal = f"{r['nominal_fuel']:.4g}" + ("" if r["nominal_feasible"] else " (infeasible)")
-        cells = [r["name"], nominal, f"{r['mean']:.4g}", f"{r['quantile_90']:.4g}",
+        cells = [r["name"], nominal, f"{r['mean']:.4g}", f"{r['quantile']:.4g}",
                  _interval(r["p_violation"], r["p_violation_interval"])]
         if losses:
             cells += [_interval(r["p_lost"], r["p_lost_interval"]), f"{r['mean_lost']:.3f}"]

@@ -261,7 +261,24 @@ class FailedSimulation:
 # A result's one-row summary, the outputs of a sweep's table beside its inputs:
 # these observables, a margin column a constraint, then the verdict and the
 # solver's figures (a row of swarmc.sweep, made here and on executors' workers).
-_OBSERVED = ("total_fuel", "total_delta_v", "min_separation", "min_clearance", "formation_error", "max_craft_delta_v")
+#: The observables (the engine's table, observables.hpp): one dict each with
+#: name, unit, description, label, larger_is_worse, in_summary,
+#: differentiable and bound_key (its [constraints] key, or None). Columns,
+#: reports and plots loop over it.
+OBSERVABLES = tuple(dict(o) for o in _core.OBSERVABLES)
+
+
+def observed(result: "SimulationResult", name: str) -> float:
+    """A run's value of the observable ``name``: the summary's number, or the
+    length of the summary's list of that name (``lost``: the craft lost)."""
+    info = next((o for o in OBSERVABLES if o["name"] == name), None)
+    if info is None:
+        raise ValueError(f"observable = {name!r}: expected one of {', '.join(o['name'] for o in OBSERVABLES)}")
+    value = getattr(result, name)
+    return float(value) if info["in_summary"] else float(len(value))
+
+
+_OBSERVED = ("total_fuel", "total_delta_v") + tuple(o["name"] for o in OBSERVABLES)
 _VERDICT = ("violation", "feasible", "steps", "seconds", "error")
 SWEEP_OUTPUTS = _OBSERVED + _VERDICT
 
@@ -270,7 +287,8 @@ def _sweep_row(r: "SimulationResult | FailedSimulation") -> dict:
     """The result's sweep row (a failed one's outputs NaN, its error said)."""
     if r.failed:
         return {k: np.nan for k in SWEEP_OUTPUTS} | {"feasible": False, "error": r.error}
-    row = {k: getattr(r, k) for k in _OBSERVED}
+    row = {"total_fuel": r.total_fuel, "total_delta_v": r.total_delta_v}
+    row.update({o["name"]: observed(r, o["name"]) for o in OBSERVABLES})
     row.update({f"{k}_margin": (np.nan if v is None else v) for k, v in r.margins.items()})
     return row | {"violation": r.violation, "feasible": r.feasible, "steps": r.stats["steps"],
                   "seconds": r.stats["seconds"], "error": None}

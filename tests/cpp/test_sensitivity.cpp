@@ -76,8 +76,9 @@ void check_against_differences(const Scenario& s, const std::vector<std::string>
     std::vector<bool> same_active;
     const std::vector<double> fd = differences(s, wrt[k], same_active, relative_step);
     for (const SensitivityResult& r : runs) {
-      const std::vector<const std::vector<double>*> exact = {&r.gradient, &r.min_separation, &r.min_clearance,
-                                                             &r.formation_error, &r.max_craft_delta_v};
+      const std::vector<const std::vector<double>*> exact = {
+          &r.gradient, &r.gradient_of("min_separation"), &r.gradient_of("min_clearance"),
+          &r.gradient_of("formation_error"), &r.gradient_of("max_craft_delta_v")};
       for (std::size_t m = 0; m < kObserved; ++m) {
         if (exact[m]->empty() || !same_active[m]) continue;
         double largest = 0.0;
@@ -130,9 +131,9 @@ TEST_CASE("sensitivity: every parameter, the default wrt, and nothing to measure
   s.field.obstacles.clear();
   const SensitivityResult all = sensitivity(s, parameter_names());
   CHECK(all.gradient.size() == parameter_names().size());
-  CHECK(all.min_separation.empty());  // one craft
-  CHECK(all.min_clearance.empty());   // no obstacles
-  CHECK(all.formation_error.size() == parameter_names().size());
+  CHECK(all.gradient_of("min_separation").empty());  // one craft
+  CHECK(all.gradient_of("min_clearance").empty());   // no obstacles
+  CHECK(all.gradient_of("formation_error").size() == parameter_names().size());
   const SensitivityResult free = sensitivity(s);
   CHECK(free.wrt == free_parameters(s));
   CHECK(free.total_fuel == free.result.total_fuel);
@@ -162,7 +163,7 @@ TEST_CASE("sensitivity: BDF and Adams reproducibly, auto is Adams but BDF with d
   const SensitivityResult c = sensitivity(s, adams), d = sensitivity(s, adams);
   CHECK(c.result.stats.integrator == "adams");
   CHECK(c.gradient == d.gradient);
-  CHECK(c.formation_error == d.formation_error);
+  CHECK(c.gradient_of("formation_error") == d.gradient_of("formation_error"));
   for (std::size_t k = 0; k < a.gradient.size(); ++k) CHECK(c.gradient[k] == Approx(a.gradient[k]).epsilon(1e-8));
   s.simulation.fuel_metric = FuelMetric::DeltaV;
   CHECK(sensitivity(s, {"C_h"}, tight()).result.stats.integrator == "bdf");  // auto, with delta-v sensitivities

@@ -117,8 +117,9 @@ def test_the_robust_job_quick(quick_job):
         assert 0 <= row["p_violation"] <= 1 and math.isfinite(row["mean"])
         # The table's 90 % quantile is numpy's of the row's validation fuels, not their CVaR or mean.
         fuel = np.array(row["validation"]["fuel"], dtype=float)
-        assert row["quantile_90"] == pytest.approx(np.quantile(fuel[np.isfinite(fuel)], 0.9), rel=1e-14)
-        assert row["quantile_90"] != row["validation"]["cvar"]
+        assert row["alpha"] == 0.9  # the level it names (the key was "quantile_90": CHANGELOG.md)
+        assert row["quantile"] == pytest.approx(np.quantile(fuel[np.isfinite(fuel)], 0.9), rel=1e-14)
+        assert row["quantile"] != row["validation"]["cvar"]
     assert results["rows"][2]["simulations"] <= 64
     # Both optima validated on the same samples: the initial set's are those of out_of_sample.
     assert results["rows"][0]["validation"]["seed"] == results["rows"][2]["validation"]["seed"]
@@ -165,7 +166,7 @@ def test_each_ring_sample_draws_its_field_afresh_and_reproduces_its_row():
     ring = swarmc.robust.ring_out_of_sample(sc, samples=3, seed=5, threads=2)
     plain = swarmc.robust.out_of_sample(sc, samples=3, seed=5, threads=2)
     assert np.array_equal(ring["fuel"], plain["fuel"]) and np.array_equal(ring["violation"], plain["violation"])
-    for key in ("mean", "quantile", "cvar", "p_violation", "violating", "by_constraint"):
+    for key in ("mean", "quantile", "cvar", "p_violation", "violating", "violations"):
         assert ring[key] == plain[key], key
     assert np.array_equal(ring["lost"], -e.margins["max_lost"])
     assert np.array_equal(ring["lost"], e.lost)  # the ensemble's own column
@@ -184,7 +185,7 @@ def test_the_ring_variant_quick(quick_job):
         lo, hi = row["p_lost_interval"]
         assert lo <= row["p_lost"] <= hi
         # A lost craft violates max_lost = 0: every sample that lost one is among the violating.
-        assert v["by_constraint"]["max_lost"] == np.count_nonzero(lost >= 1) <= v["violating"]
+        assert v["violations"]["max_lost"] == np.count_nonzero(lost >= 1) <= v["violating"]
         assert row["p_lost"] <= row["p_violation"]
     for name in ("ring_robust_comparison.png", "ring_before_after.png"):
         assert os.path.getsize(quick_job / name) > 10_000

@@ -17,13 +17,16 @@ std::vector<double> EnsembleResult::fuel() const {
   return v;
 }
 
-std::vector<double> EnsembleResult::lost() const {
+std::vector<double> EnsembleResult::observed(const std::string& observable) const {
+  const ObservableInfo& info = observable_table()[observable_index(observable)];
   std::vector<double> v;
   v.reserve(samples.size());
   for (const EnsembleSample& s : samples)
-    v.push_back(s.failed ? std::numeric_limits<double>::quiet_NaN() : static_cast<double>(s.observables.craft_lost));
+    v.push_back(s.failed ? std::numeric_limits<double>::quiet_NaN() : info.get(s.observables).value);
   return v;
 }
+
+std::vector<double> EnsembleResult::lost() const { return observed("lost"); }
 
 std::int64_t EnsembleResult::violating() const {
   return std::count_if(samples.begin(), samples.end(), [](const EnsembleSample& s) { return !s.feasible; });

@@ -10,16 +10,6 @@
 namespace swarmc {
 namespace {
 
-// The observable's derivatives of a rule (empty for a rule without any).
-const std::vector<double>& observed_gradient(const SensitivityResult& s, const std::string& rule) {
-  static const std::vector<double> none;
-  if (rule == "min_separation") return s.min_separation;
-  if (rule == "min_clearance") return s.min_clearance;
-  if (rule == "formation_tolerance") return s.formation_error;
-  if (rule == "max_craft_delta_v") return s.max_craft_delta_v;
-  return none;
-}
-
 // The constraints in the g <= 0 form, rule by rule.
 void set_constraints(GradientEvaluation& g, const SensitivityResult& s, const Constraints& c) {
   const std::vector<ConstraintRule>& rules = constraint_rules();
@@ -31,7 +21,7 @@ void set_constraints(GradientEvaluation& g, const SensitivityResult& s, const Co
     if (!bound || !std::isfinite(observed)) continue;
     const double sign = rules[k].at_most ? 1.0 : -1.0;
     g.constraint_excess[k] = sign * (observed - *bound);
-    for (double d : observed_gradient(s, rules[k].name)) g.constraint_gradients[k].push_back(sign * d);
+    for (double d : s.gradient_of(rules[k].observable->name)) g.constraint_gradients[k].push_back(sign * d);
   }
 }
 

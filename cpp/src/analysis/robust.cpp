@@ -50,10 +50,10 @@ Observables worst_observables(const std::vector<Evaluation>& samples) {
       any = true;
       continue;
     }
-    if (o.min_separation.value < worst.min_separation.value) worst.min_separation = o.min_separation;
-    if (o.min_clearance.value < worst.min_clearance.value) worst.min_clearance = o.min_clearance;
-    worst.formation_error = std::max(worst.formation_error, o.formation_error);
-    worst.max_craft_delta_v = std::max(worst.max_craft_delta_v, o.max_craft_delta_v);
+    for (const ObservableInfo& info : observable_table()) {
+      const Approach candidate = info.get(o);
+      if (worse(info, candidate.value, info.get(worst).value)) info.set(worst, candidate);
+    }
   }
   return worst;
 }

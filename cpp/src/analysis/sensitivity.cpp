@@ -108,10 +108,14 @@ class SensitivityHooks : public IntegrationHooks {
 
   void finish(Sundials& sun, const SimulationResult& res) override {
     out_.gradient.assign(ns_, 0.0);
-    out_.formation_error.assign(ns_, 0.0);
-    if (delta_v_) out_.max_craft_delta_v.assign(ns_, 0.0);
-    if (std::isfinite(res.min_separation.value)) out_.min_separation = separation_;
-    if (std::isfinite(res.min_clearance.value)) out_.min_clearance = clearance_;
+    out_.observable_gradients.assign(observable_table().size(), {});
+    std::vector<double>& formation_error = out_.observable_gradients[observable_index("formation_error")];
+    std::vector<double>& max_craft_delta_v = out_.observable_gradients[observable_index("max_craft_delta_v")];
+    formation_error.assign(ns_, 0.0);
+    if (delta_v_) max_craft_delta_v.assign(ns_, 0.0);
+    if (std::isfinite(res.min_separation.value))
+      out_.observable_gradients[observable_index("min_separation")] = separation_;
+    if (std::isfinite(res.min_clearance.value)) out_.observable_gradients[observable_index("min_clearance")] = clearance_;
     if (ns_ == 0) return;
     double t = 0.0;
     check(CVodeGetSens(sun.cvode, &t, sens_out_), "CVodeGetSens", *system_);
@@ -126,11 +130,11 @@ class SensitivityHooks : public IntegrationHooks {
       if (delta_v_) {
         const double* q = N_VGetArrayPointer(quad_sens_[k]);
         for (std::size_t i = 0; i < n_; ++i) delta_v += q[n_ + i] + launch_delta_v_[k * n_ + i];
-        out_.max_craft_delta_v[k] = q[n_ + busiest] + launch_delta_v_[k * n_ + busiest];
+        max_craft_delta_v[k] = q[n_ + busiest] + launch_delta_v_[k * n_ + busiest];
       }
       out_.gradient[k] = res.fuel(work[k] + launch_work_[k], delta_v);
       const double* s = N_VGetArrayPointer(sens_out_[k]);
-      out_.formation_error[k] = field_.formation_distance_derivative(k, t, &res.final_positions[3 * worst], &s[3 * worst]);
+      formation_error[k] = field_.formation_distance_derivative(k, t, &res.final_positions[3 * worst], &s[3 * worst]);
     }
   }
 
@@ -282,6 +286,12 @@ class SensitivityHooks : public IntegrationHooks {
 };
 
 }  // namespace
+
+const std::vector<double>& SensitivityResult::gradient_of(const std::string& observable) const {
+  static const std::vector<double> none;
+  const std::size_t k = observable_index(observable);
+  return k < observable_gradients.size() ? observable_gradients[k] : none;
+}
 
 std::vector<std::string> free_parameters(const Scenario& scenario) {
   std::vector<std::string> names;

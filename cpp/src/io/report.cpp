@@ -18,6 +18,9 @@
 namespace swarmc {
 namespace {
 
+// The level of an ensemble's fuel quantile and CVaR in its reports (MODEL.md section 7).
+constexpr double kEnsembleAlpha = 0.9;
+
 // A closest approach's two indices, or null when there was nothing to measure.
 nlohmann::ordered_json pair_json(const Approach& a) {
   if (a.i < 0) return nullptr;
@@ -88,23 +91,23 @@ nlohmann::ordered_json summary_json(const SimulationResult& r) {
   std::vector<double> fuel(n);
   for (std::size_t i = 0; i < n; ++i) fuel[i] = r.fuel(r.final_work[i], r.final_delta_v[i]);
   const SolverStats& s = r.stats;
-  return {{"total_fuel", r.total_fuel},
-          {"fuel_metric", to_string(r.fuel_metric)},
-          {"total_work", r.total_work},
-          {"total_delta_v", r.total_delta_v},
-          {"fuel_per_craft", fuel},
-          {"delta_v_per_craft", r.final_delta_v},
-          {"final_positions", rows_of_three(r.final_positions)},
-          {"final_velocities", rows_of_three(r.final_velocities)},
-          {"min_separation", r.min_separation.value},
-          {"min_separation_time", r.min_separation.time},
-          {"min_separation_pair", pair_json(r.min_separation)},
-          {"min_clearance", r.min_clearance.value},
-          {"min_clearance_time", r.min_clearance.time},
-          {"min_clearance_craft_obstacle", pair_json(r.min_clearance)},
-          {"formation_error", r.formation_error},
-          {"max_craft_delta_v", r.max_craft_delta_v},
-          {"collision_model", to_string(r.collision_model)},
+  nlohmann::ordered_json j = {{"total_fuel", r.total_fuel},
+                               {"fuel_metric", to_string(r.fuel_metric)},
+                               {"total_work", r.total_work},
+                               {"total_delta_v", r.total_delta_v},
+                               {"fuel_per_craft", fuel},
+                               {"delta_v_per_craft", r.final_delta_v},
+                               {"final_positions", rows_of_three(r.final_positions)},
+                               {"final_velocities", rows_of_three(r.final_velocities)}};
+  for (const ObservableInfo& info : observable_table()) {
+    if (!info.in_summary) continue;
+    const Approach a = info.get(r);
+    j[info.name] = a.value;
+    if (!info.where_key) continue;
+    j[std::string(info.name) + "_time"] = a.time;
+    j[info.where_key] = pair_json(a);
+  }
+  j.update({{"collision_model", to_string(r.collision_model)},
           {"lost", losses_json(r.lost)},
           {"survivors", r.survivors},
           {"violation", r.violation},
@@ -130,7 +133,8 @@ nlohmann::ordered_json summary_json(const SimulationResult& r) {
             {"quad_seconds", s.quad_seconds},
             {"jac_seconds", s.jac_seconds},
             {"observe_seconds", s.observe_seconds},
-            {"seconds", s.total_seconds}}}};
+            {"seconds", s.total_seconds}}}});
+  return j;
 }
 
 nlohmann::ordered_json margins_json(const Observables& o, const Constraints& c) {
@@ -235,10 +239,10 @@ OptimizeReport evaluate_report(const Optimizer& opt, const Problem& problem, std
 }
 
 nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s) {
-  nlohmann::ordered_json by_constraint = nlohmann::ordered_json::object();
+  nlohmann::ordered_json violations = nlohmann::ordered_json::object();
   const std::vector<ConstraintRule>& rules = constraint_rules();
   for (std::size_t r = 0; r < rules.size() && r < s.by_constraint.size(); ++r)
-    by_constraint[rules[r].name] = s.by_constraint[r];
+    violations[rules[r].name] = s.by_constraint[r];
   return {{"samples", s.samples},
           {"mean", s.mean},
           {"quantile", s.quantile},
@@ -249,7 +253,7 @@ nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s) {
           {"violating", s.violating},
           {"failed", s.failed},
           {"mean_violation", s.mean_violation},
-          {"by_constraint", by_constraint},
+          {"violations", violations},
           {"fuel", s.fuel},
           {"violation", s.violation}};
 }
@@ -302,12 +306,12 @@ nlohmann::ordered_json ensemble_json(const EnsembleResult& e) {
   json params = json::object();
   for (const auto& [name, value] : e.params) params[name] = value;
   json per_sample = json::object();
-  for (const char* key : {"fuel", "delta_v", "violation", "feasible", "min_separation", "min_clearance",
-                          "formation_error", "lost", "error"})
-    per_sample[key] = json::array();
+  std::vector<std::string> columns = {"fuel", "delta_v", "violation", "feasible"};
+  for (const ObservableInfo& info : observable_table()) columns.push_back(info.name);
+  columns.push_back("error");
+  for (const std::string& key : columns) per_sample[key] = json::array();
   json margins = json::object();
   for (const ConstraintRule& rule : constraint_rules()) margins[rule.name] = json::array();
-  const std::vector<double> lost = e.lost();
   for (std::size_t k = 0; k < e.samples.size(); ++k) {
     const EnsembleSample& s = e.samples[k];
     per_sample["fuel"].push_back(s.fuel);
@@ -315,10 +319,8 @@ nlohmann::ordered_json ensemble_json(const EnsembleResult& e) {
     per_sample["violation"].push_back(s.violation);
     per_sample["feasible"].push_back(s.feasible);
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    per_sample["min_separation"].push_back(s.failed ? nan : s.observables.min_separation.value);
-    per_sample["min_clearance"].push_back(s.failed ? nan : s.observables.min_clearance.value);
-    per_sample["formation_error"].push_back(s.failed ? nan : s.observables.formation_error);
-    per_sample["lost"].push_back(lost[k]);
+    for (const ObservableInfo& info : observable_table())
+      per_sample[info.name].push_back(s.failed ? nan : info.get(s.observables).value);
     per_sample["error"].push_back(s.failed ? json(s.error) : json());
     const json m = s.failed ? json() : margins_json(s.observables, e.scenario.constraints);
     for (const ConstraintRule& rule : constraint_rules())
@@ -333,8 +335,9 @@ nlohmann::ordered_json ensemble_json(const EnsembleResult& e) {
   for (const auto& [name, count] : e.violations_by_constraint()) violations[name] = count;
   j.update({{"mean", mean(fuel)},
             {"std", standard_deviation(fuel)},
-            {"quantile_90", quantile(fuel, 0.9)},
-            {"cvar_90", cvar(fuel, 0.9)},
+            {"alpha", kEnsembleAlpha},
+            {"quantile", quantile(fuel, kEnsembleAlpha)},
+            {"cvar", cvar(fuel, kEnsembleAlpha)},
             {"p_violation", p.p},
             {"p_violation_interval", {p.lower, p.upper}},
             {"violations", violations},
@@ -357,8 +360,8 @@ std::string ensemble_summary(const EnsembleResult& e) {
        static_cast<long long>(e.failed()), e.seconds);
   line("fuel mean        %.10g\n", mean(fuel));
   line("fuel std         %.6g\n", standard_deviation(fuel));
-  line("fuel quantile_90 %.10g\n", quantile(fuel, 0.9));
-  line("fuel CVaR_0.9    %.10g\n", cvar(fuel, 0.9));
+  line("fuel quantile_90 %.10g\n", quantile(fuel, kEnsembleAlpha));
+  line("fuel CVaR_0.9    %.10g\n", cvar(fuel, kEnsembleAlpha));
   line("P(violation)     %.4g  (95 %% Wilson interval %.4g to %.4g; %lld of %zu)\n", p.p, p.lower, p.upper,
        static_cast<long long>(e.violating()), e.samples.size());
   for (const auto& [name, count] : e.violations_by_constraint())

@@ -43,6 +43,9 @@ struct EnsembleResult {
   std::int64_t seed() const { return scenario.uncertainty->seed; }
   // Per-sample fuel (NaN for a failed sample).
   std::vector<double> fuel() const;
+  // Per-sample values of an observable_table() entry (NaN for a failed
+  // sample); throws std::invalid_argument for an unknown name.
+  std::vector<double> observed(const std::string& observable) const;
   // Per-sample number of craft lost (observables' craft_lost: 0 unless the
   // collisions model is "lose"; NaN for a failed sample, as fuel).
   std::vector<double> lost() const;

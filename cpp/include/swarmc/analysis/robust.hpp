@@ -15,9 +15,9 @@ namespace swarmc {
 // at least one), its fuel quantile and CVaR at `alpha`.
 SampleStatistics sample_statistics(const std::vector<Evaluation>& samples, double alpha, const Constraints& c);
 
-// The samples' worst observables, constraint by constraint (the smallest
-// separation and clearance, the largest formation error and craft delta-v),
-// over the samples that ran; defaults when none did.
+// The samples' worst observables, each by its own sense (observable_table():
+// the smallest separation, the largest craft loss ...), over the samples that
+// ran; defaults when none did.
 Observables worst_observables(const std::vector<Evaluation>& samples);
 
 // The objective's value over the statistics: their mean, quantile or CVaR.

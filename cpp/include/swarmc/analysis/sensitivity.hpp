@@ -14,10 +14,15 @@ struct SensitivityResult {
   std::vector<std::string> wrt;  // the parameters, in the order of every list below
   double total_fuel = 0;         // by the scenario's fuel metric (result.total_fuel)
   std::vector<double> gradient;  // d total_fuel / d p
-  // The derivatives of the observables at their active pair, obstacle or craft
-  // and time, held fixed (the envelope theorem); empty where the observable
-  // has nothing to measure (one craft: min_separation; no obstacles: min_clearance).
-  std::vector<double> min_separation, min_clearance, formation_error, max_craft_delta_v;
+  // The derivatives of the observables (one entry per observable_table()
+  // entry, in its order) at their active pair, obstacle or craft and time,
+  // held fixed (the envelope theorem); empty where the observable has
+  // nothing to measure (one craft: min_separation; no obstacles:
+  // min_clearance; max_craft_delta_v unless the run integrates delta-v) or
+  // is not differentiable (its table entry says so).
+  std::vector<std::vector<double>> observable_gradients;
+  // The entry of an observable by name; throws std::invalid_argument for an unknown one.
+  const std::vector<double>& gradient_of(const std::string& observable) const;
   // The work gradient's interior piece ends: sign changes of some craft's a_i . v_i located.
   std::size_t work_zeros = 0;
   SimulationResult result;  // the run the derivatives belong to
