@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include "bind.hpp"
+#include "checked_def.hpp"
 #include "convert.hpp"
 #include "swarmc/ensemble.hpp"
 #include "swarmc/report.hpp"
@@ -24,11 +25,6 @@ using Values = py::array_t<double, py::array::c_style | py::array::forcecast>;
 std::vector<double> values_arg(const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
   if (a.ndim() != 1) throw std::invalid_argument("values: expected a 1-D array of numbers");
   return std::vector<double>(a.data(), a.data() + a.size());
-}
-
-std::optional<std::int64_t> optional_integer(const char* key, const py::object& value) {
-  if (value.is_none()) return std::nullopt;
-  return integer_arg(key, value, 0);
 }
 
 // A sample's row as plain values (its pickled state, for rows that come back from executors).
@@ -77,21 +73,20 @@ std::vector<std::pair<std::string, double>> named_params(const Scenario& scenari
 }  // namespace
 
 void bind_ensemble(py::module_& m) {
-  m.def("sample_scenario", [](const Scenario& s, const py::object& index, const py::object& seed) {
-    return sample_scenario(s, integer_arg("index", index, 0), optional_integer("seed", seed));
+  def_checked(m, "sample_scenario", [](const Scenario& s, Integer index, OptionalInteger seed) {
+    return sample_scenario(s, index.value, seed.value);
   }, py::arg("scenario"), py::arg("index"), py::arg("seed") = py::none());
-  m.def("validation_seed", [](const py::object& seed) { return validation_seed(integer_arg("seed", seed, 0)); },
-        py::arg("seed"));
+  def_checked(m, "validation_seed", [](Integer seed) { return validation_seed(seed.value); }, py::arg("seed"));
 
   using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
   m.def("stat_mean", [](const Array& v) { return mean(values_arg(v)); }, py::arg("values"));
   m.def("stat_std", [](const Array& v) { return standard_deviation(values_arg(v)); }, py::arg("values"));
-  m.def("stat_quantile", [](const Array& v, double q) { return quantile(values_arg(v), q); }, py::arg("values"),
-        py::arg("q"));
-  m.def("stat_cvar", [](const Array& v, double alpha) { return cvar(values_arg(v), alpha); }, py::arg("values"),
-        py::arg("alpha"));
-  m.def("wilson_interval", [](std::int64_t k, std::int64_t n, double z) {
-    const Proportion p = wilson_interval(k, n, z);
+  def_checked(m, "stat_quantile", [](const Array& v, Real q) { return quantile(values_arg(v), q.value); },
+              py::arg("values"), py::arg("q"));
+  def_checked(m, "stat_cvar", [](const Array& v, Real alpha) { return cvar(values_arg(v), alpha.value); },
+              py::arg("values"), py::arg("alpha"));
+  def_checked(m, "wilson_interval", [](Integer k, Integer n, Real z) {
+    const Proportion p = wilson_interval(k.value, n.value, z.value);
     return py::make_tuple(p.p, p.lower, p.upper);
   }, py::arg("k"), py::arg("n"), py::arg("z") = 1.959963984540054);
 
@@ -100,9 +95,8 @@ void bind_ensemble(py::module_& m) {
   // Ctrl-C (a pending KeyboardInterrupt) stops it there.
   def_with_solver_keywords<SolverKeywords::without_outputs>(
       m, "ensemble",
-      [](SolverOptions o, const Scenario& scenario, const py::object& samples, const py::object& seed,
-         const py::object& params, const py::object& threads_obj, const py::object& progress) {
-        const int threads = threads_arg(threads_obj);
+      [](SolverOptions o, const Scenario& scenario, OptionalInteger samples, OptionalInteger seed,
+         const py::object& params, Threads threads, const py::object& progress) {
         const std::vector<std::pair<std::string, double>> named = named_params(scenario, params);
         const EnsembleProgress report = [&progress](std::int64_t done, std::int64_t total) {
           py::gil_scoped_acquire gil;
@@ -112,8 +106,7 @@ void bind_ensemble(py::module_& m) {
         EnsembleResult e;
         {
           py::gil_scoped_release release;
-          e = run_ensemble(scenario, optional_integer("samples", samples), optional_integer("seed", seed), named, o,
-                           threads, report);
+          e = run_ensemble(scenario, samples.value, seed.value, named, o, threads.value, report);
         }
         return to_python(ensemble_json(e));
       },
@@ -142,38 +135,34 @@ void bind_ensemble(py::module_& m) {
                         : "EnsembleSample(fuel=" + show_number(s.fuel) + ", feasible=" +
                               (s.feasible ? "True" : "False") + ")";
       });
-  m.def("ensemble_rows", [](const Scenario& scenario, const std::vector<std::string>& names, const Values& rows,
-                            const std::vector<std::int64_t>& samples, const py::object& sample_seed,
-                            const py::object& threads_obj, const py::dict& options) {
-    SimulationChunk chunk{scenario, names, rows_of(rows, names.size(), "params"), samples,
-                          optional_integer("sample_seed", sample_seed)};
+  def_checked(m, "ensemble_rows", [](const Scenario& scenario, const std::vector<std::string>& names,
+                                     const Values& rows, Integers samples, OptionalInteger sample_seed,
+                                     Threads threads, const py::dict& options) {
+    SimulationChunk chunk{scenario, names, rows_of(rows, names.size(), "params"), samples.value, sample_seed.value};
     const SolverOptions o = options_of(options);
-    const int threads = threads_arg(threads_obj);
     py::gil_scoped_release release;
-    return ensemble_rows(chunk, o, threads);
+    return ensemble_rows(chunk, o, threads.value);
   }, py::arg("scenario"), py::arg("names"), py::arg("rows"), py::arg("samples"), py::arg("sample_seed"),
         py::arg("threads"), py::arg("options"));
   // The ensemble's size S, every input checked as ensemble() checks it.
-  m.def("ensemble_size", [](const Scenario& scenario, const py::object& samples, const py::object& seed,
-                            const py::object& params, const py::dict& options) {
-    return prepare_ensemble(scenario, optional_integer("samples", samples), optional_integer("seed", seed),
-                            named_params(scenario, params), options_of(options))
+  def_checked(m, "ensemble_size", [](const Scenario& scenario, OptionalInteger samples, OptionalInteger seed,
+                                     const py::object& params, const py::dict& options) {
+    return prepare_ensemble(scenario, samples.value, seed.value, named_params(scenario, params), options_of(options))
         .scenario.uncertainty->samples;
   }, py::arg("scenario"), py::arg("samples"), py::arg("seed"), py::arg("params"), py::arg("options"));
   // The gathered rows (sample order) as ensemble_json's dict, the CLI's summary
   // text and the CLI's --json text (write_json's), so a cluster run prints and
   // writes what the local command does.
-  m.def("ensemble_gather", [](const Scenario& scenario, const py::object& samples, const py::object& seed,
-                              const py::object& params, std::vector<EnsembleSample> rows, double seconds,
-                              const py::dict& options) {
-    EnsembleResult e = prepare_ensemble(scenario, optional_integer("samples", samples),
-                                        optional_integer("seed", seed), named_params(scenario, params),
-                                        options_of(options));
+  def_checked(m, "ensemble_gather", [](const Scenario& scenario, OptionalInteger samples, OptionalInteger seed,
+                                       const py::object& params, std::vector<EnsembleSample> rows, Real seconds,
+                                       const py::dict& options) {
+    EnsembleResult e =
+        prepare_ensemble(scenario, samples.value, seed.value, named_params(scenario, params), options_of(options));
     if (static_cast<std::int64_t>(rows.size()) != e.scenario.uncertainty->samples)
       throw std::invalid_argument("ensemble_gather: " + std::to_string(rows.size()) + " rows for " +
                                   std::to_string(e.scenario.uncertainty->samples) + " samples");
     e.samples = std::move(rows);
-    e.seconds = seconds;
+    e.seconds = seconds.value;
     const nlohmann::ordered_json j = ensemble_json(e);
     return py::make_tuple(to_python(j), ensemble_summary(e), j.dump(2) + "\n");
   }, py::arg("scenario"), py::arg("samples"), py::arg("seed"), py::arg("params"), py::arg("rows"),

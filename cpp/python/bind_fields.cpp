@@ -6,6 +6,7 @@
 #include "swarmc/scenario.hpp"
 
 #include "bind.hpp"
+#include "checked_def.hpp"
 
 namespace py = pybind11;
 
@@ -16,7 +17,9 @@ void bind_fields(py::module_& m) {
   scenario.def("expanded", &swarmc::Scenario::expanded);
   scenario.def_property_readonly("obstacle_field_count",
                                  [](const swarmc::Scenario& s) { return s.obstacle_fields.size(); });
-  m.def("power_law_radius", &swarmc::power_law_radius, py::arg("lo"), py::arg("hi"), py::arg("q"), py::arg("u"));
+  def_checked(m, "power_law_radius", [](Real lo, Real hi, Real q, Real u) {
+    return swarmc::power_law_radius(lo.value, hi.value, q.value, u.value);
+  }, py::arg("lo"), py::arg("hi"), py::arg("q"), py::arg("u"));
 }
 
 }  // namespace swarmc_python

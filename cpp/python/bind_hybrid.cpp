@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bind.hpp"
+#include "checked_def.hpp"
 #include "convert.hpp"
 #include "swarmc/gradient_evaluation.hpp"
 #include "swarmc/optimize/optimizer.hpp"
@@ -18,15 +19,14 @@ void bind_hybrid(py::module_& m) {
   optimizer.def_property_readonly("wants_gradients", &Optimizer::wants_gradients);
   // Evaluates the pending batch by sensitivity runs and hands their gradients to
   // the optimiser (tell() is still due): (fitness, violation, errors, seconds).
-  m.def("evaluate_gradients", [](Optimizer& opt, const Problem& problem,
-                                 const py::array_t<double, py::array::c_style | py::array::forcecast>& xs,
-                                 const py::object& threads_obj) {
-    const int threads = threads_arg(threads_obj);
+  def_checked(m, "evaluate_gradients", [](Optimizer& opt, const Problem& problem,
+                                          const py::array_t<double, py::array::c_style | py::array::forcecast>& xs,
+                                          Threads threads) {
     const std::vector<std::vector<double>> rows = rows_of(xs, problem.space().dimension(), "candidates");
     std::vector<GradientEvaluation> evals;
     {
       py::gil_scoped_release release;
-      evals = evaluate_gradients(problem, rows, threads);
+      evals = evaluate_gradients(problem, rows, threads.value);
     }
     opt.tell_gradients(evals);
     std::vector<double> fitness, violation, seconds;

@@ -9,6 +9,7 @@
 #include "swarmc/uncertainty.hpp"
 
 #include "bind.hpp"
+#include "checked_def.hpp"
 #include "convert.hpp"
 
 namespace py = pybind11;
@@ -21,19 +22,18 @@ void bind_robust(py::module_& m) {
   // x on samples 0..samples-1 of the problem's [uncertainty] under `seed`
   // (None: the table's), one parallel batch with the GIL released: the
   // statistics' record (sample_statistics_json).
-  m.def("sample_statistics", [](const swarmc::Problem& problem, const std::vector<double>& x,
-                                long long samples, const py::object& seed, double alpha, const py::object& threads) {
-    const int nthreads = threads_arg(threads);
-    if (samples < 1) throw std::invalid_argument("samples = " + std::to_string(samples) + ": must be at least 1");
-    if (!(alpha > 0.0 && alpha < 1.0))
-      throw std::invalid_argument("alpha = " + swarmc::show_number(alpha) + ": must be in (0, 1)");
-    std::optional<std::int64_t> chosen;
-    if (!seed.is_none()) chosen = seed.cast<std::int64_t>();
+  def_checked(m, "sample_statistics", [](const swarmc::Problem& problem, const std::vector<double>& x,
+                                         Integer samples, OptionalInteger seed, Real alpha, Threads threads) {
+    if (samples.value < 1 || samples.value > swarmc::kMaxSamples)  // the ensembles' bound: what can be held
+      throw std::invalid_argument("samples = " + std::to_string(samples.value) + ": must be in [1, " +
+                                  std::to_string(swarmc::kMaxSamples) + "]");
+    if (!(alpha.value > 0.0 && alpha.value < 1.0))
+      throw std::invalid_argument("alpha = " + swarmc::show_number(alpha.value) + ": must be in (0, 1)");
     swarmc::SampleStatistics stats;
     {
       py::gil_scoped_release release;
-      const auto evaluations = swarmc::evaluate_samples(problem, {x}, samples, chosen, nthreads);
-      stats = swarmc::sample_statistics(evaluations.front(), alpha, problem.scenario().constraints);
+      const auto evaluations = swarmc::evaluate_samples(problem, {x}, samples.value, seed.value, threads.value);
+      stats = swarmc::sample_statistics(evaluations.front(), alpha.value, problem.scenario().constraints);
     }
     return to_python(swarmc::sample_statistics_json(stats));
   }, py::arg("problem"), py::arg("x"), py::arg("samples"), py::arg("seed") = py::none(), py::arg("alpha") = 0.9,

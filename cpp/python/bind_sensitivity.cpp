@@ -5,6 +5,7 @@
 #include "swarmc/sensitivity.hpp"
 
 #include "bind.hpp"
+#include "checked_def.hpp"
 #include "convert.hpp"
 
 namespace swarmc_python {

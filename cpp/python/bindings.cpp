@@ -19,6 +19,7 @@
 #include "swarmc/simulate.hpp"
 
 #include "bind.hpp"
+#include "checked_def.hpp"
 #include "convert.hpp"
 
 namespace py = pybind11;
@@ -35,7 +36,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<ScenarioTypeError>(m, "ScenarioTypeError", PyExc_TypeError);
   py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
   m.attr("MAX_THREADS") = kMaxThreads;
-  m.def("check_threads", &threads_arg, py::arg("threads"));
+  def_checked(m, "check_threads", [](Threads threads) { return threads.value; }, py::arg("threads"));
   // Python's saves go through the engine's writer: checked first, written whole or not at all.
   m.def("write_file", [](const std::string& path, const py::bytes& data) {
     check_output_path("path", path);
@@ -151,8 +152,7 @@ PYBIND11_MODULE(_core, m) {
   // with the GIL released; a (result, scenario, error) tuple a row, in order.
   def_with_solver_keywords(
       m, "simulate_many",
-      [](SolverOptions o, const py::list& chunks, const py::object& threads_obj) {
-        const int threads = threads_arg(threads_obj);
+      [](SolverOptions o, const py::list& chunks, Threads threads) {
         std::vector<SimulationChunk> batch;
         for (const py::handle chunk : chunks) {
           const py::tuple c = chunk.cast<py::tuple>();
@@ -163,7 +163,7 @@ PYBIND11_MODULE(_core, m) {
         std::vector<BatchOutcome> outcomes;
         {
           py::gil_scoped_release release;
-          outcomes = simulate_batch(batch, o, threads);
+          outcomes = simulate_batch(batch, o, threads.value);
         }
         py::list out;
         for (BatchOutcome& b : outcomes)
@@ -173,36 +173,34 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("chunks"), py::arg("threads") = py::none());
 
-  py::class_<Problem>(m, "Problem")
-      .def(py::init([](const Scenario& s, const py::object& max_steps) {
-        SolverOptions o;
-        o.max_steps = static_cast<long>(integer_arg("max_steps", max_steps, kDefaultMaxSteps));
-        return Problem(s, o);
-      }), py::arg("scenario"), py::arg("max_steps") = py::none())
-      .def_property_readonly("names", [](const Problem& p) { return p.space().names; })
+  py::class_<Problem> problem(m, "Problem");
+  def_init_checked(problem, [](const Scenario& s, OptionalInteger max_steps) {
+    SolverOptions o;
+    o.max_steps = static_cast<long>(max_steps.value.value_or(kDefaultMaxSteps));
+    return Problem(s, o);
+  }, py::arg("scenario"), py::arg("max_steps") = py::none());
+  problem.def_property_readonly("names", [](const Problem& p) { return p.space().names; })
       .def_property_readonly("lower", [](const Problem& p) { return p.space().lower; })
       .def_property_readonly("upper", [](const Problem& p) { return p.space().upper; })
       .def_property_readonly("initial", [](const Problem& p) { return p.space().initial; })
-      .def("scenario_at", &Problem::scenario_at)
-      .def("evaluate_batch", [](const Problem& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& xs,
-                                const py::object& threads_obj) {
-        const int threads = threads_arg(threads_obj);
-        const std::vector<std::vector<double>> rows = rows_of(xs, p.space().dimension(), "candidates");
-        std::vector<Evaluation> evals;
-        {
-          py::gil_scoped_release release;
-          evals = evaluate_batch(p, rows, threads);
-        }
-        std::vector<double> fitness, violation;
-        std::vector<std::string> errors;
-        for (const Evaluation& e : evals) {
-          fitness.push_back(e.fitness);
-          violation.push_back(e.violation);
-          errors.push_back(e.error);
-        }
-        return py::make_tuple(array(fitness, {static_cast<py::ssize_t>(fitness.size())}),
-                              array(violation, {static_cast<py::ssize_t>(violation.size())}), errors);
-      }, py::arg("candidates"), py::arg("threads") = py::none());
+      .def("scenario_at", &Problem::scenario_at);
+  def_checked(problem, "evaluate_batch", [](const Problem& p, const Values& xs, Threads threads) {
+    const std::vector<std::vector<double>> rows = rows_of(xs, p.space().dimension(), "candidates");
+    std::vector<Evaluation> evals;
+    {
+      py::gil_scoped_release release;
+      evals = evaluate_batch(p, rows, threads.value);
+    }
+    std::vector<double> fitness, violation;
+    std::vector<std::string> errors;
+    for (const Evaluation& e : evals) {
+      fitness.push_back(e.fitness);
+      violation.push_back(e.violation);
+      errors.push_back(e.error);
+    }
+    return py::make_tuple(array(fitness, {static_cast<py::ssize_t>(fitness.size())}),
+                          array(violation, {static_cast<py::ssize_t>(violation.size())}), errors);
+  }, py::arg("candidates"), py::arg("threads") = py::none());
 
   py::class_<Optimizer>(m, "Optimizer")
       .def_property_readonly("name", &Optimizer::name)
@@ -223,13 +221,12 @@ PYBIND11_MODULE(_core, m) {
 
   // The run's one serialisation (report.hpp's optimize_json), the initial set
   // and the incumbent evaluated with the GIL released.
-  m.def("optimize_record", [](const Optimizer& opt, const Problem& problem, const std::string& failure,
-                              double seconds, const py::object& threads) {
-    const int nthreads = threads_arg(threads);
+  def_checked(m, "optimize_record", [](const Optimizer& opt, const Problem& problem, const std::string& failure,
+                                        Real seconds, Threads threads) {
     OptimizeReport report;
     {
       py::gil_scoped_release release;
-      report = evaluate_report(opt, problem, failure, seconds, nthreads);
+      report = evaluate_report(opt, problem, failure, seconds.value, threads.value);
     }
     return to_python(optimize_json(opt, problem, report));
   }, py::arg("optimizer"), py::arg("problem"), py::arg("failure"), py::arg("seconds"),
@@ -240,9 +237,8 @@ PYBIND11_MODULE(_core, m) {
 
   // The OpenMP driver. The GIL is released while a generation is evaluated and
   // taken back for the callback, which is also where Ctrl-C is noticed.
-  m.def("run", [](Optimizer& opt, const Problem& problem, py::object callback, const py::object& threads_obj,
-                  const Checkpoint* checkpoint) {
-    const int threads = threads_arg(threads_obj);
+  def_checked(m, "run", [](Optimizer& opt, const Problem& problem, py::object callback, Threads threads,
+                           const Checkpoint* checkpoint) {
     GenerationCallback on_generation = [&](const Optimizer&, const GenerationRecord& rec) {
       py::gil_scoped_acquire acquire;
       if (PyErr_CheckSignals() != 0) {
@@ -257,7 +253,7 @@ PYBIND11_MODULE(_core, m) {
       return keep_going.is_none() || py::bool_(keep_going);
     };
     py::gil_scoped_release release;
-    return run(opt, problem, on_generation, threads, checkpoint);
+    return run(opt, problem, on_generation, threads.value, checkpoint);
   }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = py::none(),
      py::arg("checkpoint") = nullptr);
 

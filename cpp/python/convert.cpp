@@ -78,10 +78,22 @@ std::unique_ptr<toml::node> to_node(const py::handle& obj, const std::string& ke
                           py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>());
 }
 
-bool is_real(const py::handle& value) {
-  return !py::isinstance<py::bool_>(value) &&
-         (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value) ||
-          py::isinstance(value, py::module_::import("numbers").attr("Real")));
+// numpy's bool is no int subclass, but converts like one: refused by name.
+bool is_bool(const py::handle& value) {
+  static PyObject* const numpy_bool = py::object(py::module_::import("numpy").attr("bool_")).release().ptr();
+  return py::isinstance<py::bool_>(value) || PyObject_IsInstance(value.ptr(), numpy_bool) == 1;
+}
+
+bool is_instance_of(const py::handle& value, const char* abc) {
+  return py::isinstance(value, py::module_::import("numbers").attr(abc));
+}
+
+[[noreturn]] void refuse_type(const char* key, const py::handle& value, const char* expected) {
+  throw py::type_error(std::string(key) + " = " + shown(value) + ": expected " + expected);
+}
+
+[[noreturn]] void refuse_range(const char* key, const py::handle& value) {
+  throw std::invalid_argument(std::string(key) + " = " + shown(value) + ": out of range");
 }
 
 }  // namespace
@@ -124,27 +136,42 @@ py::object to_python(const nlohmann::ordered_json& j) {
   return std::move(items);
 }
 
-// An integer option from Python, checked here so that a wrong type or an
-// out-of-range value gets the engine's one-line message, not pybind11's dump.
-long long integer_arg(const char* key, const py::object& value, long long fallback) {
-  if (value.is_none()) return fallback;
-  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value))
-    throw py::type_error(std::string(key) + " = " + shown(value) + ": expected an int");
+// Numeric options from Python, checked here so that a wrong type or an
+// out-of-range value gets the engine's one-line message, not pybind11's dump
+// (and never a conversion after the GIL is released).
+std::int64_t integer_value(const char* key, const py::handle& value) {
+  if (is_bool(value) || !(py::isinstance<py::int_>(value) || is_instance_of(value, "Integral")))
+    refuse_type(key, value, "an int");
+  const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  if (!index) {
+    PyErr_Clear();
+    refuse_type(key, value, "an int");
+  }
   int overflow = 0;
-  const long long n = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
-  if (overflow != 0) throw std::invalid_argument(std::string(key) + " = " + shown(value) + ": out of range");
+  const long long n = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (overflow != 0) refuse_range(key, value);
   return n;
+}
+
+double real_value(const char* key, const py::handle& value) {
+  if (is_bool(value) || !(py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value) ||
+                          is_instance_of(value, "Real")))
+    refuse_type(key, value, "a number");
+  const double x = PyFloat_AsDouble(value.ptr());
+  if (PyErr_Occurred()) {  // an int beyond the doubles
+    PyErr_Clear();
+    refuse_range(key, value);
+  }
+  return x;
+}
+
+long long integer_arg(const char* key, const py::object& value, long long fallback) {
+  return value.is_none() ? fallback : integer_value(key, value);
 }
 
 std::optional<double> real_arg(const char* key, const py::object& value) {
   if (value.is_none()) return std::nullopt;
-  if (!is_real(value)) throw py::type_error(std::string(key) + " = " + shown(value) + ": expected a number");
-  const double x = PyFloat_AsDouble(value.ptr());
-  if (PyErr_Occurred()) {  // an int beyond the doubles
-    PyErr_Clear();
-    throw std::invalid_argument(std::string(key) + " = " + shown(value) + ": out of range");
-  }
-  return x;
+  return real_value(key, value);
 }
 
 std::string string_arg(const char* key, const py::object& value) {
@@ -154,14 +181,17 @@ std::string string_arg(const char* key, const py::object& value) {
 
 void outputs_arg(const py::object& outputs, SolverOptions& options) {
   if (outputs.is_none()) return;
-  if (py::isinstance<py::int_>(outputs) && !py::isinstance<py::bool_>(outputs)) {
-    options.output_count = integer_arg("outputs", outputs, 0);
+  if (!is_bool(outputs) && is_instance_of(outputs, "Integral")) {  // a count (a numpy integer too)
+    options.output_count = integer_value("outputs", outputs);
     return;
   }
   const auto np = py::module_::import("numpy");
   py::array_t<double> times;
   try {
-    if (py::isinstance<py::bool_>(outputs) || py::isinstance<py::str>(outputs)) throw py::type_error("");
+    // A lone number that is no count, or text, is neither a count nor a list of times.
+    if (is_bool(outputs) || py::isinstance<py::str>(outputs) || py::isinstance<py::bytes>(outputs) ||
+        is_instance_of(outputs, "Number"))
+      throw py::type_error("");
     times = np.attr("asarray")(outputs, "float64");
   } catch (const py::error_already_set&) {
     throw py::type_error("outputs = " + shown(outputs) + ": expected a sample count or a sorted list of times");
@@ -266,14 +296,14 @@ Scenario with_params(const Scenario& s, const py::object& params) {
 }
 
 // A thread count from Python: None is OpenMP's default (0); the range is the engine's.
-int threads_arg(const py::object& threads) {
+int threads_arg(const py::object& threads, const char* key) {
   if (threads.is_none()) return 0;
   long long n = -1;  // out of range (as shown)
   try {
-    n = integer_arg("threads", threads, 0);
+    n = integer_value(key, threads);
   } catch (const std::invalid_argument&) {
   }
-  return checked_threads(n, "threads", shown(threads));
+  return checked_threads(n, key, shown(threads));
 }
 
 py::list history_list(const Optimizer& o) {

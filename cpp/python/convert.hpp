@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include <nlohmann/json.hpp>
+#include <cstdint>
 #include <optional>
 #include <utility>
 #include <string>
@@ -33,19 +34,26 @@ py::object to_python(const nlohmann::ordered_json& j);
 // repr(value), cut to a length a message can carry.
 std::string shown(const py::handle& value);
 
-// None -> fallback; an int in range; else TypeError/ValueError naming key.
+// The one conversion of a numeric argument (numeric_args.hpp declares the
+// kinds a binding takes): a Python int or a numpy integer within 64 bits; a
+// real number is any of those or a Python/numpy float. Bools (numpy's too),
+// strings and floats for an integer raise TypeError, a value beyond the type
+// ValueError, each naming key and the value.
+std::int64_t integer_value(const char* key, const py::handle& value);
+double real_value(const char* key, const py::handle& value);
+// None -> fallback, else integer_value.
 long long integer_arg(const char* key, const py::object& value, long long fallback);
-// None -> nullopt; a real number (not a bool); else TypeError naming key.
+// None -> nullopt, else real_value.
 std::optional<double> real_arg(const char* key, const py::object& value);
 // A str; else TypeError naming key.
 std::string string_arg(const char* key, const py::object& value);
-// None -> OpenMP's default (0); an int in [1, kMaxThreads].
-int threads_arg(const py::object& threads);
+// None -> OpenMP's default (0); an int in [1, kMaxThreads] (key names it).
+int threads_arg(const py::object& threads, const char* key = "threads");
 // `outputs`: None, a sample count, or a 1-D sequence of times, into options.
 void outputs_arg(const py::object& outputs, swarmc::SolverOptions& options);
 // simulate()'s solver keywords, described once (the table in convert.cpp):
 // the functions that run simulations take them last, in the table's order and
-// with its defaults (def_with_solver_keywords), a dict of them converts
+// with its defaults (checked_def.hpp's def_with_solver_keywords), a dict of them converts
 // through the same entries, and Python reads the list (_core.SOLVER_KEYWORDS).
 struct SolverKeyword {
   const char* name;
@@ -70,47 +78,6 @@ swarmc::SolverOptions solver_options(SolverKeywords which, const py::dict& optio
 
 // The keyword at `position` of the list as pybind11's argument, with its default.
 py::arg_v solver_keyword_arg(SolverKeywords which, std::size_t position);
-
-namespace detail {
-template <class... T>
-struct Types {};
-// A binding body's own parameters: those after its leading SolverOptions.
-template <class F>
-struct BodySignature : BodySignature<decltype(&F::operator())> {};
-template <class C, class R, class... Own>
-struct BodySignature<R (C::*)(swarmc::SolverOptions, Own...) const> {
-  using Result = R;
-  using OwnTypes = Types<Own...>;
-};
-template <std::size_t>
-using KeywordValue = const py::object&;
-
-template <SolverKeywords Which, class R, class Body, class... Own, std::size_t... K>
-auto with_keyword_values(Body body, Types<Own...>, std::index_sequence<K...>) {
-  return [body](Own... own, KeywordValue<K>... values) -> R {
-    return body(solver_options(Which, std::vector<py::object>{values...}), std::forward<Own>(own)...);
-  };
-}
-
-template <SolverKeywords Which, class Body, std::size_t... K, class... OwnArgs>
-void def_with_keywords(py::module_& m, const char* name, Body body, std::index_sequence<K...> keywords,
-                       OwnArgs&&... own_args) {
-  using Signature = BodySignature<Body>;
-  m.def(name, with_keyword_values<Which, typename Signature::Result>(body, typename Signature::OwnTypes{}, keywords),
-        std::forward<OwnArgs>(own_args)..., solver_keyword_arg(Which, K)...);
-}
-}  // namespace detail
-
-// m.def(name, ...) of a function taking own_args, then the solver keywords
-// `which` lists, with their defaults: body(SolverOptions, own...) gets them
-// converted, and help() shows every keyword and its default. The body is a
-// lambda whose first parameter is the SolverOptions (by value).
-template <SolverKeywords Which = SolverKeywords::all, class Body, class... OwnArgs>
-void def_with_solver_keywords(py::module_& m, const char* name, Body body, OwnArgs&&... own_args) {
-  constexpr std::size_t count = kSolverKeywordCount - (Which == SolverKeywords::all ? 0 : 1);
-  detail::def_with_keywords<Which>(m, name, body, std::make_index_sequence<count>{},
-                                   std::forward<OwnArgs>(own_args)...);
-}
 
 // run(options) without the GIL, options asking Python's signal handlers
 // between steps: Ctrl-C raises KeyboardInterrupt once the run unwinds. The
