@@ -1,9 +1,12 @@
 // The swarmc_cli subcommands, one file each. A command adds itself to the
-// app with its flags and returns what runs it once the command line parsed.
+// app with its flags (its output files through outputs.hpp) and returns what
+// runs it once the command line parsed.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <functional>
+
+#include "outputs.hpp"
 
 namespace swarmc_cli {
 

@@ -1,6 +1,7 @@
 // The shared parts of the swarmc_cli commands (common.hpp).
 #include "common.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <csignal>
@@ -101,6 +102,39 @@ int guarded(const std::function<int()>& body) {
   }
 }
 
+std::int64_t parse_integer(const std::string& flag, const std::string& text, std::int64_t lo, std::int64_t hi) {
+  const char* end = text.data() + text.size();
+  const char* digits = text.data() + (!text.empty() && text[0] == '-' ? 1 : 0);
+  std::int64_t v = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  const bool integer = digits != end && ptr == end &&
+                       std::all_of(digits, end, [](char c) { return c >= '0' && c <= '9'; });
+  if (!integer) throw std::invalid_argument(flag + " = " + text + ": expected an integer");
+  if (ec == std::errc::result_out_of_range && lo == kIntegerMin && hi == kIntegerMax)
+    throw std::invalid_argument(flag + " = " + text + ": out of range (beyond 64-bit integers)");
+  if (ec == std::errc::result_out_of_range || v < lo || v > hi)
+    throw std::invalid_argument(flag + " = " + text + ": must be in [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
+  return v;
+}
+
+void IntegerFlag::add(CLI::App& cmd, const std::string& name, const std::string& help, std::int64_t lo,
+                      std::int64_t hi) {
+  flag = name.substr(0, name.find(','));
+  cmd.add_option_function<std::string>(
+         name,
+         [this, lo, hi](const std::string& given) {
+           text = given;
+           try {
+             value = parse_integer(flag, given, lo, hi);
+           } catch (const std::invalid_argument& e) {
+             throw CLI::ValidationError(e.what());  // a parse error: exit 2, the message as is
+           }
+         },
+         help)
+      ->type_name("INT");
+}
+
 void print_summary(const swarmc::SimulationResult& r) {
   auto num = [](double x) {
     if (!std::isfinite(x)) return std::string("inf (nothing to measure)");
@@ -160,8 +194,8 @@ swarmc::Scenario ScenarioEdits::load(const std::string& file) const {
 
 void SolverFlags::add(CLI::App& cmd, unsigned which) {
   if (which & kOutputs)
-    cmd.add_option("--outputs", outputs, "output samples on [0, t_final] (default: the scenario's)");
-  cmd.add_option("--max-steps", max_steps, "steps a simulation may take (default 1000000)");
+    outputs.add(cmd, "--outputs", "output samples on [0, t_final] (default: the scenario's)");
+  max_steps.add(cmd, "--max-steps", "steps a simulation may take (default 1000000)");
   if (!(which & kMethod)) return;
   cmd.add_option("--integrator", integrator, one_of(swarmc::integrator_names()));
   cmd.add_option("--linear-solver", linear_solver, "BDF's linear solver: " + one_of(swarmc::linear_solver_names()));
@@ -175,8 +209,8 @@ void SolverFlags::add(CLI::App& cmd, unsigned which) {
 }
 
 void SolverFlags::apply(swarmc::SolverOptions& o) const {
-  o.output_count = outputs;
-  o.max_steps = max_steps;
+  o.output_count = outputs.value;
+  o.max_steps = static_cast<long>(max_steps.value.value_or(swarmc::kDefaultMaxSteps));
   o.integrator = swarmc::parse_integrator(integrator);
   o.linear_solver = swarmc::parse_linear_solver(linear_solver);
   o.rtol = rtol;

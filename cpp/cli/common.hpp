@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,25 @@ int guarded(const std::function<int()>& body);
 
 void print_summary(const swarmc::SimulationResult& r);
 
+// The one parser of an integer flag's text (CLI11's own clamps at 64 bits and
+// reads 010 as octal): the whole text in base 10, within [lo, hi]; else
+// std::invalid_argument "FLAG = TEXT: expected an integer", "FLAG = TEXT:
+// must be in [LO, HI]" or (no bounds given) "FLAG = TEXT: out of range ...",
+// the text as typed.
+constexpr std::int64_t kIntegerMin = std::numeric_limits<std::int64_t>::min();
+constexpr std::int64_t kIntegerMax = std::numeric_limits<std::int64_t>::max();
+std::int64_t parse_integer(const std::string& flag, const std::string& text, std::int64_t lo = kIntegerMin,
+                           std::int64_t hi = kIntegerMax);
+
+// An integer flag read by parse_integer; a bad value fails the command line
+// (exit 2, one line). `text` keeps what was typed, for later checks' messages.
+struct IntegerFlag {
+  std::optional<std::int64_t> value;
+  std::string flag, text;
+  void add(CLI::App& cmd, const std::string& name, const std::string& help, std::int64_t lo = kIntegerMin,
+           std::int64_t hi = kIntegerMax);
+};
+
 // The scenario file with the command line's edits: --set assignments in
 // order, then --bounds replacing [optimizer.bounds]. They edit the parsed
 // TOML, so the scenario's checks and messages are the file's.
@@ -53,8 +73,7 @@ struct ScenarioEdits {
 struct SolverFlags {
   enum Which : unsigned { kMaxSteps = 0, kOutputs = 1, kMethod = 2, kAll = kOutputs | kMethod };
 
-  std::optional<std::int64_t> outputs;
-  long max_steps = swarmc::kDefaultMaxSteps;
+  IntegerFlag outputs, max_steps;
   std::string integrator = "auto", linear_solver = "auto", pair_search = "auto", obstacle_search = "auto";
   std::optional<double> rtol, atol, pair_tolerance, obstacle_tolerance;
 

@@ -17,45 +17,51 @@ namespace swarmc_cli {
 namespace {
 
 struct EnsembleFlags {
-  std::string file, json, out;
-  std::optional<std::int64_t> samples, seed, export_sample;
-  std::optional<long long> threads;
+  std::string file;
+  OutputFiles outputs;  // --json, --out
+  IntegerFlag samples, seed, export_sample, threads;
   ScenarioEdits edits;
   SolverFlags solver;
 };
 
-int run(const EnsembleFlags& f) {
+int run(EnsembleFlags& f) {
   swarmc::Scenario scenario;
   swarmc::SolverOptions options;
   try {
-    if (f.threads) swarmc::checked_threads(*f.threads, "--threads");
-    if (f.export_sample && f.out.empty()) throw std::invalid_argument("--export-sample needs --out SAMPLE.toml");
-    if (!f.out.empty() && !f.export_sample) throw std::invalid_argument("--out needs --export-sample S");
-    if (!f.json.empty()) swarmc::check_output_path("--json", f.json);
-    if (!f.out.empty()) swarmc::check_output_path("--out", f.out);
+    f.outputs.check();
+    const bool exporting = f.export_sample.value.has_value();
+    if (exporting && !f.outputs.given("--out")) throw std::invalid_argument("--export-sample needs --out SAMPLE.toml");
+    if (f.outputs.given("--out") && !exporting) throw std::invalid_argument("--out needs --export-sample S");
+    if (exporting && f.outputs.given("--json"))
+      throw std::invalid_argument("--json = " + f.outputs.path("--json") + ": --export-sample writes no ensemble");
     scenario = f.edits.load(f.file);
     if (!scenario.uncertainty) throw swarmc::ScenarioError(f.file + ": no [uncertainty] table to sample");
-    if (f.samples) scenario.uncertainty->samples = *f.samples;
-    if (f.seed) scenario.uncertainty->seed = *f.seed;
+    if (f.samples.value) scenario.uncertainty->samples = *f.samples.value;
+    if (f.seed.value) scenario.uncertainty->seed = *f.seed.value;
     scenario.validate();
+    // A sample of the ensemble, as Python's EnsembleResult.scenario(s) takes it.
+    if (exporting) parse_integer(f.export_sample.flag, f.export_sample.text, 0, scenario.uncertainty->samples - 1);
     f.solver.apply(options);
   } catch (const std::exception& e) {
     return fail(kBadInputExit, e.what());
   }
   return guarded([&] {
-    if (f.export_sample) {
-      const swarmc::Scenario sample = swarmc::sample_scenario(scenario, *f.export_sample);
-      swarmc::write_file_atomically(f.out, "scenario", [&](std::ostream& out) { out << swarmc::to_toml(sample); });
-      return 0;
+    if (f.export_sample.value) {
+      const swarmc::Scenario sample = swarmc::sample_scenario(scenario, *f.export_sample.value);
+      f.outputs.write("--out", [&](const std::string& path) {
+        swarmc::write_file_atomically(path, "scenario", [&](std::ostream& out) { out << swarmc::to_toml(sample); });
+      });
+      return f.outputs.status(0);
     }
     const swarmc::EnsembleProgress stop_on_interrupt = [](std::int64_t, std::int64_t) {
       if (interrupted()) throw swarmc::SimulationInterrupted("interrupted");
     };
     const swarmc::EnsembleResult e = swarmc::run_ensemble(scenario, std::nullopt, std::nullopt, {}, options,
-                                                          static_cast<int>(f.threads.value_or(0)), stop_on_interrupt);
-    if (!f.json.empty()) swarmc::write_json(swarmc::ensemble_json(e), f.json);
+                                                          static_cast<int>(f.threads.value.value_or(0)),
+                                                          stop_on_interrupt);
+    f.outputs.write("--json", [&](const std::string& path) { swarmc::write_json(swarmc::ensemble_json(e), path); });
     std::fputs(swarmc::ensemble_summary(e).c_str(), stdout);
-    return 0;
+    return f.outputs.status(0);
   });
 }
 
@@ -66,13 +72,14 @@ Command add_ensemble_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("ensemble", "simulate samples of the scenario's [uncertainty] and summarise");
   cmd->add_option("FILE", f->file, "scenario TOML file with an [uncertainty] table")->required();
   f->edits.add_flags(*cmd);
-  cmd->add_option("--samples", f->samples, "ensemble size (default: uncertainty.samples)");
-  cmd->add_option("--seed", f->seed, "ensemble seed (default: uncertainty.seed)");
-  cmd->add_option("--threads", f->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+  // Their ranges are the scenario's checks (uncertainty.samples, uncertainty.seed), as on a cluster.
+  f->samples.add(*cmd, "--samples", "ensemble size (default: uncertainty.samples)");
+  f->seed.add(*cmd, "--seed", "ensemble seed (default: uncertainty.seed)");
+  f->threads.add(*cmd, "--threads", "OpenMP threads (default: OMP_NUM_THREADS)", 1, swarmc::kMaxThreads);
   f->solver.add(*cmd, SolverFlags::kMethod);  // no --outputs: a sample keeps no trajectory
-  cmd->add_option("--json", f->json, "write the ensemble (per-sample arrays, statistics, provenance) here");
-  cmd->add_option("--export-sample", f->export_sample, "write sample S as a scenario file (with --out) instead");
-  cmd->add_option("--out", f->out, "where --export-sample writes");
+  f->outputs.add(*cmd, "--json", "write the ensemble (per-sample arrays, statistics, provenance) here");
+  f->export_sample.add(*cmd, "--export-sample", "write sample S as a scenario file (with --out) instead", 0);
+  f->outputs.add(*cmd, "--out", "where --export-sample writes");
   add_scheduler_flag(*cmd);
   return {cmd, [f] { return run(*f); }};
 }

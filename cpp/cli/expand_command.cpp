@@ -11,26 +11,28 @@ namespace swarmc_cli {
 
 Command add_expand_command(CLI::App& app) {
   struct Flags {
-    std::string file, out;
+    std::string file;
+    OutputFiles outputs;  // --out
     ScenarioEdits edits;
   };
   auto f = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand("expand", "write a scenario with its obstacle fields drawn as [[obstacles]]");
   cmd->add_option("FILE", f->file, "scenario TOML file")->required();
-  cmd->add_option("--out", f->out, "the expanded scenario's TOML file")->required();
+  f->outputs.add(*cmd, "--out", "the expanded scenario's TOML file")->required();
   f->edits.add_flags(*cmd);
   return {cmd, [f] {
             swarmc::Scenario expanded;
             try {
-              swarmc::check_output_path("--out", f->out);
+              f->outputs.check();
               expanded = f->edits.load(f->file).expanded();
             } catch (const std::exception& e) {
               return fail(kBadInputExit, e.what());
             }
             return guarded([&] {
-              swarmc::write_file_atomically(f->out, "scenario",
-                                            [&](std::ostream& out) { out << swarmc::to_toml(expanded); });
-              return 0;
+              f->outputs.write("--out", [&](const std::string& path) {
+                swarmc::write_file_atomically(path, "scenario", [&](std::ostream& out) { out << swarmc::to_toml(expanded); });
+              });
+              return f->outputs.status(0);
             });
           }};
 }

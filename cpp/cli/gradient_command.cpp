@@ -67,7 +67,8 @@ void print_table(const swarmc::SensitivityResult& r) {
 
 Command add_gradient_command(CLI::App& app) {
   struct Flags {
-    std::string file, json;
+    std::string file;
+    OutputFiles outputs;  // --json
     std::vector<std::string> wrt;
     ScenarioEdits edits;
     SolverFlags solver;
@@ -79,14 +80,14 @@ Command add_gradient_command(CLI::App& app) {
   f->solver.add(*cmd, SolverFlags::kAll);
   cmd->add_option("--wrt", f->wrt, "parameters, comma-separated (default: the scenario's free parameters)")
       ->delimiter(',');
-  cmd->add_option("--json", f->json, "write the gradients and the run's summary as JSON to this file");
+  f->outputs.add(*cmd, "--json", "write the gradients and the run's summary as JSON to this file");
   return {cmd, [f] {
             swarmc::SolverOptions options;
             swarmc::Scenario scenario;
             std::vector<std::string> wrt;
             try {
               f->solver.apply(options);
-              if (!f->json.empty()) swarmc::check_output_path("--json", f->json);
+              f->outputs.check();
               scenario = f->edits.load(f->file);
               swarmc::validate(options, scenario);
               wrt = f->wrt.empty() ? swarmc::free_parameters(scenario) : f->wrt;
@@ -98,9 +99,11 @@ Command add_gradient_command(CLI::App& app) {
               options.interrupted = interrupted;
               const swarmc::SensitivityResult r = swarmc::sensitivity(scenario, wrt, options);
               if (interrupted()) return fail(kInterruptedExit, "interrupted");
-              if (!f->json.empty()) swarmc::write_json(gradient_json(r, scenario, options), f->json);
+              f->outputs.write("--json", [&](const std::string& path) {
+                swarmc::write_json(gradient_json(r, scenario, options), path);
+              });
               print_table(r);
-              return 0;
+              return f->outputs.status(0);
             });
           }};
 }

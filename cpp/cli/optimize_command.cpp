@@ -23,14 +23,8 @@ namespace {
 
 // A flag's text as an option value of its type: the whole text, in range.
 swarmc::OptionValue option_value(const std::string& flag, const swarmc::OptimizerOption& o, const std::string& text) {
+  if (o.type == swarmc::OptionType::integer) return parse_integer(flag, text);
   const char* end = text.data() + text.size();
-  if (o.type == swarmc::OptionType::integer) {
-    std::int64_t v = 0;
-    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-    if (ec == std::errc::result_out_of_range) throw std::invalid_argument(flag + " = " + text + ": out of range");
-    if (ec != std::errc() || ptr != end) throw std::invalid_argument(flag + " = " + text + ": expected an integer");
-    return v;
-  }
   double v = 0;
   const auto [ptr, ec] = std::from_chars(text.data(), end, v);
   if (ec != std::errc() || ptr != end || !std::isfinite(v))
@@ -50,7 +44,8 @@ struct OptimizeOverrides {
       std::replace(flag.begin(), flag.end(), '_', '-');
       if (o.key == "max_generations") flag += ",--generations";
       cmd.add_option_function<std::string>(flag, [this, &o](const std::string& text) { given.emplace_back(text, &o); },
-                                           o.help);
+                                           o.help)
+          ->type_name(o.type == swarmc::OptionType::integer ? "INT" : "FLOAT");
     }
   }
   void apply(swarmc::OptimizerSettings& settings) const {
@@ -63,24 +58,14 @@ struct OptimizeOverrides {
   }
 };
 
-// Where the optimize command writes: each path checked before any work.
-struct OptimizeOutputs {
-  std::string json, csv, scenario, checkpoint;
-
-  void add_flags(CLI::App& cmd) {
-    cmd.add_option("--json", json, "write the result (x, fun, provenance, margins, history, ...) here");
-    cmd.add_option("--csv", csv, "write the optimum's trajectories, one row per sample and craft, here");
-    cmd.add_option("--save-scenario", scenario, "write the optimum as a scenario file here");
-    cmd.add_option("--checkpoint", checkpoint,
-                   "write the optimiser's state here after every generation; resume from it when it exists");
-  }
-  void check() const {
-    if (!json.empty()) swarmc::check_output_path("--json", json);
-    if (!csv.empty()) swarmc::check_output_path("--csv", csv);
-    if (!scenario.empty()) swarmc::check_output_path("--save-scenario", scenario);
-    if (!checkpoint.empty()) swarmc::check_output_path("--checkpoint", checkpoint);
-  }
-};
+// Where the optimize command writes (checked before any work, outputs.hpp).
+void add_output_flags(OutputFiles& outputs, CLI::App& cmd) {
+  outputs.add(cmd, "--json", "write the result (x, fun, provenance, margins, history, ...) here");
+  outputs.add(cmd, "--csv", "write the optimum's trajectories, one row per sample and craft, here");
+  outputs.add(cmd, "--save-scenario", "write the optimum as a scenario file here");
+  outputs.add(cmd, "--checkpoint",
+              "write the optimiser's state here after every generation; resume from it when it exists");
+}
 
 // A robust run's optimum on its validation ensemble, and one line about it
 // (those simulations are not in the run's budget: they are reported apart).
@@ -98,7 +83,7 @@ void validate_robust_optimum(const swarmc::Problem& problem, const std::vector<d
 }
 
 int optimize(const std::string& file, const ScenarioEdits& edits, const OptimizeOverrides& overrides,
-             const SolverFlags& solver_flags, std::optional<long long> threads, const OptimizeOutputs& outputs,
+             const SolverFlags& solver_flags, const std::optional<std::int64_t>& threads, OutputFiles& outputs,
              bool quiet) {
   swarmc::Scenario scenario;
   swarmc::SolverOptions options;
@@ -106,7 +91,6 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
   std::unique_ptr<swarmc::Optimizer> opt;
   std::unique_ptr<swarmc::Checkpoint> checkpoint;
   try {
-    if (threads) swarmc::checked_threads(*threads, "--threads");
     outputs.check();
     scenario = edits.load(file);
     overrides.apply(scenario.optimizer);
@@ -115,8 +99,8 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
     swarmc::validate(options, scenario);
     problem = std::make_unique<swarmc::Problem>(scenario, options);
     opt = swarmc::make_optimizer(problem->space(), scenario.optimizer);
-    if (!outputs.checkpoint.empty()) {
-      checkpoint = std::make_unique<swarmc::Checkpoint>(outputs.checkpoint, *opt, *problem, "--checkpoint");
+    if (outputs.given("--checkpoint")) {
+      checkpoint = std::make_unique<swarmc::Checkpoint>(outputs.path("--checkpoint"), *opt, *problem, "--checkpoint");
       checkpoint->resume(*opt);
     }
   } catch (const std::exception& e) {
@@ -175,15 +159,16 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
         if (problem->robust()) std::printf("(robust: the fuel is the training objective; the nominal run:)\n");
         print_summary(r);
         validate_robust_optimum(*problem, best.x, static_cast<int>(threads.value_or(0)), report);
-        if (!outputs.csv.empty()) swarmc::write_csv(r, outputs.csv);
-        if (!outputs.scenario.empty())
-          swarmc::write_file_atomically(outputs.scenario, "scenario",
-                                        [&](std::ostream& out) { out << swarmc::to_toml(optimum); });
+        outputs.write("--csv", [&](const std::string& path) { swarmc::write_csv(r, path); });
+        outputs.write("--save-scenario", [&](const std::string& path) {
+          swarmc::write_file_atomically(path, "scenario", [&](std::ostream& out) { out << swarmc::to_toml(optimum); });
+        });
       }
     }
-    if (!outputs.json.empty()) swarmc::write_json(swarmc::optimize_json(*opt, *problem, report), outputs.json);
-    if (interrupted()) return kInterruptedExit;
-    return 0;
+    outputs.write("--json", [&](const std::string& path) {
+      swarmc::write_json(swarmc::optimize_json(*opt, *problem, report), path);
+    });
+    return outputs.status(interrupted() ? kInterruptedExit : 0);
   });
 }
 
@@ -195,8 +180,8 @@ Command add_optimize_command(CLI::App& app) {
     ScenarioEdits edits;
     SolverFlags solver;
     OptimizeOverrides overrides;
-    OptimizeOutputs outputs;
-    std::optional<long long> threads;
+    OutputFiles outputs;
+    IntegerFlag threads;
     bool quiet = false;
   };
   auto f = std::make_shared<Flags>();
@@ -209,11 +194,13 @@ Command add_optimize_command(CLI::App& app) {
   for (const std::string& name : swarmc::optimizer_method_names()) methods += (methods.empty() ? "" : ", ") + name;
   opt->add_option("--method", f->overrides.method, "the optimiser: " + methods + " (default: the scenario's)");
   f->overrides.add_flags(*opt);
-  opt->add_option("--threads", f->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
-  f->outputs.add_flags(*opt);
+  f->threads.add(*opt, "--threads", "OpenMP threads (default: OMP_NUM_THREADS)", 1, swarmc::kMaxThreads);
+  add_output_flags(f->outputs, *opt);
   opt->add_flag("--quiet", f->quiet, "no line per generation");
   add_scheduler_flag(*opt);
-  return {opt, [f] { return optimize(f->file, f->edits, f->overrides, f->solver, f->threads, f->outputs, f->quiet); }};
+  return {opt, [f] {
+            return optimize(f->file, f->edits, f->overrides, f->solver, f->threads.value, f->outputs, f->quiet);
+          }};
 }
 
 }  // namespace swarmc_cli

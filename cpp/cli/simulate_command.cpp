@@ -11,7 +11,8 @@ namespace swarmc_cli {
 
 Command add_simulate_command(CLI::App& app) {
   struct Flags {
-    std::string file, csv;
+    std::string file;
+    OutputFiles outputs;  // --csv
     bool summary_json = false;
     ScenarioEdits edits;
     SolverFlags solver;
@@ -22,13 +23,13 @@ Command add_simulate_command(CLI::App& app) {
   f->edits.add_flags(*sim);
   f->solver.add(*sim, SolverFlags::kAll);
   sim->add_flag("--summary-json", f->summary_json, "print the summary as one JSON object");
-  sim->add_option("--csv", f->csv, "write one row per sample and craft to this file");
+  f->outputs.add(*sim, "--csv", "write one row per sample and craft to this file");
   return {sim, [f] {
             swarmc::SolverOptions options;
             swarmc::Scenario scenario;
             try {
               f->solver.apply(options);
-              if (!f->csv.empty()) swarmc::check_output_path("--csv", f->csv);
+              f->outputs.check();
               scenario = f->edits.load(f->file);
               swarmc::validate(options, scenario);
             } catch (const std::exception& e) {
@@ -38,12 +39,12 @@ Command add_simulate_command(CLI::App& app) {
               options.interrupted = interrupted;  // Ctrl-C stops the integration itself
               const swarmc::SimulationResult r = swarmc::simulate(scenario, options);
               if (interrupted()) return fail(kInterruptedExit, "interrupted");
-              if (!f->csv.empty()) swarmc::write_csv(r, f->csv);
+              f->outputs.write("--csv", [&](const std::string& path) { swarmc::write_csv(r, path); });
               if (f->summary_json)
                 std::cout << swarmc::simulation_json(r, scenario, options).dump() << "\n";
               else
                 print_summary(r);
-              return 0;
+              return f->outputs.status(0);
             });
           }};
 }

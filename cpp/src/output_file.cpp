@@ -53,6 +53,16 @@ void check_output_path(const std::string& key, const std::string& path) {
   const std::string dir = directory_of(resolved(path));
   if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) refuse("no such directory " + dir);
   if (access(dir.c_str(), W_OK) != 0) refuse("the directory " + dir + " is not writable");
+  // The write's first step, tried: a new file beside the target. access()
+  // passes where it cannot succeed (a virtual file system such as /proc, for root).
+  static std::atomic<unsigned> probes{0};
+  const std::string probe = dir + "/.swarmc-probe." + std::to_string(getpid()) + "." + std::to_string(probes++);
+  const int fd = open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0 && errno != EEXIST) refuse("cannot create a file in " + dir + " (" + std::strerror(errno) + ")");
+  if (fd >= 0) {
+    close(fd);
+    std::remove(probe.c_str());
+  }
 }
 
 void write_file_atomically(const std::string& path, const std::string& what,
