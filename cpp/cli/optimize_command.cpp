@@ -99,6 +99,7 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
     swarmc::validate(options, scenario);
     problem = std::make_unique<swarmc::Problem>(scenario, options);
     opt = swarmc::make_optimizer(problem->space(), scenario.optimizer);
+    opt->check_problem(*problem);
     if (outputs.given("--checkpoint")) {
       checkpoint = std::make_unique<swarmc::Checkpoint>(outputs.path("--checkpoint"), *opt, *problem, "--checkpoint");
       checkpoint->resume(*opt);

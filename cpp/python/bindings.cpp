@@ -232,7 +232,11 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("optimizer"), py::arg("problem"), py::arg("failure"), py::arg("seconds"),
      py::arg("threads") = py::none());
 
-  m.def("make_optimizer", [](const Problem& p, const Scenario& s) { return make_optimizer(p.space(), s.optimizer); },
+  m.def("make_optimizer", [](const Problem& p, const Scenario& s) {
+    std::unique_ptr<Optimizer> opt = make_optimizer(p.space(), s.optimizer);
+    opt->check_problem(p);  // before any work
+    return opt;
+  },
         py::arg("problem"), py::arg("scenario"));
 
   // The OpenMP driver. The GIL is released while a generation is evaluated and

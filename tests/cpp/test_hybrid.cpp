@@ -104,6 +104,26 @@ TEST_CASE("hybrid refuses a robust problem and checks its options", "[optimize][
   CHECK_THROWS_AS(opt->tell_gradients({}), std::logic_error);
 }
 
+TEST_CASE("hybrid refuses collisions model \"lose\" before any work; the GA takes it", "[optimize][hybrid]") {
+  // Every point of hybrid's local phase is a sensitivity run, and none can follow a lost craft.
+  Scenario s = Scenario::paper();
+  s.collision_model = CollisionModel::Lose;
+  s.constraints.max_lost = 2;
+  s.optimizer.method = "hybrid";
+  const Problem problem(s);
+  auto opt = make_optimizer(problem.space(), s.optimizer);
+  CHECK_THROWS_AS(opt->check_problem(problem), ScenarioError);
+  CHECK_THROWS_WITH(opt->check_problem(problem),
+                    Catch::StartsWith("optimizer.method = \"hybrid\": cannot run with collisions.model = \"lose\" "
+                                      "(constraints.max_lost = 2)"));
+  CHECK(opt->evaluations() == 0);
+  s.optimizer.method = "ga";
+  CHECK_NOTHROW(make_optimizer(problem.space(), s.optimizer)->check_problem(problem));
+  s.collision_model = CollisionModel::None;
+  s.optimizer.method = "hybrid";
+  CHECK_NOTHROW(opt->check_problem(Problem(s)));
+}
+
 TEST_CASE("hybrid on a short paper scenario: same history on 1 and 2 threads, feasible, budget kept",
           "[optimize][hybrid][simulate]") {
   // Sensitivity runs of 20 craft, about a second; tests/python/test_hybrid.py covers the same on 6 craft.

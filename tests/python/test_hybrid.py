@@ -113,6 +113,26 @@ def test_bad_options(options, text):
     assert text in str(info.value)
 
 
+def test_collisions_lose_is_refused_before_any_work(tmp_path):
+    """Every gradient point would fail (a sensitivity run cannot follow a lost craft): the run is
+    refused at once, in Python and on the command line, as a robust one is."""
+    sc = small_scenario().replace(collisions={"model": "lose"}, constraints={"max_lost": 1})
+    text = 'optimizer.method = "hybrid": cannot run with collisions.model = "lose" (constraints.max_lost = 1)'
+    with pytest.raises(ValueError) as info:
+        swarmc.Optimizer(sc)
+    assert str(info.value).startswith(text)
+    calls = []
+    with pytest.raises(ValueError):
+        swarmc.optimize(sc, progress=False, callback=calls.append)
+    assert calls == []  # not one generation
+    path = tmp_path / "lose.toml"
+    sc.save(path)
+    p = subprocess.run(["swarmc_cli", "optimize", str(path)], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and p.stdout == "" and p.stderr == f"swarmc_cli: error: {str(info.value)}\n"
+    # The GA runs it: its simulations follow the losses.
+    assert swarmc.optimize(sc.replace(optimizer={"method": "ga", "max_evaluations": 16}), progress=False).nfev > 0
+
+
 def test_cli_optimize_hybrid_matches_python(tmp_path, hybrid_run):
     path = tmp_path / "small.toml"
     small_scenario().save(path)

@@ -105,6 +105,15 @@ HybridOptimizer::HybridOptimizer(const SearchSpace& space, const OptimizerSettin
 
 HybridOptimizer::~HybridOptimizer() = default;
 
+void HybridOptimizer::check_problem(const Problem& problem) const {
+  const Scenario& s = problem.scenario();
+  if (s.collision_model == CollisionModel::Lose)
+    throw ScenarioError("optimizer.method = \"hybrid\": cannot run with collisions.model = \"lose\" "
+                        "(constraints.max_lost = " + std::to_string(s.constraints.max_lost) +
+                        "): its local phase needs exact gradients, and a sensitivity run needs every craft to fly "
+                        "the whole horizon; use \"ga\"");
+}
+
 void HybridOptimizer::tell_gradients(const std::vector<GradientEvaluation>& batch) {
   if (!local_phase_) RealGA::tell_gradients(batch);  // throws: the GA phase wants none
   if (static_cast<long>(batch.size()) != batch_size_)

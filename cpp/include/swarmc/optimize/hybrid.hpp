@@ -34,6 +34,9 @@ class HybridOptimizer : public RealGA {
   const char* name() const override { return kName; }
   bool wants_gradients() const override { return local_phase_ && !resimulating_; }
   void tell_gradients(const std::vector<GradientEvaluation>& batch) override;
+  // Throws ScenarioError under collisions model "lose": no sensitivity run
+  // (every point of the local phase) can follow a craft that is lost.
+  void check_problem(const Problem& problem) const override;
   // Local searches started so far.
   long local_runs() const { return static_cast<long>(starts_.size()); }
 

@@ -76,6 +76,10 @@ class Optimizer {
   // The pending batch's gradient evaluations, in ask()'s order (throws
   // std::logic_error for a method that never wants them).
   virtual void tell_gradients(const std::vector<GradientEvaluation>& batch);
+  // Throws ScenarioError when the method cannot optimise the problem at all:
+  // asked by make_optimizer's callers before any work (the settings alone,
+  // which the constructor checks, do not tell).
+  virtual void check_problem(const Problem&) const {}
   // Ends the run (for example on Ctrl-C); the incumbent stays.
   void stop(const std::string& why);
 
