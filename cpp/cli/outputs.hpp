@@ -17,7 +17,7 @@
 #include <string>
 
 #include "common.hpp"
-#include "swarmc/output_file.hpp"
+#include "swarmc/base/output_file.hpp"
 
 namespace swarmc_cli {
 

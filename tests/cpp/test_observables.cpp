@@ -13,6 +13,7 @@
 #include "swarmc/analysis/robust.hpp"
 #include "swarmc/analysis/sensitivity.hpp"
 #include "swarmc/io/report.hpp"
+#include "swarmc/optimize/registry.hpp"
 #include "swarmc/simulate/observables.hpp"
 #include "swarmc/simulate/simulate.hpp"
 
@@ -162,6 +163,22 @@ TEST_CASE("observables: one added through the table alone reaches every consumer
   double smallest = INFINITY;
   for (double v : e.observed("separation_squared")) smallest = std::min(smallest, v);
   CHECK(throwaway().get(worst_observables(samples)).value == Approx(smallest).epsilon(1e-15));
-  // A gradient-based optimiser is told it has no gradient (and hybrid refuses what can bind without one).
+  // A gradient-based optimiser is told it has none, and hybrid refuses a
+  // scenario where it can bind rather than treat it as inactive.
   CHECK_FALSE(observable_table().back().differentiable);
+  Scenario hybrid = s;
+  hybrid.optimizer.method = "hybrid";
+  const Problem problem(hybrid);
+  CHECK_THROWS_WITH(make_optimizer(problem.space(), hybrid.optimizer)->check_problem(problem),
+                    "optimizer.method = \"hybrid\": cannot run with constraints.throwaway = 4.0 (separation_squared "
+                    "has no gradient, and its local phase would ignore the constraint); use \"ga\"");
+}
+
+TEST_CASE("observables: hybrid runs where a constraint without a gradient cannot bind", "[observables][hybrid]") {
+  Scenario s = small_swarm();
+  s.optimizer.method = "hybrid";
+  REQUIRE_FALSE(observable_table()[observable_index("lost")].differentiable);
+  REQUIRE_FALSE(observable_table()[observable_index("lost")].can_bind(s));  // nothing is lost without "lose"
+  const Problem problem(s);
+  CHECK_NOTHROW(make_optimizer(problem.space(), s.optimizer)->check_problem(problem));
 }

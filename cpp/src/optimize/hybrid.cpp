@@ -112,6 +112,13 @@ void HybridOptimizer::check_problem(const Problem& problem) const {
                         "(constraints.max_lost = " + std::to_string(s.constraints.max_lost) +
                         "): its local phase needs exact gradients, and a sensitivity run needs every craft to fly "
                         "the whole horizon; use \"ga\"");
+  // The local phase is told each constraint's gradient: one that can bind and
+  // has none would be treated as inactive, so the scenario is refused instead.
+  for (const ConstraintRule& rule : constraint_rules())
+    if (!rule.observable->differentiable && rule.observable->can_bind(s))
+      throw ScenarioError("optimizer.method = \"hybrid\": cannot run with constraints." + std::string(rule.name) +
+                          " = " + show_number(*rule.bound(s.constraints)) + " (" + rule.observable->name +
+                          " has no gradient, and its local phase would ignore the constraint); use \"ga\"");
 }
 
 void HybridOptimizer::tell_gradients(const std::vector<GradientEvaluation>& batch) {
