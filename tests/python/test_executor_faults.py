@@ -127,11 +127,12 @@ def test_a_chunk_past_its_timeout_raises_chunk_timeout_with_the_best_so_far(clie
 
     start = time.monotonic()
     with pytest.raises(executors.ChunkTimeout) as lost:
-        swarmc.optimize(SC, **RUN, executor=client, callback=stall_generation_2, timeout=0.5)
-    assert time.monotonic() - start < 20  # not the hook's 30 s
+        # 5 s: far above a chunk's time on a loaded 2-core machine (0.5 s was not), far below the stall's 30 s.
+        swarmc.optimize(SC, **RUN, executor=client, callback=stall_generation_2, timeout=5.0)
+    assert time.monotonic() - start < 25  # not the hook's 30 s
     err = lost.value
     assert isinstance(err, executors.SchedulerLost) and err.address == client.scheduler.address
-    assert "took longer than timeout = 0.5 s" in str(err)
+    assert "took longer than timeout = 5 s" in str(err)
     best_so_far(err.result, 2)
     assert err.result.message.endswith("stopped after generation 1, generation 2 cut short")
 
