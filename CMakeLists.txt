@@ -51,7 +51,7 @@ find_package(NLopt 2.7 REQUIRED)  # SLSQP, the local phase of method "hybrid"
 add_subdirectory(cpp/src)
 
 add_executable(swarmc_cli cpp/cli/main.cpp cpp/cli/common.cpp cpp/cli/simulate_command.cpp
-  cpp/cli/optimize_command.cpp cpp/cli/cluster.cpp cpp/cli/ensemble_command.cpp cpp/cli/expand_command.cpp
+  cpp/cli/optimize_command.cpp cpp/cli/handover.cpp cpp/cli/ensemble_command.cpp cpp/cli/expand_command.cpp
   cpp/cli/gradient_command.cpp)
 target_link_libraries(swarmc_cli PRIVATE swarmc CLI11::CLI11)
 
@@ -61,10 +61,11 @@ if(SWARMC_BUILD_PYTHON)
   pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_output.cpp
     cpp/python/bind_ensemble.cpp cpp/python/bind_fields.cpp
     cpp/python/bind_sensitivity.cpp cpp/python/bind_checkpoint.cpp
-    cpp/python/bind_robust.cpp cpp/python/bind_hybrid.cpp)
+    cpp/python/bind_robust.cpp cpp/python/bind_hybrid.cpp cpp/python/bind_command_text.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
-  # --scheduler hands a command to the package, run by the interpreter it was built for.
+  # A flag that needs Python hands its command to the package (cpp/cli/handover.hpp), run by the
+  # interpreter it was built for.
   target_compile_definitions(swarmc_cli PRIVATE SWARMC_PYTHON="${Python_EXECUTABLE}")
   install(TARGETS swarmc_cli RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
 else()
@@ -140,4 +141,12 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
   target_link_libraries(swarmc_portable_caller PRIVATE swarmc)
   target_compile_options(swarmc_portable_caller PRIVATE -march=x86-64)
   add_test(NAME portable_caller COMMAND swarmc_portable_caller)
+  # A swarmc_cli built without Python refuses a flag that hands its command
+  # over (cpp/cli/handover.hpp) in one line, exit 2, before any work.
+  if(NOT SWARMC_BUILD_PYTHON)
+    add_test(NAME cli_handover_without_python COMMAND sh -c
+             "$<TARGET_FILE:swarmc_cli> optimize ${CMAKE_CURRENT_SOURCE_DIR}/python/swarmc/scenarios/paper.toml --scheduler tcp://nowhere:1 2>&1 >/dev/null; echo exit $?")
+    set_tests_properties(cli_handover_without_python PROPERTIES PASS_REGULAR_EXPRESSION
+      "^swarmc_cli: error: --scheduler = tcp://nowhere:1: this swarmc_cli was built without Python[^\n]*\nexit 2\n$")
+  endif()
 endif()

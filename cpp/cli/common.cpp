@@ -135,36 +135,6 @@ void IntegerFlag::add(CLI::App& cmd, const std::string& name, const std::string&
       ->type_name("INT");
 }
 
-void print_summary(const swarmc::SimulationResult& r) {
-  auto num = [](double x) {
-    if (!std::isfinite(x)) return std::string("inf (nothing to measure)");
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.10g", x);
-    return std::string(buf);
-  };
-  std::printf("craft            %zu\n", r.craft);
-  std::printf("total fuel       %.10g %s\n", r.total_fuel,
-              r.fuel_metric == swarmc::FuelMetric::Work ? "J (work)" : "kg m/s (m * delta-v)");
-  std::printf("total work       %.10g J\n", r.total_work);
-  std::printf("total delta-v    %.10g m/s\n", r.total_delta_v);
-  std::printf("min separation   %s m", num(r.min_separation.value).c_str());
-  if (r.min_separation.i >= 0)
-    std::printf("  (craft %d and %d at t = %.4g s)", r.min_separation.i, r.min_separation.j, r.min_separation.time);
-  std::printf("\nmin clearance    %s m", num(r.min_clearance.value).c_str());
-  if (r.min_clearance.i >= 0)
-    std::printf("  (craft %d, obstacle %d at t = %.4g s)", r.min_clearance.i, r.min_clearance.j, r.min_clearance.time);
-  std::printf("\nformation error  %.6g m\n", r.formation_error);
-  for (const swarmc::Loss& loss : r.lost)
-    std::printf("lost: craft %zu at t = %.10g s at (%.6g, %.6g, %.6g) (%s %zu)\n", loss.craft, loss.time,
-                loss.position[0], loss.position[1], loss.position[2], swarmc::to_string(loss.cause), loss.other);
-  if (r.collision_model == swarmc::CollisionModel::Lose) std::printf("survivors        %zu\n", r.survivors);
-  std::printf("feasible         %s (violation %.3g)\n", r.feasible ? "yes" : "no", r.violation);
-  const swarmc::SolverStats& s = r.stats;
-  std::printf("solver           %s, %s: %ld steps, %ld rhs, %ld quadrature, %ld Jacobian evaluations, %.3f s\n",
-              s.integrator.c_str(), s.linear_solver.c_str(), s.steps, s.rhs_evals, s.quad_evals, s.jac_evals,
-              s.total_seconds);
-}
-
 void ScenarioEdits::add_flags(CLI::App& cmd) {
   cmd.add_option("--set", settings, "set a scenario key, KEY=VALUE (dotted, e.g. potential.C_h=0.5); repeatable")
       ->type_name("KEY=VALUE")
@@ -219,6 +189,25 @@ void SolverFlags::apply(swarmc::SolverOptions& o) const {
   o.pair_tolerance = pair_tolerance;
   o.obstacle_search = swarmc::parse_obstacle_search(obstacle_search);
   o.obstacle_tolerance = obstacle_tolerance;
+}
+
+nlohmann::ordered_json SolverFlags::json() const {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  auto put = [&j](const char* key, const auto& value) {
+    if (value) j[key] = *value;
+  };
+  put("outputs", outputs.value);
+  put("max_steps", max_steps.value);
+  for (const auto& [key, name] : {std::pair<const char*, const std::string&>{"integrator", integrator},
+                                  {"linear_solver", linear_solver},
+                                  {"pair_search", pair_search},
+                                  {"obstacle_search", obstacle_search}})
+    if (name != "auto") j[key] = name;
+  put("rtol", rtol);
+  put("atol", atol);
+  put("pair_tolerance", pair_tolerance);
+  put("obstacle_tolerance", obstacle_tolerance);
+  return j;
 }
 
 }  // namespace swarmc_cli

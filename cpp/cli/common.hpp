@@ -1,10 +1,11 @@
 // What every swarmc_cli command shares: the exit codes and the one-line
 // error, Ctrl-C handling, the scenario file with --set/--bounds edits, the
-// integration flags and the human summary of a simulation.
+// integration flags.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -32,8 +33,6 @@ int fail(int code, const std::string& message);
 // Runs a command's body, mapping what it throws to an exit code and one line:
 // invalid input (std::invalid_argument) 2, an interruption 130, anything else 1.
 int guarded(const std::function<int()>& body);
-
-void print_summary(const swarmc::SimulationResult& r);
 
 // The one parser of an integer flag's text (CLI11's own clamps at 64 bits and
 // reads 010 as octal): the whole text in base 10, within [lo, hi]; else
@@ -81,6 +80,9 @@ struct SolverFlags {
   // The flags' values onto o; a bad choice throws std::invalid_argument
   // ("integrator = \"x\": expected ..."), as the engine's parsers do.
   void apply(swarmc::SolverOptions& o) const;
+  // The flags given, as the Python keywords of the same names (a job's
+  // "solver", handover.hpp); a flag not given is left out: the default.
+  nlohmann::ordered_json json() const;
 };
 
 }  // namespace swarmc_cli

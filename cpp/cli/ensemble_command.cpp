@@ -4,9 +4,9 @@
 #include <iostream>
 #include <memory>
 
-#include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "handover.hpp"
 #include "swarmc/analysis/ensemble.hpp"
 #include "swarmc/analysis/evaluate.hpp"
 #include "swarmc/base/output_file.hpp"
@@ -22,12 +22,14 @@ struct EnsembleFlags {
   IntegerFlag samples, seed, export_sample, threads;
   ScenarioEdits edits;
   SolverFlags solver;
+  Handover handover;
 };
 
 int run(EnsembleFlags& f) {
   swarmc::Scenario scenario;
   swarmc::SolverOptions options;
   try {
+    f.handover.check();
     f.outputs.check();
     const bool exporting = f.export_sample.value.has_value();
     if (exporting && !f.outputs.given("--out")) throw std::invalid_argument("--export-sample needs --out SAMPLE.toml");
@@ -42,9 +44,13 @@ int run(EnsembleFlags& f) {
     // A sample of the ensemble, as Python's EnsembleResult.scenario(s) takes it.
     if (exporting) parse_integer(f.export_sample.flag, f.export_sample.text, 0, scenario.uncertainty->samples - 1);
     f.solver.apply(options);
+    swarmc::validate(options, scenario);
   } catch (const std::exception& e) {
     return fail(kBadInputExit, e.what());
   }
+  // An exported sample is drawn here, wherever the ensemble would run; the job's scenario holds the samples and seed.
+  if (f.handover.given() && !f.export_sample.value)
+    return f.handover.run(Handover::job("ensemble", f.file, scenario, f.solver, f.threads, f.outputs));
   return guarded([&] {
     if (f.export_sample.value) {
       const swarmc::Scenario sample = swarmc::sample_scenario(scenario, *f.export_sample.value);
@@ -80,7 +86,7 @@ Command add_ensemble_command(CLI::App& app) {
   f->outputs.add(*cmd, "--json", "write the ensemble (per-sample arrays, statistics, provenance) here");
   f->export_sample.add(*cmd, "--export-sample", "write sample S as a scenario file (with --out) instead", 0);
   f->outputs.add(*cmd, "--out", "where --export-sample writes");
-  add_scheduler_flag(*cmd);
+  f->handover.add_flags(*cmd);
   return {cmd, [f] { return run(*f); }};
 }
 

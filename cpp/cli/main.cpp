@@ -9,7 +9,6 @@
 #include <iostream>
 #include <vector>
 
-#include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 
@@ -33,7 +32,7 @@ int main(int argc, char** argv) {
   }
   install_signal_handlers();
   for (const Command& c : commands)
-    if (c.app->parsed()) return on_cluster(*c.app) ? run_on_cluster(argc, argv) : c.run();
+    if (c.app->parsed()) return c.run();
   std::cout << app.help();
   return 0;
 }

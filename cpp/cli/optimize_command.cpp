@@ -5,9 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
-#include "cluster.hpp"
 #include "commands.hpp"
+#include "handover.hpp"
 #include "common.hpp"
 #include "swarmc/analysis/evaluate.hpp"
 #include "swarmc/optimize/checkpoint.hpp"
@@ -15,6 +16,7 @@
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/optimize/registry.hpp"
 #include "swarmc/base/output_file.hpp"
+#include "swarmc/io/command_text.hpp"
 #include "swarmc/io/report.hpp"
 #include "swarmc/analysis/robust.hpp"
 
@@ -67,35 +69,41 @@ void add_output_flags(OutputFiles& outputs, CLI::App& cmd) {
               "write the optimiser's state here after every generation; resume from it when it exists");
 }
 
-// A robust run's optimum on its validation ensemble, and one line about it
-// (those simulations are not in the run's budget: they are reported apart).
+// A robust run's optimum on its validation ensemble (those simulations are
+// not in the run's budget: they are reported apart).
 void validate_robust_optimum(const swarmc::Problem& problem, const std::vector<double>& x, int threads,
                              swarmc::OptimizeReport& report) {
   const auto start = std::chrono::steady_clock::now();
   report.validation = swarmc::validate_optimum(problem, x, threads);
   report.validation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!report.validation) return;
-  const swarmc::SampleStatistics& v = *report.validation;
-  std::printf("validation (%lld independent samples, %.2f s, not in the budget): mean fuel %.8g, quantile(%g) %.8g, "
-              "CVaR %.8g, P(violation) %.4g [%.4g, %.4g]\n",
-              static_cast<long long>(v.samples), report.validation_seconds, v.mean, v.alpha, v.quantile, v.cvar,
-              v.p_violation.p, v.p_violation.lower, v.p_violation.upper);
 }
 
-int optimize(const std::string& file, const ScenarioEdits& edits, const OptimizeOverrides& overrides,
-             const SolverFlags& solver_flags, const std::optional<std::int64_t>& threads, OutputFiles& outputs,
-             bool quiet) {
+struct OptimizeFlags {
+  std::string file;
+  ScenarioEdits edits;
+  SolverFlags solver;
+  OptimizeOverrides overrides;
+  OutputFiles outputs;
+  IntegerFlag threads;
+  bool quiet = false;
+  Handover handover;
+};
+
+int optimize(OptimizeFlags& f) {
   swarmc::Scenario scenario;
   swarmc::SolverOptions options;
   std::unique_ptr<swarmc::Problem> problem;
   std::unique_ptr<swarmc::Optimizer> opt;
   std::unique_ptr<swarmc::Checkpoint> checkpoint;
+  OutputFiles& outputs = f.outputs;
+  const int threads = static_cast<int>(f.threads.value.value_or(0));
   try {
+    f.handover.check();
     outputs.check();
-    scenario = edits.load(file);
-    overrides.apply(scenario.optimizer);
+    scenario = f.edits.load(f.file);
+    f.overrides.apply(scenario.optimizer);
     scenario.validate();
-    solver_flags.apply(options);
+    f.solver.apply(options);
     swarmc::validate(options, scenario);
     problem = std::make_unique<swarmc::Problem>(scenario, options);
     opt = swarmc::make_optimizer(problem->space(), scenario.optimizer);
@@ -107,68 +115,53 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
   } catch (const std::exception& e) {
     return fail(kBadInputExit, e.what());
   }
+  if (f.handover.given()) {
+    nlohmann::ordered_json job = Handover::job("optimize", f.file, scenario, f.solver, f.threads, outputs);
+    job["quiet"] = f.quiet;
+    return f.handover.run(job);
+  }
   return guarded([&] {
     const auto start = std::chrono::steady_clock::now();
     const swarmc::Evaluation initial = problem->evaluate(problem->space().initial);
     if (initial.failed) throw swarmc::SimulationError("the initial set: " + initial.error);
     const double f0 = initial.fitness;
-    std::printf("%s on %s: %zu free parameters, budget %lld simulations; initial fuel %.10g (%s)\n", opt->name(),
-                file.c_str(), problem->space().dimension(), static_cast<long long>(scenario.optimizer.max_evaluations),
-                f0, initial.violation == 0.0 ? "feasible" : "infeasible");
-    if (checkpoint && checkpoint->resumed_generations() > 0)
-      std::printf("resumed from %s after generation %ld (%ld simulations)%s\n", checkpoint->path().c_str(),
-                  checkpoint->resumed_generations() - 1, opt->evaluations(),
-                  opt->done() ? ("; the run had ended: " + opt->message()).c_str() : "");
+    std::fputs(swarmc::optimize_start(*opt, *problem, f.file, f0, initial.violation, checkpoint.get()).c_str(), stdout);
     auto line = [&](const swarmc::Optimizer&, const swarmc::GenerationRecord& g) {
       if (interrupted()) {
         opt->stop("interrupted after generation " + std::to_string(g.generation));
         return false;
       }
-      if (!quiet) {
-        std::printf("gen %4ld  sims %5ld  best %.8g", g.generation, g.evaluations, g.best);
-        if (g.best_violation == 0.0)
-          std::printf(" (cut %5.1f%%)", 100.0 * (1.0 - g.best / f0));
-        else
-          std::printf(" (infeasible, violation %.3g)", g.best_violation);
-        std::printf("  mean %.6g  feasible %ld/%ld  failed %ld  %.2f s\n", g.mean, g.feasible, g.candidates,
-                    g.failed, g.seconds);
+      if (!f.quiet) {
+        std::fputs(swarmc::generation_line(swarmc::generation_json(g, opt->space()), f0).c_str(), stdout);
         std::fflush(stdout);
       }
       return true;
     };
     swarmc::OptimizeReport report;
-    report.first_failure =
-        swarmc::run(*opt, *problem, line, static_cast<int>(threads.value_or(0)), checkpoint.get());
+    report.first_failure = swarmc::run(*opt, *problem, line, threads, checkpoint.get());
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report.initial = initial;
     const swarmc::Candidate& best = opt->best();
-    const std::string& first_failure = report.first_failure;
-    std::printf("%s: %s\n", opt->name(), opt->message().c_str());
-    std::printf("simulations %ld in %ld generations, %ld failed%s%s\n", opt->evaluations(), opt->generations(),
-                opt->failures(), first_failure.empty() ? "" : " (first: ", first_failure.empty() ? "" : (first_failure + ")").c_str());
+    std::optional<swarmc::SimulationResult> nominal;
+    swarmc::Scenario optimum;
     if (std::isfinite(best.violation) && !interrupted()) {
-      {
-        const swarmc::Scenario optimum = problem->scenario_at(best.x);
-        const swarmc::SimulationResult r = swarmc::simulate(optimum, options);
-        // Nominal: what evaluate() would give, once; robust: the training samples' statistics.
-        report.optimum = problem->robust() ? problem->evaluate(best.x)
-                                           : swarmc::Evaluation{r.total_fuel, r.violation, false, "", r, {}};
-        for (std::size_t j = 0; j < best.x.size(); ++j)
-          std::printf("  %-4s = %.10g\n", problem->space().names[j].c_str(), best.x[j]);
-        std::printf("fuel %.10g -> %.10g (cut %.1f%%), %s\n", f0, best.fitness, 100.0 * (1.0 - best.fitness / f0),
-                    best.feasible() ? "feasible" : "INFEASIBLE");
-        if (problem->robust()) std::printf("(robust: the fuel is the training objective; the nominal run:)\n");
-        print_summary(r);
-        validate_robust_optimum(*problem, best.x, static_cast<int>(threads.value_or(0)), report);
-        outputs.write("--csv", [&](const std::string& path) { swarmc::write_csv(r, path); });
-        outputs.write("--save-scenario", [&](const std::string& path) {
-          swarmc::write_file_atomically(path, "scenario", [&](std::ostream& out) { out << swarmc::to_toml(optimum); });
-        });
-      }
+      optimum = problem->scenario_at(best.x);
+      nominal = swarmc::simulate(optimum, options);
+      // Nominal: what evaluate() would give, once; robust: the training samples' statistics.
+      report.optimum = problem->robust() ? problem->evaluate(best.x)
+                                         : swarmc::Evaluation{nominal->total_fuel, nominal->violation, false, "",
+                                                              *nominal, {}};
+      validate_robust_optimum(*problem, best.x, threads, report);
     }
-    outputs.write("--json", [&](const std::string& path) {
-      swarmc::write_json(swarmc::optimize_json(*opt, *problem, report), path);
-    });
+    const nlohmann::ordered_json record = swarmc::optimize_json(*opt, *problem, report);
+    std::fputs(swarmc::optimize_end(record, nominal ? &*nominal : nullptr).c_str(), stdout);
+    if (nominal) {
+      outputs.write("--csv", [&](const std::string& path) { swarmc::write_csv(*nominal, path); });
+      outputs.write("--save-scenario", [&](const std::string& path) {
+        swarmc::write_file_atomically(path, "scenario", [&](std::ostream& out) { out << swarmc::to_toml(optimum); });
+      });
+    }
+    outputs.write("--json", [&](const std::string& path) { swarmc::write_json(record, path); });
     return outputs.status(interrupted() ? kInterruptedExit : 0);
   });
 }
@@ -176,16 +169,7 @@ int optimize(const std::string& file, const ScenarioEdits& edits, const Optimize
 }  // namespace
 
 Command add_optimize_command(CLI::App& app) {
-  struct Flags {
-    std::string file;
-    ScenarioEdits edits;
-    SolverFlags solver;
-    OptimizeOverrides overrides;
-    OutputFiles outputs;
-    IntegerFlag threads;
-    bool quiet = false;
-  };
-  auto f = std::make_shared<Flags>();
+  auto f = std::make_shared<OptimizeFlags>();
   CLI::App* opt = app.add_subcommand("optimize", "optimise the scenario's free parameters for fuel");
   opt->add_option("FILE", f->file, "scenario TOML file")->required();
   f->edits.add_flags(*opt);
@@ -198,10 +182,8 @@ Command add_optimize_command(CLI::App& app) {
   f->threads.add(*opt, "--threads", "OpenMP threads (default: OMP_NUM_THREADS)", 1, swarmc::kMaxThreads);
   add_output_flags(f->outputs, *opt);
   opt->add_flag("--quiet", f->quiet, "no line per generation");
-  add_scheduler_flag(*opt);
-  return {opt, [f] {
-            return optimize(f->file, f->edits, f->overrides, f->solver, f->threads.value, f->outputs, f->quiet);
-          }};
+  f->handover.add_flags(*opt);
+  return {opt, [f] { return optimize(*f); }};
 }
 
 }  // namespace swarmc_cli

@@ -13,6 +13,7 @@
 #include <deque>
 #include <exception>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -61,6 +62,14 @@ class OutputFiles {
       fail(kFailedExit, e.what());
       failed_ = true;
     }
+  }
+
+  // The given outputs, flag -> path (a job's "outputs", handover.hpp).
+  nlohmann::ordered_json json() const {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (const Entry& e : entries_)
+      if (e.option->count() > 0) j[e.flag] = e.path;
+    return j;
   }
 
   // The work's own exit code when it is not 0 (an interruption), else kFailedExit once a write failed.

@@ -1,10 +1,12 @@
 // swarmc_cli simulate: one scenario file simulated, its summary printed.
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "common.hpp"
 #include "swarmc/base/output_file.hpp"
+#include "swarmc/io/command_text.hpp"
 #include "swarmc/io/report.hpp"
 
 namespace swarmc_cli {
@@ -43,7 +45,7 @@ Command add_simulate_command(CLI::App& app) {
               if (f->summary_json)
                 std::cout << swarmc::simulation_json(r, scenario, options).dump() << "\n";
               else
-                print_summary(r);
+                std::fputs(swarmc::simulation_summary(r).c_str(), stdout);
               return f->outputs.status(0);
             });
           }};

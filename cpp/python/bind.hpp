@@ -16,5 +16,7 @@ void bind_checkpoint(pybind11::module_& m);  // bind_checkpoint.cpp
 // Robust optimisation's statistics over samples (robust.hpp): bind_robust.cpp.
 void bind_robust(pybind11::module_& m);
 void bind_hybrid(pybind11::module_& m);  // bind_hybrid.cpp: gradient batches of the ask/tell interface
+// The command line's texts and JSON writer, for the --scheduler runner (bind_command_text.cpp).
+void bind_command_text(pybind11::module_& m);
 
 }  // namespace swarmc_python

@@ -285,4 +285,5 @@ PYBIND11_MODULE(_core, m) {
   bind_checkpoint(m);
   bind_robust(m);
   bind_hybrid(m);
+  bind_command_text(m);
 }

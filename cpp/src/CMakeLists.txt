@@ -118,7 +118,7 @@ swarmc_layer(optimize analysis
 target_link_libraries(swarmc_optimize PUBLIC nlohmann_json::nlohmann_json PRIVATE NLopt::nlopt)
 
 # io: reports (summaries, JSON, CSV) of every kind of result.
-swarmc_layer(io optimize io/report.cpp)
+swarmc_layer(io optimize io/report.cpp io/command_text.cpp)
 
 # The whole engine, for the faces (cpp/cli, cpp/python) and the tests.
 add_library(swarmc INTERFACE)

@@ -1,18 +1,18 @@
 """The solver options, described once: the CLI's flags (cpp/cli/common.cpp's
 SolverFlags), the bindings' keywords (convert.cpp's table, _core.SOLVER_KEYWORDS)
-and the cluster runner's flags are read from one place each, so the commands,
-the bindings and the hand-written Python wrappers agree with each other."""
+are read from one place each (a --scheduler job carries the CLI's flags as the
+keywords), so the commands, the bindings and the hand-written Python wrappers
+agree with each other."""
 
 import inspect
 import json
 import re
 import subprocess
 
-import numpy as np
 import pytest
 
 import swarmc
-from swarmc import _core, batch, cluster
+from swarmc import _core, batch
 
 TABLE = _core.SOLVER_KEYWORDS
 NAMES = [name for name, _, _ in TABLE]
@@ -121,21 +121,3 @@ def test_gradient_runs_with_the_solver_flags(tmp_path):
     g = swarmc.sensitivity(sc, wrt=["C_h"], integrator="bdf", linear_solver="spgmr")
     assert ran["simulation"]["stats"]["linear_solver"] == "spgmr"
     assert ran["gradient"]["C_h"] == g.gradient["C_h"] and ran["total_fuel"] == g.total_fuel
-
-
-def test_the_cluster_runner_reads_the_tables():
-    parser = cluster._parser()
-    base = ["--scheduler", "tcp://nowhere:1"]
-    for key, kind in _core.optimizer_options():
-        args = parser.parse_args(["optimize", "f.toml", "--" + key.replace("_", "-"), "1", *base])
-        assert type(getattr(args, key)) is {"integer": int, "real": float}[kind], key
-    assert dict(_core.optimizer_options())["mutation_rate"] == "real"
-    assert dict(_core.optimizer_options())["population"] == "integer"
-    args = parser.parse_args(["ensemble", "f.toml", "--integrator", "bdf", "--rtol", "1e-7", "--max-steps", "9",
-                              *base])
-    assert cluster._solver_options(args) == {"integrator": "bdf", "rtol": 1e-7, "max_steps": 9}
-    assert cluster._solver_options(parser.parse_args(["ensemble", "f.toml", *base])) == {}
-    with pytest.raises(cluster._BadInput):
-        parser.parse_args(["ensemble", "f.toml", "--outputs", "5", *base])
-    assert np.isclose(cluster._solver_options(parser.parse_args(
-        ["ensemble", "f.toml", "--pair-tolerance", "1e-9", *base]))["pair_tolerance"], 1e-9)
