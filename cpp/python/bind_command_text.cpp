@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bind.hpp"
+#include "checked_def.hpp"
 #include "swarmc/base/output_file.hpp"
 #include "swarmc/io/command_text.hpp"
 #include "swarmc/io/report.hpp"
@@ -46,10 +47,14 @@ nlohmann::ordered_json to_json(const py::handle& v) {
 
 void bind_command_text(py::module_& m) {
   m.def("simulation_summary", &simulation_summary, py::arg("result"));
-  m.def("optimize_start", &optimize_start, py::arg("optimizer"), py::arg("problem"), py::arg("file"),
-        py::arg("initial_fuel"), py::arg("initial_violation"), py::arg("resumed") = nullptr);
-  m.def("generation_line", [](const py::object& record, double initial_fuel) {
-    return generation_line(to_json(record), initial_fuel);
+  // The numbers through checked_def.hpp's kinds: a bool or a string is refused by name.
+  def_checked(m, "optimize_start", [](const Optimizer& optimizer, const Problem& problem, const std::string& file,
+                                      Real initial_fuel, Real initial_violation, const Checkpoint* resumed) {
+    return optimize_start(optimizer, problem, file, initial_fuel.value, initial_violation.value, resumed);
+  }, py::arg("optimizer"), py::arg("problem"), py::arg("file"), py::arg("initial_fuel"),
+     py::arg("initial_violation"), py::arg("resumed") = nullptr);
+  def_checked(m, "generation_line", [](const py::object& record, Real initial_fuel) {
+    return generation_line(to_json(record), initial_fuel.value);
   }, py::arg("record"), py::arg("initial_fuel"));
   m.def("optimize_end", [](const py::object& record, const SimulationResult* optimum) {
     return optimize_end(to_json(record), optimum);

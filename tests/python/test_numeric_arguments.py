@@ -133,6 +133,9 @@ BASELINE = {
     "candidates": lambda: X[None, :], "x": lambda: list(X), "values": lambda: np.array([1.0, 2.0, 4.0]),
     "names": lambda: [], "options": lambda: {}, "failure": lambda: "", "params": lambda: None,
     "chunks": lambda: [(SC, ["C_h"], np.array([[1.0]]))], "result": lambda: _core.simulate(SC)[0],
+    "file": lambda: "f.toml", "record": lambda: {"generation": 0, "candidates": 1, "evaluations": 1, "best": 1.0,
+                                                  "best_violation": 0.0, "mean": 1.0, "feasible": 1, "failed": 0,
+                                                  "seconds": 0.0},
 }
 # Where a function wants another value of an argument than the others do.
 OVERRIDES = {("evaluate_gradients", "optimizer"): local_phase_optimizer}
