@@ -20,8 +20,7 @@ namespace {
 std::vector<double> by_duals(const Field& field, std::size_t n, double t, const std::vector<double>& x, std::size_t slot) {
   using D = Dual<double>;
   FieldParameters<D> p(field);
-  D* slots[] = {&p.a, &p.b, &p.c, &p.C_h, &p.C_e, &p.L_e, &p.r, &p.mu, &p.C_r, &p.L_r, &p.u_c[0], &p.u_c[1], &p.u_c[2]};
-  slots[slot]->deriv = 1.0;
+  p[slot].deriv = 1.0;
   std::vector<D> xd(x.begin(), x.end()), v(x.size());
   velocity_field(field, p, n, xd.data(), D(t), v.data(), kFormationTerms);
   std::vector<double> d(x.size());

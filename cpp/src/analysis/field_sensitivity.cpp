@@ -1,30 +1,18 @@
 #include "field_sensitivity.hpp"
 
 #include <algorithm>
-#include <array>
 
 #include "swarmc/model/formation_derivatives.hpp"
 #include "swarmc/simulate/observables.hpp"
 #include "swarmc/scenario/parameters.hpp"
 
 namespace swarmc {
-namespace {
-
-// The parameters' places in FieldParameters, in differentiable_parameters() order.
-template <class S>
-std::array<S*, 13> parameter_slots(FieldParameters<S>& p) {
-  return {&p.a, &p.b, &p.c, &p.C_h, &p.C_e, &p.L_e, &p.r, &p.mu, &p.C_r, &p.L_r, &p.u_c[0], &p.u_c[1], &p.u_c[2]};
-}
-
-}  // namespace
-
 const std::vector<DifferentiableParameter>& differentiable_parameters() {
-  static const std::vector<DifferentiableParameter> table = {
-      {"a", kFormationTerms},  {"b", kFormationTerms},   {"c", kFormationTerms},   {"C_h", kFormationTerms},
-      {"C_e", kFormationTerms}, {"L_e", kFormationTerms}, {"r", kFormationTerms},   {"mu", kFormationTerms},
-      {"C_r", kPairTerms},     {"L_r", kPairTerms},      {"u_x", kFormationTerms}, {"u_y", kFormationTerms},
-      {"u_z", kFormationTerms},
-  };
+  static const std::vector<DifferentiableParameter> table = [] {
+    std::vector<DifferentiableParameter> t;
+    for (const ParameterEntry& e : kParameterList) t.push_back({e.name.data(), e.terms});
+    return t;
+  }();
   return table;
 }
 
@@ -66,7 +54,7 @@ FieldSensitivity::FieldSensitivity(const Field& field, std::size_t craft, std::v
 
 double FieldSensitivity::value(std::size_t k) const {
   FieldParameters<double> p(field_);
-  return *parameter_slots(p)[wrt_[k]];
+  return p[wrt_[k]];
 }
 
 void FieldSensitivity::add_parameter_derivatives(double t, const double* x, double* const* out) {
@@ -77,7 +65,7 @@ void FieldSensitivity::add_parameter_derivatives(double t, const double* x, doub
   for (std::size_t a = 0; a < 3 * n_; ++a) xm_[a] = M(x[a]);
   for (const std::vector<std::size_t>& chunk : chunks_) {
     FieldParameters<M> p(field_);
-    for (std::size_t j = 0; j < chunk.size(); ++j) parameter_slots(p)[wrt_[chunk[j]]]->d[j] = 1.0;
+    for (std::size_t j = 0; j < chunk.size(); ++j) p[wrt_[chunk[j]]].d[j] = 1.0;
     velocity_field(field_, p, n_, xm_.data(), M(t), vm_.data(), differentiable_parameters()[wrt_[chunk[0]]].terms);
     for (std::size_t j = 0; j < chunk.size(); ++j) {
       double* o = out[chunk[j]];
@@ -110,7 +98,7 @@ void FieldSensitivity::acceleration_derivative(std::size_t k, double t, const do
                                                const double* s, const double* dv, double* out) {
   // Inner direction: along the flow (x by v, t by 1); outer: by p_k (x by s, v by dv, p_k by 1).
   FieldParameters<DD> p(field_);
-  parameter_slots(p)[wrt_[k]]->deriv.value = 1.0;
+  p[wrt_[k]].deriv.value = 1.0;
   for (std::size_t a = 0; a < 3 * n_; ++a) x2_[a] = DD(D(x[a], v[a]), D(s[a], dv[a]));
   velocity_field(field_, p, n_, x2_.data(), DD(D(t, 1.0)), v2_.data());
   for (std::size_t a = 0; a < 3 * n_; ++a) out[a] = v2_[a].deriv.deriv;
@@ -119,10 +107,10 @@ void FieldSensitivity::acceleration_derivative(std::size_t k, double t, const do
 double FieldSensitivity::formation_distance_derivative(std::size_t k, double t, const double* x_i,
                                                        const double* s_i) const {
   FieldParameters<D> p(field_);
-  parameter_slots(p)[wrt_[k]]->deriv = 1.0;
-  const detail::V3<D> center = detail::lift<D>(field_.center) + p.u_c * D(t);
+  p[wrt_[k]].deriv = 1.0;
+  const detail::V3<D> center = detail::lift<D>(field_.center) + p.u_c() * D(t);
   const detail::V3<D> y = detail::V3<D>(D(x_i[0], s_i[0]), D(x_i[1], s_i[1]), D(x_i[2], s_i[2])) - center;
-  return formation_distance(p.a, p.b, p.c, p.r, y).deriv;
+  return formation_distance(p[param::a], p[param::b], p[param::c], p[param::r], y).deriv;
 }
 
 }  // namespace swarmc

@@ -14,11 +14,11 @@ namespace swarmc {
 
 // A parameter the field can be differentiated by.
 struct DifferentiableParameter {
-  const char* name;  // as parameters.hpp names it
+  const char* name;  // as the list names it
   unsigned terms;    // the field terms that depend on it (FieldTerm)
 };
 
-// Every parameter of parameter_table(), in its order.
+// Every parameter of the list (parameter_list.hpp), in its order, with the terms it enters.
 const std::vector<DifferentiableParameter>& differentiable_parameters();
 // Index into differentiable_parameters(); throws ScenarioError naming an unknown name.
 std::size_t differentiable_parameter_index(const std::string& name);

@@ -12,10 +12,11 @@
 
 namespace swarmc {
 
-// Whether differentiable_parameters()[index] is one of the formation terms' (the ones below).
+// Whether the parameter of slot `index` (parameter_list.hpp) is one of the
+// formation terms' that add_formation_parameter_derivatives derives.
 bool is_formation_parameter(std::size_t index);
 
-// out[j][3i + a] += d f_i,a / d p for p = differentiable_parameters()[params[j]]
+// out[j][3i + a] += d f_i,a / d p for p the parameter of slot params[j]
 // (each a formation parameter), j < count, for the n craft at positions x and time t.
 void add_formation_parameter_derivatives(const Field& field, std::size_t n, double t, const double* x,
                                          const std::size_t* params, std::size_t count, double* const* out);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -18,20 +19,11 @@
 #include "swarmc/base/dual.hpp"
 #include "swarmc/model/neighbors.hpp"
 #include "swarmc/model/obstacle_index.hpp"
+#include "swarmc/model/parameter_list.hpp"
 
 namespace swarmc {
 
 using Vec3 = Eigen::Vector3d;
-
-// Potential parameters, the paper's TABLE 1 (defaults: the paper's initial set).
-struct Potential {
-  double a = 1.0, b = 0.0, c = 0.0;  // formation axis k = (a, b, c)
-  double C_h = 1.0;                  // hyperbolic term
-  double C_e = 1.5, L_e = 1.5;       // exponential (bifurcating) term
-  double r = 10.0;                   // formation radius
-  double mu = 0.1;                   // bifurcation parameter
-  double C_r = 2.0, L_r = 1.0;       // inter-craft repulsion
-};
 
 // An obstacle moving as p(t) = position + velocity * t.
 struct Obstacle {
@@ -70,26 +62,25 @@ V3<S> radial(const V3<S>& w, Profile phi) {
 }
 }  // namespace detail
 
-// The section-5 parameters of a field as scalars S (parameters.hpp names
-// them): on dual numbers a derivative with respect to any of them rides
-// along, which is how sensitivity.hpp differentiates the field by them.
+// Parameter k of the list (parameter_list.hpp), where the field keeps it.
+inline double& parameter_value(Field& f, std::size_t k) {
+  const ParameterEntry& e = kParameterList[k];
+  return e.member ? f.potential.*e.member : f.velocity[e.velocity_axis];
+}
+inline double parameter_value(const Field& f, std::size_t k) { return parameter_value(const_cast<Field&>(f), k); }
+
+// The section-5 parameters of a field as scalars S, by slot (param::mu, ...):
+// on dual numbers a derivative with respect to any of them rides along,
+// which is how sensitivity.hpp differentiates the field by them.
 template <class S>
 struct FieldParameters {
-  S a, b, c, C_h, C_e, L_e, r, mu, C_r, L_r;
-  detail::V3<S> u_c;
-  explicit FieldParameters(const Field& f)
-      : a(f.potential.a), b(f.potential.b), c(f.potential.c), C_h(f.potential.C_h), C_e(f.potential.C_e),
-        L_e(f.potential.L_e), r(f.potential.r), mu(f.potential.mu), C_r(f.potential.C_r), L_r(f.potential.L_r),
-        u_c(detail::lift<S>(f.velocity)) {}
-};
-
-// The terms of the field, to evaluate some of them: a parameter's derivative
-// needs only the terms that depend on it.
-enum FieldTerm : unsigned {
-  kFormationTerms = 1,  // u_c and the exponential and hyperbolic terms
-  kPairTerms = 2,       // inter-craft repulsion
-  kObstacleTerms = 4,   // obstacle repulsion
-  kAllTerms = 7,
+  std::array<S, kParameterCount> value;
+  explicit FieldParameters(const Field& f) {
+    for (std::size_t k = 0; k < kParameterCount; ++k) value[k] = S(parameter_value(f, k));
+  }
+  S& operator[](std::size_t k) { return value[k]; }
+  const S& operator[](std::size_t k) const { return value[k]; }
+  detail::V3<S> u_c() const { return detail::V3<S>(value[param::u_x], value[param::u_y], value[param::u_z]); }
 };
 
 // The terms `terms` of v = dx/dt for n craft at positions x (3n, craft-major)
@@ -100,12 +91,13 @@ void velocity_field(const Field& field, const FieldParameters<S>& p, std::size_t
   using std::exp;
   using std::sqrt;
   using detail::V3;
-  const V3<S> k(p.a, p.b, p.c);
-  const S k_norm2 = p.a * p.a + p.b * p.b + p.c * p.c;
+  const V3<S> k(p[param::a], p[param::b], p[param::c]);
+  const S k_norm2 = p[param::a] * p[param::a] + p[param::b] * p[param::b] + p[param::c] * p[param::c];
   const V3<S> k_hat = primal(k_norm2) > 0.0 ? V3<S>(k / sqrt(k_norm2)) : V3<S>(V3<S>::Zero());
-  const V3<S> c = detail::lift<S>(field.center) + p.u_c * t;
-  const S exp_scale = S(2.0) * p.mu * p.C_e / p.L_e;
-  const S pair_scale = p.C_r / p.L_r;
+  const V3<S> u_c = p.u_c();
+  const V3<S> c = detail::lift<S>(field.center) + u_c * t;
+  const S exp_scale = S(2.0) * p[param::mu] * p[param::C_e] / p[param::L_e];
+  const S pair_scale = p[param::C_r] / p[param::L_r];
 
   const auto craft = [&](std::size_t i) { return V3<S>(x[3 * i], x[3 * i + 1], x[3 * i + 2]); };
   for (std::size_t i = 0; i < n; ++i) {
@@ -113,17 +105,17 @@ void velocity_field(const Field& field, const FieldParameters<S>& p, std::size_t
     V3<S> vi = V3<S>::Zero();
     if (terms & kFormationTerms) {
       const V3<S> y = xi - c;
-      vi += p.u_c;
+      vi += u_c;
       vi += detail::radial(y, [&](const S& rho) {
-        const S s = rho - p.r;
-        return exp_scale * s * exp(-s * s / p.L_e);
+        const S s = rho - p[param::r];
+        return exp_scale * s * exp(-s * s / p[param::L_e]);
       });
       const S sigma = k.dot(y);
-      vi -= k * (p.C_h * sigma / sqrt(sigma * sigma + S(1.0)));
+      vi -= k * (p[param::C_h] * sigma / sqrt(sigma * sigma + S(1.0)));
       const V3<S> yn = y - k_hat * k_hat.dot(y);
       vi -= detail::radial(yn, [&](const S& rho) {
-        const S s = rho - p.r;
-        return p.C_h * s / sqrt(s * s + S(1.0));
+        const S s = rho - p[param::r];
+        return p[param::C_h] * s / sqrt(s * s + S(1.0));
       });
     }
     for (std::size_t m = 0; (terms & kObstacleTerms) && m < field.obstacles.size(); ++m) {
@@ -137,7 +129,7 @@ void velocity_field(const Field& field, const FieldParameters<S>& p, std::size_t
   for (std::size_t i = 0; (terms & kPairTerms) && i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       const V3<S> term = detail::radial(V3<S>(craft(i) - craft(j)),
-                                        [&](const S& d) { return pair_scale * exp(-d / p.L_r); });
+                                        [&](const S& d) { return pair_scale * exp(-d / p[param::L_r]); });
       for (int a = 0; a < 3; ++a) {
         v[3 * i + a] += term[a];
         v[3 * j + a] -= term[a];
