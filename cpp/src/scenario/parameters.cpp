@@ -7,29 +7,36 @@
 namespace swarmc {
 
 namespace {
-using Bounds = std::pair<double, double>;
-using tomlio::field_parameter;
-using tomlio::length_scale;
-using tomlio::speed;
+
+NumberDomain domain_of(ParameterDomain kind) {
+  switch (kind) {
+    case ParameterDomain::LengthScale: return tomlio::length_scale();
+    case ParameterDomain::Speed: return tomlio::speed();
+    case ParameterDomain::Value: break;
+  }
+  return tomlio::field_parameter();
+}
+
+ParameterInfo info_of(std::size_t slot) {
+  const ParameterEntry& e = kParameterList[slot];
+  const std::string name(e.name);
+  std::optional<std::pair<double, double>> bound;
+  if (e.default_bound) bound = std::pair{e.default_bound->lower, e.default_bound->upper};
+  // Potential's members are the [potential] keys; the travel velocity's components share motion.velocity.
+  return {name, e.member ? "potential." + name : "motion.velocity",
+          [slot](Scenario& s) -> double& { return parameter_value(s.field, slot); }, domain_of(e.domain), bound,
+          std::string(e.meaning)};
+}
+
 }  // namespace
 
+// The model's list (parameter_list.hpp), as the scenario names, checks and bounds it.
 const std::vector<ParameterInfo>& parameter_table() {
-  const NumberDomain value = field_parameter(), length = length_scale(), velocity = speed();
-  static const std::vector<ParameterInfo> table = {
-      {"a", "potential.a", [](Scenario& s) -> double& { return s.field.potential.a; }, value, Bounds{-1, 1}},
-      {"b", "potential.b", [](Scenario& s) -> double& { return s.field.potential.b; }, value, Bounds{-1, 1}},
-      {"c", "potential.c", [](Scenario& s) -> double& { return s.field.potential.c; }, value, Bounds{-1, 1}},
-      {"C_h", "potential.C_h", [](Scenario& s) -> double& { return s.field.potential.C_h; }, value, Bounds{0.1, 3}},
-      {"C_e", "potential.C_e", [](Scenario& s) -> double& { return s.field.potential.C_e; }, value, Bounds{0, 3}},
-      {"L_e", "potential.L_e", [](Scenario& s) -> double& { return s.field.potential.L_e; }, length, Bounds{0.1, 3}},
-      {"r", "potential.r", [](Scenario& s) -> double& { return s.field.potential.r; }, value, Bounds{5, 15}},
-      {"mu", "potential.mu", [](Scenario& s) -> double& { return s.field.potential.mu; }, value, std::nullopt},
-      {"C_r", "potential.C_r", [](Scenario& s) -> double& { return s.field.potential.C_r; }, value, std::nullopt},
-      {"L_r", "potential.L_r", [](Scenario& s) -> double& { return s.field.potential.L_r; }, length, std::nullopt},
-      {"u_x", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[0]; }, velocity, std::nullopt},
-      {"u_y", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[1]; }, velocity, std::nullopt},
-      {"u_z", "motion.velocity", [](Scenario& s) -> double& { return s.field.velocity[2]; }, velocity, std::nullopt},
-  };
+  static const std::vector<ParameterInfo> table = [] {
+    std::vector<ParameterInfo> t;
+    for (std::size_t slot = 0; slot < kParameterCount; ++slot) t.push_back(info_of(slot));
+    return t;
+  }();
   return table;
 }
 

@@ -30,8 +30,8 @@ void add_potential_keys(std::vector<ScenarioKey>& keys) {
   const Scenario defaults;
   for (const ParameterInfo& p : parameter_table()) {
     if (p.key.rfind("potential.", 0) != 0) continue;
-    ScenarioKey k = key_entry<Scenario>(p.key, "float", "potential parameter " + p.name + " (MODEL.md section 2)",
-                                        show(p.get(defaults) + 0.5));
+    const std::string help = "potential parameter " + p.name + ": " + p.meaning + " (MODEL.md section 1)";
+    ScenarioKey k = key_entry<Scenario>(p.key, "float", help, show(p.get(defaults) + 0.5));
     k.invalid_examples = domain_counterexamples(p.domain);
     const auto field = p.field;
     k.read = [field](const toml::node* n, const toml::table*, const std::string& key, Scenario& s) {

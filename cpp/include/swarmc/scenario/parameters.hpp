@@ -1,9 +1,11 @@
 // The parameters that can be overridden by name and optimised (MODEL.md
-// section 5): one table, from which parameter_names(), get_parameter,
-// set_parameter, default_bounds(), the [potential] keys and the bounds
-// checks are all derived.
+// section 5): the model's list (swarmc/model/parameter_list.hpp) with each
+// one's scenario key, accessor and domain, from which parameter_names(),
+// get_parameter, set_parameter, default_bounds(), the [potential] keys and
+// the bounds checks are all derived.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -18,9 +20,10 @@ struct ParameterInfo {
   // The scenario key users see in messages: "potential.C_h"; the components
   // of the travel velocity are all "motion.velocity".
   std::string key;
-  double& (*field)(Scenario&);
+  std::function<double&(Scenario&)> field;
   NumberDomain domain;  // finite, bounded in magnitude, and positive for length scales
   std::optional<std::pair<double, double>> default_bound;  // the paper's seven have one
+  std::string meaning;  // one line: "hyperbolic term's strength"
 
   double get(const Scenario& s) const;
   // Why x lies outside the domain ("must be finite", "must be positive", ...), or "".
