@@ -84,6 +84,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_limits.cpp
     tests/cpp/test_scenario_keys.cpp
     tests/cpp/test_scenario_parameters.cpp
+    tests/cpp/test_parameter_list.cpp
     tests/cpp/test_simulate.cpp
     tests/cpp/test_encounters.cpp
     tests/cpp/test_craft_loss.cpp
