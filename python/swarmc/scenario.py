@@ -213,7 +213,7 @@ class Scenario:
 
     @property
     def potential(self) -> dict:
-        """The potential parameters a, b, c, C_h, C_e, L_e, r, mu, C_r, L_r."""
+        """The ``[potential]`` table: the parameters of :func:`parameter_names` but u_x, u_y, u_z, by name."""
         return self.to_dict()["potential"]
 
     @property
