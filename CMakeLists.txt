@@ -92,6 +92,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_hybrid.cpp
     tests/cpp/test_hybrid_optimum.cpp
     tests/cpp/test_checkpoint.cpp
+    tests/cpp/test_checkpoint_damage.cpp
     tests/cpp/test_sensitivity.cpp
     tests/cpp/test_formation_derivatives.cpp
     tests/cpp/test_uncertainty.cpp

@@ -14,6 +14,7 @@ namespace swarmc_python {
 
 void bind_checkpoint(py::module_& m) {
   py::register_exception<CheckpointError>(m, "CheckpointError", PyExc_ValueError);
+  m.attr("MAX_CHECKPOINT_BYTES") = kMaxCheckpointBytes;
   py::class_<Checkpoint>(m, "Checkpoint")
       .def(py::init([](const std::string& path, const Optimizer& optimizer, const Problem& problem) {
         return Checkpoint(path, optimizer, problem, "checkpoint");

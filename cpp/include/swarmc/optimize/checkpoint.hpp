@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -24,8 +25,19 @@ namespace swarmc {
 // run, or not matching the optimiser. Bad input (the CLI exits with 2).
 class CheckpointError : public std::invalid_argument {
  public:
-  using std::invalid_argument::invalid_argument;
+  // A damaged file's bytes may reach `why` (a parser's "last read"): whatever
+  // is not UTF-8 is shown as \xNN, so that Python can decode the message.
+  explicit CheckpointError(const std::string& why);
 };
+
+// The largest checkpoint read or written, as for scenario files: loading
+// holds the parsed state, several times the text, in memory. A run's state
+// grows by about 220 bytes a simulated candidate (7 parameters) and 400 a
+// generation, so this is about a million simulations.
+constexpr std::uintmax_t kMaxCheckpointBytes = std::uintmax_t{256} << 20;  // 256 MiB
+// Nesting deeper than any state's (a hostile file's [[[[...]]]] is refused
+// before it is parsed: the parsed value would be dumped recursively).
+constexpr int kMaxCheckpointDepth = 64;
 
 // The exact encodings (round-trip bit for bit). The readers throw
 // CheckpointError naming `what` for anything the writers would not give.
