@@ -61,7 +61,7 @@ if(SWARMC_BUILD_PYTHON)
   pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_output.cpp
     cpp/python/bind_ensemble.cpp cpp/python/bind_fields.cpp
     cpp/python/bind_sensitivity.cpp cpp/python/bind_checkpoint.cpp
-    cpp/python/bind_robust.cpp cpp/python/bind_hybrid.cpp)
+    cpp/python/bind_robust.cpp cpp/python/bind_hybrid.cpp cpp/python/bind_interrupt.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   # --scheduler hands a command to the package, run by the interpreter it was built for.
@@ -93,6 +93,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_hybrid_optimum.cpp
     tests/cpp/test_checkpoint.cpp
     tests/cpp/test_checkpoint_damage.cpp
+    tests/cpp/test_batch_stop.cpp
     tests/cpp/test_sensitivity.cpp
     tests/cpp/test_formation_derivatives.cpp
     tests/cpp/test_uncertainty.cpp

@@ -16,5 +16,6 @@ void bind_checkpoint(pybind11::module_& m);  // bind_checkpoint.cpp
 // Robust optimisation's statistics over samples (robust.hpp): bind_robust.cpp.
 void bind_robust(pybind11::module_& m);
 void bind_hybrid(pybind11::module_& m);  // bind_hybrid.cpp: gradient batches of the ask/tell interface
+void bind_interrupt(pybind11::module_& m);  // bind_interrupt.cpp: Ctrl-C in the engine's batches
 
 }  // namespace swarmc_python

@@ -269,4 +269,5 @@ PYBIND11_MODULE(_core, m) {
   bind_checkpoint(m);
   bind_robust(m);
   bind_hybrid(m);
+  bind_interrupt(m);
 }

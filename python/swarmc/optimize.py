@@ -177,8 +177,10 @@ def optimize(
     callback(record) is called after every generation with its history
     record; returning False stops the run. progress: a tqdm bar (default:
     when stderr is a terminal). threads: OpenMP threads (default:
-    OMP_NUM_THREADS). Ctrl-C stops between generations and returns the best
-    so far (``message`` says so).
+    OMP_NUM_THREADS). Ctrl-C stops the run within a fraction of a second,
+    in the middle of a generation too (its batch is dropped, as a checkpoint
+    would), and returns the best so far (``message`` says so); Ctrl-C in a
+    robust run's final validation raises KeyboardInterrupt.
 
     executor: a ``concurrent.futures.Executor`` or a ``dask.distributed.Client``
     that evaluates each generation in chunks of ``chunk_size`` candidates
@@ -251,8 +253,10 @@ def optimize(
         lost.result = opt.result(seconds=time.perf_counter() - t0, initial=initial)
         raise
     except KeyboardInterrupt:
-        # Ctrl-C landed in Python code (the bar, the callback): stop here all the same.
-        opt.stop(f"interrupted (Ctrl-C) after generation {opt.generations - 1}")
+        # Ctrl-C in a generation's batch (the engine stops it and keeps the generations before) or in
+        # Python code (the bar, the callback): the run ends with its best so far.
+        opt.stop(f"interrupted (Ctrl-C) after generation {opt.generations - 1}" if opt.generations else
+                 "interrupted (Ctrl-C) before generation 0 ended")
         failure = ""
     finally:
         if bar is not None:

@@ -24,7 +24,8 @@ craft lost, and ring_results.json and the ring_*.png figures are written.
 Every flag is checked before any work (the optimisers of the job are built
 first): a bad value, a budget too small for one generation or an --out that
 is not a folder ends in one line on stderr and exit code 2; a failure later
-(an unwritable file), exit code 1; Ctrl-C, 130.
+(an unwritable file), exit code 1; Ctrl-C, in any phase, 130 within a
+fraction of a second (an optimisation it stops prints its best so far first).
 """
 
 from __future__ import annotations
@@ -163,14 +164,13 @@ def _run(sc: Scenario, validate: Callable[..., dict], nominal_budget: int, robus
     rows.append(_row("initial set", sc, {}, validate(sc, samples=validation, threads=args.threads), 0,
                      time.perf_counter() - t0))
     t0 = time.perf_counter()
-    nominal = optimize(sc, "ga", seed=args.seed, max_evaluations=nominal_budget, threads=args.threads,
-                       progress=False)
+    nominal = _optimized("nominal ga", sc, seed=args.seed, max_evaluations=nominal_budget, threads=args.threads)
     wall = time.perf_counter() - t0
     rows.append(_row("nominal ga", sc, nominal.x, validate(sc, nominal.x, samples=validation, threads=args.threads),
                      nominal.nfev, wall))
     t0 = time.perf_counter()
-    robust = optimize(sc, "ga", seed=args.seed, max_evaluations=robust_budget, threads=args.threads, progress=False,
-                      robust=_robust_table(samples, args.chance))
+    robust = _optimized("robust ga", sc, seed=args.seed, max_evaluations=robust_budget, threads=args.threads,
+                        robust=_robust_table(samples, args.chance))
     wall = time.perf_counter() - t0
     rows.append(_row(f"robust ga (mean, {samples} samples)", sc, robust.x,
                      validate(sc, robust.x, samples=validation, threads=args.threads), robust.nfev, wall))
@@ -180,6 +180,17 @@ def _run(sc: Scenario, validate: Callable[..., dict], nominal_budget: int, robus
     for r in rows[1:]:
         print(f"{r['name']}: x = " + ", ".join(f"{k}={v:.6g}" for k, v in r["x"].items()))
     return rows, nominal, robust
+
+
+def _optimized(what: str, sc: Scenario, **kwargs):
+    """optimize(sc, "ga", ...); when Ctrl-C stopped it, its best so far is printed and the job ends
+    (KeyboardInterrupt) instead of validating an unfinished optimum."""
+    result = optimize(sc, "ga", progress=False, **kwargs)
+    if result.message.startswith("interrupted"):
+        x = ", ".join(f"{k}={v:.6g}" for k, v in result.x.items()) or "none"
+        print(f"{what}: {result.message}; the best so far: fuel {result.fun:.6g} J at {x}", flush=True)
+        raise KeyboardInterrupt
+    return result
 
 
 def _robust_table(samples: int, chance: float) -> dict:

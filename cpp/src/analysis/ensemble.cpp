@@ -75,8 +75,10 @@ EnsembleResult prepare_ensemble(const Scenario& scenario, std::optional<std::int
   return out;
 }
 
-std::vector<EnsembleSample> ensemble_rows(const SimulationChunk& chunk, SolverOptions options, int threads) {
-  const std::vector<BatchOutcome> outcomes = simulate_batch({chunk}, without_outputs(std::move(options)), threads);
+std::vector<EnsembleSample> ensemble_rows(const SimulationChunk& chunk, SolverOptions options, int threads,
+                                          const BatchProgress& progress) {
+  const std::vector<BatchOutcome> outcomes =
+      simulate_batch({chunk}, without_outputs(std::move(options)), threads, progress);
   std::vector<EnsembleSample> rows(outcomes.size());
   for (std::size_t k = 0; k < outcomes.size(); ++k) {
     EnsembleSample& row = rows[k];
@@ -115,7 +117,11 @@ EnsembleResult run_ensemble(const Scenario& scenario, std::optional<std::int64_t
     chunk.rows.resize(static_cast<std::size_t>(end - start));
     chunk.samples.resize(chunk.rows.size());
     std::iota(chunk.samples.begin(), chunk.samples.end(), start);
-    std::vector<EnsembleSample> rows = ensemble_rows(chunk, out.options, threads);
+    // Progress (and with it Ctrl-C) is told inside a part too: a part may take minutes.
+    const BatchProgress within = [&](std::size_t done, std::size_t) {
+      progress(start + static_cast<std::int64_t>(done), total);
+    };
+    std::vector<EnsembleSample> rows = ensemble_rows(chunk, out.options, threads, progress ? within : BatchProgress());
     out.samples.insert(out.samples.end(), std::make_move_iterator(rows.begin()), std::make_move_iterator(rows.end()));
     if (progress) progress(end, total);
   }

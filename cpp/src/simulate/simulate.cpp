@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "encounter_guard.hpp"
+#include "swarmc/simulate/batch.hpp"
 #include "flight.hpp"
 #include "swarmc/simulate/integration_hooks.hpp"
 #include "swarmc/simulate/step_polynomial.hpp"
@@ -74,7 +75,7 @@ class Integration {
         settings_(resolve(options, scenario)),
         res_(prepared_result(scenario, settings_)),
         guard_(scenario.field, settings_.pair_tolerance, settings_.obstacle_search == ObstacleSearch::Cells),
-        interrupted_(options.interrupted),
+        interrupted_(with_batch_stop(options.interrupted)),  // a batch's job stops with its batch
         lost_x_(3 * n_),
         lost_work_(n_),
         lost_delta_v_(n_),

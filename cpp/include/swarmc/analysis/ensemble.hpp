@@ -56,8 +56,9 @@ struct EnsembleResult {
   std::vector<std::pair<std::string, std::int64_t>> violations_by_constraint() const;
 };
 
-// Called between parts of the batch with the samples done so far; it may
-// throw to stop the ensemble (the Python bindings raise KeyboardInterrupt so).
+// Called with the samples done so far, between parts of the batch and within
+// them every kBatchProgressSeconds (batch.hpp); it may throw to stop the
+// ensemble (the Python bindings raise KeyboardInterrupt so, the CLI stops on Ctrl-C).
 using EnsembleProgress = std::function<void(std::int64_t done, std::int64_t total)>;
 
 // Samples 0..S-1 of the scenario's [uncertainty] (S: `samples`, else the
@@ -84,6 +85,7 @@ EnsembleResult run_ensemble(const Scenario& scenario, std::optional<std::int64_t
 EnsembleResult prepare_ensemble(const Scenario& scenario, std::optional<std::int64_t> samples,
                                 std::optional<std::int64_t> seed,
                                 const std::vector<std::pair<std::string, double>>& params, SolverOptions options);
-std::vector<EnsembleSample> ensemble_rows(const SimulationChunk& chunk, SolverOptions options, int threads = 0);
+std::vector<EnsembleSample> ensemble_rows(const SimulationChunk& chunk, SolverOptions options, int threads = 0,
+                                          const BatchProgress& progress = {});
 
 }  // namespace swarmc

@@ -24,9 +24,30 @@ constexpr long long kMaxThreads = 1024;
 // is the value as the caller wrote it, when that is not a long long.
 int checked_threads(long long threads, const std::string& key = "threads", const std::string& shown = "");
 
-// body(k) for k in [0, n) over `threads` OpenMP threads (0: OpenMP's default).
+// Stopping a batch early (Ctrl-C). A face installs the check its signals
+// need (the Python module: PyErr_CheckSignals, which sees Ctrl-C only on
+// Python's main thread); `progress` of a batch may throw to stop it too. Both
+// are asked on the batch's own thread (the one that called parallel_for),
+// between its jobs and inside its simulations, at most every
+// kInterruptCheckSeconds (progress: kBatchProgressSeconds); the other
+// threads' simulations stop at their next check (SimulationInterrupted),
+// no job starts after, and parallel_for throws SimulationInterrupted (or what
+// progress threw): a batch never returns results with holes. A batch run in
+// a job of another batch stops with it. Without a check and a progress, a
+// batch is never asked anything.
+void set_batch_interrupt(std::function<bool()> interrupted);
+// Called with the jobs done so far; it may throw to stop the batch.
+using BatchProgress = std::function<void(std::size_t done, std::size_t total)>;
+constexpr double kBatchProgressSeconds = 0.1;
+
+// body(k) for k in [0, n) over `threads` OpenMP threads (0: OpenMP's default),
+// stopped as above (body itself must not throw).
 // Dynamic schedule: simulation costs differ widely between jobs.
-void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body,
+                  const BatchProgress& progress = {});
+// `interrupted` (a SolverOptions hook, maybe unset) joined with the stop of
+// the batch the calling thread works for: what a simulation asks.
+std::function<bool()> with_batch_stop(std::function<bool()> interrupted);
 
 // One chunk of a simulation batch: a scenario and parameter rows over
 // `names` (each row one simulation; no names and one empty row: the scenario
@@ -57,6 +78,6 @@ struct BatchOutcome {
 // thread count, a row whose length differs from its chunk's names, or a
 // chunk's samples that are not one per row or need an [uncertainty] it lacks.
 std::vector<BatchOutcome> simulate_batch(const std::vector<SimulationChunk>& chunks, const SolverOptions& options,
-                                         int threads = 0);
+                                         int threads = 0, const BatchProgress& progress = {});
 
 }  // namespace swarmc

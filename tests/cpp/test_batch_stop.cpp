@@ -1,0 +1,92 @@
+// Stopping a batch (simulate/batch.hpp): the installed check and a
+// progress that throws stop every thread's simulations within a few of its
+// checks, and are asked only on the batch's own thread.
+#include <catch2/catch.hpp>
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include "swarmc/analysis/ensemble.hpp"
+#include "swarmc/analysis/evaluate.hpp"
+#include "swarmc/simulate/batch.hpp"
+
+using namespace swarmc;
+
+namespace {
+
+// The paper's swarm with dispersions: about 20 ms a sample, so 4,000 samples take a minute.
+Scenario dispersed() {
+  Scenario s = Scenario::paper();
+  s.uncertainty = Uncertainty{};
+  s.uncertainty->launch_position = 0.02;
+  s.uncertainty->obstacle_position = 0.5;
+  return s;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Installs `check` for the scope of a test (the batches of every test after see none).
+struct Installed {
+  explicit Installed(std::function<bool()> check) { set_batch_interrupt(std::move(check)); }
+  ~Installed() { set_batch_interrupt({}); }
+};
+
+}  // namespace
+
+TEST_CASE("the installed check stops a batch on every thread, asked on the batch's thread only", "[batch]") {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<bool> elsewhere{false};
+  std::atomic<int> asked{0};
+  const Installed installed([&] {
+    if (std::this_thread::get_id() != caller) elsewhere = true;
+    ++asked;
+    return seconds_since(t0) > 0.3;
+  });
+  const Problem problem(dispersed());
+  // 4,000 validation samples on two threads: a minute of work, stopped after 0.3 s.
+  CHECK_THROWS_AS(evaluate_samples(problem, {problem.space().initial}, 4000, std::nullopt, 2), SimulationInterrupted);
+  const double took = seconds_since(t0);
+  CHECK(took < 0.3 + 1.0);  // a few checks of 20 ms, a loaded machine's margin
+  CHECK_FALSE(elsewhere);
+  CHECK(asked > 2);
+}
+
+TEST_CASE("a progress that throws stops an ensemble inside its first part, with its exception", "[batch][ensemble]") {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::int64_t calls = 0, last_done = -1;
+  // 20,000 samples: parts of 2,000, half a minute each on two threads.
+  const EnsembleProgress stop_at = [&](std::int64_t done, std::int64_t total) {
+    CHECK(total == 20000);
+    CHECK(done >= last_done);
+    last_done = done;
+    ++calls;
+    if (seconds_since(t0) > 0.3) throw std::range_error("stop");
+  };
+  CHECK_THROWS_AS(run_ensemble(dispersed(), 20000, std::nullopt, {}, {}, 2, stop_at), std::range_error);
+  CHECK(seconds_since(t0) < 0.3 + 1.0);
+  CHECK(calls >= 2);  // told within the part, every kBatchProgressSeconds
+  CHECK(last_done < 2000);
+}
+
+TEST_CASE("a check that never stops leaves a batch's results bit for bit", "[batch]") {
+  Scenario s = dispersed();
+  s.simulation.t_final = 20.0;
+  const Problem problem(s);
+  const std::vector<std::vector<double>> x = {problem.space().initial};
+  const auto plain = evaluate_samples(problem, x, 30, std::nullopt, 2);
+  std::atomic<int> asked{0};
+  const Installed installed([&] {
+    ++asked;
+    return false;
+  });
+  const auto checked = evaluate_samples(problem, x, 30, std::nullopt, 2);
+  for (std::size_t k = 0; k < 30; ++k) {
+    CHECK(checked[0][k].fitness == plain[0][k].fitness);
+    CHECK(checked[0][k].violation == plain[0][k].violation);
+  }
+  CHECK(asked > 0);
+}

@@ -1,0 +1,139 @@
+"""Ctrl-C reaches every long phase on the paper scenario (its stochastic
+version, 17 ms a simulation): an ensemble, a validation ensemble, a robust
+optimisation's generation (keeping the best so far), the robust job and the
+CLI's ensemble. Each test sends a real SIGINT to a subprocess in the middle
+of work that would run for minutes and times how long it takes to stop.
+
+The engine asks for Ctrl-C every 20 ms of a simulation and hands the stop to
+every thread (simulate/batch.hpp): stopping takes a few tens of ms on an idle
+machine. The bound leaves room for a loaded CI machine and for the process to
+exit; a check once every tenth of the samples (the earlier ensembles) took
+4 s to react to 3,000 samples and never to 100,000 within the bound."""
+
+import json
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+
+import swarmc
+from swarmc import robust
+
+STOPPED_WITHIN = 3.0  # seconds from SIGINT to the end of the process
+
+
+def interrupted(args, wait_for="ready", delay=1.0):
+    """Runs args, waits for a stdout line starting with `wait_for` and `delay` seconds more,
+    sends SIGINT; (seconds until it ended, return code, stdout after the line, stderr)."""
+    child = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        while True:
+            line = child.stdout.readline()
+            assert line, f"ended before {wait_for!r}: {child.stderr.read()}"
+            if line.startswith(wait_for):
+                break
+        time.sleep(delay)
+        assert child.poll() is None, "finished before the signal: make its work longer"
+        sent = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=120)
+        return time.monotonic() - sent, child.returncode, out, err
+    finally:
+        child.kill()
+
+
+def python(code):
+    return [sys.executable, "-c", textwrap.dedent(code)]
+
+
+@pytest.mark.parametrize("progress", [False, True])
+def test_ctrl_c_stops_a_long_ensemble(progress):
+    # 100,000 samples: 15 minutes on two threads.
+    seconds, code, out, err = interrupted(python(f"""
+        import swarmc
+        from swarmc.robust import stochastic_paper
+        sc = stochastic_paper()
+        print("ready", flush=True)
+        swarmc.ensemble(sc, samples=100000, threads=2, progress={progress})
+        print("finished")
+        """))
+    assert "KeyboardInterrupt" in err.splitlines()[-1] and "finished" not in out
+    assert seconds < STOPPED_WITHIN
+
+
+def test_ctrl_c_stops_a_validation_ensemble():
+    seconds, code, out, err = interrupted(python("""
+        from swarmc.robust import out_of_sample, stochastic_paper
+        sc = stochastic_paper()
+        print("ready", flush=True)
+        out_of_sample(sc, samples=100000, threads=2)
+        print("finished")
+        """))
+    assert "KeyboardInterrupt" in err.splitlines()[-1] and "finished" not in out
+    assert seconds < STOPPED_WITHIN
+
+
+def test_ctrl_c_in_a_robust_generation_keeps_the_best_so_far():
+    # 8 candidates x 32 training samples: about 2 s a generation on two threads; the signal
+    # lands inside generation 1, whose batch is dropped.
+    seconds, code, out, err = interrupted(python("""
+        import json, swarmc
+        from swarmc.robust import stochastic_paper
+        r = swarmc.optimize(stochastic_paper(), "ga", population=8, max_evaluations=10**6, threads=2,
+                            robust={"samples": 32, "validation_samples": 0}, progress=False,
+                            callback=lambda rec: print("generation", rec["generation"], flush=True))
+        print(json.dumps({"message": r.message, "fun": r.fun, "ngen": r.ngen, "nfev": r.nfev}))
+        """), wait_for="generation 0", delay=0.3)
+    assert code == 0, err
+    r = json.loads(out.splitlines()[-1])
+    last = r["ngen"] - 1
+    assert r["message"] == f"interrupted (Ctrl-C) after generation {last}"
+    assert r["nfev"] >= 8 * 32 and r["nfev"] % 32 == 0 and r["fun"] > 0  # whole generations only
+    # The result re-evaluates the initial set and the incumbent on the training samples (64 simulations).
+    assert seconds < STOPPED_WITHIN
+
+
+def test_ctrl_c_ends_the_robust_job_in_its_validation(tmp_path):
+    # The job starts with the initial set's 500 validation samples (several seconds).
+    seconds, code, out, err = interrupted([sys.executable, "-u", "-m", "swarmc.robust", "--variant", "paper",
+                                           "--out", str(tmp_path / "out")], wait_for="", delay=1.0)
+    assert code == robust.INTERRUPTED
+    assert err.strip().splitlines()[-1] == "python -m swarmc.robust: error: interrupted"
+    assert seconds < STOPPED_WITHIN
+
+
+def test_an_interrupted_optimisation_ends_the_robust_job_with_its_best_so_far(capsys):
+    # What the job does when Ctrl-C stops one of its optimisations (here the callback raises it,
+    # as Python's handler does): it prints the best so far and stops instead of validating.
+    sc = robust.stochastic_paper().replace(simulation={"t_final": 20.0, "rtol": 1e-6, "atol": 1e-8},
+                                           constraints={"formation_tolerance": 5.0})
+
+    def ctrl_c(record):
+        if record["generation"] == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        robust._optimized("nominal ga", sc, seed=1, population=4, max_evaluations=100, callback=ctrl_c)
+    line = capsys.readouterr().out.strip()
+    assert line.startswith("nominal ga: interrupted (Ctrl-C) after generation 1; the best so far: fuel ")
+    assert "C_h=" in line
+
+
+def test_ctrl_c_stops_the_clis_ensemble(tmp_path):
+    path = tmp_path / "dispersed.toml"
+    robust.stochastic_paper().save(path)
+    seconds, code, out, err = interrupted(["sh", "-c", f"echo ready; exec swarmc_cli ensemble {path} "
+                                                       "--samples 100000 --threads 2"])
+    assert code == 130 and err.strip() == "swarmc_cli: error: interrupted"
+    assert seconds < STOPPED_WITHIN
+
+
+def test_an_uninterrupted_ensemble_is_unchanged_by_the_checks():
+    # The stop checks read the clock, never the numbers: the same bits as the samples run one by one.
+    sc = robust.stochastic_paper().replace(simulation={"t_final": 10.0})
+    e = swarmc.ensemble(sc, samples=6, threads=2, progress=False)
+    for k in range(6):
+        assert e.fuel[k] == swarmc.simulate(e.scenario(k)).total_fuel
