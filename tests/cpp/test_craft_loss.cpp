@@ -140,15 +140,27 @@ TEST_CASE("under \"lose\" a run without contacts gives the same bits as under \"
   CHECK(lose.positions == none.positions);
 }
 
-TEST_CASE("craft launched in contact are lost at t = 0", "[simulate][loss]") {
+TEST_CASE("craft launched in contact are lost at t = 0; launched inside, refused", "[simulate][loss]") {
+  // Craft 2 touches the obstacle at launch: |x| = R + rho = 0.75 exactly, a clearance of 0.
   Scenario s = head_on(3.0);
   s.positions.push_back(Vec3(0.0, 5.0, 0.0));
-  s.field.obstacles.push_back({Vec3(0.0, 5.5, 0.0), Vec3::Zero(), 1.0, 1.0, 0.25});
+  s.field.obstacles.push_back({Vec3(0.0, 5.75, 0.0), Vec3::Zero(), 1.0, 1.0, 0.25});
   const SimulationResult r = simulate(s);
   REQUIRE(r.lost.size() >= 1);
   CHECK(r.lost[0].craft == 2);
   CHECK(r.lost[0].time == 0.0);
   CHECK(r.lost[0].cause == LossCause::Obstacle);
   CHECK(r.lost[0].other == 0);
-  CHECK(r.min_clearance.value == 0.0);
+  CHECK(r.min_clearance.value == 0.0);  // the true clearance at the touch
+  // 0.25 m closer the radii overlap (clearance -0.25 m): the scenario is
+  // refused by validation (as every face validates), under either collisions
+  // model, rather than reported with a clearance of 0 that max_lost = 1 would accept.
+  s.field.obstacles[0].position = Vec3(0.0, 5.5, 0.0);
+  s.constraints.max_lost = 1;
+  const std::string why = "obstacles[0].position = [0.0, 5.5, 0.0]: craft 2 starts inside the obstacle "
+                          "(clearance -0.25 m at t = 0)";
+  CHECK_THROWS_WITH(s.validate(), why);
+  s.collision_model = CollisionModel::None;
+  CHECK_THROWS_WITH(s.validate(), why);
+  CHECK_THROWS_WITH(parse_scenario(to_toml(s)), why);
 }

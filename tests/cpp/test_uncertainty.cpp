@@ -145,29 +145,32 @@ TEST_CASE("zero sigmas give the nominal scenario", "[uncertainty]") {
 }
 
 TEST_CASE("an invalid draw is redrawn, so that every sample is valid", "[uncertainty]") {
-  // Craft 1 starts 1.5 m from an obstacle of radius 1 and moves by 0.5 m per
-  // axis: a first draw puts it inside in roughly one sample of ten, so 300
-  // samples without a craft inside prove the redraw.
+  // Craft 1 (radius 0.5) starts 2 m from an obstacle of radius 1 and moves by
+  // 0.5 m per axis: a first draw makes the two overlap in roughly one sample
+  // of ten, so 300 samples without an overlap prove the redraw.
   Scenario s = parse_scenario(R"(
 [swarm]
 positions = [[0.0, 0.0, 0.0], [3.0, 0.0, 0.0]]
 [[obstacles]]
-position = [4.5, 0.0, 0.0]
+position = [5.0, 0.0, 0.0]
 radius = 1.0
 [uncertainty]
 launch_position = 0.5
 )");
+  std::int64_t near = 0;
   for (std::int64_t i = 0; i < 300; ++i) {
     const Scenario d = sample_scenario(s, i);
     INFO("sample " << i);
-    CHECK((d.positions[1] - d.field.obstacles[0].position).norm() >= 1.0);
+    const double distance = (d.positions[1] - d.field.obstacles[0].position).norm();
+    CHECK(distance >= 1.5);
+    near += distance < 1.7;
     CHECK(invalid_draw(d).empty());
   }
-  // A draw that can never be valid is refused, naming the sample.
-  s.uncertainty->launch_position = 0.0;
+  CHECK(near > 0);  // draws close to the obstacle were kept: only the overlapping ones were redrawn
+  // A scenario that starts so is refused before any draw, naming the craft and the obstacle.
   s.positions[1] = Vec3(4.0, 0.0, 0.0);
-  CHECK_THROWS_WITH(sample_scenario(s, 3),
-                    Catch::Contains("uncertainty sample 3 (seed 1)") && Catch::Contains("craft 1 starts inside"));
+  CHECK_THROWS_WITH(sample_scenario(s, 3), Catch::StartsWith("obstacles[0].position = [5.0, 0.0, 0.0]: craft 1 "
+                                                             "starts inside the obstacle (clearance -0.5 m at t = 0)"));
   CHECK_THROWS_AS(sample_scenario(Scenario::paper(), 0), ScenarioError);
 }
 

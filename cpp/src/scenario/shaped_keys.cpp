@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <map>
 #include <ostream>
 
@@ -135,14 +136,27 @@ ScenarioKey obstacles_key() {
                                                 [](auto& s) -> auto& { return s.field.obstacles; });
   // The paper's craft 0 starts at (0, 4, 0).
   k.invalid_examples = {"[{ position = [0.0, 4.0, 0.0] }]", "[{ L = 1.0 }]", "3"};
+  // A craft that starts inside an obstacle (a negative clearance at t = 0,
+  // MODEL.md section 3's |x_im| - R_m - rho) is refused rather than flown: no
+  // flight starts inside a body, no parameter set can move it out (the launch
+  // is not optimised), and under collisions model "lose" it would be lost at
+  // t = 0, so that max_lost, not min_clearance, would judge it. Ensemble
+  // draws and obstacle fields already redraw such a start (sections 7, 8).
   k.check = [check = std::move(k.check)](const Scenario& s, const std::string& key) {
     check(s, key);
     for (std::size_t m = 0; m < s.field.obstacles.size(); ++m) {
       const Obstacle& o = s.field.obstacles[m];
-      for (std::size_t i = 0; i < s.positions.size(); ++i)
-        if (s.positions[i] == o.position)
-          fail(indexed(key, m) + ".position", show(o.position),
-               "craft " + std::to_string(i) + " starts at the obstacle's centre");
+      for (std::size_t i = 0; i < s.positions.size(); ++i) {
+        const double clearance = (s.positions[i] - o.position).norm() - o.radius - s.craft_radius;
+        if (!(s.positions[i] == o.position) && !(clearance < 0.0)) continue;
+        char depth[32];  // a derived number: six digits say it (the exact one would show the roundoff)
+        std::snprintf(depth, sizeof depth, "%.6g", clearance);
+        fail(indexed(key, m) + ".position", show(o.position),
+             "craft " + std::to_string(i) +
+                 (s.positions[i] == o.position ? " starts at the obstacle's centre"
+                                               : std::string(" starts inside the obstacle (clearance ") + depth +
+                                                     " m at t = 0)"));
+      }
     }
   };
   return k;

@@ -68,16 +68,12 @@ std::string sample_name(std::int64_t index, std::int64_t seed) {
 }  // namespace
 
 std::string invalid_draw(const Scenario& s) {
+  // validate() refuses a craft that starts inside an obstacle too (its radius and the craft's overlap).
   try {
     s.validate();
   } catch (const ScenarioError& e) {
     return e.what();
   }
-  const std::vector<Obstacle>& obstacles = s.field.obstacles;
-  for (std::size_t i = 0; i < s.positions.size(); ++i)
-    for (std::size_t m = 0; m < obstacles.size(); ++m)
-      if ((s.positions[i] - obstacles[m].position).norm() < obstacles[m].radius)
-        return "craft " + std::to_string(i) + " starts inside obstacle " + std::to_string(m);
   return "";
 }
 

@@ -30,8 +30,8 @@ constexpr int kMaxSampleAttempts = 1000;
 // (craft 0 x, y, z, craft 1 x, ...), then each obstacle's position offset,
 // then each obstacle's velocity offset; every number is drawn whatever the
 // sigmas (a zero sigma adds nothing). A draw is invalid when the scenario
-// fails validate() (coincident craft, ...) or a craft starts inside an
-// obstacle's radius; it is then redrawn from the stream's next values (the
+// fails validate() (coincident craft, a craft that starts inside an obstacle:
+// the two radii overlap, ...); it is then redrawn from the stream's next values (the
 // whole set again, in the same order), at most kMaxSampleAttempts times.
 //
 // Throws ScenarioError when s has no [uncertainty], when s itself is invalid,
@@ -46,8 +46,7 @@ Scenario sample_scenario(const Scenario& s, std::int64_t index, std::optional<st
 // not enter: every sample's field is a fresh draw.
 std::int64_t sample_field_seed(std::int64_t seed, std::int64_t index, std::size_t field);
 
-// Why a scenario is not a valid draw ("" when it is): validate()'s message,
-// or the first craft that starts inside an obstacle.
+// Why a scenario is not a valid draw ("" when it is): validate()'s message.
 std::string invalid_draw(const Scenario& s);
 
 // The seed of a validation ensemble, independent of the training ensemble of
