@@ -101,9 +101,15 @@ TEST_CASE("craft aimed at each other are lost together at the contact time", "[s
     CHECK(r.lost[k].other == 1 - k);
     CHECK(r.lost[k].cause == LossCause::Craft);
     CHECK(r.lost[k].time == r.lost[0].time);
-    CHECK(std::fabs(r.lost[k].position[0]) == Approx(s.craft_radius).margin(1e-9));
+    // The contact is located as the root |x_01| = 2 rho: each craft at rho from the origin, to roundoff.
+    CHECK(std::fabs(r.lost[k].position[0]) == Approx(s.craft_radius).epsilon(0).margin(1e-14));
   }
-  CHECK(r.lost[0].time == Approx(expected).margin(1e-7));
+  // Measured 9.3e-13 s against the quadrature (the root on the step
+  // interpolant at rtol = 1e-11 of a 2.5 s flight; Simpson's rule with 20,000
+  // intervals is far closer): a few times that, so a root found a step late
+  // or early fails. epsilon(0): Approx's default relative 1.2e-5 (3e-5 s
+  // here) would otherwise stand beside the margin.
+  CHECK(r.lost[0].time == Approx(expected).epsilon(0).margin(5e-12));
   CHECK(r.survivors == 0);
   CHECK(r.formation_error == 0.0);
   // The contact is at the bound 2 rho exactly; the two losses are the violation.

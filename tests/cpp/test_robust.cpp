@@ -11,6 +11,7 @@
 #include "swarmc/io/report.hpp"
 #include "swarmc/analysis/robust.hpp"
 #include "swarmc/scenario/uncertainty.hpp"
+#include "wilson_table.hpp"
 
 using namespace swarmc;
 
@@ -182,6 +183,9 @@ TEST_CASE("the validation statistics are those of sample_scenario + simulate on 
   CHECK(v->quantile == Approx(sorted[9] + (h - 9) * (sorted[10] - sorted[9])).epsilon(1e-14));
   CHECK(v->violating == violating);
   CHECK(v->p_violation.p == static_cast<double>(violating) / 12.0);
+  const WilsonBounds& w = kWilsonOf12[static_cast<std::size_t>(violating)];  // scipy's interval
+  CHECK(v->p_violation.lower == Approx(w.lower).epsilon(1e-13).margin(1e-16));
+  CHECK(v->p_violation.upper == Approx(w.upper).epsilon(1e-13));
   // The validation ensemble is not the training one.
   CHECK(v->fuel[0] != problem.evaluate(x).statistics->fuel[0]);
   // Validation happens only for a robust problem with validation samples.

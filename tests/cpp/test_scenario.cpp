@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "swarmc/scenario/scenario.hpp"
 #include "test_scenario_error_of.hpp"
@@ -18,6 +19,29 @@ TEST_CASE("the packaged paper scenario is MODEL.md section 4", "[scenario]") {
   CHECK(s.constraints.min_separation == 1.0);
   CHECK(s.output_times().size() == 601);
   CHECK(s.output_times().back() == 60.0);
+  // The rest of the section's table, value by value (the file and Scenario::paper()
+  // agree above, but a default both inherit would slip past that).
+  CHECK(s.mass == 1.0);
+  CHECK(s.craft_radius == 0.5);
+  CHECK(s.launch.center == Vec3(0, 0, 0));
+  CHECK(s.launch.radius == 4.0);
+  CHECK(s.launch.normal == Vec3(1, 0, 0));
+  CHECK(s.field.center == Vec3(0, 0, 0));  // c_0
+  CHECK(s.field.velocity == Vec3(1, 0, 0));  // u_c
+  const Potential& p = s.field.potential;
+  CHECK((std::vector<double>{p.a, p.b, p.c, p.C_h, p.C_e, p.L_e, p.r}) ==
+        std::vector<double>{1, 0, 0, 1, 1.5, 1.5, 10});  // the paper's initial set
+  CHECK((std::vector<double>{p.mu, p.C_r, p.L_r}) == std::vector<double>{0.1, 2, 1});
+  const Vec3 centres[] = {Vec3(10, 0, 9.5), Vec3(18, -9, -3), Vec3(26, 5, -8.5)};
+  for (std::size_t m = 0; m < 3; ++m) {
+    const Obstacle& o = s.field.obstacles[m];
+    CHECK(o.position == centres[m]);
+    CHECK(o.velocity == Vec3::Zero());  // static
+    CHECK((std::vector<double>{o.C, o.L, o.radius}) == std::vector<double>{10, 2, 1.5});
+  }
+  CHECK(s.simulation.t_final == 60.0);
+  CHECK(s.constraints.min_clearance == 0.0);
+  CHECK(s.constraints.formation_tolerance == 0.5);
 }
 
 TEST_CASE("launch basis when the normal is along z", "[scenario]") {

@@ -2,6 +2,7 @@
 // observables (a check only, never the method: MODEL.md section 10).
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -67,11 +68,20 @@ std::vector<double> differences(const Scenario& s, const std::string& name, std:
 // absolute noise in every component (the fuel's jitter over h, ~1e-6 here),
 // so a component far below the largest is held at that scale.
 // Both integrators: auto (Adams, or BDF with the delta-v sensitivities) and BDF.
+// A derivative is compared only where every perturbed run kept its active
+// pair (across a switch the differences straddle a kink) and the run gives
+// one. Neither skip may hide a defect (gradients gone, pairs that always
+// switch): every observable the scenario measures must be compared in every
+// run, for every parameter, as each case is built to allow; max_craft_delta_v's
+// derivatives come only with the delta-v sensitivities (its metric or its budget).
 void check_against_differences(const Scenario& s, const std::vector<std::string>& wrt, double relative_step = 2e-4) {
   SolverOptions bdf = tight();
   bdf.integrator = Integrator::BDF;
   const SensitivityResult runs[] = {sensitivity(s, wrt, tight()), sensitivity(s, wrt, bdf)};
   const char* names[] = {"total_fuel", "min_separation", "min_clearance", "formation_error", "max_craft_delta_v"};
+  const bool delta_v = s.simulation.fuel_metric == FuelMetric::DeltaV || s.constraints.max_craft_delta_v;
+  const std::array<bool, kObserved> measured = {true, s.count() > 1, !s.field.obstacles.empty(), true, delta_v};
+  std::array<std::size_t, kObserved> compared{};
   for (std::size_t k = 0; k < wrt.size(); ++k) {
     std::vector<bool> same_active;
     const std::vector<double> fd = differences(s, wrt[k], same_active, relative_step);
@@ -86,8 +96,13 @@ void check_against_differences(const Scenario& s, const std::vector<std::string>
         INFO(names[m] << " by " << wrt[k] << " (" << r.result.stats.integrator << "): exact " << g
                       << ", differences " << fd[m]);
         CHECK(std::fabs(g - fd[m]) <= 1e-5 * std::max(std::fabs(g), 0.1 * largest));
+        ++compared[m];
       }
     }
+  }
+  for (std::size_t m = 0; m < kObserved; ++m) {
+    INFO(names[m] << ": compared " << compared[m] << " times of " << 2 * wrt.size() << " runs");
+    CHECK(compared[m] == (measured[m] ? 2 * wrt.size() : 0));
   }
 }
 

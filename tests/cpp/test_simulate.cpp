@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -25,7 +26,45 @@ SolverOptions tolerances(double rtol, double atol, Integrator m = Integrator::Au
   return o;
 }
 
+// MODEL.md section 3's formation error, written out apart from the engine:
+// with y = x - c(t_f), the distance to the ring sqrt((k.y)^2 + (|yn| - r)^2)
+// (k the unit axis, yn = y - (k.y) k), or to the sphere | |y| - r | when
+// k = 0; the largest over the craft.
+double formation_error_at(const Scenario& s, const double* x, double t) {
+  const Potential& p = s.field.potential;
+  const Vec3 k(p.a, p.b, p.c), centre = s.field.center + s.field.velocity * t;
+  double largest = 0.0;
+  for (std::size_t i = 0; i < s.count(); ++i) {
+    const Vec3 y = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - centre;
+    double d = std::fabs(y.norm() - p.r);
+    if (k.norm() > 0.0) {
+      const Vec3 axis = k / k.norm();
+      const double along = axis.dot(y);
+      d = std::hypot(along, (y - along * axis).norm() - p.r);
+    }
+    largest = std::max(largest, d);
+  }
+  return largest;
+}
+
 }  // namespace
+
+TEST_CASE("the formation error is MODEL.md's, recomputed from the final positions", "[simulate]") {
+  // The paper's axis, a tilted one and the sphere, each short of formed (an error of centimetres to metres).
+  for (const Vec3& k : {Vec3(1, 0, 0), Vec3(0.8, 0.3, -0.2), Vec3(0, 0, 0)}) {
+    INFO("k = " << k.transpose());
+    Scenario s = small_paper(12.0);
+    s.field.potential.a = k.x();
+    s.field.potential.b = k.y();
+    s.field.potential.c = k.z();
+    const SimulationResult r = simulate(s);
+    REQUIRE(r.t.back() == 12.0);
+    const double expected = formation_error_at(s, &r.positions[(r.t.size() - 1) * 3 * s.count()], 12.0);
+    CHECK(expected > 1e-2);
+    // The same quantities summed in another order: roundoff of 10 m distances.
+    CHECK(r.formation_error == Approx(expected).epsilon(0).margin(1e-12));
+  }
+}
 
 TEST_CASE("work equals m times the total variation of |v|^2/2", "[simulate][slow]") {
   Scenario s = small_paper(30.0);

@@ -12,6 +12,7 @@
 #include "swarmc/base/statistics.hpp"
 #include "swarmc/scenario/uncertainty.hpp"
 #include "test_scenario_error_of.hpp"
+#include "wilson_table.hpp"
 
 using namespace swarmc;
 
@@ -240,6 +241,13 @@ TEST_CASE("the Wilson interval of hand-computed cases", "[statistics]") {
   const Proportion all = wilson_interval(20, 20);
   CHECK(all.upper == 1.0);
   CHECK(all.lower == Approx(1.0 - z2 / (20.0 + z2)).epsilon(1e-14));
+  // Every count of 12 against scipy's.
+  for (const WilsonBounds& w : kWilsonOf12) {
+    INFO(w.k << " of 12");
+    const Proportion p = wilson_interval(w.k, 12);
+    CHECK(p.lower == Approx(w.lower).epsilon(1e-13).margin(1e-16));
+    CHECK(p.upper == Approx(w.upper).epsilon(1e-13));
+  }
   CHECK_THROWS_AS(wilson_interval(3, 2), std::invalid_argument);
   CHECK_THROWS_AS(wilson_interval(0, 0), std::invalid_argument);
 }
@@ -311,6 +319,10 @@ TEST_CASE("an ensemble's rows are its samples' simulations and its statistics th
   CHECK(formation < 12);
   CHECK(e.violations_by_constraint()[2] == std::make_pair(std::string("formation_tolerance"), formation));
   CHECK(e.p_violation().p == static_cast<double>(e.violating()) / 12.0);
+  // The interval of the ensemble's own count against scipy's (the same closed form, in another order).
+  const WilsonBounds& w = kWilsonOf12[static_cast<std::size_t>(e.violating())];
+  CHECK(e.p_violation().lower == Approx(w.lower).epsilon(1e-13).margin(1e-16));
+  CHECK(e.p_violation().upper == Approx(w.upper).epsilon(1e-13));
   CHECK_THROWS_AS(run_ensemble(Scenario::paper(), 4, std::nullopt, {}, {}), ScenarioError);
   CHECK_THROWS_WITH(run_ensemble(s, 0, std::nullopt, {}, {}), Catch::StartsWith("uncertainty.samples = 0"));
 }
