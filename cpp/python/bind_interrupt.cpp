@@ -13,7 +13,10 @@ namespace py = pybind11;
 namespace swarmc_python {
 
 void bind_interrupt(py::module_&) {
-  swarmc::set_batch_interrupt([] {
+  const auto main_thread = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  swarmc::set_batch_interrupt([main_thread] {
+    // Elsewhere there is nothing to ask (Python's handlers run on its main thread only), and the GIL to wait for.
+    if (PyThread_get_thread_ident() != main_thread) return false;
     py::gil_scoped_acquire gil;
     return PyErr_CheckSignals() != 0;
   });

@@ -2,13 +2,15 @@
 version, 17 ms a simulation): an ensemble, a validation ensemble, a robust
 optimisation's generation (keeping the best so far), the robust job and the
 CLI's ensemble. Each test sends a real SIGINT to a subprocess in the middle
-of work that would run for minutes and times how long it takes to stop.
+of work that would run for minutes and times how long it takes to stop: to
+the KeyboardInterrupt (or the result) in the subprocess where it can print
+the time, else to the end of the process.
 
 The engine asks for Ctrl-C every 20 ms of a simulation and hands the stop to
 every thread (simulate/batch.hpp): stopping takes a few tens of ms on an idle
-machine. The bound leaves room for a loaded CI machine and for the process to
-exit; a check once every tenth of the samples (the earlier ensembles) took
-4 s to react to 3,000 samples and never to 100,000 within the bound."""
+machine (BENCHMARKS.md 7h). The bound leaves room for a loaded CI machine; a
+check once every tenth of the samples (the earlier ensembles) took 4 s to
+react to 3,000 samples and never to 100,000 within the bound."""
 
 import json
 import signal
@@ -22,12 +24,13 @@ import pytest
 import swarmc
 from swarmc import robust
 
-STOPPED_WITHIN = 3.0  # seconds from SIGINT to the end of the process
+STOPPED_WITHIN = 2.5  # seconds from SIGINT to the stop (a loaded 2-core machine took up to 1 s)
 
 
 def interrupted(args, wait_for="ready", delay=1.0):
     """Runs args, waits for a stdout line starting with `wait_for` and `delay` seconds more,
-    sends SIGINT; (seconds until it ended, return code, stdout after the line, stderr)."""
+    sends SIGINT; (seconds from the signal to the child's "stopped AT" line, or else to its
+    end; return code, stdout after the line, stderr)."""
     child = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         while True:
@@ -37,10 +40,12 @@ def interrupted(args, wait_for="ready", delay=1.0):
                 break
         time.sleep(delay)
         assert child.poll() is None, "finished before the signal: make its work longer"
-        sent = time.monotonic()
+        sent = time.monotonic()  # CLOCK_MONOTONIC: the same clock in the child
         child.send_signal(signal.SIGINT)
         out, err = child.communicate(timeout=120)
-        return time.monotonic() - sent, child.returncode, out, err
+        ended = time.monotonic()
+        stops = [float(w.split()[1]) for w in out.splitlines() if w.startswith("stopped ")]
+        return (stops[0] if stops else ended) - sent, child.returncode, out, err
     finally:
         child.kill()
 
@@ -55,45 +60,54 @@ def test_ctrl_c_stops_a_long_ensemble(progress):
     seconds, code, out, err = interrupted(python(f"""
         import swarmc
         from swarmc.robust import stochastic_paper
+        import time
         sc = stochastic_paper()
         print("ready", flush=True)
-        swarmc.ensemble(sc, samples=100000, threads=2, progress={progress})
-        print("finished")
+        try:
+            swarmc.ensemble(sc, samples=100000, threads=2, progress={progress})
+            print("finished")
+        except KeyboardInterrupt:
+            print("stopped", time.monotonic())
         """))
-    assert "KeyboardInterrupt" in err.splitlines()[-1] and "finished" not in out
+    assert code == 0 and "finished" not in out, err
     assert seconds < STOPPED_WITHIN
 
 
 def test_ctrl_c_stops_a_validation_ensemble():
     seconds, code, out, err = interrupted(python("""
+        import time
         from swarmc.robust import out_of_sample, stochastic_paper
         sc = stochastic_paper()
         print("ready", flush=True)
-        out_of_sample(sc, samples=100000, threads=2)
-        print("finished")
+        try:
+            out_of_sample(sc, samples=100000, threads=2)
+            print("finished")
+        except KeyboardInterrupt:
+            print("stopped", time.monotonic())
         """))
-    assert "KeyboardInterrupt" in err.splitlines()[-1] and "finished" not in out
+    assert code == 0 and "finished" not in out, err
     assert seconds < STOPPED_WITHIN
 
 
 def test_ctrl_c_in_a_robust_generation_keeps_the_best_so_far():
-    # 8 candidates x 32 training samples: about 2 s a generation on two threads; the signal
+    # 8 candidates x 16 training samples: about a second a generation on two threads; the signal
     # lands inside generation 1, whose batch is dropped.
     seconds, code, out, err = interrupted(python("""
-        import json, swarmc
+        import json, time, swarmc
         from swarmc.robust import stochastic_paper
         r = swarmc.optimize(stochastic_paper(), "ga", population=8, max_evaluations=10**6, threads=2,
-                            robust={"samples": 32, "validation_samples": 0}, progress=False,
+                            robust={"samples": 16, "validation_samples": 0}, progress=False,
                             callback=lambda rec: print("generation", rec["generation"], flush=True))
+        print("stopped", time.monotonic())
         print(json.dumps({"message": r.message, "fun": r.fun, "ngen": r.ngen, "nfev": r.nfev}))
-        """), wait_for="generation 0", delay=0.3)
+        """), wait_for="generation 0", delay=0.2)
     assert code == 0, err
     r = json.loads(out.splitlines()[-1])
     last = r["ngen"] - 1
     assert r["message"] == f"interrupted (Ctrl-C) after generation {last}"
-    assert r["nfev"] >= 8 * 32 and r["nfev"] % 32 == 0 and r["fun"] > 0  # whole generations only
-    # The result re-evaluates the initial set and the incumbent on the training samples (64 simulations).
-    assert seconds < STOPPED_WITHIN
+    assert r["nfev"] >= 8 * 16 and r["nfev"] % 16 == 0 and r["fun"] > 0  # whole generations only
+    # The result re-evaluates the initial set and the incumbent on the training samples (32 simulations).
+    assert seconds < STOPPED_WITHIN + 1.0
 
 
 def test_ctrl_c_ends_the_robust_job_in_its_validation(tmp_path):
