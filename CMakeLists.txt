@@ -61,7 +61,8 @@ if(SWARMC_BUILD_PYTHON)
   pybind11_add_module(_core cpp/python/bindings.cpp cpp/python/convert.cpp cpp/python/bind_output.cpp
     cpp/python/bind_ensemble.cpp cpp/python/bind_fields.cpp
     cpp/python/bind_sensitivity.cpp cpp/python/bind_checkpoint.cpp
-    cpp/python/bind_robust.cpp cpp/python/bind_hybrid.cpp cpp/python/bind_command_text.cpp)
+    cpp/python/bind_robust.cpp cpp/python/bind_hybrid.cpp cpp/python/bind_command_text.cpp
+    cpp/python/bind_interrupt.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   # A flag that needs Python hands its command to the package (cpp/cli/handover.hpp), run by the
@@ -94,6 +95,8 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_hybrid.cpp
     tests/cpp/test_hybrid_optimum.cpp
     tests/cpp/test_checkpoint.cpp
+    tests/cpp/test_checkpoint_damage.cpp
+    tests/cpp/test_batch_stop.cpp
     tests/cpp/test_sensitivity.cpp
     tests/cpp/test_formation_derivatives.cpp
     tests/cpp/test_uncertainty.cpp

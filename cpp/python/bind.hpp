@@ -18,5 +18,6 @@ void bind_robust(pybind11::module_& m);
 void bind_hybrid(pybind11::module_& m);  // bind_hybrid.cpp: gradient batches of the ask/tell interface
 // The command line's texts and JSON writer, for the --scheduler runner (bind_command_text.cpp).
 void bind_command_text(pybind11::module_& m);
+void bind_interrupt(pybind11::module_& m);  // bind_interrupt.cpp: Ctrl-C in the engine's batches
 
 }  // namespace swarmc_python

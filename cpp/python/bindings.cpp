@@ -286,4 +286,5 @@ PYBIND11_MODULE(_core, m) {
   bind_robust(m);
   bind_hybrid(m);
   bind_command_text(m);
+  bind_interrupt(m);
 }

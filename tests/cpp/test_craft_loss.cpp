@@ -101,9 +101,15 @@ TEST_CASE("craft aimed at each other are lost together at the contact time", "[s
     CHECK(r.lost[k].other == 1 - k);
     CHECK(r.lost[k].cause == LossCause::Craft);
     CHECK(r.lost[k].time == r.lost[0].time);
-    CHECK(std::fabs(r.lost[k].position[0]) == Approx(s.craft_radius).margin(1e-9));
+    // The contact is located as the root |x_01| = 2 rho: each craft at rho from the origin, to roundoff.
+    CHECK(std::fabs(r.lost[k].position[0]) == Approx(s.craft_radius).epsilon(0).margin(1e-14));
   }
-  CHECK(r.lost[0].time == Approx(expected).margin(1e-7));
+  // Measured 9.3e-13 s against the quadrature (the root on the step
+  // interpolant at rtol = 1e-11 of a 2.5 s flight; Simpson's rule with 20,000
+  // intervals is far closer): a few times that, so a root found a step late
+  // or early fails. epsilon(0): Approx's default relative 1.2e-5 (3e-5 s
+  // here) would otherwise stand beside the margin.
+  CHECK(r.lost[0].time == Approx(expected).epsilon(0).margin(5e-12));
   CHECK(r.survivors == 0);
   CHECK(r.formation_error == 0.0);
   // The contact is at the bound 2 rho exactly; the two losses are the violation.
@@ -140,15 +146,27 @@ TEST_CASE("under \"lose\" a run without contacts gives the same bits as under \"
   CHECK(lose.positions == none.positions);
 }
 
-TEST_CASE("craft launched in contact are lost at t = 0", "[simulate][loss]") {
+TEST_CASE("craft launched in contact are lost at t = 0; launched inside, refused", "[simulate][loss]") {
+  // Craft 2 touches the obstacle at launch: |x| = R + rho = 0.75 exactly, a clearance of 0.
   Scenario s = head_on(3.0);
   s.positions.push_back(Vec3(0.0, 5.0, 0.0));
-  s.field.obstacles.push_back({Vec3(0.0, 5.5, 0.0), Vec3::Zero(), 1.0, 1.0, 0.25});
+  s.field.obstacles.push_back({Vec3(0.0, 5.75, 0.0), Vec3::Zero(), 1.0, 1.0, 0.25});
   const SimulationResult r = simulate(s);
   REQUIRE(r.lost.size() >= 1);
   CHECK(r.lost[0].craft == 2);
   CHECK(r.lost[0].time == 0.0);
   CHECK(r.lost[0].cause == LossCause::Obstacle);
   CHECK(r.lost[0].other == 0);
-  CHECK(r.min_clearance.value == 0.0);
+  CHECK(r.min_clearance.value == 0.0);  // the true clearance at the touch
+  // 0.25 m closer the radii overlap (clearance -0.25 m): the scenario is
+  // refused by validation (as every face validates), under either collisions
+  // model, rather than reported with a clearance of 0 that max_lost = 1 would accept.
+  s.field.obstacles[0].position = Vec3(0.0, 5.5, 0.0);
+  s.constraints.max_lost = 1;
+  const std::string why = "obstacles[0].position = [0.0, 5.5, 0.0]: craft 2 starts inside the obstacle "
+                          "(clearance -0.25 m at t = 0)";
+  CHECK_THROWS_WITH(s.validate(), why);
+  s.collision_model = CollisionModel::None;
+  CHECK_THROWS_WITH(s.validate(), why);
+  CHECK_THROWS_WITH(parse_scenario(to_toml(s)), why);
 }

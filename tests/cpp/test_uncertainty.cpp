@@ -12,6 +12,7 @@
 #include "swarmc/base/statistics.hpp"
 #include "swarmc/scenario/uncertainty.hpp"
 #include "test_scenario_error_of.hpp"
+#include "wilson_table.hpp"
 
 using namespace swarmc;
 
@@ -145,29 +146,32 @@ TEST_CASE("zero sigmas give the nominal scenario", "[uncertainty]") {
 }
 
 TEST_CASE("an invalid draw is redrawn, so that every sample is valid", "[uncertainty]") {
-  // Craft 1 starts 1.5 m from an obstacle of radius 1 and moves by 0.5 m per
-  // axis: a first draw puts it inside in roughly one sample of ten, so 300
-  // samples without a craft inside prove the redraw.
+  // Craft 1 (radius 0.5) starts 2 m from an obstacle of radius 1 and moves by
+  // 0.5 m per axis: a first draw makes the two overlap in roughly one sample
+  // of ten, so 300 samples without an overlap prove the redraw.
   Scenario s = parse_scenario(R"(
 [swarm]
 positions = [[0.0, 0.0, 0.0], [3.0, 0.0, 0.0]]
 [[obstacles]]
-position = [4.5, 0.0, 0.0]
+position = [5.0, 0.0, 0.0]
 radius = 1.0
 [uncertainty]
 launch_position = 0.5
 )");
+  std::int64_t near = 0;
   for (std::int64_t i = 0; i < 300; ++i) {
     const Scenario d = sample_scenario(s, i);
     INFO("sample " << i);
-    CHECK((d.positions[1] - d.field.obstacles[0].position).norm() >= 1.0);
+    const double distance = (d.positions[1] - d.field.obstacles[0].position).norm();
+    CHECK(distance >= 1.5);
+    near += distance < 1.7;
     CHECK(invalid_draw(d).empty());
   }
-  // A draw that can never be valid is refused, naming the sample.
-  s.uncertainty->launch_position = 0.0;
+  CHECK(near > 0);  // draws close to the obstacle were kept: only the overlapping ones were redrawn
+  // A scenario that starts so is refused before any draw, naming the craft and the obstacle.
   s.positions[1] = Vec3(4.0, 0.0, 0.0);
-  CHECK_THROWS_WITH(sample_scenario(s, 3),
-                    Catch::Contains("uncertainty sample 3 (seed 1)") && Catch::Contains("craft 1 starts inside"));
+  CHECK_THROWS_WITH(sample_scenario(s, 3), Catch::StartsWith("obstacles[0].position = [5.0, 0.0, 0.0]: craft 1 "
+                                                             "starts inside the obstacle (clearance -0.5 m at t = 0)"));
   CHECK_THROWS_AS(sample_scenario(Scenario::paper(), 0), ScenarioError);
 }
 
@@ -237,6 +241,13 @@ TEST_CASE("the Wilson interval of hand-computed cases", "[statistics]") {
   const Proportion all = wilson_interval(20, 20);
   CHECK(all.upper == 1.0);
   CHECK(all.lower == Approx(1.0 - z2 / (20.0 + z2)).epsilon(1e-14));
+  // Every count of 12 against scipy's.
+  for (const WilsonBounds& w : kWilsonOf12) {
+    INFO(w.k << " of 12");
+    const Proportion p = wilson_interval(w.k, 12);
+    CHECK(p.lower == Approx(w.lower).epsilon(1e-13).margin(1e-16));
+    CHECK(p.upper == Approx(w.upper).epsilon(1e-13));
+  }
   CHECK_THROWS_AS(wilson_interval(3, 2), std::invalid_argument);
   CHECK_THROWS_AS(wilson_interval(0, 0), std::invalid_argument);
 }
@@ -308,6 +319,10 @@ TEST_CASE("an ensemble's rows are its samples' simulations and its statistics th
   CHECK(formation < 12);
   CHECK(e.violations_by_constraint()[2] == std::make_pair(std::string("formation_tolerance"), formation));
   CHECK(e.p_violation().p == static_cast<double>(e.violating()) / 12.0);
+  // The interval of the ensemble's own count against scipy's (the same closed form, in another order).
+  const WilsonBounds& w = kWilsonOf12[static_cast<std::size_t>(e.violating())];
+  CHECK(e.p_violation().lower == Approx(w.lower).epsilon(1e-13).margin(1e-16));
+  CHECK(e.p_violation().upper == Approx(w.upper).epsilon(1e-13));
   CHECK_THROWS_AS(run_ensemble(Scenario::paper(), 4, std::nullopt, {}, {}), ScenarioError);
   CHECK_THROWS_WITH(run_ensemble(s, 0, std::nullopt, {}, {}), Catch::StartsWith("uncertainty.samples = 0"));
 }
