@@ -16,8 +16,9 @@ KNOWN_CIRCLES = [
      "scenario/scenario", "scenario/scenario_keys", "scenario/scenario_toml", "scenario/shaped_keys",
      "scenario/toml_reader"},
     {"scenario/run_budget", "scenario/solver_options"},
-    {"simulate/approach_tracker", "simulate/contact_watch", "simulate/cvodes_system", "simulate/flight",
-     "simulate/integration_hooks", "simulate/simulate", "simulate/step_polynomial"},
+    # batch: simulate() asks the batch's stop (with_batch_stop), and the batch runs simulate().
+    {"simulate/approach_tracker", "simulate/batch", "simulate/contact_watch", "simulate/cvodes_system",
+     "simulate/flight", "simulate/integration_hooks", "simulate/simulate", "simulate/step_polynomial"},
     {"analysis/evaluate", "analysis/robust"},
     {"optimize/checkpoint", "optimize/optimizer"},
 ]
