@@ -54,39 +54,33 @@ def python(code):
     return [sys.executable, "-c", textwrap.dedent(code)]
 
 
-@pytest.mark.parametrize("progress", [False, True])
-def test_ctrl_c_stops_a_long_ensemble(progress):
-    # 100,000 samples: 15 minutes on two threads.
+def stopping(call):
+    """Seconds from SIGINT to the KeyboardInterrupt of `call` (one line of Python, on the
+    stochastic paper scenario `sc`), which would run for minutes."""
     seconds, code, out, err = interrupted(python(f"""
+        import time
         import swarmc
-        from swarmc.robust import stochastic_paper
-        import time
-        sc = stochastic_paper()
-        print("ready", flush=True)
-        try:
-            swarmc.ensemble(sc, samples=100000, threads=2, progress={progress})
-            print("finished")
-        except KeyboardInterrupt:
-            print("stopped", time.monotonic())
-        """))
-    assert code == 0 and "finished" not in out, err
-    assert seconds < STOPPED_WITHIN
-
-
-def test_ctrl_c_stops_a_validation_ensemble():
-    seconds, code, out, err = interrupted(python("""
-        import time
         from swarmc.robust import out_of_sample, stochastic_paper
         sc = stochastic_paper()
         print("ready", flush=True)
         try:
-            out_of_sample(sc, samples=100000, threads=2)
+            {call}
             print("finished")
         except KeyboardInterrupt:
             print("stopped", time.monotonic())
         """))
     assert code == 0 and "finished" not in out, err
-    assert seconds < STOPPED_WITHIN
+    return seconds
+
+
+@pytest.mark.parametrize("progress", [False, True])
+def test_ctrl_c_stops_a_long_ensemble(progress):
+    # 100,000 samples: 15 minutes on two threads.
+    assert stopping(f"swarmc.ensemble(sc, samples=100000, threads=2, progress={progress})") < STOPPED_WITHIN
+
+
+def test_ctrl_c_stops_a_validation_ensemble():
+    assert stopping("out_of_sample(sc, samples=100000, threads=2)") < STOPPED_WITHIN
 
 
 def test_ctrl_c_in_a_robust_generation_keeps_the_best_so_far():
