@@ -62,7 +62,7 @@ if(SWARMC_BUILD_PYTHON)
     cpp/python/bind_ensemble.cpp cpp/python/bind_fields.cpp
     cpp/python/bind_sensitivity.cpp cpp/python/bind_checkpoint.cpp
     cpp/python/bind_robust.cpp cpp/python/bind_hybrid.cpp cpp/python/bind_command_text.cpp
-    cpp/python/bind_interrupt.cpp)
+    cpp/python/bind_interrupt.cpp cpp/python/bind_driver.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   # A flag that needs Python hands its command to the package (cpp/cli/handover.hpp), run by the
@@ -94,6 +94,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_optimize.cpp
     tests/cpp/test_hybrid.cpp
     tests/cpp/test_hybrid_optimum.cpp
+    tests/cpp/test_driver.cpp
     tests/cpp/test_checkpoint.cpp
     tests/cpp/test_checkpoint_damage.cpp
     tests/cpp/test_batch_stop.cpp

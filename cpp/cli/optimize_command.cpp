@@ -14,6 +14,7 @@
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/scenario/optimizer_methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
+#include "swarmc/optimize/driver.hpp"
 #include "swarmc/optimize/registry.hpp"
 #include "swarmc/base/output_file.hpp"
 #include "swarmc/io/command_text.hpp"

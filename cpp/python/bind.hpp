@@ -16,6 +16,8 @@ void bind_checkpoint(pybind11::module_& m);  // bind_checkpoint.cpp
 // Robust optimisation's statistics over samples (robust.hpp): bind_robust.cpp.
 void bind_robust(pybind11::module_& m);
 void bind_hybrid(pybind11::module_& m);  // bind_hybrid.cpp: gradient batches of the ask/tell interface
+// The optimisation driver and its evaluators, Python subclasses included (bind_driver.cpp).
+void bind_driver(pybind11::module_& m);
 // The command line's texts and JSON writer, for the --scheduler runner (bind_command_text.cpp).
 void bind_command_text(pybind11::module_& m);
 void bind_interrupt(pybind11::module_& m);  // bind_interrupt.cpp: Ctrl-C in the engine's batches

@@ -207,15 +207,7 @@ PYBIND11_MODULE(_core, m) {
       py::gil_scoped_release release;
       evals = evaluate_batch(p, rows, threads.value);
     }
-    std::vector<double> fitness, violation;
-    std::vector<std::string> errors;
-    for (const Evaluation& e : evals) {
-      fitness.push_back(e.fitness);
-      violation.push_back(e.violation);
-      errors.push_back(e.error);
-    }
-    return py::make_tuple(array(fitness, {static_cast<py::ssize_t>(fitness.size())}),
-                          array(violation, {static_cast<py::ssize_t>(violation.size())}), errors);
+    return evaluations_tuple(evals);
   }, py::arg("candidates"), py::arg("threads") = py::none());
 
   py::class_<Optimizer>(m, "Optimizer")
@@ -255,28 +247,6 @@ PYBIND11_MODULE(_core, m) {
   },
         py::arg("problem"), py::arg("scenario"));
 
-  // The OpenMP driver. The GIL is released while a generation is evaluated and
-  // taken back for the callback, which is also where Ctrl-C is noticed.
-  def_checked(m, "run", [](Optimizer& opt, const Problem& problem, py::object callback, Threads threads,
-                           const Checkpoint* checkpoint) {
-    GenerationCallback on_generation = [&](const Optimizer&, const GenerationRecord& rec) {
-      py::gil_scoped_acquire acquire;
-      if (PyErr_CheckSignals() != 0) {
-        if (!PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) throw py::error_already_set();
-        PyErr_Clear();
-        opt.stop("interrupted (Ctrl-C) after generation " + std::to_string(rec.generation));
-        return false;
-      }
-      if (callback.is_none()) return true;
-      // None continues; anything else by its truth value (np.False_ and 0 stop too).
-      const py::object keep_going = callback(to_python(generation_json(rec, opt.space())));
-      return keep_going.is_none() || py::bool_(keep_going);
-    };
-    py::gil_scoped_release release;
-    return run(opt, problem, on_generation, threads.value, checkpoint);
-  }, py::arg("optimizer"), py::arg("problem"), py::arg("callback") = py::none(), py::arg("threads") = py::none(),
-     py::arg("checkpoint") = nullptr);
-
   // Topics with a file of their own (bind.hpp).
   bind_output(m);
   bind_ensemble(m);
@@ -285,6 +255,7 @@ PYBIND11_MODULE(_core, m) {
   bind_checkpoint(m);
   bind_robust(m);
   bind_hybrid(m);
+  bind_driver(m);
   bind_command_text(m);
   bind_interrupt(m);
 }

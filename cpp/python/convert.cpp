@@ -336,4 +336,16 @@ std::vector<double> values_of(const py::array_t<double, py::array::c_style | py:
   return std::vector<double>(a.data(), a.data() + a.size());
 }
 
+py::tuple evaluations_tuple(const std::vector<swarmc::Evaluation>& evals) {
+  std::vector<double> fitness, violation;
+  std::vector<std::string> errors;
+  for (const swarmc::Evaluation& e : evals) {
+    fitness.push_back(e.fitness);
+    violation.push_back(e.violation);
+    errors.push_back(e.error);
+  }
+  const auto k = static_cast<py::ssize_t>(fitness.size());
+  return py::make_tuple(array(fitness, {k}), array(violation, {k}), errors);
+}
+
 }  // namespace swarmc_python

@@ -104,6 +104,8 @@ py::array_t<double> matrix(const std::vector<std::vector<double>>& rows, std::si
 std::vector<std::vector<double>> rows_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                                          std::size_t cols, const std::string& key);
 py::list history_list(const swarmc::Optimizer& o);
+// A batch's evaluations as (fitness, violation, errors): two arrays and a list of messages ("" where none failed).
+py::tuple evaluations_tuple(const std::vector<swarmc::Evaluation>& evals);
 // A numpy array's values, checked to hold `size` of them (`key` names it).
 std::vector<double> values_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                               std::size_t size, const char* key);

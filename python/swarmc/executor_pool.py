@@ -1,7 +1,7 @@
 """The caller's side of :mod:`swarmc.executors`: chunks submitted to a
 ``concurrent.futures`` pool or a Dask client and their outcomes gathered in
 order (:class:`Pool`, with the executor's faults), and the batches that run
-through it: an optimiser's generations (:func:`drive`), simulations and sweep
+through it: an optimiser's generations (:class:`ExecutorEvaluator`), simulations and sweep
 rows (:func:`simulation_chunks`) and ensembles (:func:`ensemble`).
 
 Faults: a chunk that raised, or whose outcome is malformed, fails its rows
@@ -23,7 +23,7 @@ import numpy as np
 from . import _core
 from .executors import DEFAULT_CHUNK_SIZE, Chunk, ChunkTimeout, SchedulerLost, _malformed, failed_outcome, run_chunk
 
-__all__ = ["Pool", "drive", "evaluate", "simulation_chunks", "ensemble", "checked_chunk_size", "checked_timeout"]
+__all__ = ["Pool", "ExecutorEvaluator", "evaluate", "simulation_chunks", "ensemble", "checked_chunk_size", "checked_timeout"]
 
 
 def _is_dask_client(executor) -> bool:
@@ -155,44 +155,34 @@ def evaluate(pool: Pool, toml: str, names: Sequence[str], candidates: np.ndarray
             [e for o in outcomes for e in o["errors"]])
 
 
-def drive(opt, executor, on_generation: Callable[[dict], Any], *, threads, chunk_size, max_steps,
-          checkpoint=None, timeout=None) -> str:
-    """The ask/tell loop of ``optimize(..., executor=...)``, as the engine's run()
-    drives it locally: every generation evaluated on the executor, the callback
-    after each tell, preceded by the checkpoint's write when there is one.
-    Returns the first failure's message ("" if none). A lost executor or a
-    chunk past ``timeout`` stops the run and raises (SchedulerLost, ChunkTimeout);
+class ExecutorEvaluator(_core.Evaluator):
+    """The evaluator of ``optimize(..., executor=...)``: each plain batch the
+    engine's driver (the one that runs locally) asks for is cut into chunks
+    of ``chunk_size`` candidates and evaluated on the executor; a batch that
+    needs gradients (hybrid's local phase) stays with the engine, one
+    sensitivity run each over ``threads`` threads. A lost executor or a chunk
+    past ``timeout`` stops the run and raises (SchedulerLost, ChunkTimeout);
     Ctrl-C while a generation is out stops it and raises KeyboardInterrupt,
     the message naming the generation cut short."""
-    pool = Pool(executor, timeout)
-    size = checked_chunk_size(chunk_size)
-    toml = opt.scenario.to_toml()
-    options = {"max_steps": max_steps, "threads": threads}
-    first_failure = ""
-    while not opt.done:
-        candidates = opt.ask()
-        if len(candidates) == 0:
-            break
+
+    def __init__(self, opt, executor, *, threads, chunk_size, max_steps, timeout=None):
+        super().__init__(opt._problem, threads)
+        self._opt = opt
+        self._pool = Pool(executor, timeout)
+        self._size = checked_chunk_size(chunk_size)
+        self._toml = opt.scenario.to_toml()
+        self._options = {"max_steps": max_steps, "threads": threads}
+
+    def evaluate(self, candidates):
         try:
-            if opt.wants_gradients:  # one sensitivity run (hybrid's local phase): here, not shipped
-                fitness, violation, errors = opt.evaluate(candidates, threads)
-            else:
-                fitness, violation, errors = evaluate(pool, toml, opt.names, candidates, chunk_size=size,
-                                                      options=options)
+            return evaluate(self._pool, self._toml, self._opt.names, candidates, chunk_size=self._size,
+                            options=self._options)
         except SchedulerLost as lost:
-            opt.stop(f"{lost}; stopped {_cut_short(opt)}")
+            self._opt.stop(f"{lost}; stopped {_cut_short(self._opt)}")
             raise
         except KeyboardInterrupt:
-            opt.stop(f"interrupted (Ctrl-C) {_cut_short(opt)}")
+            self._opt.stop(f"interrupted (Ctrl-C) {_cut_short(self._opt)}")
             raise
-        first_failure = first_failure or next((e for e in errors if e), "")
-        opt.tell(fitness, violation)
-        if checkpoint is not None:
-            checkpoint.write(opt._core)
-        keep_going = on_generation(opt.history[-1])
-        if not (keep_going is None or bool(keep_going)):
-            opt.stop(f"stopped by the caller after generation {opt.generations - 1}")
-    return first_failure
 
 
 def _cut_short(opt) -> str:

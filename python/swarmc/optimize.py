@@ -244,11 +244,10 @@ def optimize(
 
     t0 = time.perf_counter()
     try:
-        if executor is None:
-            failure = _core.run(opt._core, opt._problem, on_generation, threads, saved)
-        else:
-            failure = executor_pool.drive(opt, executor, on_generation, threads=threads, chunk_size=chunk_size,
-                                          max_steps=max_steps, checkpoint=saved, timeout=timeout)
+        evaluator = _core.Evaluator(opt._problem, threads) if executor is None else \
+            executor_pool.ExecutorEvaluator(opt, executor, threads=threads, chunk_size=chunk_size,
+                                            max_steps=max_steps, timeout=timeout)
+        failure = _core.run(opt._core, evaluator, on_generation, saved)
     except executors.SchedulerLost as lost:
         lost.result = opt.result(seconds=time.perf_counter() - t0, initial=initial)
         raise

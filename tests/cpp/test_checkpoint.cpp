@@ -10,6 +10,7 @@
 #include "checkpoint_run.hpp"
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/ga.hpp"
+#include "swarmc/optimize/driver.hpp"
 #include "swarmc/optimize/registry.hpp"
 #include "swarmc/scenario/scenario_toml.hpp"
 
@@ -66,7 +67,7 @@ TEST_CASE("every method's state mid-run restores to the same continuation bit fo
       INFO("cut after generation " << cut);
       auto first = make_optimizer(space, settings);
       for (std::size_t g = 0; g < cut; ++g) REQUIRE(bits(step(*first)) == bits(all[g]));
-      if (const auto* ga = dynamic_cast<const RealGA*>(first.get())) restarted |= ga->restarts() > 0;
+      if (const auto* ga = dynamic_cast<const RealGA*>(&first->method())) restarted |= ga->restarts() > 0;
       const std::string saved = first->save_state().dump();
       auto second = make_optimizer(space, settings);
       second->restore_state(nlohmann::json::parse(saved));

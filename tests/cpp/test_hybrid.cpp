@@ -6,6 +6,7 @@
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/hybrid.hpp"
 #include "swarmc/scenario/optimizer_methods.hpp"
+#include "swarmc/optimize/driver.hpp"
 #include "swarmc/optimize/registry.hpp"
 #include "swarmc/simulate/simulate.hpp"
 
@@ -163,19 +164,20 @@ struct LocalBatch {
   long started = 0;
 };
 
-std::vector<LocalBatch> local_batches(HybridOptimizer& opt, const SearchSpace& space) {
+std::vector<LocalBatch> local_batches(Optimizer& opt, const SearchSpace& space) {
   std::vector<LocalBatch> out;
   while (!opt.done()) {
     const bool gradients = opt.wants_gradients();
-    const long started = opt.local_runs();
+    const long started = dynamic_cast<const Hybrid&>(opt.method()).local_runs();
     std::vector<std::vector<double>> xs = step(opt, space);
     if (gradients) out.push_back({std::move(xs), started});
   }
   return out;
 }
 
-std::unique_ptr<HybridOptimizer> hybrid(const SearchSpace& space, const OptimizerSettings& s) {
-  return std::make_unique<HybridOptimizer>(space, s);
+std::unique_ptr<Optimizer> hybrid(const SearchSpace& space, const OptimizerSettings& s) {
+  return std::make_unique<Optimizer>(space, static_cast<long>(s.max_evaluations), static_cast<std::uint64_t>(s.seed),
+                                     std::make_unique<Hybrid>(space, s));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "swarmc/scenario/optimizer_methods.hpp"
 #include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/optimize/paper_ga.hpp"
+#include "swarmc/optimize/driver.hpp"
 #include "swarmc/optimize/registry.hpp"
 
 using namespace swarmc;

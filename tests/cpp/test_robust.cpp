@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "swarmc/analysis/evaluate.hpp"
+#include "swarmc/optimize/driver.hpp"
 #include "swarmc/optimize/registry.hpp"
 #include "swarmc/io/report.hpp"
 #include "swarmc/analysis/robust.hpp"

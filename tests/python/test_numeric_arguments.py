@@ -87,7 +87,7 @@ def test_the_enumeration_finds_the_arguments_of_the_issue():
     for expected in [("ensemble", "samples"), ("ensemble", "seed"), ("ensemble", "threads"), ("simulate", "rtol"),
                      ("simulate", "max_steps"), ("simulate", "outputs"), ("Problem.__init__", "max_steps"),
                      ("sample_statistics", "alpha"), ("wilson_interval", "k"), ("ensemble_rows", "samples"),
-                     ("run", "threads"), ("check_threads", "threads"), ("simulation_report", "max_steps")]:
+                     ("Evaluator.__init__", "threads"), ("check_threads", "threads"), ("simulation_report", "max_steps")]:
         assert expected in found
     assert len(NUMERIC) >= 60
 

@@ -85,13 +85,4 @@ Evaluation robust_evaluation(const std::vector<Evaluation>& samples, const Robus
   return e;
 }
 
-std::optional<SampleStatistics> validate_optimum(const Problem& problem, const std::vector<double>& x, int threads) {
-  const RobustSettings* robust = problem.robust();
-  if (!robust || robust->validation_samples == 0) return std::nullopt;
-  const std::int64_t seed = validation_seed(problem.scenario().uncertainty->seed);
-  const std::vector<std::vector<Evaluation>> samples =
-      evaluate_samples(problem, {x}, robust->validation_samples, seed, threads);
-  return sample_statistics(samples.front(), robust->alpha, problem.scenario().constraints);
-}
-
 }  // namespace swarmc

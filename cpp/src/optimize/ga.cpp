@@ -6,6 +6,8 @@
 
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/genetic_operators.hpp"
+#include "swarmc/optimize/optimizer.hpp"
+#include "swarmc/optimize/unit_box.hpp"
 #include "swarmc/scenario/optimizer_methods.hpp"
 
 namespace swarmc {
@@ -30,10 +32,9 @@ bool reads_option(const char* method, const std::string& key) {
 
 }  // namespace
 
-RealGA::RealGA(const SearchSpace& space, const OptimizerSettings& s) : RealGA(space, s, kName) {}
-
 RealGA::RealGA(const SearchSpace& space, const OptimizerSettings& s, const char* method)
-    : Optimizer(space, static_cast<long>(s.max_evaluations), static_cast<std::uint64_t>(s.seed)),
+    : method_(method),
+      space_(space),
       population_size_(integer_option(method, s, "population", space.dimension())),
       elitism_(integer_option(method, s, "elitism", space.dimension())),
       max_generations_(reads_option(method, "max_generations")
@@ -44,44 +45,26 @@ RealGA::RealGA(const SearchSpace& space, const OptimizerSettings& s, const char*
   check_population_options(population_size_, elitism_, s.max_evaluations, swarmc::simulations_per_candidate(s));
 }
 
-std::vector<double> RealGA::to_unit(const std::vector<double>& x) const {
-  std::vector<double> u(x.size());
-  for (std::size_t j = 0; j < x.size(); ++j) {
-    const double w = space_.upper[j] - space_.lower[j];
-    u[j] = w > 0 ? std::clamp((x[j] - space_.lower[j]) / w, 0.0, 1.0) : 0.0;
-  }
-  return u;
-}
-
-std::vector<double> RealGA::from_unit(const std::vector<double>& u) const {
-  std::vector<double> x(u.size());
-  for (std::size_t j = 0; j < u.size(); ++j)
-    x[j] = u[j] <= 0.0 ? space_.lower[j]
-           : u[j] >= 1.0 ? space_.upper[j]
-                         : space_.lower[j] + u[j] * (space_.upper[j] - space_.lower[j]);
-  return x;
-}
-
-std::size_t RealGA::tournament() {
+std::size_t RealGA::tournament(Random& rng) const {
   const std::size_t n = population_.size();
-  const auto a = static_cast<std::size_t>(rng_.below(n));
-  auto b = static_cast<std::size_t>(rng_.below(n - 1));
+  const auto a = static_cast<std::size_t>(rng.below(n));
+  auto b = static_cast<std::size_t>(rng.below(n - 1));
   if (b >= a) ++b;
   return better(population_[b], population_[a]) ? b : a;
 }
 
-std::vector<std::vector<double>> RealGA::propose() {
+std::vector<std::vector<double>> RealGA::propose(const Optimizer&, Random& rng) {
   const auto P = static_cast<std::size_t>(population_size_);
   const std::size_t n = space_.dimension();
   offspring_.clear();
   if (population_.size() < P) {
     // A fresh population: at the start the initial set and uniform members;
     // after a restart, members drawn around the incumbent (the elites are kept).
-    if (centre_.empty()) offspring_.push_back(to_unit(space_.initial));
+    if (centre_.empty()) offspring_.push_back(to_unit(space_, space_.initial));
     while (population_.size() + offspring_.size() < P) {
       std::vector<double> u(n);
       for (std::size_t j = 0; j < n; ++j) {
-        const double r = rng_.uniform();
+        const double r = rng.uniform();
         u[j] = centre_.empty() ? r : std::clamp(centre_[j] + radius_ * (2.0 * r - 1.0), 0.0, 1.0);
       }
       offspring_.push_back(std::move(u));
@@ -89,26 +72,26 @@ std::vector<std::vector<double>> RealGA::propose() {
   } else {
     std::vector<double> c1, c2;
     while (offspring_.size() < P) {
-      const std::vector<double> p1 = to_unit(population_[tournament()].x);
-      const std::vector<double> p2 = to_unit(population_[tournament()].x);
-      if (rng_.bernoulli(kCrossoverRate)) {
-        sbx_crossover(p1, p2, kCrossoverEta, rng_, c1, c2);
+      const std::vector<double> p1 = to_unit(space_, population_[tournament(rng)].x);
+      const std::vector<double> p2 = to_unit(space_, population_[tournament(rng)].x);
+      if (rng.bernoulli(kCrossoverRate)) {
+        sbx_crossover(p1, p2, kCrossoverEta, rng, c1, c2);
       } else {
         c1 = p1;
         c2 = p2;
       }
-      polynomial_mutation(c1, mutation_rate_, kMutationEta, rng_);
-      polynomial_mutation(c2, mutation_rate_, kMutationEta, rng_);
+      polynomial_mutation(c1, mutation_rate_, kMutationEta, rng);
+      polynomial_mutation(c2, mutation_rate_, kMutationEta, rng);
       offspring_.push_back(c1);
       if (offspring_.size() < P) offspring_.push_back(c2);
     }
   }
   std::vector<std::vector<double>> xs;
-  for (const std::vector<double>& u : offspring_) xs.push_back(from_unit(u));
+  for (const std::vector<double>& u : offspring_) xs.push_back(from_unit(space_, u));
   return xs;
 }
 
-void RealGA::update(const std::vector<Candidate>& batch) {
+std::optional<RunEnd> RealGA::update(const std::vector<Candidate>& batch, const Optimizer& run, Random&) {
   // (mu + lambda): the best P of the current population and the children.
   std::vector<Candidate> pool = population_;
   pool.insert(pool.end(), batch.begin(), batch.end());
@@ -124,22 +107,21 @@ void RealGA::update(const std::vector<Candidate>& batch) {
   } else {
     ++stalled_;
   }
-  if (max_generations_ > 0 && generations() >= max_generations_) {
-    finish(false, "max_generations = " + std::to_string(max_generations_) + " reached");
-    return;
-  }
+  if (max_generations_ > 0 && run.generations() >= max_generations_)
+    return RunEnd{false, "max_generations = " + std::to_string(max_generations_) + " reached"};
   if (stalled_ >= kStallGenerations || equally_fit(population_, tolerance_)) restart();
+  return std::nullopt;
 }
 
 void RealGA::restart() {
-  centre_ = to_unit(population_.front().x);
+  centre_ = to_unit(space_, population_.front().x);
   radius_ = restarts_ == 0 ? 0.25 : std::max(0.02, 0.5 * radius_);
   population_.resize(static_cast<std::size_t>(elitism_));
   stalled_ = 0;
   ++restarts_;
 }
 
-nlohmann::json RealGA::save_method_state() const {
+nlohmann::json RealGA::save_state() const {
   return {{"population", candidates_json(population_)},
           {"offspring", exact_json(offspring_)},
           {"centre", exact_json(centre_)},
@@ -149,7 +131,7 @@ nlohmann::json RealGA::save_method_state() const {
           {"restarts", restarts_}};
 }
 
-void RealGA::restore_method_state(const nlohmann::json& j) {
+void RealGA::restore_state(const nlohmann::json& j) {
   const std::size_t n = space_.dimension();
   std::vector<Candidate> population = candidates_from_json(j.at("population"), "population", n);
   expect_state(population.size() <= static_cast<std::size_t>(population_size_), "population: too many members");

@@ -4,6 +4,9 @@
 #include <cmath>
 
 #include "swarmc/optimize/checkpoint.hpp"
+#include "swarmc/optimize/ga.hpp"
+#include "swarmc/optimize/optimizer.hpp"
+#include "swarmc/optimize/unit_box.hpp"
 #include "swarmc/scenario/optimizer_methods.hpp"
 
 namespace swarmc {
@@ -96,16 +99,23 @@ const OptimizerSettings& nominal(const OptimizerSettings& s) {
 
 }  // namespace
 
-HybridOptimizer::HybridOptimizer(const SearchSpace& space, const OptimizerSettings& s)
-    : RealGA(space, nominal(s), kName),
+Hybrid::Hybrid(const SearchSpace& space, const OptimizerSettings& s)
+    : Hybrid(space, s, std::make_unique<RealGA>(space, nominal(s), kName)) {}
+
+Hybrid::Hybrid(const SearchSpace& space, const OptimizerSettings& s, std::unique_ptr<Algorithm> global)
+    : space_(space),
+      global_(std::move(global)),
       ga_budget_(static_cast<long>(std::floor(real_option(kName, s, "ga_fraction", space.dimension()) *
                                               static_cast<double>(s.max_evaluations)))),
       max_local_runs_(integer_option(kName, s, "local_runs", space.dimension())),
-      max_parallel_(integer_option(kName, s, "local_parallel", space.dimension())) {}
+      max_parallel_(integer_option(kName, s, "local_parallel", space.dimension())) {
+  nominal(s);
+  if (!global_) throw std::invalid_argument("hybrid: no global phase");
+}
 
-HybridOptimizer::~HybridOptimizer() = default;
+Hybrid::~Hybrid() = default;
 
-void HybridOptimizer::check_problem(const Problem& problem) const {
+void Hybrid::check_problem(const Problem& problem) const {
   const Scenario& s = problem.scenario();
   if (s.collision_model == CollisionModel::Lose)
     throw ScenarioError("optimizer.method = \"hybrid\": cannot run with collisions.model = \"lose\" "
@@ -121,16 +131,20 @@ void HybridOptimizer::check_problem(const Problem& problem) const {
                           " has no gradient, and its local phase would ignore the constraint); use \"ga\"");
 }
 
-void HybridOptimizer::tell_gradients(const std::vector<GradientEvaluation>& batch) {
-  if (!local_phase_) RealGA::tell_gradients(batch);  // throws: the GA phase wants none
+void Hybrid::tell_gradients(const std::vector<GradientEvaluation>& batch) {
+  if (!local_phase_) global_->tell_gradients(batch);  // throws: the global phase wants none
   if (static_cast<long>(batch.size()) != batch_size_)
     throw std::invalid_argument("tell_gradients() got " + std::to_string(batch.size()) +
                                 " evaluations for a batch of " + std::to_string(batch_size_));
   told_ = batch;
 }
 
-std::vector<std::vector<double>> HybridOptimizer::propose() {
-  if (!local_phase_) return RealGA::propose();
+long Hybrid::local_room(const Optimizer& run) const {
+  return run.max_evaluations() - run.evaluations() - max_parallel_;
+}
+
+std::vector<std::vector<double>> Hybrid::propose(const Optimizer& run, Random& rng) {
+  if (!local_phase_) return global_->propose(run, rng);
   if (resimulating_) {
     std::vector<std::vector<double>> batch;
     for (const Candidate& c : finalists_) batch.push_back(c.x);
@@ -138,10 +152,10 @@ std::vector<std::vector<double>> HybridOptimizer::propose() {
   }
   // The searches' points in their order, each distinct x once, as many as the
   // budget holds (the rest wait for the next batch, which the budget ends).
-  const long room = std::max(1L, local_room());
+  const long room = std::max(1L, local_room(run));
   std::vector<std::vector<double>> batch;
   for (ActiveSearch& a : active_) {
-    std::vector<double> x = from_unit(a.next);
+    std::vector<double> x = from_unit(space_, a.next);
     const auto same = std::find(batch.begin(), batch.end(), x);
     a.slot = same != batch.end() ? same - batch.begin() : static_cast<long>(batch.size());
     if (same != batch.end()) continue;
@@ -155,21 +169,19 @@ std::vector<std::vector<double>> HybridOptimizer::propose() {
   return batch;
 }
 
-void HybridOptimizer::update(const std::vector<Candidate>& batch) {
+std::optional<RunEnd> Hybrid::update(const std::vector<Candidate>& batch, const Optimizer& run, Random& rng) {
   if (!local_phase_) {
-    RealGA::update(batch);
-    if (done() || evaluations() < ga_budget_) return;
+    if (std::optional<RunEnd> end = global_->update(batch, run, rng)) return end;
+    if (run.evaluations() < ga_budget_) return std::nullopt;
     local_phase_ = true;
-    const Candidate& lead = population().front();
+    const std::vector<Candidate> members = global_->population();
+    const Candidate& lead = members.front();
     scale_ = std::isfinite(lead.fitness) && lead.fitness != 0.0 ? std::fabs(lead.fitness) : 1.0;
-    advance();
-    return;
+    return advance(run);
   }
-  if (resimulating_) {
-    finish(converged_end_, end_message_ + "; the optimum by plain simulations of the searches' best " +
-                               std::to_string(batch.size()) + " point(s)");
-    return;
-  }
+  if (resimulating_)
+    return RunEnd{converged_end_, end_message_ + "; the optimum by plain simulations of the searches' best " +
+                                      std::to_string(batch.size()) + " point(s)"};
   if (static_cast<long>(told_.size()) != batch_size_)
     throw std::logic_error("hybrid: a local batch told without its gradients");
   for (std::size_t k = 0; k < batch.size(); ++k) {
@@ -189,10 +201,10 @@ void HybridOptimizer::update(const std::vector<Candidate>& batch) {
       a.next.clear();
     }
   told_.clear();
-  advance();
+  return advance(run);
 }
 
-LocalAnswer HybridOptimizer::answer_of(const GradientEvaluation& g) const {
+LocalAnswer Hybrid::answer_of(const GradientEvaluation& g) const {
   LocalAnswer a;
   const std::size_t n = space_.dimension();
   const Evaluation& e = g.evaluation;
@@ -219,10 +231,10 @@ LocalAnswer HybridOptimizer::answer_of(const GradientEvaluation& g) const {
   return a;
 }
 
-bool HybridOptimizer::start_search() {
+bool Hybrid::start_search() {
   if (static_cast<long>(starts_.size()) >= max_local_runs_) return false;
-  for (const Candidate& c : population()) {
-    const std::vector<double> u = to_unit(c.x);
+  for (const Candidate& c : global_->population()) {
+    const std::vector<double> u = to_unit(space_, c.x);
     const auto near = [&](const std::vector<double>& p) { return max_distance(p, u) < kDistinct; };
     if (std::any_of(starts_.begin(), starts_.end(), near) || std::any_of(ends_.begin(), ends_.end(), near)) continue;
     starts_.push_back(u);
@@ -232,7 +244,7 @@ bool HybridOptimizer::start_search() {
   return false;
 }
 
-void HybridOptimizer::advance() {
+std::optional<RunEnd> Hybrid::advance(const Optimizer& run) {
   do {
     for (auto a = active_.begin(); a != active_.end();) {
       if (!a->next.empty()) {
@@ -248,22 +260,21 @@ void HybridOptimizer::advance() {
       }
     }
   } while (static_cast<long>(active_.size()) < max_parallel_ && start_search());
-  if (active_.empty()) {
-    resimulate_finalists(true, "local searches done: " + std::to_string(starts_.size()) +
-                                   " SLSQP run(s) from distinct GA points (local_runs = " +
-                                   std::to_string(max_local_runs_) + ")");
-  } else if (local_room() <= 0) {
-    active_.clear();  // their threads are stopped and joined
-    const std::string used = "simulation budget used (" + std::to_string(evaluations()) +
-                             " of max_evaluations = " + std::to_string(max_evaluations());
-    // No finalist: the GA left no room for a search's first point, so nothing is re-simulated.
-    resimulate_finalists(false, finalists_.empty()
-                                    ? used + "; no room for a local search after the GA)"
-                                    : used + ", " + std::to_string(max_parallel_) + " kept for the plain simulations)");
-  }
+  if (active_.empty())
+    return resimulate_finalists(true, "local searches done: " + std::to_string(starts_.size()) +
+                                          " SLSQP run(s) from distinct GA points (local_runs = " +
+                                          std::to_string(max_local_runs_) + ")");
+  if (local_room(run) > 0) return std::nullopt;
+  active_.clear();  // their threads are stopped and joined
+  const std::string used = "simulation budget used (" + std::to_string(run.evaluations()) +
+                           " of max_evaluations = " + std::to_string(run.max_evaluations());
+  // No finalist: the GA left no room for a search's first point, so nothing is re-simulated.
+  return resimulate_finalists(false, finalists_.empty() ? used + "; no room for a local search after the GA)"
+                                                        : used + ", " + std::to_string(max_parallel_) +
+                                                              " kept for the plain simulations)");
 }
 
-void HybridOptimizer::keep_finalist(const Candidate& c) {
+void Hybrid::keep_finalist(const Candidate& c) {
   const auto same = [&](const Candidate& f) { return f.x == c.x; };
   if (std::any_of(finalists_.begin(), finalists_.end(), same)) return;  // its first run stands
   const auto after = [&](const Candidate& f) { return better(c, f); };
@@ -271,17 +282,15 @@ void HybridOptimizer::keep_finalist(const Candidate& c) {
   if (static_cast<long>(finalists_.size()) > max_parallel_) finalists_.pop_back();
 }
 
-void HybridOptimizer::resimulate_finalists(bool converged, const std::string& why) {
-  if (finalists_.empty()) {
-    finish(converged, why);
-    return;
-  }
+std::optional<RunEnd> Hybrid::resimulate_finalists(bool converged, const std::string& why) {
+  if (finalists_.empty()) return RunEnd{converged, why};
   resimulating_ = true;
   converged_end_ = converged;
   end_message_ = why;
+  return std::nullopt;
 }
 
-nlohmann::json HybridOptimizer::save_method_state() const {
+nlohmann::json Hybrid::save_state() const {
   nlohmann::json active = nlohmann::json::array();
   for (const ActiveSearch& a : active_) {
     nlohmann::json log = nlohmann::json::array();
@@ -289,13 +298,13 @@ nlohmann::json HybridOptimizer::save_method_state() const {
       log.push_back({{"x", exact_json(x)}, {"answer", answer_json(answer)}});
     active.push_back({{"start", a.start}, {"next", exact_json(a.next)}, {"slot", a.slot}, {"log", log}});
   }
-  return {{"ga", RealGA::save_method_state()}, {"local_phase", local_phase_}, {"scale", exact_json(scale_)},
+  return {{"ga", global_->save_state()}, {"local_phase", local_phase_}, {"scale", exact_json(scale_)},
           {"starts", exact_json(starts_)},     {"ends", exact_json(ends_)},   {"active", active},
           {"batch_size", batch_size_}, {"finalists", candidates_json(finalists_)},
           {"resimulating", resimulating_}, {"converged_end", converged_end_}, {"end_message", end_message_}};
 }
 
-void HybridOptimizer::restore_method_state(const nlohmann::json& j) {
+void Hybrid::restore_state(const nlohmann::json& j) {
   const std::size_t n = space_.dimension(), m = constraint_rules().size();
   const bool local_phase = j.at("local_phase").get<bool>();
   const double scale = exact_double(j.at("scale"), "scale");
@@ -328,7 +337,7 @@ void HybridOptimizer::restore_method_state(const nlohmann::json& j) {
     active.push_back(std::move(a));
   }
   expect_state(batch_size >= 0 && (active.empty() || batch_size > 0), "batch_size: not the searches' batch");
-  RealGA::restore_method_state(j.at("ga"));
+  global_->restore_state(j.at("ga"));
   local_phase_ = local_phase;
   scale_ = scale;
   starts_ = std::move(starts);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/scenario/optimizer_methods.hpp"
 
 namespace swarmc {
@@ -16,10 +15,19 @@ bool better(const Candidate& a, const Candidate& b) {
   return a.violation < b.violation;
 }
 
-Optimizer::Optimizer(SearchSpace space, long max_evaluations, std::uint64_t seed)
-    : space_(std::move(space)), rng_(seed), max_evaluations_(max_evaluations) {
-  if (space_.dimension() == 0) throw ScenarioError("optimizer.bounds = {}: needs at least one free parameter");
-  check_option_range("max_evaluations", OptionValue{std::int64_t{max_evaluations_}});
+void Algorithm::tell_gradients(const std::vector<GradientEvaluation>&) {
+  throw std::logic_error(std::string("tell_gradients(): method \"") + name() + "\" asks for no gradients");
+}
+
+void check_run(const SearchSpace& space, long max_evaluations) {
+  if (space.dimension() == 0) throw ScenarioError("optimizer.bounds = {}: needs at least one free parameter");
+  check_option_range("max_evaluations", OptionValue{std::int64_t{max_evaluations}});
+}
+
+Optimizer::Optimizer(SearchSpace space, long max_evaluations, std::uint64_t seed, std::unique_ptr<Algorithm> method)
+    : space_(std::move(space)), rng_(seed), method_(std::move(method)), max_evaluations_(max_evaluations) {
+  check_run(space_, max_evaluations_);
+  if (!method_) throw std::invalid_argument("Optimizer: no method");
 }
 
 std::vector<std::vector<double>> Optimizer::ask() {
@@ -36,7 +44,7 @@ std::vector<std::vector<double>> Optimizer::ask() {
 
 void Optimizer::prepare_generation() {
   for (long idle = 0; !done_; ++idle) {
-    generation_ = propose();
+    generation_ = method_->propose(*this, rng_);
     asked_at_ = std::chrono::steady_clock::now();
     // Only candidates never simulated, each once: a repeated x is looked up.
     // A batch that wants gradients is simulated all the same: the record has none;
@@ -127,14 +135,10 @@ void Optimizer::complete_generation(long failed) {
   rec.best_x = best_.x;
   rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked_at_).count();
   history_.push_back(std::move(rec));
-  update(batch);
+  if (const std::optional<RunEnd> end = method_->update(batch, *this, rng_)) finish(end->converged, end->message);
 }
 
 void Optimizer::stop(const std::string& why) { finish(false, why); }
-
-void Optimizer::tell_gradients(const std::vector<GradientEvaluation>&) {
-  throw std::logic_error(std::string("tell_gradients(): method \"") + name() + "\" asks for no gradients");
-}
 
 void Optimizer::set_simulations_per_candidate(long simulations) {
   if (started_) throw std::logic_error("set_simulations_per_candidate() after the first ask()");
@@ -150,34 +154,6 @@ void Optimizer::finish(bool converged, const std::string& message) {
   message_ = message;
   pending_.clear();
   handed_out_ = false;
-}
-
-std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCallback& on_generation,
-                int threads, const Checkpoint* checkpoint) {
-  std::string first_failure = checkpoint ? checkpoint->first_failure() : "";
-  while (!optimizer.done()) {
-    const std::vector<std::vector<double>> batch = optimizer.ask();
-    if (batch.empty()) break;
-    std::vector<Evaluation> evals;
-    if (optimizer.wants_gradients()) {
-      const std::vector<GradientEvaluation> gradients = evaluate_gradients(problem, batch, threads);
-      for (const GradientEvaluation& g : gradients) evals.push_back(g.evaluation);
-      optimizer.tell_gradients(gradients);
-    } else {
-      evals = evaluate_batch(problem, batch, threads);
-    }
-    std::vector<double> fitness(evals.size()), violation(evals.size());
-    for (std::size_t k = 0; k < evals.size(); ++k) {
-      fitness[k] = evals[k].fitness;
-      violation[k] = evals[k].violation;
-      if (evals[k].failed && first_failure.empty()) first_failure = evals[k].error;
-    }
-    optimizer.tell(fitness, violation);
-    if (checkpoint) checkpoint->write(optimizer, first_failure);
-    if (on_generation && !on_generation(optimizer, optimizer.history().back()))
-      optimizer.stop("stopped by the caller after generation " + std::to_string(optimizer.generations() - 1));
-  }
-  return first_failure;
 }
 
 }  // namespace swarmc

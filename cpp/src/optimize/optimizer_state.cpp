@@ -227,7 +227,7 @@ nlohmann::json Optimizer::save_state() const {
           {"pending", exact_json(pending_)},
           {"seen", seen},
           {"history", history},
-          {"method_state", save_method_state()}};
+          {"method_state", method_->save_state()}};
   // Only methods that want gradients write these: other methods' states stay as they were.
   if (resimulated_ > 0) state["resimulated"] = resimulated_;
   if (!sensitivity_only_.empty())
@@ -341,7 +341,7 @@ void Optimizer::restore_state(const nlohmann::json& j) {
   for (std::size_t g = 0; g < history_json.size(); ++g) history.push_back(record_from_json(history_json[g], g, n));
   check_whole(simulations_per_candidate_, evaluations, failures, resimulated, done, converged, started, message, best,
               pending, seen, sensitivity_only, history);
-  restore_method_state(field(j, "method_state"));
+  method_->restore_state(field(j, "method_state"));
   // Nothing throws from here on: the optimiser changes all at once.
   rng_ = rng;
   evaluations_ = evaluations;

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "swarmc/optimize/checkpoint.hpp"
+#include "swarmc/optimize/optimizer.hpp"
 #include "swarmc/scenario/optimizer_methods.hpp"
 
 namespace swarmc {
@@ -38,7 +39,7 @@ std::vector<Chromosome> chromosomes_from_json(const nlohmann::json& j, const std
 }  // namespace
 
 PaperGA::PaperGA(const SearchSpace& space, const OptimizerSettings& s)
-    : Optimizer(space, static_cast<long>(s.max_evaluations), static_cast<std::uint64_t>(s.seed)),
+    : space_(space),
       coding_{&space_, 0},
       population_size_(integer_option(kName, s, "population", space.dimension())),
       elitism_(integer_option(kName, s, "elitism", space.dimension())),
@@ -51,7 +52,7 @@ PaperGA::PaperGA(const SearchSpace& space, const OptimizerSettings& s)
   coding_.bits = static_cast<int>(bits);
 }
 
-std::vector<std::vector<double>> PaperGA::propose() {
+std::vector<std::vector<double>> PaperGA::propose(const Optimizer&, Random& rng) {
   const auto P = static_cast<std::size_t>(population_size_);
   children_.clear();
   if (population_.empty()) {
@@ -59,16 +60,16 @@ std::vector<std::vector<double>> PaperGA::propose() {
     children_.push_back(coding_.encode(space_.initial));
     while (children_.size() < P) {
       Chromosome c(coding_.length());
-      for (std::uint8_t& bit : c) bit = rng_.bernoulli(0.5);
+      for (std::uint8_t& bit : c) bit = rng.bernoulli(0.5);
       children_.push_back(std::move(c));
     }
   } else {
     // The two fittest are the parents of every pair of children.
     Chromosome c1, c2;
     while (children_.size() < P) {
-      single_point_crossover(genomes_[0], genomes_[1], rng_, c1, c2);
-      bit_flip_mutation(c1, mutation_rate_, rng_);
-      bit_flip_mutation(c2, mutation_rate_, rng_);
+      single_point_crossover(genomes_[0], genomes_[1], rng, c1, c2);
+      bit_flip_mutation(c1, mutation_rate_, rng);
+      bit_flip_mutation(c2, mutation_rate_, rng);
       children_.push_back(c1);
       if (children_.size() < P) children_.push_back(c2);  // P odd: the last second child is dropped
     }
@@ -78,7 +79,7 @@ std::vector<std::vector<double>> PaperGA::propose() {
   return xs;
 }
 
-void PaperGA::update(const std::vector<Candidate>& batch) {
+std::optional<RunEnd> PaperGA::update(const std::vector<Candidate>& batch, const Optimizer& run, Random&) {
   // The next population: the best P of the children and the k best current members.
   std::vector<Candidate> pool = batch;
   std::vector<Chromosome> genes = children_;
@@ -98,18 +99,19 @@ void PaperGA::update(const std::vector<Candidate>& batch) {
     genomes_.push_back(genes[k]);
   }
   if (equally_fit(population_, tolerance_))
-    finish(true, "population equally fit after " + std::to_string(generations()) + " generations");
-  else if (generations() >= max_generations_)
-    finish(false, "max_generations = " + std::to_string(max_generations_) + " reached");
+    return RunEnd{true, "population equally fit after " + std::to_string(run.generations()) + " generations"};
+  if (run.generations() >= max_generations_)
+    return RunEnd{false, "max_generations = " + std::to_string(max_generations_) + " reached"};
+  return std::nullopt;
 }
 
-nlohmann::json PaperGA::save_method_state() const {
+nlohmann::json PaperGA::save_state() const {
   return {{"population", candidates_json(population_)},
           {"genomes", chromosomes_json(genomes_)},
           {"children", chromosomes_json(children_)}};
 }
 
-void PaperGA::restore_method_state(const nlohmann::json& j) {
+void PaperGA::restore_state(const nlohmann::json& j) {
   const auto P = static_cast<std::size_t>(population_size_);
   std::vector<Candidate> population = candidates_from_json(j.at("population"), "population", space_.dimension());
   std::vector<Chromosome> genomes = chromosomes_from_json(j.at("genomes"), "genomes", coding_.length());

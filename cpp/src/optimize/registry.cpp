@@ -12,15 +12,15 @@ namespace swarmc {
 namespace {
 
 template <class Method>
-std::unique_ptr<Optimizer> make(const SearchSpace& space, const OptimizerSettings& settings) {
+std::unique_ptr<Algorithm> make(const SearchSpace& space, const OptimizerSettings& settings) {
   return std::make_unique<Method>(space, settings);
 }
 
-const std::map<std::string, OptimizerFactory>& factories() {
-  static const std::map<std::string, OptimizerFactory> table = {
+const std::map<std::string, MethodFactory>& factories() {
+  static const std::map<std::string, MethodFactory> table = {
       {RealGA::kName, make<RealGA>},
       {PaperGA::kName, make<PaperGA>},
-      {HybridOptimizer::kName, make<HybridOptimizer>},
+      {Hybrid::kName, make<Hybrid>},
   };
   return table;
 }
@@ -32,7 +32,10 @@ std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const Optimi
   const auto it = factories().find(settings.method);
   if (it == factories().end())
     throw std::logic_error("optimizer method \"" + settings.method + "\" is in the method table but has no factory");
-  std::unique_ptr<Optimizer> optimizer = it->second(space, settings);
+  // The run's own checks first (the space, the budget), then the method's options.
+  check_run(space, static_cast<long>(settings.max_evaluations));
+  auto optimizer = std::make_unique<Optimizer>(space, static_cast<long>(settings.max_evaluations),
+                                               static_cast<std::uint64_t>(settings.seed), it->second(space, settings));
   optimizer->set_simulations_per_candidate(static_cast<long>(simulations_per_candidate(settings)));
   return optimizer;
 }

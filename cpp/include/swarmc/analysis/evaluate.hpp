@@ -9,50 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "swarmc/analysis/evaluation.hpp"
 #include "swarmc/scenario/scenario.hpp"
 #include "swarmc/simulate/batch.hpp"
 #include "swarmc/simulate/simulate.hpp"
-#include "swarmc/base/statistics.hpp"
 
 namespace swarmc {
-
-// The free parameters: names, bounds and the scenario's own values (the initial set).
-struct SearchSpace {
-  std::vector<std::string> names;
-  std::vector<double> lower, upper, initial;
-  std::size_t dimension() const { return names.size(); }
-};
-
-// One parameter set over an ensemble of samples (MODEL.md section 7; the
-// aggregation: robust.hpp). A failed sample counts as violating; its fuel
-// and violation are unknown, so the fuel statistics and mean_violation are
-// over the samples that ran.
-struct SampleStatistics {
-  std::int64_t samples = 0;    // simulations
-  std::int64_t violating = 0;  // samples that violate a constraint, the failed ones included
-  std::int64_t failed = 0;
-  double mean = 0, quantile = 0, cvar = 0;  // of the fuel; quantile and CVaR at the robust alpha
-  double alpha = 0;
-  double mean_violation = 0;  // a sample's violation, averaged over the samples that ran
-  Proportion p_violation{};   // violating / samples with its 95 % Wilson interval
-  std::vector<std::int64_t> by_constraint;  // samples that ran and violate each constraint_rules() entry
-  std::vector<double> fuel, violation;      // per sample, in sample order (inf when failed)
-  std::string first_error;                  // the first failed sample's message
-};
-
-// One candidate's outcome. A failed simulation is infeasible with infinite
-// violation (and infinite fitness); `error` says why it failed. A robust
-// candidate (MODEL.md section 7) fails when every one of its samples fails.
-struct Evaluation {
-  double fitness = std::numeric_limits<double>::infinity();
-  double violation = std::numeric_limits<double>::infinity();
-  bool failed = true;
-  std::string error;
-  // What the constraints read (the margins); defaults when failed. A robust
-  // candidate's: the worst over its samples, constraint by constraint.
-  Observables observables;
-  std::optional<SampleStatistics> statistics;  // a robust candidate's training statistics
-};
 
 // The optimisation problem of a scenario: its [optimizer] bounds are the free
 // parameters. Evaluation integrates at the scenario's tolerances without
@@ -103,5 +65,12 @@ std::vector<std::vector<Evaluation>> evaluate_samples(const Problem& problem,
                                                       const std::vector<std::vector<double>>& candidates,
                                                       std::int64_t count, std::optional<std::int64_t> seed = {},
                                                       int threads = 0);
+
+// x re-evaluated on an independent ensemble: robust.validation_samples
+// samples under validation_seed(uncertainty.seed), in one parallel batch,
+// reduced as robust.hpp's sample_statistics(). None for a nominal problem or
+// validation_samples = 0.
+std::optional<SampleStatistics> validate_optimum(const Problem& problem, const std::vector<double>& x,
+                                                 int threads = 0);
 
 }  // namespace swarmc

@@ -1,13 +1,15 @@
 // Robust candidates (MODEL.md section 7): a parameter set's samples reduced
-// to the statistics the feasibility rules compare, and the optimum's
-// out-of-sample validation.
+// to the statistics the feasibility rules compare (the optimum's
+// out-of-sample validation, evaluate.hpp's validate_optimum, reduces its
+// ensemble the same way).
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <vector>
 
-#include "swarmc/analysis/evaluate.hpp"
+#include "swarmc/analysis/evaluation.hpp"
+#include "swarmc/scenario/scenario.hpp"
 
 namespace swarmc {
 
@@ -30,11 +32,5 @@ double robust_fitness(const SampleStatistics& stats, RobustObjective objective);
 // observables the worst ones. Failed (infinite) when every sample failed.
 Evaluation robust_evaluation(const std::vector<Evaluation>& samples, const RobustSettings& robust,
                              const Constraints& c);
-
-// x re-evaluated on an independent ensemble: robust.validation_samples
-// samples under validation_seed(uncertainty.seed), in one parallel batch.
-// None for a nominal problem or validation_samples = 0.
-std::optional<SampleStatistics> validate_optimum(const Problem& problem, const std::vector<double>& x,
-                                                 int threads = 0);
 
 }  // namespace swarmc

@@ -6,38 +6,36 @@
 
 #include <vector>
 
-#include "swarmc/optimize/optimizer.hpp"
+#include "swarmc/optimize/algorithm.hpp"
+#include "swarmc/scenario/scenario.hpp"
 
 namespace swarmc {
 
-class RealGA : public Optimizer {
+class RealGA : public Algorithm {
  public:
   static constexpr const char* kName = "ga";
-  // Reads the options and defaults that optimizer_methods() lists for kName:
-  // elitism is the members kept across a restart, max_generations none lets
-  // the budget decide, tolerance is the relative improvement below which a
-  // generation counts as stagnant.
-  RealGA(const SearchSpace& space, const OptimizerSettings& settings);
-  const char* name() const override { return kName; }
+  // Reads the options and defaults that optimizer_methods() lists for
+  // `method` (kName, or a method that runs this GA as a phase: its options,
+  // max_generations none unless the method reads it): elitism is the members
+  // kept across a restart, max_generations none lets the budget decide,
+  // tolerance is the relative improvement below which a generation counts as
+  // stagnant.
+  RealGA(const SearchSpace& space, const OptimizerSettings& settings, const char* method = kName);
+  const char* name() const override { return method_; }
   long restarts() const { return restarts_; }
 
- protected:
-  // For a method that runs this GA as a phase: its options and defaults are
-  // `method`'s (max_generations none unless the method reads it).
-  RealGA(const SearchSpace& space, const OptimizerSettings& settings, const char* method);
-  // The population, best first by the feasibility rules.
-  const std::vector<Candidate>& population() const { return population_; }
-  std::vector<double> to_unit(const std::vector<double>& x) const;
-  std::vector<double> from_unit(const std::vector<double>& u) const;
-  std::vector<std::vector<double>> propose() override;
-  void update(const std::vector<Candidate>& batch) override;
-  nlohmann::json save_method_state() const override;
-  void restore_method_state(const nlohmann::json& state) override;
+  std::vector<std::vector<double>> propose(const Optimizer& run, Random& rng) override;
+  std::optional<RunEnd> update(const std::vector<Candidate>& generation, const Optimizer& run, Random& rng) override;
+  std::vector<Candidate> population() const override { return population_; }
+  nlohmann::json save_state() const override;
+  void restore_state(const nlohmann::json& state) override;
 
  private:
-  std::size_t tournament();
+  std::size_t tournament(Random& rng) const;
   void restart();
 
+  const char* method_;
+  SearchSpace space_;
   long population_size_, elitism_, max_generations_;
   double mutation_rate_, tolerance_;
   std::vector<Candidate> population_;  // best first

@@ -7,11 +7,12 @@
 #include <vector>
 
 #include "swarmc/optimize/genetic_operators.hpp"
-#include "swarmc/optimize/optimizer.hpp"
+#include "swarmc/optimize/algorithm.hpp"
+#include "swarmc/scenario/scenario.hpp"
 
 namespace swarmc {
 
-class PaperGA : public Optimizer {
+class PaperGA : public Algorithm {
  public:
   static constexpr const char* kName = "paper-ga";
   // Reads the options and defaults that optimizer_methods() lists for kName.
@@ -25,13 +26,14 @@ class PaperGA : public Optimizer {
   long max_generations() const { return max_generations_; }
   double tolerance() const { return tolerance_; }
 
- protected:
-  std::vector<std::vector<double>> propose() override;
-  void update(const std::vector<Candidate>& batch) override;
-  nlohmann::json save_method_state() const override;
-  void restore_method_state(const nlohmann::json& state) override;
+  std::vector<std::vector<double>> propose(const Optimizer& run, Random& rng) override;
+  std::optional<RunEnd> update(const std::vector<Candidate>& generation, const Optimizer& run, Random& rng) override;
+  std::vector<Candidate> population() const override { return population_; }
+  nlohmann::json save_state() const override;
+  void restore_state(const nlohmann::json& state) override;
 
  private:
+  SearchSpace space_;
   BinaryCoding coding_;
   long population_size_, elitism_, max_generations_;
   double mutation_rate_, tolerance_;

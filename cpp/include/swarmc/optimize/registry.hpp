@@ -11,9 +11,9 @@
 
 namespace swarmc {
 
-using OptimizerFactory = std::function<std::unique_ptr<Optimizer>(const SearchSpace&, const OptimizerSettings&)>;
+using MethodFactory = std::function<std::unique_ptr<Algorithm>(const SearchSpace&, const OptimizerSettings&)>;
 
-// The scenario's [optimizer] method with its options (MODEL.md section 5).
+// A run of the scenario's [optimizer] method with its options (MODEL.md section 5).
 // Throws ScenarioError for a method not in optimizer_methods().
 std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const OptimizerSettings& settings);
 

@@ -1,0 +1,36 @@
+// The one optimisation driver (MODEL.md section 5): an optimiser asked and
+// told until it is done, its batches evaluated by an evaluator
+// (analysis/evaluator.hpp: here with OpenMP, or on a Python executor), the
+// checkpoint written after every generation and the caller told.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "swarmc/analysis/evaluator.hpp"
+#include "swarmc/optimize/optimizer.hpp"
+
+namespace swarmc {
+
+class Checkpoint;
+
+// Called after each generation; return false to stop the run.
+using GenerationCallback = std::function<bool(const Optimizer&, const GenerationRecord&)>;
+
+// Drives the optimiser until it is done: a batch that wants_gradients() by
+// the evaluator's evaluate_gradients(), any other by its evaluate(). Failed
+// simulations are infeasible, never fatal; the first failure's message is
+// returned (empty if none failed). With a checkpoint (checkpoint.hpp), it is
+// written after every generation with the first failure so far, before
+// on_generation (so a run the callback stops resumes where it stopped), and
+// the resumed checkpoint's first failure is the run's so far. An exception
+// of the evaluator's or the callback's propagates: the batch out stays asked
+// and not told, and the caller stop()s the run (its incumbent stays).
+std::string run(Optimizer& optimizer, Evaluator& evaluator, const GenerationCallback& on_generation = {},
+                const Checkpoint* checkpoint = nullptr);
+
+// The same with the OpenMP evaluator of `problem` over `threads` threads.
+std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCallback& on_generation = {},
+                int threads = 0, const Checkpoint* checkpoint = nullptr);
+
+}  // namespace swarmc

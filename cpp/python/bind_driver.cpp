@@ -1,0 +1,105 @@
+// The one optimisation driver (optimize/driver.hpp) and its evaluators: the
+// engine's OpenMP evaluator as swarmc._core.Evaluator, whose Python
+// subclasses may override evaluate(candidates) -> (fitness, violation,
+// errors) through the trampoline below (swarmc.executor_pool's executor
+// evaluator does), the gradient batches staying with the engine.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+
+#include "bind.hpp"
+#include "checked_def.hpp"
+#include "convert.hpp"
+#include "swarmc/analysis/evaluator.hpp"
+#include "swarmc/io/report.hpp"
+#include "swarmc/optimize/checkpoint.hpp"
+#include "swarmc/optimize/driver.hpp"
+
+namespace py = pybind11;
+using namespace swarmc;
+
+namespace swarmc_python {
+namespace {
+
+using Values = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A Python evaluate()'s (fitness, violation, errors) as the batch's evaluations.
+std::vector<Evaluation> evaluations_of(const py::object& out, std::size_t n) {
+  const std::string what = "Evaluator.evaluate() returned " + shown(out);
+  if (!py::isinstance<py::tuple>(out) || py::len(out) != 3)
+    throw std::invalid_argument(what + ": expected a tuple (fitness, violation, errors)");
+  const auto parts = out.cast<py::tuple>();
+  const std::vector<double> fitness = values_of(parts[0].cast<Values>(), n, "fitness");
+  const std::vector<double> violation = values_of(parts[1].cast<Values>(), n, "violation");
+  if (py::isinstance<py::str>(parts[2]) || !py::isinstance<py::sequence>(parts[2]) || py::len(parts[2]) != n)
+    throw std::invalid_argument(what + ": expected " + std::to_string(n) + " error messages");
+  std::vector<Evaluation> evals(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Evaluation& e = evals[k];
+    e.fitness = fitness[k];
+    e.violation = violation[k];
+    e.error = py::str(parts[2].cast<py::sequence>()[k]).cast<std::string>();
+    e.failed = !e.error.empty() || !std::isfinite(e.fitness) || !std::isfinite(e.violation);
+  }
+  return evals;
+}
+
+// The trampoline: a Python override of evaluate() is called with the GIL
+// (the driver runs without it), any other batch stays in the engine.
+class PyEvaluator : public LocalEvaluator {
+ public:
+  using LocalEvaluator::LocalEvaluator;
+  std::vector<Evaluation> evaluate(const std::vector<std::vector<double>>& batch) override {
+    py::gil_scoped_acquire gil;
+    const py::function override = py::get_override(static_cast<const LocalEvaluator*>(this), "evaluate");
+    if (!override) {
+      py::gil_scoped_release release;
+      return LocalEvaluator::evaluate(batch);
+    }
+    return evaluations_of(override(matrix(batch, problem().space().dimension())), batch.size());
+  }
+};
+
+}  // namespace
+
+void bind_driver(py::module_& m) {
+  py::class_<LocalEvaluator, PyEvaluator> evaluator(m, "Evaluator");
+  // The problem is kept alive as long as its evaluator.
+  def_init_checked(evaluator, [](const Problem& problem, Threads threads) { return PyEvaluator(problem, threads.value); },
+                   py::arg("problem"), py::arg("threads") = py::none(), py::keep_alive<1, 2>());
+  // The engine's own evaluation (what an override replaces, and may call as super().evaluate).
+  def_checked(evaluator, "evaluate", [](LocalEvaluator& self, const Values& xs) {
+    const std::vector<std::vector<double>> rows = rows_of(xs, self.problem().space().dimension(), "candidates");
+    std::vector<Evaluation> evals;
+    {
+      py::gil_scoped_release release;
+      evals = self.LocalEvaluator::evaluate(rows);
+    }
+    return evaluations_tuple(evals);
+  }, py::arg("candidates"));
+  evaluator.def_property_readonly("threads", &LocalEvaluator::threads);
+
+  // The driver. The GIL is released while a generation is evaluated (an
+  // override takes it back) and taken back for the callback, which is also
+  // where Ctrl-C between generations is noticed.
+  m.def("run", [](Optimizer& opt, LocalEvaluator& evaluator, py::object callback, const Checkpoint* checkpoint) {
+    GenerationCallback on_generation = [&](const Optimizer&, const GenerationRecord& rec) {
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {
+        if (!PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) throw py::error_already_set();
+        PyErr_Clear();
+        opt.stop("interrupted (Ctrl-C) after generation " + std::to_string(rec.generation));
+        return false;
+      }
+      if (callback.is_none()) return true;
+      // None continues; anything else by its truth value (np.False_ and 0 stop too).
+      const py::object keep_going = callback(to_python(generation_json(rec, opt.space())));
+      return keep_going.is_none() || py::bool_(keep_going);
+    };
+    py::gil_scoped_release release;
+    return run(opt, evaluator, on_generation, checkpoint);
+  }, py::arg("optimizer"), py::arg("evaluator"), py::arg("callback") = py::none(), py::arg("checkpoint") = nullptr);
+}
+
+}  // namespace swarmc_python
