@@ -4,7 +4,9 @@ planes, their common extent, the time markers, the obstacles along their paths,
 the legends). Exported by :mod:`swarmc.plot`.
 
 Every view draws the obstacles along their paths (a dashed line over the
-output samples, the obstacle at the last sample), dots on every trajectory
+output samples, the obstacle at the last sample), the obstacle fields'
+particles (:mod:`swarmc.plot_scene`), a distinct colour a craft (a colour bar
+numbers them beyond ten), dots on every trajectory
 every ``MARK_EVERY`` seconds (interpolated between the output samples; a
 multiple of it on horizons that would need more than ``MAX_MARKS``), and
 says the fuel with its unit (J for the work metric, kg m/s for delta-v). The
@@ -22,6 +24,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
+from .plot_scene import craft_colorbar, craft_colors, particles
 from .simulation import fuel_unit
 
 __all__ = ["trajectories", "top_view", "side_view", "fuel", "overview", "MARK_EVERY", "MAX_MARKS"]
@@ -73,24 +76,29 @@ def _obstacle_tracks(result, t):
         yield o, p0 + np.outer(t, w), bool(np.any(w))
 
 
-def _extent(results, i, j, pad=0.05):
-    """Common limits of plane (i, j) over results: craft and obstacles along their paths."""
-    lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
+def _extent(results, *axes, pad=0.05):
+    """Common limits on `axes` over results: craft and explicit obstacles along their paths (an
+    obstacle field's particles are drawn where they fall inside, not followed out)."""
+    axes = list(axes)
+    lo, hi = np.full(len(axes), np.inf), np.full(len(axes), -np.inf)
     for r in results:
-        pts = r.positions[..., [i, j]].reshape(-1, 2)
+        pts = r.positions[..., axes].reshape(-1, len(axes))
         lo, hi = np.minimum(lo, pts.min(0)), np.maximum(hi, pts.max(0))
         for o, track, _ in _obstacle_tracks(r, r.t):
-            lo = np.minimum(lo, track[:, [i, j]].min(0) - o["radius"])
-            hi = np.maximum(hi, track[:, [i, j]].max(0) + o["radius"])
+            lo = np.minimum(lo, track[:, axes].min(0) - o["radius"])
+            hi = np.maximum(hi, track[:, axes].max(0) + o["radius"])
     span = (hi - lo).max() * pad
-    return (lo[0] - span, hi[0] + span), (lo[1] - span, hi[1] + span)
+    return tuple((a - span, b + span) for a, b in zip(lo, hi))
 
 
-def _legend_handles(result, projection: str | None):
-    """Legend entries; ``projection`` names the depth axis of a 2-D view (None: the 3-D view)."""
+def _legend_handles(result, projection: str | None, particles_shown: int | None = None):
+    """Legend entries; ``projection`` names the depth axis of a 2-D view (None: the 3-D view);
+    particles_shown: how many of the fields' particles the view draws (None: all)."""
     t0, t_end = result.t[0], result.t[-1]
+    n = result.positions.shape[1]
     handles = [
-        Line2D([], [], color="C0", lw=0.9, label="trajectory (a colour a craft)"),
+        Line2D([], [], color="C0", lw=0.9, label=f"trajectory (a colour a craft, 0 to {n - 1})" if n > 1
+               else "trajectory (craft 0)"),
         Line2D([], [], ls="", marker="o", ms=3, color="C0", label=f"every {_marker_step(result):g} s"),
         Line2D([], [], ls="", marker="o", ms=4, color="k", label="launch" if t0 == 0 else f"t = {t0:g} s"),
         Line2D([], [], ls="", marker="s", ms=4, color="tab:red", label=f"final (t = {t_end:g} s)"),
@@ -107,6 +115,10 @@ def _legend_handles(result, projection: str | None):
         if moving:
             start = f" (dotted: at t = {t0:g} s)" if projection else ""
             handles.append(Line2D([], [], color="0.35", ls="--", lw=1, label="obstacle path" + start))
+    field = particles(result)
+    entry = field.legend_handle(field.count if particles_shown is None else particles_shown)
+    if entry is not None:
+        handles.append(entry)
     return handles
 
 
@@ -144,7 +156,8 @@ def trajectories(result, ax=None, legend=True) -> Figure:
     """3D trajectories of every craft; obstacles as spheres at the last sample, with their paths if moving."""
     fig, ax = _new_axes(ax, projection="3d", figsize=(9, 6))
     x = result.positions
-    lines = [ax.plot(x[:, k, 0], x[:, k, 1], x[:, k, 2], lw=0.8)[0] for k in range(x.shape[1])]
+    colors = craft_colors(x.shape[1])
+    lines = [ax.plot(x[:, k, 0], x[:, k, 1], x[:, k, 2], lw=0.8, color=colors[k])[0] for k in range(x.shape[1])]
     m = _at(result, _marker_times(result))
     ax.scatter(m[..., 0].ravel(), m[..., 1].ravel(), m[..., 2].ravel(), c=_repeat_colors(lines, len(m)), s=4,
                depthshade=False)
@@ -158,13 +171,15 @@ def trajectories(result, ax=None, legend=True) -> Figure:
         _sphere(ax, track[-1], o["radius"], color="0.6", alpha=0.35, linewidth=0)
         if moving:
             ax.plot(track[:, 0], track[:, 1], track[:, 2], color="0.35", ls="--", lw=1)
+    shown = particles(result).draw_3d(ax, _extent([result], 0, 1, 2), _sphere)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     ax.set_aspect("equal")
     ax.set_title(f"Swarm trajectories, {_total(result)}")
+    craft_colorbar(fig, ax, x.shape[1])
     if legend:
-        _outside_legend(ax, _legend_handles(result, None))
+        _outside_legend(ax, _legend_handles(result, None, shown))
     return fig
 
 
@@ -174,6 +189,8 @@ def _plane(result, ax, view, title, legend=True, adjustable="datalim"):
     fig, ax = _new_axes(ax)
     x = result.positions
     lines = ax.plot(x[:, :, i], x[:, :, j], lw=0.9)
+    for line, color in zip(lines, craft_colors(x.shape[1])):
+        line.set_color(color)
     m = _at(result, _marker_times(result))
     ax.scatter(m[..., i].ravel(), m[..., j].ravel(), s=5, zorder=2, c=_repeat_colors(lines, len(m)))
     ax.plot(x[0, :, i], x[0, :, j], "o", color="k", ms=3.5, zorder=3)
@@ -187,12 +204,14 @@ def _plane(result, ax, view, title, legend=True, adjustable="datalim"):
             ax.add_patch(Circle((track[0, i], track[0, j]), o["radius"], fill=False, color="0.35", ls=":", lw=1))
         ax.add_patch(Circle((track[-1, i], track[-1, j]), o["radius"], facecolor="0.75", edgecolor="k",
                             alpha=0.7, lw=1.2, zorder=1))
+    shown = particles(result).draw_plane(ax, i, j, _extent([result], i, j))
     ax.set_xlabel(f"{_AXIS[i]} [m]")
     ax.set_ylabel(f"{_AXIS[j]} [m]")
     ax.set_aspect("equal", adjustable=adjustable)
     ax.set_title(title)
+    craft_colorbar(fig, ax, x.shape[1])
     if legend:
-        _outside_legend(ax, _legend_handles(result, depth))
+        _outside_legend(ax, _legend_handles(result, depth, shown))
     return fig
 
 

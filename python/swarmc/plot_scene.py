@@ -1,0 +1,114 @@
+"""What a scenario holds, as every figure of flights draws it: the craft's
+colours and the obstacles, explicit ones and the particles of its obstacle
+fields (MODEL.md section 8), each at its radius.
+
+Colours: up to ``MAX_CYCLE_COLORS`` craft take the default colour cycle, one
+colour each; more take ``CRAFT_COLORMAP`` by craft number (from 0, as in the
+results), with a colour bar. Particles are drawn translucent at their radius
+where the figure ends (a moving field's at the last sample), those outside
+the plotted region left out; up to ``MAX_PARTICLE_SPHERES`` as spheres in 3-D,
+more as points.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.cm import ScalarMappable
+from matplotlib.collections import PatchCollection
+from matplotlib.colors import BoundaryNorm, to_rgba_array
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle
+
+__all__ = ["craft_colors", "craft_colorbar", "particles", "PARTICLE_COLOR", "MAX_CYCLE_COLORS"]
+
+MAX_CYCLE_COLORS = 10  # the default cycle's distinct colours
+CRAFT_COLORMAP = "viridis"
+MAX_PARTICLE_SPHERES = 60  # a sphere a particle in 3-D up to this many, points beyond
+PARTICLE_COLOR = "tab:brown"
+PARTICLE_ALPHA = 0.35
+
+
+def craft_colors(n: int) -> np.ndarray:
+    """(n, 4) RGBA, a distinct colour a craft: the cycle's first n, or the colormap over 0..n-1."""
+    if n <= MAX_CYCLE_COLORS:
+        return to_rgba_array([f"C{k}" for k in range(n)])
+    return colormaps[CRAFT_COLORMAP](np.linspace(0.0, 1.0, n))
+
+
+def craft_colorbar(fig, ax, n: int):
+    """The colour bar that numbers the craft (only when the colormap colours them), else None."""
+    if n <= MAX_CYCLE_COLORS:
+        return None
+    norm = BoundaryNorm(np.arange(-0.5, n), colormaps[CRAFT_COLORMAP].N)
+    bar = fig.colorbar(ScalarMappable(norm=norm, cmap=CRAFT_COLORMAP), ax=ax, shrink=0.7, pad=0.02)
+    bar.set_ticks(np.unique(np.linspace(0, n - 1, min(n, 6)).round().astype(int)))
+    bar.set_label("craft (numbered from 0)")
+    return bar
+
+
+class Particles:
+    """A result's obstacle-field particles where the figure ends: centres (k, 3) and radii (k,)."""
+
+    def __init__(self, result):
+        scenario = result.scenario
+        self.fields = len(scenario.obstacle_fields)
+        if not self.fields:
+            self.centres, self.radii, self.moving = np.empty((0, 3)), np.empty(0), False
+            return
+        own = len(scenario.obstacles)
+        drawn = scenario.expand().obstacles[own:]  # its own obstacles first, then the particles
+        p0 = np.array([o["position"] for o in drawn], float).reshape(-1, 3)
+        w = np.array([o["velocity"] for o in drawn], float).reshape(-1, 3)
+        self.centres = p0 + w * result.t[-1]
+        self.radii = np.array([o["radius"] for o in drawn], float)
+        self.moving = bool(np.any(w))
+        self.t_end = float(result.t[-1])
+
+    @property
+    def count(self) -> int:
+        return len(self.radii)
+
+    def inside(self, limits, axes=(0, 1, 2)) -> np.ndarray:
+        """Which particles reach into the box `limits`, a (lo, hi) range for each of `axes`."""
+        keep = np.ones(self.count, bool)
+        for axis, (lo, hi) in zip(axes, limits):
+            keep &= (self.centres[:, axis] + self.radii >= lo) & (self.centres[:, axis] - self.radii <= hi)
+        return keep
+
+    def draw_plane(self, ax, i: int, j: int, limits) -> int:
+        """Circles at their radius in plane (i, j), inside `limits` ((x range), (y range)); returns how many."""
+        keep = self.inside(limits, (i, j))
+        if not keep.any():
+            return 0
+        circles = [Circle((c[i], c[j]), r) for c, r in zip(self.centres[keep], self.radii[keep])]
+        ax.add_collection(PatchCollection(circles, facecolor=PARTICLE_COLOR, edgecolor="none",
+                                          alpha=PARTICLE_ALPHA, zorder=1, label="_particles"))
+        return int(keep.sum())
+
+    def draw_3d(self, ax, limits, sphere) -> int:
+        """Spheres (or points, for many) inside `limits` (three ranges); returns how many."""
+        keep = self.inside(limits)
+        centres, radii = self.centres[keep], self.radii[keep]
+        if len(radii) <= MAX_PARTICLE_SPHERES:
+            for c, r in zip(centres, radii):
+                sphere(ax, c, r, color=PARTICLE_COLOR, alpha=PARTICLE_ALPHA, linewidth=0)
+        else:
+            ax.scatter(centres[:, 0], centres[:, 1], centres[:, 2], s=4, color=PARTICLE_COLOR,
+                       alpha=PARTICLE_ALPHA, depthshade=False, label="_particles")
+        return int(len(radii))
+
+    def legend_handle(self, shown: int):
+        """The legend's entry: how many particles of how many fields, and how many are in view."""
+        if not self.count:
+            return None
+        fields = f"{self.fields} field" + ("s" if self.fields > 1 else "")
+        when = f" at t = {self.t_end:g} s" if self.moving else ""
+        inview = "" if shown == self.count else f", {shown} in view"
+        return Line2D([], [], ls="", marker="o", ms=7, mfc=PARTICLE_COLOR, mec="none", alpha=0.6,
+                      label=f"particles ({self.count} of {fields}{inview}){when}")
+
+
+def particles(result) -> Particles:
+    """The result's obstacle-field particles (none when its scenario has no field)."""
+    return Particles(result)

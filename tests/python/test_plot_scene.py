@@ -1,0 +1,129 @@
+"""Figures show what was simulated (swarmc.plot_scene): an obstacle field's
+particles at their radius where the figure ends, culled to the plotted region;
+a distinct colour a craft, numbered as in the results."""
+
+import numpy as np
+import pytest
+from matplotlib.collections import PatchCollection
+from matplotlib.colors import to_rgba
+
+import swarmc
+from swarmc import plot
+
+# A field of 50 particles across the swarm's path (the box of tests/python/test_obstacle_fields.py).
+FIELD = """
+[simulation]
+t_final = 20.0
+outputs = 41
+[[obstacle_fields]]
+count = {count}
+box_min = {box_min}
+box_max = {box_max}
+radius_min = 0.05
+radius_max = 1.0
+q = 3.0
+C = 2.0
+L = 1.0
+velocity = {velocity}
+seed = 2
+"""
+
+
+def field(count=50, box_min="[4.0, -12.0, -12.0]", box_max="[24.0, 12.0, 12.0]", velocity="[0.0, 0.0, 0.0]"):
+    return swarmc.Scenario.from_toml(FIELD.format(count=count, box_min=box_min, box_max=box_max, velocity=velocity))
+
+
+@pytest.fixture(scope="module")
+def flight():
+    return swarmc.simulate(field())
+
+
+def drawn_particles(ax):
+    """The particles' circles of a 2-D view: (centres (k, 2), radii (k,))."""
+    (collection,) = [c for c in ax.collections if isinstance(c, PatchCollection)]
+    paths = collection.get_paths()
+    # A Circle's path is the unit circle's Bezier curves scaled and moved: its vertices span the
+    # circle's bounding box exactly (the extreme points are vertices, every control point inside).
+    lo = np.array([p.vertices.min(0) for p in paths])
+    hi = np.array([p.vertices.max(0) for p in paths])
+    centres, radii = (lo + hi) / 2, (hi - lo)[:, 0] / 2
+    return centres, radii
+
+
+def particles_of(result):
+    """The field's particles where the flight ends, independently of the figures: expand() and p0 + w t_end."""
+    drawn = result.scenario.expand().obstacles
+    p0 = np.array([o["position"] for o in drawn])
+    w = np.array([o["velocity"] for o in drawn])
+    return p0 + w * result.t[-1], np.array([o["radius"] for o in drawn])
+
+
+def in_view(centres, radii, result, axes):
+    """Particles reaching into the craft's extent on `axes`, padded by 5 % of the larger span (the figures' rule)."""
+    pts = result.positions[..., axes].reshape(-1, len(axes))
+    lo, hi = pts.min(0), pts.max(0)
+    pad = (hi - lo).max() * 0.05
+    keep = np.ones(len(radii), bool)
+    for k, axis in enumerate(axes):
+        keep &= (centres[:, axis] + radii >= lo[k] - pad) & (centres[:, axis] - radii <= hi[k] + pad)
+    return keep
+
+
+@pytest.mark.parametrize("view, axes", [("top_view", (0, 1)), ("side_view", (0, 2))])
+def test_a_plane_draws_each_particle_in_view_at_its_radius(flight, view, axes):
+    fig = getattr(plot, view)(flight)
+    centres, radii = drawn_particles(fig.axes[0])
+    expected_c, expected_r = particles_of(flight)
+    keep = in_view(expected_c, expected_r, flight, axes)
+    assert 0 < keep.sum() < 50  # the box reaches beyond the swarm: some are culled
+    assert len(radii) == keep.sum()
+    # In draw order, each at its centre and radius (the circle's polygon, to 1e-9 m).
+    np.testing.assert_allclose(centres, expected_c[keep][:, list(axes)], atol=1e-9)
+    np.testing.assert_allclose(radii, expected_r[keep], rtol=1e-9)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert f"particles (50 of 1 field, {keep.sum()} in view)" in labels
+
+
+def test_a_field_inside_the_view_is_drawn_whole_and_a_moving_one_where_it_ends():
+    moving = swarmc.simulate(field(12, "[6.0, -6.0, -3.0]", "[14.0, 6.0, 3.0]", "[0.2, 0.0, 0.0]"))
+    centres, radii = drawn_particles(plot.top_view(moving).axes[0])
+    expected_c, expected_r = particles_of(moving)
+    assert len(radii) == 12
+    np.testing.assert_allclose(centres, expected_c[:, :2], atol=1e-9)  # moved by w t_end = 4 m in x
+    start = np.array([o["position"][0] for o in moving.scenario.expand().obstacles])
+    assert expected_c[:, 0] - start == pytest.approx(np.full(12, 4.0))
+    labels = [t.get_text() for t in plot.top_view(moving).axes[0].get_legend().get_texts()]
+    assert "particles (12 of 1 field) at t = 20 s" in labels
+
+
+def test_the_3d_view_draws_the_particles_in_view(flight):
+    fig = plot.trajectories(flight)
+    expected_c, expected_r = particles_of(flight)
+    keep = in_view(expected_c, expected_r, flight, (0, 1, 2))
+    # A sphere a particle (a Poly3DCollection each), up to MAX_PARTICLE_SPHERES.
+    spheres = [c for c in fig.axes[0].collections if type(c).__name__ == "Poly3DCollection"]
+    assert len(spheres) == keep.sum() > 0
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert f"particles (50 of 1 field, {keep.sum()} in view)" in labels
+
+
+def test_a_scenario_without_fields_draws_no_particles():
+    result = swarmc.simulate(swarmc.Scenario.paper(), outputs=31)
+    ax = plot.top_view(result).axes[0]
+    assert not [c for c in ax.collections if isinstance(c, PatchCollection)]
+    assert not any("particles" in t.get_text() for t in ax.get_legend().get_texts())
+
+
+@pytest.mark.parametrize("count", [5, 20])
+def test_every_craft_has_a_colour_of_its_own_numbered_from_zero(count):
+    sc = swarmc.Scenario.paper().replace(swarm={"count": count})
+    result = swarmc.simulate(sc, outputs=31)
+    fig = plot.top_view(result)
+    lines = [ln for ln in fig.axes[0].get_lines() if len(ln.get_xdata()) == len(result.t)]
+    assert len(lines) == count
+    colors = {to_rgba(ln.get_color()) for ln in lines}
+    assert len(colors) == count
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert f"trajectory (a colour a craft, 0 to {count - 1})" in labels
+    bars = [ax for ax in fig.axes if ax.get_ylabel() == "craft (numbered from 0)"]
+    assert len(bars) == (count > 10)  # the default cycle's ten colours, then a colormap with its bar
