@@ -47,7 +47,9 @@ def ensemble(e, alpha: float = 0.9) -> Figure:
     y = np.arange(len(names))
     bars.barh(y, p, xerr=err, color=["tab:gray"] * (len(names) - 1) + ["tab:red"], capsize=3)
     bars.set_yticks(y, names)
-    bars.set_xlim(0, 1)
+    # Its own scale: probabilities of a few per cent would be invisible on [0, 1].
+    top = (p + err[1]).max()
+    bars.set_xlim(0, min(1.0, 1.15 * top) if top > 0 else 1.0)
     bars.set_xlabel("P(violation), 95 % Wilson interval")
     lo, hi = e.p_violation_interval
     bars.set_title(f"P(violation) {e.p_violation:.3g} [{lo:.3g}, {hi:.3g}]")

@@ -10,45 +10,69 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from . import _core
+from .ensemble import EnsembleResult
 from .plot_flight import _PLANES, _extent, _figure_legend, _legend_handles, _plane, _total
 
 __all__ = ["robust_comparison", "robust_before_after"]
 
 
-def robust_comparison(validations: Mapping[str, Mapping], unit: str = "J") -> Figure:
-    """Optima under the same dispersions, from their ensemble statistics
-    (``OptimizeResult.validation`` or ``swarmc.robust.out_of_sample``), keyed
-    by a label: the fuel histograms with each mean (solid) and quantile
-    (dashed) marked, and P(violation) by constraint with 95 % Wilson
-    intervals (the last group: any constraint, failed samples included)."""
-    if not validations:
-        raise ValueError("robust_comparison() needs at least one set of statistics")
+def _statistics(label, v, alpha: float) -> dict:
+    """One optimum's statistics as robust_comparison draws them, from an EnsembleResult, its
+    ``to_dict()``, or a validation's statistics (``OptimizeResult.validation``): fuel, mean, the
+    alpha-quantile, samples, the violations by constraint and the samples violating any."""
+    if isinstance(v, Mapping) and "provenance" in v:  # an ensemble's dict (EnsembleResult.to_dict)
+        v = EnsembleResult(v)
+    if isinstance(v, EnsembleResult):
+        return {"fuel": v.fuel, "mean": v.mean, "alpha": alpha, "quantile": v.quantile(alpha), "samples": v.samples,
+                "violations": v.violations, "violating": round(v.p_violation * v.samples)}
+    if isinstance(v, Mapping) and {"fuel", "mean", "quantile", "alpha", "samples", "violations", "violating"} <= set(v):
+        return dict(v)
+    raise TypeError(f"robust_comparison(): {label!r} = {type(v).__name__}: expected an EnsembleResult, its "
+                    "to_dict(), or a validation's statistics (OptimizeResult.validation)")
+
+
+def robust_comparison(validations: Mapping[str, object], unit: str = "J", alpha: float = 0.9) -> Figure:
+    """Optima under the same dispersions, keyed by a label: each an
+    :class:`~swarmc.EnsembleResult` (its quantile at ``alpha``), its
+    ``to_dict()``, or a validation's statistics (``OptimizeResult.validation``
+    or ``swarmc.robust.out_of_sample``, at their own alpha). Left: the fuel
+    histograms, each mean (solid line) and quantile (dashed) marked. Right:
+    P(violation) by constraint with 95 % Wilson intervals (the last group: any
+    constraint, failed samples included), on an axis scaled to the largest
+    interval."""
+    if not isinstance(validations, Mapping) or not validations:
+        raise ValueError("robust_comparison() needs a dict of at least one label -> statistics")
+    stats = {label: _statistics(label, v, alpha) for label, v in validations.items()}
     fig = Figure(figsize=(13, 5), layout="constrained")
     hist, bars = fig.subplots(1, 2, width_ratios=[1.3, 1])
-    fuels = [np.asarray(v["fuel"], dtype=float) for v in validations.values()]
+    fuels = [np.asarray(v["fuel"], dtype=float) for v in stats.values()]
     finite = np.concatenate([f[np.isfinite(f)] for f in fuels])
     edges = np.histogram_bin_edges(finite, bins=40) if finite.size else 10
-    names = list(next(iter(validations.values()))["violations"]) + ["any"]
-    width = 0.8 / len(validations)
-    for k, (label, v) in enumerate(validations.items()):
+    names = list(next(iter(stats.values()))["violations"]) + ["any"]
+    width = 0.8 / len(stats)
+    top = 0.0
+    for k, (label, v) in enumerate(stats.items()):
         color = f"C{k}"
         f = fuels[k][np.isfinite(fuels[k])]
         hist.hist(f, bins=edges, color=color, alpha=0.5,
-                  label=f"{label}: mean {v['mean']:.4g}, q{v['alpha']:g} {v['quantile']:.4g} {unit}")
+                  label=f"{label}: mean {v['mean']:.4g} {unit}, quantile {v['alpha']:g} {v['quantile']:.4g} {unit}")
         hist.axvline(v["mean"], color=color, lw=1.5)
         hist.axvline(v["quantile"], color=color, lw=1.2, ls="--")
         n = v["samples"]
         counts = [v["violations"][c] for c in names[:-1]] + [v["violating"]]
         props = np.array([_core.wilson_interval(int(c), n) for c in counts])
-        x = np.arange(len(names)) + (k - (len(validations) - 1) / 2) * width
+        top = max(top, props[:, 2].max())
+        x = np.arange(len(names)) + (k - (len(stats) - 1) / 2) * width
         bars.bar(x, props[:, 0], width, color=color, label=label,
                  yerr=[props[:, 0] - props[:, 1], props[:, 2] - props[:, 0]], capsize=3)
     hist.set_xlabel(f"total fuel [{unit}]")
     hist.set_ylabel("samples")
-    hist.set_title(f"Fuel over {next(iter(validations.values()))['samples']} dispersed samples")
+    hist.set_title(f"Fuel over {next(iter(stats.values()))['samples']} dispersed samples "
+                   "(solid: mean, dashed: quantile)")
     hist.legend(fontsize="small")
     bars.set_xticks(np.arange(len(names)), names, rotation=20)
-    bars.set_ylim(0, 1.05)
+    # Its own scale: probabilities of a few per cent would be invisible on [0, 1].
+    bars.set_ylim(0, min(1.0, 1.15 * top) if top > 0 else 1.0)
     bars.set_ylabel("P(violation)")
     bars.set_title("P(violation) by constraint (95 % Wilson intervals)")
     bars.legend(fontsize="small")

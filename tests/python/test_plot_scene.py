@@ -127,3 +127,49 @@ def test_every_craft_has_a_colour_of_its_own_numbered_from_zero(count):
     assert f"trajectory (a colour a craft, 0 to {count - 1})" in labels
     bars = [ax for ax in fig.axes if ax.get_ylabel() == "craft (numbered from 0)"]
     assert len(bars) == (count > 10)  # the default cycle's ten colours, then a colormap with its bar
+
+
+# --- ensembles and robust comparisons -----------------------------------------------------------
+
+# A few of 40 samples violate (1-2 per constraint): P(violation) of a few per cent.
+DISPERSED = dict(samples=40, seed=5, launch_position=0.06, obstacle_position=0.5)
+
+
+@pytest.fixture(scope="module")
+def ensembles():
+    sc = swarmc.Scenario.paper().replace(uncertainty=DISPERSED)
+    return {label: swarmc.ensemble(sc, params=params, threads=2, progress=False)
+            for label, params in (("initial set", None), ("C_h = 0.5", {"C_h": 0.5}))}
+
+
+def bar_heights(ax):
+    return np.array([p.get_height() for p in ax.patches])
+
+
+def test_robust_comparison_takes_ensembles_their_dicts_and_validations_alike(ensembles):
+    e = ensembles["initial set"]
+    validation = {"fuel": e.fuel, "mean": e.mean, "alpha": 0.9, "quantile": e.quantile(0.9), "samples": e.samples,
+                  "violations": e.violations, "violating": round(e.p_violation * e.samples)}
+    figures = [plot.robust_comparison({"a": e}), plot.robust_comparison({"a": e.to_dict()}),
+               plot.robust_comparison({"a": validation})]
+    heights = [bar_heights(f.axes[1]) for f in figures]
+    for h in heights[1:]:
+        np.testing.assert_array_equal(h, heights[0])
+    # The bars are the Wilson centres of each constraint's count, then of any violation.
+    counts = list(e.violations.values()) + [round(e.p_violation * e.samples)]
+    expected = [swarmc._core.wilson_interval(int(k), e.samples)[0] for k in counts]
+    np.testing.assert_allclose(heights[0], expected, rtol=1e-12)
+    with pytest.raises(TypeError, match="'a' = list: expected an EnsembleResult"):
+        plot.robust_comparison({"a": [1, 2]})
+
+
+def test_p_violation_has_its_own_scale(ensembles):
+    fig = plot.robust_comparison(ensembles)
+    e = list(ensembles.values())
+    uppers = [swarmc._core.wilson_interval(int(k), x.samples)[2]
+              for x in e for k in list(x.violations.values()) + [round(x.p_violation * x.samples)]]
+    lo, hi = fig.axes[1].get_ylim()
+    assert 0 < max(uppers) < 0.5  # small probabilities: on [0, 1] their bars would be invisible
+    assert lo == 0 and max(uppers) <= hi == pytest.approx(1.15 * max(uppers))
+    lo, hi = plot.ensemble(e[0]).axes[1].get_xlim()
+    assert max(uppers[:len(uppers) // 2]) <= hi <= 1.0
