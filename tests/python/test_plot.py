@@ -1,7 +1,6 @@
 import matplotlib
 import numpy as np
 import pytest
-from matplotlib.animation import FFMpegWriter
 from matplotlib.figure import Figure
 from PIL import Image
 
@@ -109,19 +108,50 @@ def test_animate_writes_one_frame_per_output_sample(tmp_path, moving):
         assert im.n_frames == 13
 
 
+def mp4_frames(path) -> int:
+    """The frames ffmpeg decodes from the movie (imageio-ffmpeg's own binary)."""
+    import imageio_ffmpeg
+
+    return imageio_ffmpeg.count_frames_and_secs(path)[0]
+
+
 def test_animate_with_a_given_frame_count(tmp_path, paper):
-    path = plot.animate(paper, tmp_path / "flight.mp4", frames=7)
-    if FFMpegWriter.isAvailable():
-        assert path.endswith(".mp4")
-        import subprocess
-        out = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
-                              "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", path],
-                             capture_output=True, text=True, check=True).stdout
-        assert int(out) == 7
-    else:  # without ffmpeg the same frames go into a GIF
-        assert path.endswith(".gif")
-        with Image.open(path) as im:
-            assert im.n_frames == 7
+    # MP4 without a system ffmpeg: the encoder of the imageio-ffmpeg wheel.
+    path = plot.animate(paper, tmp_path / "flight.mp4", frames=7, progress=False)
+    assert path == str(tmp_path / "flight.mp4") and mp4_frames(path) == 7
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["flight.mp4"]  # no partial file left
+
+
+def test_animate_subsamples_long_flights_by_default(tmp_path, paper, monkeypatch):
+    from swarmc import plot_animation
+
+    assert len(paper.t) > 12
+    monkeypatch.setattr(plot_animation, "MAX_DEFAULT_FRAMES", 12)  # the default cap, small for the test's sake
+    assert mp4_frames(plot.animate(paper, tmp_path / "flight.mp4", progress=False)) == 12
+
+
+def test_animate_shows_a_progress_bar_on_request(tmp_path, paper, capsys):
+    plot.animate(paper, tmp_path / "flight.gif", frames=3, progress=True)
+    assert "3/3" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(path="flight.avi"), "expected a .mp4 or .gif file"),
+    (dict(fps=0), "fps = 0"),
+    (dict(dpi=1.5), "dpi = 1.5"),
+    (dict(path="no/such/dir/flight.mp4"), "no such directory"),
+])
+def test_animate_bad_arguments_name_themselves(tmp_path, paper, kwargs, message):
+    path = kwargs.pop("path", "flight.mp4")
+    with pytest.raises(ValueError, match=message):
+        plot.animate(paper, tmp_path / path, frames=2, **kwargs)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_movie_that_fails_midway_leaves_no_file(tmp_path, paper):
+    with pytest.raises(Exception):
+        plot.animate(paper, tmp_path / "flight.mp4", frames=2, dpi=200000, progress=False)  # no canvas this large
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_animate_bad_frames(tmp_path, paper):
