@@ -24,7 +24,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
-from .plot_scene import craft_colorbar, craft_colors, particles
+from .plot_scene import TARGET_COLOR, craft_colorbar, craft_colors, formation_target, particles, target_handle
 from .simulation import fuel_unit
 
 __all__ = ["trajectories", "top_view", "side_view", "fuel", "overview", "MARK_EVERY", "MAX_MARKS"]
@@ -115,6 +115,7 @@ def _legend_handles(result, projection: str | None, particles_shown: int | None 
         if moving:
             start = f" (dotted: at t = {t0:g} s)" if projection else ""
             handles.append(Line2D([], [], color="0.35", ls="--", lw=1, label="obstacle path" + start))
+    handles.append(target_handle(result))
     field = particles(result)
     entry = field.legend_handle(field.count if particles_shown is None else particles_shown)
     if entry is not None:
@@ -172,6 +173,8 @@ def trajectories(result, ax=None, legend=True) -> Figure:
         if moving:
             ax.plot(track[:, 0], track[:, 1], track[:, 2], color="0.35", ls="--", lw=1)
     shown = particles(result).draw_3d(ax, _extent([result], 0, 1, 2), _sphere)
+    for line in formation_target(result):
+        ax.plot(line[:, 0], line[:, 1], line[:, 2], color=TARGET_COLOR, ls="-.", lw=1.2)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
@@ -205,6 +208,8 @@ def _plane(result, ax, view, title, legend=True, adjustable="datalim"):
         ax.add_patch(Circle((track[-1, i], track[-1, j]), o["radius"], facecolor="0.75", edgecolor="k",
                             alpha=0.7, lw=1.2, zorder=1))
     shown = particles(result).draw_plane(ax, i, j, _extent([result], i, j))
+    for line in formation_target(result):
+        ax.plot(line[:, i], line[:, j], color=TARGET_COLOR, ls="-.", lw=1.2, zorder=2)
     ax.set_xlabel(f"{_AXIS[i]} [m]")
     ax.set_ylabel(f"{_AXIS[j]} [m]")
     ax.set_aspect("equal", adjustable=adjustable)

@@ -20,13 +20,15 @@ from matplotlib.colors import BoundaryNorm, to_rgba_array
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
-__all__ = ["craft_colors", "craft_colorbar", "particles", "PARTICLE_COLOR", "MAX_CYCLE_COLORS"]
+__all__ = ["craft_colors", "craft_colorbar", "particles", "formation_target", "target_handle", "PARTICLE_COLOR",
+           "TARGET_COLOR", "MAX_CYCLE_COLORS"]
 
 MAX_CYCLE_COLORS = 10  # the default cycle's distinct colours
 CRAFT_COLORMAP = "viridis"
 MAX_PARTICLE_SPHERES = 60  # a sphere a particle in 3-D up to this many, points beyond
 PARTICLE_COLOR = "tab:brown"
 PARTICLE_ALPHA = 0.35
+TARGET_COLOR = "tab:green"
 
 
 def craft_colors(n: int) -> np.ndarray:
@@ -112,3 +114,38 @@ class Particles:
 def particles(result) -> Particles:
     """The result's obstacle-field particles (none when its scenario has no field)."""
     return Particles(result)
+
+
+def formation_target(result, points: int = 181) -> list[np.ndarray]:
+    """The formation's target set where the flight ends (MODEL.md section 3), as polylines (P, 3):
+    the ring of radius r about the axis k = (a, b, c) through the leader c(t_end) = c_0 + u_c t_end;
+    for k = 0 the sphere of radius r, as its three great circles in the coordinate planes (each
+    view's outline of it)."""
+    p, motion = result.scenario.potential, result.scenario.motion
+    centre = np.asarray(motion["center"], float) + np.asarray(motion["velocity"], float) * result.t[-1]
+    k = np.array([p["a"], p["b"], p["c"]], float)
+    phi = np.linspace(0.0, 2.0 * np.pi, points)
+    ring = np.stack([np.cos(phi), np.sin(phi)], axis=1) * p["r"]
+    if not k.any():
+        planes = [(0, 1), (0, 2), (1, 2)]
+        out = []
+        for i, j in planes:
+            line = np.tile(centre, (points, 1))
+            line[:, i] += ring[:, 0]
+            line[:, j] += ring[:, 1]
+            out.append(line)
+        return out
+    axis = k / np.linalg.norm(k)
+    # Two unit vectors normal to the axis: the ring's plane.
+    helper = np.eye(3)[np.argmin(np.abs(axis))]
+    e1 = np.cross(axis, helper)
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(axis, e1)
+    return [centre + np.outer(ring[:, 0], e1) + np.outer(ring[:, 1], e2)]
+
+
+def target_handle(result):
+    """The legend's entry for the formation target."""
+    shape = "sphere" if not any(result.scenario.potential[x] for x in "abc") else "ring"
+    return Line2D([], [], color=TARGET_COLOR, ls="-.", lw=1.2,
+                  label=f"formation target ({shape}, r = {result.scenario.potential['r']:g} m, t = {result.t[-1]:g} s)")

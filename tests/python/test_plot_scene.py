@@ -173,3 +173,28 @@ def test_p_violation_has_its_own_scale(ensembles):
     assert lo == 0 and max(uppers) <= hi == pytest.approx(1.15 * max(uppers))
     lo, hi = plot.ensemble(e[0]).axes[1].get_xlim()
     assert max(uppers[:len(uppers) // 2]) <= hi <= 1.0
+
+
+# --- the formation target -------------------------------------------------------------------------
+
+def target_lines(ax):
+    return [ln for ln in ax.get_lines() if ln.get_linestyle() == "-." and len(ln.get_xdata()) > 100]
+
+
+@pytest.mark.parametrize("potential", [{"a": 1.0, "b": 0.0, "c": 0.0}, {"a": 1.0, "b": 2.0, "c": -1.0},
+                                       {"a": 0.0, "b": 0.0, "c": 0.0}])
+def test_the_formation_target_is_drawn_where_the_flight_ends(potential):
+    sc = swarmc.Scenario.paper().replace(potential=potential, simulation={"t_final": 10.0})
+    result = swarmc.simulate(sc, outputs=11)
+    centre = np.array(sc.motion["center"]) + np.array(sc.motion["velocity"]) * 10.0
+    k = np.array([potential[x] for x in "abc"])
+    fig = plot.trajectories(result)
+    (line,) = target_lines(fig.axes[0]) if k.any() else target_lines(fig.axes[0])[:1]
+    xyz = np.array(line.get_data_3d()).T
+    # On the target set: distance r from the leader, and for a ring in the plane normal to k.
+    np.testing.assert_allclose(np.linalg.norm(xyz - centre, axis=1), sc.potential["r"], rtol=1e-12)
+    if k.any():
+        np.testing.assert_allclose((xyz - centre) @ (k / np.linalg.norm(k)), 0.0, atol=1e-12)
+    assert len(target_lines(fig.axes[0])) == (1 if k.any() else 3)  # a sphere: its three great circles
+    top = plot.top_view(result).axes[0]
+    assert target_lines(top) and any(t.get_text().startswith("formation target") for t in top.get_legend().get_texts())
