@@ -70,8 +70,11 @@ def test_pareto_plot(run):
     fig = plot.pareto(run)
     ax = fig.axes[0]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert labels[0].startswith("front") and "knee" in labels and labels[-1].startswith("nominal")
-    assert "fuel" in ax.get_xlabel() and ax.get_ylabel() == "min_separation margin [m]"
+    assert labels[0].startswith("front (") and labels[0].endswith("points)") or labels[0] == "front (1 point)"
+    assert any(t.startswith("knee (nearest the ideal point") for t in labels) and labels[-1].startswith("nominal")
+    assert "fuel" in ax.get_xlabel()
+    assert ax.get_ylabel() == "minimum separation margin (how far inside constraints.min_separation) [m]"
+    assert ax.lines[0].get_linestyle() == "None"  # points, not a curve between them
     xs, ys = ax.lines[0].get_data()
     np.testing.assert_array_equal(np.sort(xs), np.sort(run.F[:, 0]))  # margins drawn as margins
     np.testing.assert_array_equal(np.sort(ys), np.sort(-run.F[:, 1]))
