@@ -13,26 +13,33 @@ __all__ = ["convergence", "comparison"]
 
 def convergence(*results, ax=None) -> Figure:
     """Best feasible fuel against simulations, one line per OptimizeResult
-    (the initial set's fuel dashed); the population mean faint behind it."""
+    (the initial set's fuel dashed); the population mean faint behind it,
+    held at the top of the axis (1.6 times the initial set's fuel) where it
+    rises above, as the legend then says."""
     fig, ax = _new_axes(ax)
     if not results:
         raise ValueError("convergence() needs at least one OptimizeResult")
     unit = _unit(results[0].initial)
+    top = results[0].initial.total_fuel
+    ceiling = 1.6 * top
+    clipped = False
     for k, res in enumerate(results):
         color = f"C{k}"
         evals = res.history_array("evaluations")
         best = np.where(res.history_array("best_violation") == 0, res.history_array("best"), np.nan)
         mean = res.history_array("mean")
-        ax.plot(evals, mean, color=color, alpha=0.3, lw=0.8)
+        clipped |= bool(np.any(mean > ceiling))
+        ax.plot(evals, np.minimum(mean, ceiling), color=color, alpha=0.3, lw=0.8)
         ax.step(evals, best, where="post", color=color,
                 label=f"{res.method}: {res.fun:.4g} {unit} ({res.cut:.0%} cut, {res.nfev} sims)")
-    top = results[0].initial.total_fuel
     ax.axhline(top, color="k", ls="--", lw=0.8, label=f"initial set: {top:.4g} {unit}")
+    ax.plot([], [], color="0.5", alpha=0.5, lw=0.8,
+            label="generation mean" + (f" (held at {ceiling:.3g} {unit} above)" if clipped else ""))
     ax.set_xscale("log")  # a short run (paper-ga: tens of simulations) stays readable beside a long one
     ax.set_xlabel("simulations (log scale)")
     ax.set_ylabel(f"total fuel [{unit}]")
-    ax.set_ylim(0, 1.6 * top)
-    ax.set_title(f"Convergence: best feasible total fuel [{unit}] so far (faint: generation mean)")
+    ax.set_ylim(0, ceiling * 1.02)
+    ax.set_title("Convergence: the best feasible total fuel so far")
     ax.grid(alpha=0.3)
     ax.legend()
     return fig

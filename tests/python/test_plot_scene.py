@@ -198,3 +198,16 @@ def test_the_formation_target_is_drawn_where_the_flight_ends(potential):
     assert len(target_lines(fig.axes[0])) == (1 if k.any() else 3)  # a sphere: its three great circles
     top = plot.top_view(result).axes[0]
     assert target_lines(top) and any(t.get_text().startswith("formation target") for t in top.get_legend().get_texts())
+
+
+def test_the_convergence_plot_holds_a_high_generation_mean_at_its_top():
+    res = swarmc.optimize(swarmc.Scenario.paper(), "paper-ga", seed=3, progress=False, max_evaluations=60)
+    ax = plot.convergence(res).axes[0]
+    top = 1.6 * res.initial.total_fuel
+    means = res.history_array("mean")
+    faint = [ln for ln in ax.get_lines() if ln.get_alpha() == 0.3][0].get_ydata()
+    np.testing.assert_array_equal(faint, np.minimum(means, top))
+    assert ax.get_ylim()[1] >= top and faint.max() <= ax.get_ylim()[1]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(t.startswith("generation mean") for t in labels)
+    assert (means > top).any() == any("held at" in t for t in labels)
