@@ -13,6 +13,8 @@ from matplotlib.figure import Figure
 
 from . import _core
 from .batch import simulate_many
+from .plot_flight import _extent, _obstacle_tracks, _sphere
+from .plot_scene import TARGET_COLOR, formation_target, particles
 from .simulation import fuel_unit, simulate
 
 __all__ = ["ensemble", "ensemble_trajectories"]
@@ -58,7 +60,9 @@ def ensemble(e, alpha: float = 0.9) -> Figure:
 
 def ensemble_trajectories(e, k: int = 20, threads: int | None = None) -> Figure:
     """The first k samples' trajectories (re-simulated with output samples; thin)
-    over the nominal scenario's (black, dashed), in 3D; obstacles at t = 0 in each sample."""
+    over the nominal scenario's (black, dashed), in 3D; each sample's obstacles
+    at their radius where its flight ends (translucent spheres), the nominal's
+    obstacle fields' particles and formation target."""
     if isinstance(k, bool) or not isinstance(k, numbers.Integral) or k < 1:
         raise ValueError(f"k = {k!r}: expected a positive int")
     k = min(int(k), e.samples)
@@ -70,13 +74,16 @@ def ensemble_trajectories(e, k: int = 20, threads: int | None = None) -> Figure:
         x = r.positions
         for c in range(x.shape[1]):
             ax.plot(x[:, c, 0], x[:, c, 1], x[:, c, 2], color="tab:blue", lw=0.7, alpha=0.45)
-        for o in r.scenario.obstacles:
-            ax.scatter(*o["position"], color="0.4", s=12, alpha=0.6)
+        for o, track, _ in _obstacle_tracks(r, r.t[-1:]):
+            _sphere(ax, track[-1], o["radius"], color="0.5", alpha=0.12, linewidth=0)
+    particles(nominal).draw_3d(ax, _extent([nominal], 0, 1, 2), _sphere)
+    for line in formation_target(nominal):
+        ax.plot(line[:, 0], line[:, 1], line[:, 2], color=TARGET_COLOR, ls="-.", lw=1.2)
     x = nominal.positions
     for c in range(x.shape[1]):
         ax.plot(x[:, c, 0], x[:, c, 1], x[:, c, 2], color="k", lw=0.8, ls="--")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    ax.set_xlabel("x [m]", labelpad=10)  # clear of the tick labels
+    ax.set_ylabel("y [m]", labelpad=10)
     ax.set_zlabel("z [m]")
     ax.set_aspect("equal")
     ax.set_title(f"{len(runs)} samples (blue) over the nominal (black, dashed), nominal fuel "

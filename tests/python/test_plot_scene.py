@@ -211,3 +211,12 @@ def test_the_convergence_plot_holds_a_high_generation_mean_at_its_top():
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert any(t.startswith("generation mean") for t in labels)
     assert (means > top).any() == any("held at" in t for t in labels)
+
+
+def test_ensemble_trajectories_draw_each_sample_s_obstacles_and_the_target(ensembles):
+    e = ensembles["initial set"]
+    fig = plot.ensemble_trajectories(e, k=3, threads=2)
+    ax = fig.axes[0]
+    spheres = [c for c in ax.collections if type(c).__name__ == "Poly3DCollection"]
+    assert len(spheres) == 3 * len(e.nominal.obstacles)  # a sphere an obstacle of each sample
+    assert target_lines(ax)
