@@ -113,7 +113,7 @@ def main(argv=None) -> int:
         "before_after_ga.png": plot.comparison(ga),
     }
     for name, fig in figures.items():
-        fig.savefig(os.path.join(args.out, name), dpi=120)
+        plot.save(fig, os.path.join(args.out, name))  # 300-dpi PNG and a vector PDF beside it
     results = {m: r.to_dict() for m, r in runs.items()} | {"paper_ga_over_seeds": seeds}
     _core.write_file(os.path.join(args.out, "results.json"), json.dumps(results, indent=1).encode())
     print(f"figures and results.json written to {args.out}/")

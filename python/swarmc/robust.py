@@ -212,7 +212,7 @@ def _budgets(args, variant: str) -> tuple[int, int, int, int]:
 def _save(out: str, results: dict, name: str, figures: Mapping[str, Any]) -> None:
     os.makedirs(out, exist_ok=True)
     for file, fig in figures.items():
-        fig.savefig(os.path.join(out, file), dpi=120)
+        plot.save(fig, os.path.join(out, file))  # 300-dpi PNG and a vector PDF beside it
     _core.write_file(os.path.join(out, name), json.dumps(_json_safe(results), indent=1).encode())
     print(f"{', '.join(figures)} and {name} written to {out}/")
 

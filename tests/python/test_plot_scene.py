@@ -220,3 +220,24 @@ def test_ensemble_trajectories_draw_each_sample_s_obstacles_and_the_target(ensem
     spheres = [c for c in ax.collections if type(c).__name__ == "Poly3DCollection"]
     assert len(spheres) == 3 * len(e.nominal.obstacles)  # a sphere an obstacle of each sample
     assert target_lines(ax)
+
+
+# --- files for a report -----------------------------------------------------------------------------
+
+def test_save_writes_a_300_dpi_png_and_a_pdf_beside_it(tmp_path, flight):
+    from PIL import Image
+
+    fig = plot.top_view(flight)
+    written = plot.save(fig, tmp_path / "top.png")
+    assert written == [str(tmp_path / "top.png"), str(tmp_path / "top.pdf")]
+    with Image.open(written[0]) as im:
+        assert im.info["dpi"] == pytest.approx((300, 300), abs=0.01)
+        # Cropped to what is drawn: at most the figure's size at 300 dpi.
+        assert im.size[0] <= fig.get_figwidth() * 300 + 1
+    assert (tmp_path / "top.pdf").read_bytes().startswith(b"%PDF")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["top.pdf", "top.png"]
+    for bad, message in ((tmp_path / "top.jpg", "expected a .png"), (tmp_path / "no" / "top.png", "no such directory")):
+        with pytest.raises(ValueError, match=message):
+            plot.save(fig, bad)
+    with pytest.raises(TypeError, match="expected a matplotlib Figure"):
+        plot.save("not a figure", tmp_path / "x.png")
