@@ -10,6 +10,13 @@ the free parameters of ``[optimizer.bounds]`` in their canonical order, the
 objective the total fuel, and one inequality constraint ``violation <= 0``.
 A failed simulation has infinite fuel and violation.
 
+SciPy's local methods with the exact gradients (one sensitivity run gives
+the fuel, its gradient and the constraints' for one x)::
+
+    obj = swarmc.interop.scipy_objective(sc)
+    res = scipy.optimize.minimize(obj.fun, obj.x0, jac=obj.jac, bounds=obj.bounds,
+                                  constraints=obj.constraints, method="SLSQP")
+
 Several objectives at once through pymoo::
 
     from pymoo.algorithms.moo.nsga2 import NSGA2
@@ -29,8 +36,10 @@ from . import _core
 from .batch import _run
 from .optimize import _configured
 from .scenario import Scenario
+from .sensitivity import sensitivity
+from .simulation import OBSERVABLES
 
-__all__ = ["pygmo_problem", "SwarmFuelProblem", "pymoo_problem", "OBJECTIVES"]
+__all__ = ["pygmo_problem", "SwarmFuelProblem", "pymoo_problem", "scipy_objective", "ScipyObjective", "OBJECTIVES"]
 
 # The objectives pymoo_problem offers beside each constraint's margin (a
 # sweep row's column each; minimised as they are).
@@ -70,6 +79,17 @@ class SwarmFuelProblem:
         """True: batch_fitness is swarmc's OpenMP evaluator."""
         return True
 
+    def gradient(self, x):
+        """The exact gradient of [fuel, violation] (pygmo's dense layout: d fuel / dx, then
+        d violation / dx), by one sensitivity run (MODEL.md section 10). The violation's is the
+        sum over the violated constraints of their excess's gradient (0 where all hold)."""
+        at = _SensitivityPoint(self.scenario, self.names, x, self.max_steps)
+        dv = np.zeros(len(self.names))
+        for key, margin, d_margin in at.constraints():
+            if margin < 0:
+                dv -= d_margin
+        return np.concatenate([at.fuel_gradient, dv]).tolist()
+
     def get_bounds(self):
         """(lower, upper) of the free parameters, in ``names`` order."""
         return (list(self._problem.lower), list(self._problem.upper))
@@ -99,6 +119,90 @@ class SwarmFuelProblem:
         self.threads = state["threads"]
         self.max_steps = state["max_steps"]
         self._build()
+
+
+class _SensitivityPoint:
+    """One sensitivity run at x (the free parameters in ``names`` order): the fuel, its gradient,
+    and each set, differentiable constraint's margin (>= 0 holds) with its gradient."""
+
+    def __init__(self, scenario: Scenario, names, x, max_steps):
+        x = np.asarray(x, dtype=float).ravel()
+        if x.shape != (len(names),):
+            raise ValueError(f"x has {x.size} values: expected {len(names)} ({', '.join(names)})")
+        self.x = x.copy()
+        self.names = list(names)
+        self.run = sensitivity(scenario, params=dict(zip(names, x)), wrt=self.names, max_steps=max_steps)
+        self.fuel = self.run.total_fuel
+        self.fuel_gradient = np.array([self.run.gradient[n] for n in self.names])
+
+    def constraints(self):
+        """(constraints key, margin, d margin / dx) for each bound set on a differentiable observable."""
+        margins = self.run.result.margins
+        for o in OBSERVABLES:
+            key = o["bound_key"]
+            if key is None or not o["differentiable"] or margins.get(key) is None:
+                continue
+            d = self.run.constraint_gradients.get(o["name"])
+            if d is None:
+                continue
+            # A lower bound's margin is observed - bound, an upper bound's bound - observed.
+            sign = -1.0 if o["larger_is_worse"] else 1.0
+            yield key, float(margins[key]), sign * np.array([d[n] for n in self.names])
+
+
+class ScipyObjective:
+    """The scenario's fuel for ``scipy.optimize.minimize``: ``fun(x)`` and ``jac(x)`` (exact)
+    from one sensitivity run for both, cached for the last x; ``x0`` (the scenario's own
+    parameters), ``bounds`` and ``names`` of the free parameters (``[optimizer.bounds]``);
+    ``constraints``, SciPy's inequality dicts (``fun >= 0``), one per set, differentiable
+    constraint (``constraint_names``), its margin and the margin's gradient. ``nfev``:
+    sensitivity runs so far.
+    A simulation that fails raises :class:`swarmc.SimulationError`."""
+
+    def __init__(self, scenario: Scenario, bounds: Mapping[str, Sequence[float]] | None = None,
+                 max_steps: int | None = None):
+        self.scenario = _configured(scenario, None, None, bounds, {})
+        problem = _core.Problem(self.scenario._core, max_steps)
+        self.names = list(problem.names)
+        self.x0 = np.array(problem.initial, dtype=float)
+        self.bounds = list(zip(problem.lower, problem.upper))
+        self.max_steps = max_steps
+        self.nfev = 0
+        self._last = None
+        self.constraint_names = [key for key, _, _ in self._at(self.x0).constraints()]
+        self.constraints = [{"type": "ineq", "fun": self._margin(k), "jac": self._margin_gradient(k)}
+                            for k in self.constraint_names]
+
+    def _at(self, x) -> _SensitivityPoint:
+        x = np.asarray(x, dtype=float).ravel()
+        if self._last is None or not np.array_equal(self._last.x, x):
+            self._last = _SensitivityPoint(self.scenario, self.names, x, self.max_steps)
+            self.nfev += 1
+        return self._last
+
+    def fun(self, x) -> float:
+        """The total fuel at x (the sensitivity run's, by the scenario's metric)."""
+        return self._at(x).fuel
+
+    def jac(self, x) -> np.ndarray:
+        """d fuel / dx at x, exact."""
+        return self._at(x).fuel_gradient.copy()
+
+    def _margin(self, key):
+        return lambda x: next(m for k, m, _ in self._at(x).constraints() if k == key)
+
+    def _margin_gradient(self, key):
+        return lambda x: next(d for k, _, d in self._at(x).constraints() if k == key)
+
+    def __repr__(self) -> str:
+        return f"ScipyObjective(free={self.names}, constraints={self.constraint_names}, nfev={self.nfev})"
+
+
+def scipy_objective(scenario: Scenario, bounds: Mapping[str, Sequence[float]] | None = None,
+                    max_steps: int | None = None) -> ScipyObjective:
+    """The scenario's fuel as ``fun``/``jac`` (and ``constraints``) for ``scipy.optimize.minimize``
+    over its free parameters (default: the scenario's ``[optimizer.bounds]``)."""
+    return ScipyObjective(scenario, bounds=bounds, max_steps=max_steps)
 
 
 def pygmo_problem(scenario: Scenario, bounds: Mapping[str, Sequence[float]] | None = None,

@@ -80,8 +80,13 @@ class Optimizer:
         """The next batch, shape (k, n); empty (0, n) once done."""
         return self._core.ask()
 
-    def tell(self, fitness: Sequence[float], violation: Sequence[float]) -> None:
-        """The batch's fitness and violation, in ask()'s order."""
+    def tell(self, fitness: Sequence[float], violation: Sequence[float], errors: Sequence[str] | None = None) -> None:
+        """The batch's fitness and violation, in ask()'s order; ``errors`` (what
+        :meth:`evaluate` returns third, so that ``opt.tell(*opt.evaluate(X))`` works)
+        is checked for its length and otherwise not needed: a failed candidate's
+        NaN or infinite values already mark it."""
+        if errors is not None and len(errors) != len(np.atleast_1d(fitness)):
+            raise ValueError(f"errors: {len(errors)} messages for a batch of {len(np.atleast_1d(fitness))}")
         f = np.asarray(fitness, dtype=float).ravel()
         v = np.asarray(violation, dtype=float).ravel()
         self._core.tell(f.tolist(), v.tolist())

@@ -37,7 +37,8 @@ class OptimizeResult:
     (simulations), ``ngen`` (generations, the initial one included),
     ``nfail`` (simulations that failed: infeasible, never fatal) and
     ``failure`` (the first one's message), ``converged`` and ``message``
-    (why it stopped), ``seconds`` (wall time; NaN after ask/tell),
+    (why it stopped), and SciPy's ``success`` (feasible) and ``nit``
+    (generations after the initial one), ``seconds`` (wall time; NaN after ask/tell),
     ``provenance`` (``swarmc_version``, the ``scenario`` as TOML, the
     ``tolerances``) and ``history``: a list with one record a generation,
     holding the ``best`` fitness of the incumbent so far, its
@@ -95,6 +96,18 @@ class OptimizeResult:
         if not math.isfinite(self.violation):
             return None
         return simulate(self.scenario, max_steps=self._max_steps)
+
+    @property
+    def success(self) -> bool:
+        """SciPy's name: True when the optimum meets every constraint (``feasible``).
+        Whether the method's own stopping test ended the run is ``converged``; why, ``message``."""
+        return bool(self.feasible)
+
+    @property
+    def nit(self) -> int:
+        """SciPy's name: the generations after the initial one (``ngen - 1``), as
+        ``scipy.optimize.differential_evolution`` counts its iterations."""
+        return max(0, int(self.ngen) - 1)
 
     @property
     def cut(self) -> float:

@@ -214,8 +214,8 @@ def _plane(result, ax, view, title, legend=True, adjustable="datalim"):
     ax.set_ylabel(f"{_AXIS[j]} [m]")
     ax.set_aspect("equal", adjustable=adjustable)
     ax.set_title(title)
-    craft_colorbar(fig, ax, x.shape[1])
-    if legend:
+    if legend:  # a standalone view; a figure of several panels has one legend below them and no bar
+        craft_colorbar(fig, ax, x.shape[1])
         _outside_legend(ax, _legend_handles(result, depth, shown))
     return fig
 

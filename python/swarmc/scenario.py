@@ -284,5 +284,19 @@ class Scenario:
             + "".join(f"a field of {f['count']} particles, " for f in self.obstacle_fields)
             + f"t_final={sim['t_final']:g} s, k=({p['a']:g}, {p['b']:g}, {p['c']:g}), "
             f"C_h={p['C_h']:g}, C_e={p['C_e']:g}, L_e={p['L_e']:g}, r={p['r']:g}, "
-            f"fuel_metric={sim['fuel_metric']!r}, rtol={sim['rtol']:g})"
+            f"fuel_metric={sim['fuel_metric']!r}, rtol={sim['rtol']:g}"
+            + self._optional_tables()
+            + ")"
         )
+
+    def _optional_tables(self) -> str:
+        """The tables a scenario may leave out, each named when it is set (for the repr)."""
+        out = ""
+        if self.collisions.get("model", "none") != "none":
+            out += f", collisions={self.collisions['model']!r}"
+        if self.uncertainty:
+            out += f", uncertainty={{{', '.join(f'{k}: {v:g}' for k, v in self.uncertainty.items())}}}"
+        robust = self.optimizer.get("robust")
+        if robust is not None:
+            out += f", optimizer.robust={{{', '.join(f'{k}: {v}' for k, v in robust.items())}}}"
+        return out
