@@ -95,6 +95,7 @@ if(SWARMC_BUILD_TESTS AND NOT DEFINED SKBUILD)
     tests/cpp/test_hybrid.cpp
     tests/cpp/test_hybrid_optimum.cpp
     tests/cpp/test_driver.cpp
+    tests/cpp/test_active_set.cpp
     tests/cpp/test_checkpoint.cpp
     tests/cpp/test_checkpoint_damage.cpp
     tests/cpp/test_batch_stop.cpp

@@ -114,7 +114,7 @@ swarmc_layer(analysis simulate
 swarmc_layer(optimize analysis
   optimize/genetic_operators.cpp optimize/optimizer.cpp optimize/paper_ga.cpp optimize/registry.cpp
   optimize/ga.cpp optimize/optimizer_state.cpp optimize/checkpoint.cpp optimize/local_search.cpp
-  optimize/hybrid.cpp optimize/driver.cpp)
+  optimize/hybrid.cpp optimize/driver.cpp optimize/active_set.cpp)
 target_link_libraries(swarmc_optimize PUBLIC nlohmann_json::nlohmann_json PRIVATE NLopt::nlopt)
 
 # io: reports (summaries, JSON, CSV) of every kind of result.

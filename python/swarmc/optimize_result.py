@@ -38,7 +38,10 @@ class OptimizeResult:
     ``nfail`` (simulations that failed: infeasible, never fatal) and
     ``failure`` (the first one's message), ``converged`` and ``message``
     (why it stopped), and SciPy's ``success`` (feasible) and ``nit``
-    (generations after the initial one), ``seconds`` (wall time; NaN after ask/tell),
+    (generations after the initial one); ``active_bounds`` (the free
+    parameters within 1e-6 of a bound's width of it: name, side, value) and
+    ``active_constraints`` (the constraints whose margin is within 1e-3 of
+    their bound, 1e-6 where it is 0: name, margin), what holds the optimum, ``seconds`` (wall time; NaN after ask/tell),
     ``provenance`` (``swarmc_version``, the ``scenario`` as TOML, the
     ``tolerances``) and ``history``: a list with one record a generation,
     holding the ``best`` fitness of the incumbent so far, its
@@ -68,6 +71,9 @@ class OptimizeResult:
     def __init__(self, record: Mapping[str, Any], *, initial: SimulationResult | None = None,
                  result: SimulationResult | None = None):
         self._record = dict(record)
+        # A record written before these keys: read as holding nothing (it did not look).
+        for key in ("active_bounds", "active_constraints"):
+            self._record.setdefault(key, [])
         # Statistics records read their keys of before the rename too (renamed.py).
         if self._record.get("validation"):
             self._record["validation"] = Statistics(self._record["validation"])
@@ -159,6 +165,11 @@ class OptimizeResult:
             lo, hi = v["p_violation_interval"]
             rows.append(("validation", f"{v['samples']} samples: mean {v['mean']:.6g} {unit}, "
                                        f"P(violation) {v['p_violation']:.3g} [{lo:.3g}, {hi:.3g}]"))
+        if self.active_bounds:
+            rows.append(("at a bound", ", ".join(f"{b['name']} ({b['side']})" for b in self.active_bounds)))
+        if self.active_constraints:
+            rows.append(("on a constraint", ", ".join(f"{a['name']} (margin {a['margin']:.3g})"
+                                                       for a in self.active_constraints)))
         return rows + [(k, f"{v:.6g}") for k, v in self.x.items()]
 
     def get(self, key: str, default: Any = None) -> Any:

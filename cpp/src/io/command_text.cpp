@@ -86,6 +86,31 @@ std::string generation_line(const nlohmann::ordered_json& g, double initial_fuel
   return t;
 }
 
+namespace {
+
+// What holds the optimum (optimize/active_set.hpp), a line each when anything does.
+std::string active_set_lines(const nlohmann::ordered_json& record) {
+  std::string t;
+  const nlohmann::ordered_json& bounds = record.value("active_bounds", nlohmann::ordered_json::array());
+  if (!bounds.empty()) {
+    t += "at a bound of the search box:";
+    for (const auto& b : bounds)
+      t += format(" %s = %.10g (%s)", b.at("name").get<std::string>().c_str(), b.at("value").get<double>(),
+                  b.at("side").get<std::string>().c_str());
+    t += "\n";
+  }
+  const nlohmann::ordered_json& active = record.value("active_constraints", nlohmann::ordered_json::array());
+  if (!active.empty()) {
+    t += "on a constraint (no margin):";
+    for (const auto& a : active)
+      t += format(" %s (margin %.3g)", a.at("name").get<std::string>().c_str(), a.at("margin").get<double>());
+    t += "\n";
+  }
+  return t;
+}
+
+}  // namespace
+
 std::string optimize_end(const nlohmann::ordered_json& record, const SimulationResult* optimum) {
   const std::string method = record.at("method").get<std::string>();
   const nlohmann::ordered_json& failure = record.at("failure");
@@ -99,6 +124,7 @@ std::string optimize_end(const nlohmann::ordered_json& record, const SimulationR
   const double f0 = number(record, "initial_fuel"), fun = number(record, "fun");
   t += format("fuel %.10g -> %.10g (cut %.1f%%), %s\n", f0, fun, 100.0 * (1.0 - fun / f0),
               record.at("feasible").get<bool>() ? "feasible" : "INFEASIBLE");
+  t += active_set_lines(record);
   if (!record.at("robust").is_null()) t += "(robust: the fuel is the training objective; the nominal run:)\n";
   t += simulation_summary(*optimum);
   const nlohmann::ordered_json& v = record.at("validation");

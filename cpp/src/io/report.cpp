@@ -3,6 +3,7 @@
 #include "swarmc/scenario/optimizer_methods.hpp"
 #include "swarmc/base/output_file.hpp"
 #include "swarmc/analysis/robust.hpp"
+#include "swarmc/optimize/active_set.hpp"
 #include "swarmc/scenario/uncertainty.hpp"
 
 #include <algorithm>
@@ -258,6 +259,23 @@ nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s) {
           {"violation", s.violation}};
 }
 
+namespace {
+
+nlohmann::ordered_json active_bounds_json(const SearchSpace& space, const std::vector<double>& x) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const ActiveBound& b : active_bounds(space, x))
+    out.push_back({{"name", b.name}, {"side", b.upper ? "upper" : "lower"}, {"value", b.value}});
+  return out;
+}
+
+nlohmann::ordered_json active_constraints_json(const Observables& o, const Scenario& s) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const ActiveConstraint& a : active_constraints(o, s)) out.push_back({{"name", a.name}, {"margin", a.margin}});
+  return out;
+}
+
+}  // namespace
+
 nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& problem, const OptimizeReport& report) {
   const Scenario& scenario = problem.scenario();
   const SearchSpace& space = opt.space();
@@ -284,6 +302,10 @@ nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& proble
           {"feasible", best.feasible()},
           {"violation", best.violation},
           {"margins", margins(report.optimum)},
+          {"active_bounds", active_bounds_json(space, best.x)},
+          {"active_constraints", report.optimum.failed ? nlohmann::ordered_json::array()
+                                                       : active_constraints_json(report.optimum.observables,
+                                                                                 scenario)},
           {"initial_fuel", number_or_null(initial.fitness, !initial.failed)},
           {"initial_violation", number_or_null(initial.violation, !initial.failed)},
           {"initial_margins", margins(initial)},
