@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import itertools
 import os
-import sys
 from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
 from . import _core, executor_pool
+from .progress import Progress
 from .scenario import Scenario, parameter_names
 from .simulation import _OBSERVED, _VERDICT, SOLVER_OPTIONS, SWEEP_OUTPUTS, FailedSimulation, _sweep_row, _wrap_result
 
@@ -71,7 +71,7 @@ def sweep(
     scenario: Scenario,
     grid: Mapping[str, Iterable] | Sequence[Mapping[str, Any]],
     *,
-    progress: bool = True,
+    progress: bool | None = None,
     threads: int | None = None,
     executor: Any = None,
     chunk_size: int | None = None,
@@ -181,6 +181,9 @@ def _real(params, index, name):
     return float(value)
 
 
+_DESC = {"simulate": "simulate", "summarise": "sweep"}  # a batch's name in its progress
+
+
 def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk_size=None, kind="simulate",
          timeout=None):
     """Every run's SimulationResult or FailedSimulation, in order (kind "simulate"),
@@ -196,7 +199,7 @@ def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk
     # Chunks a few times the thread count: the bar moves and the threads stay busy.
     size = 4 * (threads or os.cpu_count() or 1)
     out: list = [None] * len(scenarios)
-    bar = _bar(progress, len(scenarios))
+    bar = Progress(len(scenarios), _DESC[kind], "runs", progress)
     try:
         for calls in _packed(_chunks(scenarios, param_sets, size), size):
             outcomes = _core.simulate_many([(sc._core, names, rows) for sc, names, rows, _ in calls],
@@ -205,11 +208,9 @@ def _run(scenarios, param_sets, threads, progress, options, executor=None, chunk
             for i, (core, ran, error) in zip(indices, outcomes):
                 out[i] = (_wrap_result(core, ran, options) if core is not None
                           else FailedSimulation(error, scenarios[i], param_sets[i]))
-            if bar is not None:
-                bar.update(len(indices))
+            bar.update(bar.done + len(indices))
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     return out if kind == "simulate" else [_sweep_row(r) for r in out]
 
 
@@ -218,7 +219,7 @@ def _run_on(pool, scenarios, param_sets, threads, progress, options, size, kind)
     chunks = list(_chunks(scenarios, param_sets, size))
     outcomes = pool.outcomes(executor_pool.simulation_chunks(kind, chunks, options, threads))
     out: list = [None] * len(scenarios)
-    bar = _bar(progress, len(scenarios))
+    bar = Progress(len(scenarios), _DESC[kind], "runs", progress)
     try:
         for (*_, part), outcome in zip(chunks, outcomes):
             if kind == "summarise":
@@ -227,20 +228,12 @@ def _run_on(pool, scenarios, param_sets, threads, progress, options, size, kind)
             else:
                 for i, result, error in zip(part, outcome["results"], outcome["errors"]):
                     out[i] = result if result is not None else FailedSimulation(error, scenarios[i], param_sets[i])
-            if bar is not None:
-                bar.update(len(part))
+            bar.update(bar.done + len(part))
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     return out
 
 
-def _bar(progress, total):
-    if not progress:
-        return None
-    from tqdm.auto import tqdm
-
-    return tqdm(total=total, unit="sim", desc="simulate", file=sys.stderr)
 
 
 def _is_parameter(key: str) -> bool:

@@ -15,12 +15,12 @@ from __future__ import annotations
 import json
 import math
 import os
-import sys
 from typing import Any, Mapping
 
 import numpy as np
 
 from . import _core, executor_pool
+from .progress import Progress, checked_progress
 from .scenario import Scenario
 from .simulation import OBSERVABLES, SOLVER_OPTIONS
 
@@ -39,7 +39,7 @@ def ensemble(
     seed: int | None = None,
     params: Mapping[str, float] | None = None,
     threads: int | None = None,
-    progress: bool = True,
+    progress: bool | None = None,
     executor: Any = None,
     chunk_size: int | None = None,
     timeout: float | None = None,
@@ -54,7 +54,8 @@ def ensemble(
     pair_tolerance (no output samples are kept: each row's fuel and margins
     are those ``simulate(e.scenario(s))`` reports). threads: OpenMP threads
     (default OMP_NUM_THREADS); the rows are the same bits at any count.
-    progress: a tqdm bar. A failed sample never stops the others (its
+    progress: a tqdm bar (default: on a terminal; else log lines,
+    :mod:`swarmc.progress`). A failed sample never stops the others (its
     ``errors`` entry says why). Ctrl-C stops the ensemble (KeyboardInterrupt).
     executor: a ``concurrent.futures.Executor`` or a
     ``dask.distributed.Client`` (:mod:`swarmc.executors`): the samples travel
@@ -71,21 +72,13 @@ def ensemble(
     unknown = set(options) - set(_OPTIONS)
     if unknown:
         raise TypeError(f"unknown option(s) {', '.join(sorted(unknown))}: expected {', '.join(_OPTIONS)}")
-    if not isinstance(progress, bool):
-        raise TypeError(f"progress = {progress!r}: expected True or False")
+    checked_progress(progress)
     _core.check_threads(threads)
     executor_pool.check_timeout_with(executor, timeout)
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=samples or (scenario.uncertainty or {}).get("samples", 0), unit="sim",
-                   desc="ensemble", file=sys.stderr)
+    bar = Progress(samples or (scenario.uncertainty or {}).get("samples", 0), "ensemble", "samples", progress)
 
     def report(done: int, total: int) -> None:
-        if bar is not None:
-            bar.total = total
-            bar.update(done - bar.n)
+        bar.update(done, total)
 
     try:
         if executor is not None:
@@ -96,8 +89,7 @@ def ensemble(
             d = _core.ensemble(scenario._core, samples=samples, seed=seed, params=params, threads=threads,
                                progress=report, **options)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     return EnsembleResult(d)
 
 

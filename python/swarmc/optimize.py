@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 import time
 from typing import Any, Callable, Mapping, Sequence
 
@@ -21,6 +20,7 @@ import numpy as np
 from . import _core, executor_pool, executors
 from .scenario import Scenario
 from .optimize_result import OptimizeResult
+from .progress import Progress, checked_progress
 from .simulation import SimulationResult, simulate
 
 __all__ = ["optimize", "OptimizeResult", "Optimizer", "METHODS", "CheckpointError"]
@@ -181,7 +181,7 @@ def optimize(
     ``ga_fraction``, ``local_runs``, ``local_parallel``, ``max_evaluations``), overriding the scenario's ``[optimizer]`` table.
     callback(record) is called after every generation with its history
     record; returning False stops the run. progress: a tqdm bar (default:
-    when stderr is a terminal). threads: OpenMP threads (default:
+    when stderr is a terminal; else log lines, :mod:`swarmc.progress`). threads: OpenMP threads (default:
     OMP_NUM_THREADS). Ctrl-C stops the run within a fraction of a second,
     in the middle of a generation too (its batch is dropped, as a checkpoint
     would), and returns the best so far (``message`` says so); Ctrl-C in a
@@ -216,8 +216,7 @@ def optimize(
     opt = Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, robust=robust, **options)
     if callback is not None and not callable(callback):
         raise TypeError(f"callback = {callback!r}: expected a callable or None")
-    if progress is not None and not isinstance(progress, bool):
-        raise TypeError(f"progress = {progress!r}: expected True, False or None")
+    checked_progress(progress)
     _core.check_threads(threads)  # now, not at the first batch
     executor_pool.check_timeout_with(executor, timeout)
     saved = None if checkpoint is None else _checkpoint_file(checkpoint, opt)
@@ -225,24 +224,19 @@ def optimize(
         saved.resume(opt._core)
     sc = opt.scenario
     budget = sc.optimizer["max_evaluations"]
-    show = sys.stderr.isatty() if progress is None else progress
-    bar = initial = None
-    if show:
+    bar = Progress(budget, f"optimize {opt.method}", "simulations", progress, initial=opt.evaluations)
+    initial = None
+    if bar.bar is not None:
         try:
             initial = simulate(sc, max_steps=max_steps)  # the bar shows the cut
         except _core.SimulationError:
             initial = None  # the run goes on; the record says why the initial set failed
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=budget, initial=opt.evaluations, unit="sim", desc=opt.method, file=sys.stderr, leave=True)
 
     def on_generation(record: dict):
-        if bar is not None:
-            bar.update(record["evaluations"] - bar.n)
-            best = record["best"]
-            bar.set_postfix(gen=record["generation"], best=f"{best:.5g}",
-                            cut=("infeasible" if record["best_violation"] != 0 else
-                                 "?" if initial is None else f"{1 - best / initial.total_fuel:.1%}"))
+        best = record["best"]
+        bar.update(record["evaluations"], gen=record["generation"], best=f"{best:.5g}",
+                   cut=("infeasible" if record["best_violation"] != 0 else
+                        "?" if initial is None else f"{1 - best / initial.total_fuel:.1%}"))
         if callback is not None:
             return callback(record)
         return True
@@ -263,8 +257,7 @@ def optimize(
                  "interrupted (Ctrl-C) before generation 0 ended")
         failure = ""
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     seconds = time.perf_counter() - t0
 
     return opt.result(failure=failure, seconds=seconds, initial=initial, threads=threads)

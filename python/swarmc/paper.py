@@ -22,6 +22,7 @@ import time
 
 from . import _core, plot
 from .optimize import optimize
+from .progress import log_unless_terminal
 from .scenario import Scenario
 from .simulation import simulate
 
@@ -57,6 +58,7 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=None, help="OpenMP threads (default: OMP_NUM_THREADS)")
     ap.add_argument("--seeds", type=int, default=10, help="paper-ga over seeds 1..K against the paper (0: skip)")
     args = ap.parse_args(argv)
+    log_unless_terminal()  # progress lines where no bar can show
 
     sc = Scenario.paper()
     print(sc)

@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 import numbers
 import os
-import sys
 
 import numpy as np
 from matplotlib import rc_context
@@ -19,6 +18,7 @@ from matplotlib.patches import Circle
 
 from .plot_flight import _AXIS, _PLANES, _at, _extent, _obstacle_tracks, _unit
 from .plot_scene import craft_colors
+from .progress import Progress, checked_progress
 
 __all__ = ["animate", "MAX_DEFAULT_FRAMES"]
 
@@ -69,8 +69,7 @@ def animate(result, path, fps: float = 20, frames: int | None = None, dpi: int =
         raise ValueError(f"fps = {fps!r}: expected a positive number of frames a second")
     if isinstance(dpi, bool) or not isinstance(dpi, numbers.Integral) or dpi < 1:
         raise ValueError(f"dpi = {dpi!r}: expected a positive int")
-    if progress is not None and not isinstance(progress, bool):
-        raise TypeError(f"progress = {progress!r}: expected True, False or None")
+    checked_progress(progress)
     times = _frame_times(result, frames)
     writer, rc = _writer(path, float(fps))
     folder = os.path.dirname(os.path.abspath(path))
@@ -103,12 +102,7 @@ def animate(result, path, fps: float = 20, frames: int | None = None, dpi: int =
         artists.append((i, j, trails, craft, circles))
     stamp = fig.suptitle("")
     now = _at(result, times)
-    show = sys.stderr.isatty() if progress is None else progress
-    bar = None
-    if show:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=len(times), unit="frame", desc="animate", file=sys.stderr)
+    bar = Progress(len(times), "animate", "frames", progress)
     # Beside the target, with its suffix (the writer picks the format by it).
     partial = os.path.join(folder, f".{os.path.basename(path)}.partial{os.getpid()}{os.path.splitext(path)[1]}")
     try:
@@ -116,8 +110,7 @@ def animate(result, path, fps: float = 20, frames: int | None = None, dpi: int =
             _frames(result, times, now, artists, tracks, stamp, writer, bar)
         os.replace(partial, path)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
         if os.path.exists(partial):
             os.remove(partial)
     return path
@@ -137,8 +130,7 @@ def _frames(result, times, now, artists, tracks, stamp, writer, bar) -> None:
         stamp.set_text(f"t = {t:6.2f} s   ({n} craft, fuel so far {_fuel_at(result, t):.4g} "
                        f"{_unit(result)})")
         writer.grab_frame()
-        if bar is not None:
-            bar.update()
+        bar.update(f + 1)
 
 
 def _fuel_at(result, t) -> float:

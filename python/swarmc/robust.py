@@ -43,6 +43,7 @@ from . import _core, plot
 from .ensemble import ensemble
 from .optimize import Optimizer, optimize
 from .optimize_result import _json_safe
+from .progress import log_unless_terminal
 from .renamed import Statistics
 from .scenario import Scenario
 from .simulation import simulate
@@ -336,6 +337,7 @@ def main(argv=None) -> int:
     except _BadInput as e:
         print(f"python -m swarmc.robust: error: {e}", file=sys.stderr)
         return BAD_INPUT
+    log_unless_terminal()  # progress lines where no bar can show
     t0 = time.perf_counter()
     try:
         if args.variant in ("paper", "both"):
