@@ -62,7 +62,7 @@ if(SWARMC_BUILD_PYTHON)
     cpp/python/bind_ensemble.cpp cpp/python/bind_fields.cpp
     cpp/python/bind_sensitivity.cpp cpp/python/bind_checkpoint.cpp
     cpp/python/bind_robust.cpp cpp/python/bind_hybrid.cpp cpp/python/bind_command_text.cpp
-    cpp/python/bind_interrupt.cpp cpp/python/bind_driver.cpp)
+    cpp/python/bind_interrupt.cpp cpp/python/bind_driver.cpp cpp/python/bind_reference.cpp)
   target_link_libraries(_core PRIVATE swarmc)
   install(TARGETS _core LIBRARY DESTINATION swarmc)
   # A flag that needs Python hands its command to the package (cpp/cli/handover.hpp), run by the

@@ -21,5 +21,7 @@ void bind_driver(pybind11::module_& m);
 // The command line's texts and JSON writer, for the --scheduler runner (bind_command_text.cpp).
 void bind_command_text(pybind11::module_& m);
 void bind_interrupt(pybind11::module_& m);  // bind_interrupt.cpp: Ctrl-C in the engine's batches
+// The tables the documentation's reference is generated from (bind_reference.cpp).
+void bind_reference(pybind11::module_& m);
 
 }  // namespace swarmc_python

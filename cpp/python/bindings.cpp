@@ -258,4 +258,5 @@ PYBIND11_MODULE(_core, m) {
   bind_driver(m);
   bind_command_text(m);
   bind_interrupt(m);
+  bind_reference(m);
 }
