@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import glob
 import html
+import json
 import os
 import re
 import subprocess
@@ -23,8 +24,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 DOCS = os.path.join(ROOT, "docs")
 sys.path.insert(0, os.path.join(DOCS, "_ext"))  # swarmc_reference: the generator of the reference pages
 
-sphinx = pytest.importorskip("sphinx")
-pytest.importorskip("myst_parser")
+import furo  # noqa: E402,F401  (the doc dependencies are in the test extra: a missing one fails, not skips)
+import myst_parser  # noqa: E402,F401
+import sphinx  # noqa: E402,F401
 
 import swarmc  # noqa: E402
 from swarmc import _core  # noqa: E402
@@ -176,13 +178,19 @@ def test_model_sections_have_their_anchors(site):
         assert f'id="{anchor}"' in page, anchor
 
 
-def test_the_uncertainty_example_runs_on_the_command_line():
+def test_the_uncertainty_example_runs_on_the_command_line(tmp_path):
     from importlib.resources import files
 
     path = str(files("swarmc") / "scenarios" / "paper_uncertainty.toml")
-    p = subprocess.run(["swarmc_cli", "ensemble", path, "--samples", "4"], capture_output=True, text=True, timeout=120)
+    p = subprocess.run(["swarmc_cli", "ensemble", path, "--samples", "4", "--json", str(tmp_path / "e.json")],
+                       capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
-    assert "P(violation)" in p.stdout or "violation" in p.stdout
+    e = json.loads((tmp_path / "e.json").read_text())
+    sc = swarmc.Scenario.load(path)
+    assert e["samples"] == 4 and e["seed"] == sc.uncertainty["seed"] and len(e["fuel"]) == 4
+    assert sc.uncertainty["launch_position"] > 0 and sc.optimizer["robust"]["samples"] > 0
+    # Its rows are those of the Python ensemble of the same file.
+    assert e["fuel"] == swarmc.ensemble(sc, samples=4, progress=False).fuel.tolist()
 
 
 # --- every snippet runs --------------------------------------------------------
