@@ -85,6 +85,8 @@ def _core():
 
 def key_default(row: dict) -> str:
     """A key's default for the reference: the writer's text, the table's `default`, or what a missing key means."""
+    if row["presence"] == "required":
+        return "required"
     if row.get("default") is not None:
         return row["default"]
     value = _written_value(row["written"], row["name"], row["shape"])

@@ -88,6 +88,8 @@ def test_every_defaulted_key_shows_its_default():
     for row in _core.scenario_key_table():
         if row["presence"] == "defaulted" and row["shape"] == "value":
             assert key_default(row) != "none" or row["path"] == "swarm.positions", row["path"]
+    for row in _core.obstacle_key_table() + _core.obstacle_field_key_table():
+        assert (key_default(row) == "required") == (row["presence"] == "required"), row["path"]
     paper = swarmc.Scenario.paper().to_dict()
     for row in _core.scenario_key_table():
         section, *rest = row["path"].split(".")
@@ -229,7 +231,7 @@ def test_snippet_runs(code, tmp_path, monkeypatch):
     import matplotlib.pyplot as plt
 
     monkeypatch.chdir(tmp_path)
-    namespace = {"__name__": "__snippet__"}
+    namespace = {"__name__": "__main__"}  # as a script runs
     try:
         exec(compile(code, "<snippet>", "exec"), namespace)
     finally:
