@@ -399,6 +399,24 @@ PAGES = {
 }
 
 
+def write_figures(outdir: str) -> list[str]:
+    """The figures the chapters show, drawn by the engine and the plot module while the site builds."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import swarmc
+    from swarmc import plot
+
+    res = swarmc.simulate(swarmc.Scenario.paper(), outputs=241)
+    figures = {"paper-trajectories.png": plot.trajectories(res), "paper-fuel.png": plot.fuel(res)}
+    paths = []
+    for name, fig in figures.items():
+        path = os.path.join(outdir, name)
+        fig.savefig(path, dpi=80)
+        paths.append(path)
+    return paths
+
+
 def write_pages(outdir: str) -> list[str]:
     """Writes every page into outdir (only those whose text changed); returns their paths."""
     os.makedirs(outdir, exist_ok=True)
@@ -416,6 +434,7 @@ def write_pages(outdir: str) -> list[str]:
 
 def _on_config_inited(app, config):
     write_pages(os.path.join(app.srcdir, GENERATED))
+    write_figures(os.path.join(app.srcdir, GENERATED))
 
 
 def setup(app):
