@@ -105,7 +105,7 @@ class EnsembleResult:
     why a sample failed), ``samples``, ``seed``, ``params``, ``mean``,
     ``std``, ``p_violation`` with ``p_violation_interval`` (95 % Wilson),
     ``violations`` (constraint -> count), ``failed``, ``seconds``; methods
-    :meth:`quantile`, :meth:`cvar`, :meth:`scenario`.
+    :meth:`quantile`, :meth:`cvar`, :meth:`scenario`, :meth:`to_dataframe`.
     """
 
     def __init__(self, d: Mapping[str, Any]):
@@ -165,6 +165,18 @@ class EnsembleResult:
         if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or not 0 <= s < self.samples:
             raise ValueError(f"s = {s!r}: expected a sample index in [0, {self.samples})")
         return Scenario._wrap(_core.sample_scenario(self.nominal._core, int(s)))
+
+    def to_dataframe(self):
+        """A pandas.DataFrame, one row a sample (index ``sample``): fuel, delta_v, violation,
+        feasible, one column per observable (the observable table's names), each constraint's
+        margin (``<constraint>_margin``) and the error (None where the sample ran)."""
+        import pandas as pd
+
+        columns = {key: self._d[key] for key in _PER_SAMPLE}
+        columns["feasible"] = self._d["feasible"]
+        columns.update({f"{k}_margin": v for k, v in self._d["margins"].items()})
+        columns["error"] = list(self._d["error"])
+        return pd.DataFrame(columns, index=pd.RangeIndex(self.samples, name="sample"))
 
     # --- persistence ----------------------------------------------------------
     def to_dict(self) -> dict:

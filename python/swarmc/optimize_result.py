@@ -126,6 +126,30 @@ class OptimizeResult:
         """One history field over the generations, e.g. ``history_array("best")``."""
         return np.array([h[key] for h in self.history])
 
+    def to_dataframe(self):
+        """The history as a pandas.DataFrame, one row a generation (index ``generation``):
+        its record's fields, the incumbent's parameters as ``best_<name>`` columns."""
+        import pandas as pd
+
+        rows = []
+        for h in self.history:
+            row = {k: v for k, v in h.items() if k != "best_x"}
+            best_x = h.get("best_x") or {}
+            row.update({f"best_{name}": value for name, value in best_x.items()})
+            rows.append(row)
+        return pd.DataFrame(rows).set_index("generation")
+
+    def validation_dataframe(self):
+        """A robust run's validation samples (None for a nominal run), one row a sample: fuel and violation."""
+        if not self.get("validation"):
+            return None
+        import pandas as pd
+
+        v = self.validation
+        frame = pd.DataFrame({"fuel": np.asarray(v["fuel"], float), "violation": np.asarray(v["violation"], float)})
+        frame.index.name = "sample"
+        return frame
+
     def to_dict(self) -> dict:
         """The record (the keys of ``swarmc_cli optimize --json``), JSON-ready: inf and NaN become None."""
         return _json_safe(self._record)
