@@ -117,10 +117,20 @@ class OptimizeResult:
 
     @property
     def cut(self) -> float:
-        """Fraction of the initial set's fuel saved: 1 - fun / initial fuel (NaN if the initial set failed)."""
+        """Fraction of the initial set's fuel saved: 1 - fun / initial_fuel (NaN if the initial set
+        failed). In a robust run both are the training objective (``cut_against`` says which): the
+        initial set's over the same training samples, not its nominal fuel."""
         if self.initial_fuel is None:
             return math.nan
         return 1.0 - self.fun / self.initial_fuel
+
+    @property
+    def cut_against(self) -> str:
+        """What ``cut`` compares: the initial set's fuel, or in a robust run its training objective."""
+        robust = self.get("robust")
+        if robust:
+            return f"the initial set's training {robust['objective']} over {robust['samples']} samples"
+        return "the initial set's fuel"
 
     def history_array(self, key: str) -> np.ndarray:
         """One history field over the generations, e.g. ``history_array("best")``."""
@@ -177,6 +187,7 @@ class OptimizeResult:
     def _headline(self) -> list[tuple[str, str]]:
         cut = "initial set failed" if self.initial_fuel is None else f"{self.cut:.1%}"
         unit = fuel_unit(self._initial_scenario.simulation["fuel_metric"])
+        cut = cut if self.initial_fuel is None else f"{cut} (against {self.cut_against})"
         rows = [("method", f"{self.method} (seed {self.seed})"), ("fuel", f"{self.fun:.8g} {unit}"), ("cut", cut),
                 ("feasible", f"{self.feasible} (violation {self.violation:.3g})"),
                 ("simulations", f"{self.nfev} in {self.ngen} generations, {self.nfail} failed"),

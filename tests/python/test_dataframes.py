@@ -35,3 +35,14 @@ def test_an_optimisation_s_history_and_validation_as_tables():
     np.testing.assert_array_equal(v["fuel"].to_numpy(), np.asarray(res.validation["fuel"], float))
     assert swarmc.optimize(swarmc.Scenario.paper(), "ga", seed=1, max_evaluations=16,
                            progress=False).validation_dataframe() is None
+
+
+def test_the_cut_says_what_it_is_measured_against():
+    nominal = swarmc.optimize(swarmc.Scenario.paper(), "ga", seed=1, max_evaluations=16, progress=False)
+    assert nominal.cut_against == "the initial set's fuel"
+    assert nominal.cut == pytest.approx(1 - nominal.fun / nominal.initial.total_fuel, rel=1e-12)
+    sc = swarmc.Scenario.paper().replace(uncertainty={"samples": 4, "launch_position": 0.02},
+                                         optimizer={"robust": {"samples": 4, "validation_samples": 0}})
+    robust = swarmc.optimize(sc, "ga", seed=1, max_evaluations=64, progress=False)
+    assert robust.cut_against == "the initial set's training mean over 4 samples"
+    assert "against the initial set's training mean" in repr(robust._headline())
