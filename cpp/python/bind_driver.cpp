@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "bind.hpp"
@@ -100,6 +101,22 @@ void bind_driver(py::module_& m) {
     py::gil_scoped_release release;
     return run(opt, evaluator, on_generation, checkpoint);
   }, py::arg("optimizer"), py::arg("evaluator"), py::arg("callback") = py::none(), py::arg("checkpoint") = nullptr);
+
+  // Runs side by side (run_many): callback(index, record) after each batch a run is told.
+  m.def("run_many", [](const std::vector<Optimizer*>& optimizers, LocalEvaluator& evaluator, py::object callback) {
+    for (const Optimizer* o : optimizers)
+      if (o == nullptr) throw std::invalid_argument("optimizers: None is not an optimiser");
+    GenerationCallback on_generation = [&](const Optimizer& opt, const GenerationRecord& rec) {
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C: the caller stops the runs
+      if (callback.is_none()) return true;
+      const auto index = static_cast<long>(std::find(optimizers.begin(), optimizers.end(), &opt) - optimizers.begin());
+      const py::object keep_going = callback(index, to_python(generation_json(rec, opt.space())));
+      return keep_going.is_none() || py::bool_(keep_going);
+    };
+    py::gil_scoped_release release;
+    return run_many(optimizers, evaluator, on_generation);
+  }, py::arg("optimizers"), py::arg("evaluator"), py::arg("callback") = py::none());
 }
 
 }  // namespace swarmc_python

@@ -26,7 +26,7 @@ and sample a scenario's dispersions (its [uncertainty] table)::
 
 from .scenario import Scenario, parameter_names
 from .simulation import FailedSimulation, Loss, SimulationResult, simulate
-from .optimize import METHODS, OptimizeResult, Optimizer, optimize
+from .optimize import METHODS, OptimizeResult, Optimizer, optimize, optimize_many
 from .optimize import CheckpointError
 from .batch import simulate_many, sweep
 from . import executors
@@ -38,6 +38,6 @@ from . import _core
 
 __version__ = _core.version
 __all__ = ["Scenario", "SimulationResult", "FailedSimulation", "Loss", "simulate", "simulate_many", "sweep",
-           "parameter_names", "optimize", "executors", "SchedulerLost", "ChunkTimeout", "OptimizeResult", "Optimizer",
+           "parameter_names", "optimize", "optimize_many", "executors", "SchedulerLost", "ChunkTimeout", "OptimizeResult", "Optimizer",
            "METHODS", "ensemble", "EnsembleResult", "sensitivity", "SensitivityResult", "CheckpointError",
            "__version__"]

@@ -23,7 +23,7 @@ from .optimize_result import OptimizeResult
 from .progress import Progress, checked_progress
 from .simulation import SimulationResult, simulate
 
-__all__ = ["optimize", "OptimizeResult", "Optimizer", "METHODS", "CheckpointError"]
+__all__ = ["optimize", "optimize_many", "OptimizeResult", "Optimizer", "METHODS", "CheckpointError"]
 
 METHODS = tuple(_core.optimizer_method_names())
 
@@ -261,6 +261,51 @@ def optimize(
     seconds = time.perf_counter() - t0
 
     return opt.result(failure=failure, seconds=seconds, initial=initial, threads=threads)
+
+
+def optimize_many(
+    scenario: Scenario,
+    method: str | None = None,
+    *,
+    seeds: Sequence[int],
+    bounds: Mapping[str, Sequence[float]] | None = None,
+    progress: bool | None = None,
+    threads: int | None = None,
+    max_steps: int | None = None,
+    **options: Any,
+) -> list[OptimizeResult]:
+    """One run a seed, side by side: every round the runs' generations are
+    simulated as one parallel batch, so that small generations (paper-ga's
+    population of 20) keep every thread busy. Each result is, bit for bit,
+    what ``optimize(scenario, method, seed=s, ...)`` returns (but ``seconds``,
+    the batch's wall time, which the runs share). method, bounds, max_steps
+    and options as :func:`optimize`'s. progress: one bar (or log lines) over
+    every run's simulations. Ctrl-C stops every run and returns their best
+    so far."""
+    if isinstance(seeds, (str, bytes)) or not isinstance(seeds, Sequence) or not seeds:
+        raise ValueError(f"seeds = {seeds!r}: expected a non-empty list of seeds")
+    checked_progress(progress)
+    _core.check_threads(threads)
+    opts = [Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, **options) for seed in seeds]
+    budget = sum(o.scenario.optimizer["max_evaluations"] for o in opts)
+    bar = Progress(budget, f"optimize {opts[0].method} x {len(opts)}", "simulations", progress)
+
+    def on_generation(index: int, record: dict):
+        bar.update(sum(o.evaluations for o in opts))
+        return True
+
+    t0 = time.perf_counter()
+    failures = [""] * len(opts)
+    try:
+        failures = _core.run_many([o._core for o in opts], _core.Evaluator(opts[0]._problem, threads), on_generation)
+    except KeyboardInterrupt:
+        for o in opts:
+            o.stop(f"interrupted (Ctrl-C) after generation {o.generations - 1}" if o.generations else
+                   "interrupted (Ctrl-C) before generation 0 ended")
+    finally:
+        bar.close()
+    seconds = time.perf_counter() - t0
+    return [o.result(failure=f, seconds=seconds, threads=threads) for o, f in zip(opts, failures)]
 
 
 def _configured(scenario, method, seed, bounds, options, robust=None) -> Scenario:

@@ -21,7 +21,7 @@ import sys
 import time
 
 from . import _core, plot
-from .optimize import optimize
+from .optimize import optimize, optimize_many
 from .progress import log_unless_terminal
 from .scenario import Scenario
 from .simulation import simulate
@@ -38,7 +38,8 @@ def _paper_ga_over_seeds(sc: Scenario, k: int, threads) -> list[dict]:
     if k < 1:
         return []
     t0 = time.perf_counter()
-    runs = [optimize(sc, "paper-ga", seed=seed, threads=threads, progress=False) for seed in range(1, k + 1)]
+    # Side by side: each run is its own, bit for bit, and the small generations fill the threads.
+    runs = optimize_many(sc, "paper-ga", seeds=list(range(1, k + 1)), threads=threads, progress=False)
     rows = [{"seed": seed, "ngen": r.ngen, "nfev": r.nfev, "cut": r.cut, "feasible": r.feasible,
              "converged": r.converged} for seed, r in zip(range(1, k + 1), runs)]
     print(f"\npaper-ga over seeds 1-{k} ({time.perf_counter() - t0:.1f} s): median "

@@ -135,3 +135,43 @@ TEST_CASE("hybrid's global phase is the GA it holds, proposal for proposal", "[o
   REQUIRE(mine.size() == its.size());
   for (std::size_t k = 0; k < mine.size(); ++k) CHECK(mine[k].x == its[k].x);
 }
+
+TEST_CASE("runs side by side are each the run alone, bit for bit, in fewer batches", "[optimize][driver]") {
+  const SearchSpace space = hybrid_box();
+  std::vector<std::unique_ptr<Optimizer>> alone, together;
+  std::vector<std::string> alone_failures;
+  long alone_batches = 0, alone_calls = 0;
+  const std::vector<std::pair<const char*, std::int64_t>> runs = {{"ga", 1}, {"ga", 2}, {"paper-ga", 3}, {"hybrid", 4}};
+  for (const auto& [method, seed] : runs) {
+    OptimizerSettings s = hybrid_box_settings();
+    s.method = method;
+    s.seed = seed;
+    alone.push_back(make_optimizer(space, s));
+    together.push_back(make_optimizer(space, s));
+    BoxEvaluator e(space);
+    alone_failures.push_back(
+        run(*alone.back(), e, [&](const Optimizer&, const GenerationRecord&) { return ++alone_calls > 0; }));
+    alone_batches += e.plain_batches + e.gradient_batches;
+  }
+  std::vector<Optimizer*> pointers;
+  for (auto& o : together) pointers.push_back(o.get());
+  // An evaluator that fails none (the box evaluator's failures count calls, which sharing reorders).
+  BoxEvaluator shared(space);
+  long called = 0;
+  const std::vector<std::string> failures =
+      run_many(pointers, shared, [&](const Optimizer&, const GenerationRecord&) { return ++called > 0; });
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    INFO(runs[r].first << " seed " << runs[r].second);
+    const Optimizer &a = *alone[r], &b = *together[r];
+    REQUIRE(a.history().size() == b.history().size());
+    for (std::size_t g = 0; g < a.history().size(); ++g) {
+      CHECK(a.history()[g].best_x == b.history()[g].best_x);
+      CHECK(a.history()[g].best == b.history()[g].best);
+    }
+    CHECK(b.message() == a.message());
+    CHECK(failures[r] == alone_failures[r]);
+  }
+  CHECK(called == alone_calls);  // after each batch told, as run() calls it
+  // Each round one plain and at most one gradient batch: fewer calls than the runs alone made.
+  CHECK(shared.plain_batches + shared.gradient_batches < alone_batches);
+}

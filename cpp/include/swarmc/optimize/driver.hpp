@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "swarmc/analysis/evaluator.hpp"
 #include "swarmc/optimize/optimizer.hpp"
@@ -28,6 +29,17 @@ using GenerationCallback = std::function<bool(const Optimizer&, const Generation
 // and not told, and the caller stop()s the run (its incumbent stays).
 std::string run(Optimizer& optimizer, Evaluator& evaluator, const GenerationCallback& on_generation = {},
                 const Checkpoint* checkpoint = nullptr);
+
+// Several runs of one problem side by side (different seeds or methods): each
+// round asks every run not yet done, evaluates all their batches as one (the
+// plain ones in one evaluate(), those that want gradients in one
+// evaluate_gradients(), in the runs' order) and tells each run its part, so
+// small generations fill the threads. Each run's history is the one run()
+// gives it alone, bit for bit (its batches and answers are the same).
+// on_generation(run, record) after each batch a run is told, as run() calls
+// it; false stops that run. Returns each run's first failure.
+std::vector<std::string> run_many(const std::vector<Optimizer*>& optimizers, Evaluator& evaluator,
+                                  const GenerationCallback& on_generation = {});
 
 // The same with the OpenMP evaluator of `problem` over `threads` threads.
 std::string run(Optimizer& optimizer, const Problem& problem, const GenerationCallback& on_generation = {},
