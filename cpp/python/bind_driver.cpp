@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "bind.hpp"
 #include "checked_def.hpp"
@@ -25,23 +26,51 @@ namespace {
 
 using Values = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-// A Python evaluate()'s (fitness, violation, errors) as the batch's evaluations.
+// One column of a Python evaluate()'s answer: n numbers (TypeError/ValueError naming it).
+std::vector<double> numbers_of(const py::handle& column, std::size_t n, const char* key) {
+  const std::string what = std::string("Evaluator.evaluate() returned ") + key + " = " + shown(column);
+  Values values;
+  try {
+    values = Values::ensure(column);
+  } catch (const py::error_already_set&) {
+    values = Values();
+  }
+  if (!values) throw py::type_error(what + ": expected numbers");
+  if (values.ndim() != 1 || static_cast<std::size_t>(values.size()) != n)
+    throw std::invalid_argument(what + ": expected " + std::to_string(n) + " values, one per candidate");
+  return std::vector<double>(values.data(), values.data() + n);
+}
+
+// A Python evaluate()'s (fitness, violation, errors) as the batch's evaluations. A
+// message (None or "" for none) marks its candidate failed whatever its values; a
+// non-finite value without one gets a message saying so, so that the run's first
+// failure and its count of failures agree.
 std::vector<Evaluation> evaluations_of(const py::object& out, std::size_t n) {
-  const std::string what = "Evaluator.evaluate() returned " + shown(out);
   if (!py::isinstance<py::tuple>(out) || py::len(out) != 3)
-    throw std::invalid_argument(what + ": expected a tuple (fitness, violation, errors)");
+    throw py::type_error("Evaluator.evaluate() returned " + shown(out) +
+                         ": expected a tuple (fitness, violation, errors)");
   const auto parts = out.cast<py::tuple>();
-  const std::vector<double> fitness = values_of(parts[0].cast<Values>(), n, "fitness");
-  const std::vector<double> violation = values_of(parts[1].cast<Values>(), n, "violation");
+  const std::vector<double> fitness = numbers_of(parts[0], n, "fitness");
+  const std::vector<double> violation = numbers_of(parts[1], n, "violation");
   if (py::isinstance<py::str>(parts[2]) || !py::isinstance<py::sequence>(parts[2]) || py::len(parts[2]) != n)
-    throw std::invalid_argument(what + ": expected " + std::to_string(n) + " error messages");
+    throw std::invalid_argument("Evaluator.evaluate() returned errors = " + shown(parts[2]) + ": expected " +
+                                std::to_string(n) + " messages (None or \"\" where none failed)");
+  const auto errors = parts[2].cast<py::sequence>();
   std::vector<Evaluation> evals(n);
   for (std::size_t k = 0; k < n; ++k) {
     Evaluation& e = evals[k];
-    e.fitness = fitness[k];
-    e.violation = violation[k];
-    e.error = py::str(parts[2].cast<py::sequence>()[k]).cast<std::string>();
-    e.failed = !e.error.empty() || !std::isfinite(e.fitness) || !std::isfinite(e.violation);
+    const py::object error = errors[k];
+    if (!error.is_none() && !py::isinstance<py::str>(error))
+      throw py::type_error("Evaluator.evaluate() returned errors[" + std::to_string(k) + "] = " + shown(error) +
+                           ": expected a str or None");
+    e.error = error.is_none() ? "" : error.cast<std::string>();
+    e.failed = !e.error.empty() || !std::isfinite(fitness[k]) || !std::isfinite(violation[k]);
+    if (e.failed && e.error.empty())
+      e.error = "Evaluator.evaluate() gave candidate " + std::to_string(k) + " fitness " + show_number(fitness[k]) +
+                ", violation " + show_number(violation[k]);
+    // A failed candidate is told as failed (tell() reads the values only).
+    e.fitness = e.failed ? std::numeric_limits<double>::infinity() : fitness[k];
+    e.violation = e.failed ? std::numeric_limits<double>::infinity() : violation[k];
   }
   return evals;
 }
@@ -58,7 +87,8 @@ class PyEvaluator : public LocalEvaluator {
       py::gil_scoped_release release;
       return LocalEvaluator::evaluate(batch);
     }
-    return evaluations_of(override(matrix(batch, problem().space().dimension())), batch.size());
+    // The rows' own width: the driver has checked it is this problem's (a wider row would not fit).
+    return evaluations_of(override(matrix(batch, batch.empty() ? 0 : batch.front().size())), batch.size());
   }
 };
 

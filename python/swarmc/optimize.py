@@ -234,9 +234,12 @@ def optimize(
 
     def on_generation(record: dict):
         best = record["best"]
-        bar.update(record["evaluations"], gen=record["generation"], best=f"{best:.5g}",
-                   cut=("infeasible" if record["best_violation"] != 0 else
-                        "?" if initial is None else f"{1 - best / initial.total_fuel:.1%}"))
+        fields = {"gen": record["generation"], "best": f"{best:.5g}"}
+        if record["best_violation"] != 0:
+            fields["cut"] = "infeasible"
+        elif initial is not None:  # the bar's; log lines go without (the initial set is not simulated for them)
+            fields["cut"] = f"{1 - best / initial.total_fuel:.1%}"
+        bar.update(record["evaluations"], **fields)
         if callback is not None:
             return callback(record)
         return True

@@ -40,8 +40,9 @@ class OptimizeResult:
     (why it stopped), and SciPy's ``success`` (feasible) and ``nit``
     (generations after the initial one); ``active_bounds`` (the free
     parameters within 1e-6 of a bound's width of it: name, side, value) and
-    ``active_constraints`` (the constraints whose margin is within 1e-3 of
-    their bound, 1e-6 where it is 0: name, margin), what holds the optimum, ``seconds`` (wall time; NaN after ask/tell),
+    ``active_constraints`` (the constraints whose margin is within 1e-3
+    times their bound, 1e-6 where it is 0: name, margin; none for a robust
+    run, whose chance constraint is what binds), what holds the optimum, ``seconds`` (wall time; NaN after ask/tell),
     ``provenance`` (``swarmc_version``, the ``scenario`` as TOML, the
     ``tolerances``) and ``history``: a list with one record a generation,
     holding the ``best`` fitness of the incumbent so far, its
@@ -147,6 +148,10 @@ class OptimizeResult:
             best_x = h.get("best_x") or {}
             row.update({f"best_{name}": value for name, value in best_x.items()})
             rows.append(row)
+        if not rows:  # no generation yet (stopped before the first ended)
+            return pd.DataFrame(columns=["candidates", "evaluations", "best", "best_violation", "mean", "worst",
+                                         "feasible", "failed", "seconds"],
+                                index=pd.Index([], name="generation"))
         return pd.DataFrame(rows).set_index("generation")
 
     def validation_dataframe(self):

@@ -58,3 +58,26 @@ def test_the_cli_summary_says_it(tmp_path):
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "at a bound of the search box: r = 8 (lower)\n" in p.stdout
+
+
+def test_a_constraint_without_margin_is_named(tmp_path):
+    # The minimum separation is set at launch, the same for every candidate: a bound just under it
+    # leaves every candidate feasible, the run unchanged, and the optimum 1e-4 of it from the bound.
+    sc = swarmc.Scenario.paper()
+    observed = swarmc.simulate(sc).min_separation
+    tight = sc.replace(constraints={"min_separation": observed * (1 - 1e-4)})
+    res = swarmc.optimize(tight, **RUN)
+    (active,) = res.active_constraints
+    assert active["name"] == "min_separation" and active["margin"] == pytest.approx(observed * 1e-4, rel=1e-6)
+    assert res.active_constraints == expected_constraints(res)
+    src = tmp_path / "tight.toml"
+    tight.save(src)
+    p = subprocess.run(["swarmc_cli", "optimize", str(src), "--method", "ga", "--seed", "1", "--max-evaluations", "48",
+                        "--bounds", "r=8:10", "--quiet"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0 and "on a constraint (no margin): min_separation (margin 0.000125)" in p.stdout
+
+
+def test_a_parameter_pinned_by_its_bounds_is_not_held_by_them():
+    res = swarmc.optimize(swarmc.Scenario.paper(), "ga", seed=1, max_evaluations=32, progress=False,
+                          bounds={"C_h": (1.0, 1.0), "r": (8.0, 10.0)})
+    assert all(b["name"] != "C_h" for b in res.active_bounds)

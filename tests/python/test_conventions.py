@@ -89,11 +89,19 @@ def test_the_pygmo_problem_has_the_exact_gradient(paper, objective):
 
 def test_the_violation_s_gradient_is_the_violated_margins(paper, objective):
     udp = interop.pygmo_problem(paper, bounds=FREE)
-    obj = objective
-    x = obj.x0 + np.array([1.5, 0.0])  # C_h = 2.5: the swarm grazes an obstacle (min_clearance < 0)
-    violated = [c["jac"](x) for c in obj.constraints if c["fun"](x) < 0]
-    assert violated, "the point must violate a constraint for the test to mean anything"
-    np.testing.assert_allclose(np.array(udp.gradient(x))[2:], -np.sum(violated, axis=0), rtol=0, atol=0)
+    x = objective.x0 + np.array([1.5, 0.0])  # C_h = 2.5: the swarm grazes an obstacle (min_clearance < 0)
+    assert [c["fun"](x) < 0 for c in objective.constraints] == [False, True, False]  # only the clearance
+    g = np.array(udp.gradient(x))[2:]
+    # Against central differences of the plain simulations' violation, independent of the sensitivity
+    # code: steps of 1e-4 of each parameter's width keep the violated set and leave the integration's
+    # noise (rtol 1e-8 over a step of ~1e-4) near 1e-4 of the slope: a tolerance of 1e-3 relative.
+    for j, (lo, hi) in enumerate(objective.bounds):
+        h = 1e-4 * (hi - lo)
+        up, down = x.copy(), x.copy()
+        up[j] += h
+        down[j] -= h
+        fd = (udp.fitness(up)[1] - udp.fitness(down)[1]) / (2 * h)
+        assert g[j] == pytest.approx(fd, rel=1e-3, abs=1e-6 * abs(g).max())
 
 
 def test_the_repr_names_every_table_that_is_set(paper):

@@ -46,3 +46,10 @@ def test_the_cut_says_what_it_is_measured_against():
     robust = swarmc.optimize(sc, "ga", seed=1, max_evaluations=64, progress=False)
     assert robust.cut_against == "the initial set's training mean over 4 samples"
     assert "against the initial set's training mean" in repr(robust._headline())
+
+
+def test_a_run_stopped_before_its_first_generation_has_an_empty_history_table():
+    opt = swarmc.Optimizer(swarmc.Scenario.paper(), "ga", seed=1, max_evaluations=32)
+    opt.stop("stopped before any work")
+    frame = opt.result().to_dataframe()
+    assert len(frame) == 0 and frame.index.name == "generation" and "best" in frame.columns

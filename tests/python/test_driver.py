@@ -61,15 +61,41 @@ def test_an_evaluator_in_python_is_driven_as_the_engine_s_own(paper):
     assert len(evaluator.sizes) == local.ngen and sum(evaluator.sizes) == local.nfev
 
 
-@pytest.mark.parametrize("result, named", [
-    (lambda X: None, "expected a tuple (fitness, violation, errors)"),
-    (lambda X: (np.zeros(len(X)), np.zeros(len(X) + 1), [""] * len(X)), "violation"),
-    (lambda X: (np.zeros(len(X)), np.zeros(len(X)), "no"), "error messages"),
+@pytest.mark.parametrize("result, error, named", [
+    (lambda X: None, TypeError, "expected a tuple (fitness, violation, errors)"),
+    (lambda X: (np.zeros(len(X)), np.zeros(len(X) + 1), [""] * len(X)), ValueError, "violation = "),
+    (lambda X: (["a"] * len(X), np.zeros(len(X)), [""] * len(X)), TypeError, "fitness = ['a'"),
+    (lambda X: (np.zeros(len(X)), np.zeros(len(X)), "no"), ValueError, "messages (None or"),
+    (lambda X: (np.zeros(len(X)), np.zeros(len(X)), [1] * len(X)), TypeError, "errors[0] = 1: expected a str"),
 ])
-def test_a_malformed_evaluation_is_a_value_error_naming_it(paper, result, named):
+def test_a_malformed_evaluation_is_an_error_naming_it(paper, result, error, named):
     opt = swarmc.Optimizer(paper, "ga", **SHORT)
-    with pytest.raises(ValueError, match=re.escape(named)):
+    with pytest.raises(error, match=re.escape(named)):
         _core.run(opt._core, Counting(opt._problem, result), None, None)
+
+
+def test_messages_and_values_agree_on_what_failed(paper):
+    def answers(X):
+        n = len(X)
+        fitness, violation = np.arange(n, dtype=float) + 10.0, np.zeros(n)
+        fitness[1] = np.nan  # non-finite, no message
+        errors = [None] * n  # None: no error
+        errors[2] = "the worker lost it"  # a message with finite values: failed all the same
+        return fitness, violation, errors
+
+    opt = swarmc.Optimizer(paper, "ga", seed=3, max_evaluations=16)
+    failure = _core.run(opt._core, Counting(opt._problem, answers), None, None)
+    assert opt.failures == 2 and failure == "Evaluator.evaluate() gave candidate 1 fitness nan, violation 0.0"
+    assert opt.best_fitness == 10.0
+
+
+def test_an_evaluator_of_another_problem_is_refused_before_any_work(paper):
+    opt = swarmc.Optimizer(paper, "ga", **SHORT)  # seven free parameters
+    other = swarmc.Optimizer(paper, "ga", bounds={"a": (-1.0, 1.0)}, **SHORT)
+    for evaluator in (_core.Evaluator(other._problem, 1), Counting(other._problem)):
+        with pytest.raises(ValueError, match="evaluator: its problem's free parameters or bounds are not the optimiser's"):
+            _core.run(opt._core, evaluator, None, None)
+    assert opt.generations == 0 and not opt.done
 
 
 def test_an_evaluator_s_own_exception_propagates_as_itself(paper):

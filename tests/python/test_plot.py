@@ -148,10 +148,22 @@ def test_animate_bad_arguments_name_themselves(tmp_path, paper, kwargs, message)
     assert list(tmp_path.iterdir()) == []
 
 
-def test_a_movie_that_fails_midway_leaves_no_file(tmp_path, paper):
-    with pytest.raises(Exception):
-        plot.animate(paper, tmp_path / "flight.mp4", frames=2, dpi=200000, progress=False)  # no canvas this large
-    assert list(tmp_path.iterdir()) == []
+def test_a_movie_that_fails_midway_leaves_no_file(tmp_path, paper, monkeypatch):
+    from matplotlib.animation import FFMpegWriter
+
+    grab, seen = FFMpegWriter.grab_frame, []
+
+    def failing(self, **kw):  # the encoder fails at the third frame, its partial file written by then
+        seen.extend(p.name for p in tmp_path.iterdir())
+        if len(seen) >= 3:
+            raise OSError("the disk filled up")
+        return grab(self, **kw)
+
+    monkeypatch.setattr(FFMpegWriter, "grab_frame", failing)
+    with pytest.raises(OSError, match="the disk filled up"):
+        plot.animate(paper, tmp_path / "flight.mp4", frames=5, progress=False)
+    assert any(".partial" in name for name in seen)  # it existed, beside the target
+    assert list(tmp_path.iterdir()) == []  # and is gone, with no flight.mp4
 
 
 def test_animate_bad_frames(tmp_path, paper):

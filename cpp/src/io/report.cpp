@@ -303,9 +303,11 @@ nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& proble
           {"violation", best.violation},
           {"margins", margins(report.optimum)},
           {"active_bounds", active_bounds_json(space, best.x)},
-          {"active_constraints", report.optimum.failed ? nlohmann::ordered_json::array()
-                                                       : active_constraints_json(report.optimum.observables,
-                                                                                 scenario)},
+          // A robust optimum's observables are the worst sample's, which the chance constraint lets
+          // violate: what binds it is the chance constraint (robust.training), so none are listed.
+          {"active_constraints", report.optimum.failed || problem.robust()
+                                     ? nlohmann::ordered_json::array()
+                                     : active_constraints_json(report.optimum.observables, scenario)},
           {"initial_fuel", number_or_null(initial.fitness, !initial.failed)},
           {"initial_violation", number_or_null(initial.violation, !initial.failed)},
           {"initial_margins", margins(initial)},

@@ -7,6 +7,7 @@ namespace swarmc {
 std::vector<ActiveBound> active_bounds(const SearchSpace& space, const std::vector<double>& x) {
   std::vector<ActiveBound> out;
   for (std::size_t j = 0; j < x.size() && j < space.dimension(); ++j) {
+    if (!(space.upper[j] > space.lower[j])) continue;  // a parameter pinned by its bounds is not held by them
     const double room = kActiveBoundFraction * (space.upper[j] - space.lower[j]);
     if (x[j] >= space.upper[j] - room)
       out.push_back({space.names[j], true, x[j]});

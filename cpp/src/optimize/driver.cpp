@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <stdexcept>
 
 #include "swarmc/optimize/checkpoint.hpp"
 
@@ -19,6 +20,21 @@ void tell(Optimizer& optimizer, const std::vector<Evaluation>& evals, std::strin
   optimizer.tell(fitness, violation);
 }
 
+// The evaluator's problem must be the optimiser's: a batch of another space would be
+// simulated as the wrong parameters (or refused, every candidate failing).
+void check_evaluator(const Optimizer& optimizer, const Evaluator& evaluator) {
+  const Problem* problem = evaluator.problem_evaluated();
+  if (!problem) return;
+  const SearchSpace &mine = optimizer.space(), &its = problem->space();
+  if (mine.names != its.names || mine.lower != its.lower || mine.upper != its.upper)
+    throw std::invalid_argument("evaluator: its problem's free parameters or bounds are not the optimiser's");
+  const long per_candidate = problem->robust() ? static_cast<long>(problem->robust()->samples) : 1;
+  if (per_candidate != optimizer.simulations_per_candidate())
+    throw std::invalid_argument("evaluator: its problem's candidate costs " + std::to_string(per_candidate) +
+                                " simulations, the optimiser's " +
+                                std::to_string(optimizer.simulations_per_candidate()));
+}
+
 void call_back(Optimizer& optimizer, const GenerationCallback& on_generation) {
   if (on_generation && !on_generation(optimizer, optimizer.history().back()))
     optimizer.stop("stopped by the caller after generation " + std::to_string(optimizer.generations() - 1));
@@ -28,6 +44,7 @@ void call_back(Optimizer& optimizer, const GenerationCallback& on_generation) {
 
 std::string run(Optimizer& optimizer, Evaluator& evaluator, const GenerationCallback& on_generation,
                 const Checkpoint* checkpoint) {
+  check_evaluator(optimizer, evaluator);
   std::string first_failure = checkpoint ? checkpoint->first_failure() : "";
   while (!optimizer.done()) {
     const std::vector<std::vector<double>> batch = optimizer.ask();
@@ -49,6 +66,7 @@ std::string run(Optimizer& optimizer, Evaluator& evaluator, const GenerationCall
 
 std::vector<std::string> run_many(const std::vector<Optimizer*>& optimizers, Evaluator& evaluator,
                                   const GenerationCallback& on_generation) {
+  for (const Optimizer* o : optimizers) check_evaluator(*o, evaluator);
   std::vector<std::string> failures(optimizers.size());
   for (;;) {
     // This round's batches: each run's, in the runs' order, split by whether it wants gradients.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "swarmc/optimize/checkpoint.hpp"
 #include "swarmc/optimize/ga.hpp"
@@ -175,6 +176,9 @@ std::optional<RunEnd> Hybrid::update(const std::vector<Candidate>& batch, const 
     if (run.evaluations() < ga_budget_) return std::nullopt;
     local_phase_ = true;
     const std::vector<Candidate> members = global_->population();
+    if (members.empty())
+      throw std::logic_error(std::string("hybrid: the global phase \"") + global_->name() +
+                             "\" has no population to start the local searches from");
     const Candidate& lead = members.front();
     scale_ = std::isfinite(lead.fitness) && lead.fitness != 0.0 ? std::fabs(lead.fitness) : 1.0;
     return advance(run);

@@ -20,6 +20,10 @@ class Evaluator {
   virtual std::vector<Evaluation> evaluate(const std::vector<std::vector<double>>& batch) = 0;
   // Each candidate by a sensitivity run (gradient_evaluation.hpp), in order.
   virtual std::vector<GradientEvaluation> evaluate_gradients(const std::vector<std::vector<double>>& batch) = 0;
+  // The problem it evaluates, where it has one (the driver checks that it is
+  // the optimiser's: the same free parameters and bounds, the same cost of a
+  // candidate); nullptr for an evaluator of its own problem.
+  virtual const Problem* problem_evaluated() const { return nullptr; }
 };
 
 // The problem's candidates simulated here, in parallel over `threads` OpenMP
@@ -34,6 +38,7 @@ class LocalEvaluator : public Evaluator {
     return swarmc::evaluate_gradients(problem_, batch, threads_);
   }
   const Problem& problem() const { return problem_; }
+  const Problem* problem_evaluated() const override { return &problem_; }
   int threads() const { return threads_; }
 
  private:

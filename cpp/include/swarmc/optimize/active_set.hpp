@@ -27,7 +27,8 @@ struct ActiveBound {
   double value;
 };
 
-// The free parameters of x at a bound of `space`, in its order.
+// The free parameters of x at a bound of `space`, in its order (a parameter
+// whose bounds are equal, pinned on purpose, is left out).
 std::vector<ActiveBound> active_bounds(const SearchSpace& space, const std::vector<double>& x);
 
 struct ActiveConstraint {

@@ -28,6 +28,10 @@ struct RunEnd {
 
 class Algorithm {
  public:
+  Algorithm() = default;
+  // A method's state may point into itself (paper-ga's coding reads its own space): never copied.
+  Algorithm(const Algorithm&) = delete;
+  Algorithm& operator=(const Algorithm&) = delete;
   virtual ~Algorithm() = default;
   virtual const char* name() const = 0;
 

@@ -24,9 +24,12 @@ using GenerationCallback = std::function<bool(const Optimizer&, const Generation
 // returned (empty if none failed). With a checkpoint (checkpoint.hpp), it is
 // written after every generation with the first failure so far, before
 // on_generation (so a run the callback stops resumes where it stopped), and
-// the resumed checkpoint's first failure is the run's so far. An exception
-// of the evaluator's or the callback's propagates: the batch out stays asked
-// and not told, and the caller stop()s the run (its incumbent stays).
+// the resumed checkpoint's first failure is the run's so far. Throws
+// std::invalid_argument, before any work, for an evaluator of another problem
+// (other free parameters or bounds, another cost of a candidate). An
+// exception of the evaluator's propagates with its batch asked and not told;
+// one of the callback's after its generation was told and checkpointed;
+// either way the caller stop()s the run (its incumbent stays).
 std::string run(Optimizer& optimizer, Evaluator& evaluator, const GenerationCallback& on_generation = {},
                 const Checkpoint* checkpoint = nullptr);
 
