@@ -9,6 +9,7 @@
 
 #include "swarmc/analysis/ensemble.hpp"
 #include "swarmc/analysis/evaluate.hpp"
+#include "swarmc/analysis/gradient_evaluation.hpp"
 #include "swarmc/simulate/batch.hpp"
 
 using namespace swarmc;
@@ -87,6 +88,42 @@ TEST_CASE("a check that never stops leaves a batch's results bit for bit", "[bat
   for (std::size_t k = 0; k < 30; ++k) {
     CHECK(checked[0][k].fitness == plain[0][k].fitness);
     CHECK(checked[0][k].violation == plain[0][k].violation);
+  }
+  CHECK(asked > 0);
+}
+
+TEST_CASE("the installed check stops a gradient batch (hybrid's local phase) inside its sensitivity runs",
+          "[batch][hybrid]") {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Installed installed([&] { return seconds_since(t0) > 0.3; });
+  const Problem problem(Scenario::paper());
+  // 200 sensitivity runs by the paper's seven free parameters on two threads: several seconds
+  // of work (each run a few times a plain one's 7 ms), stopped after 0.3 s.
+  const std::vector<std::vector<double>> candidates(200, problem.space().initial);
+  CHECK_THROWS_AS(evaluate_gradients(problem, candidates, 2), SimulationInterrupted);
+  CHECK(seconds_since(t0) < 0.3 + 1.0);  // a few checks of 20 ms, a loaded machine's margin
+}
+
+TEST_CASE("a gradient batch under a check that never stops: the bits of one without, at any thread count",
+          "[batch][hybrid]") {
+  const Problem problem(Scenario::paper());  // a run long enough (tens of ms) to ask the check inside it
+  std::vector<std::vector<double>> candidates(3, problem.space().initial);
+  candidates[1][0] *= 1.01;
+  candidates[2][1] *= 0.99;
+  const std::vector<GradientEvaluation> plain = evaluate_gradients(problem, candidates, 1);
+  std::atomic<int> asked{0};
+  const Installed installed([&] {
+    ++asked;
+    return false;
+  });
+  const std::vector<GradientEvaluation> checked = evaluate_gradients(problem, candidates, 2);
+  REQUIRE(checked.size() == plain.size());
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    REQUIRE_FALSE(plain[k].evaluation.failed);
+    CHECK(checked[k].evaluation.fitness == plain[k].evaluation.fitness);
+    CHECK(checked[k].evaluation.violation == plain[k].evaluation.violation);
+    CHECK(checked[k].fuel_gradient == plain[k].fuel_gradient);
+    CHECK(checked[k].constraint_excess == plain[k].constraint_excess);
   }
   CHECK(asked > 0);
 }

@@ -1,7 +1,7 @@
 """Ctrl-C reaches every long phase on the paper scenario (its stochastic
 version, 17 ms a simulation): an ensemble, a validation ensemble, a robust
-optimisation's generation (keeping the best so far), the robust job and the
-CLI's ensemble. Each test sends a real SIGINT to a subprocess in the middle
+optimisation's generation (keeping the best so far), hybrid's gradient batches,
+the robust job and the CLI's ensemble. Each test sends a real SIGINT to a subprocess in the middle
 of work that would run for minutes and times how long it takes to stop: to
 the KeyboardInterrupt (or the result) in the subprocess where it can print
 the time, else to the end of the process.
@@ -145,3 +145,52 @@ def test_an_uninterrupted_ensemble_is_unchanged_by_the_checks():
     e = swarmc.ensemble(sc, samples=6, threads=2, progress=False)
     for k in range(6):
         assert e.fuel[k] == swarmc.simulate(e.scenario(k)).total_fuel
+
+
+# --- hybrid's gradient batches ------------------------------------------------------------------
+
+# The paper swarm over a long horizon (5,000 s) at a tight tolerance: a sensitivity run by its seven
+# free parameters takes about 10 s (a plain run 0.3 s), so a gradient batch of two on two threads
+# runs for about 10 s; before the batch stop reached it, Ctrl-C took effect only after the batch.
+HYBRID = """
+    import time, swarmc
+    sc = swarmc.Scenario.paper().replace(simulation={{"t_final": {t_final}, "rtol": 1e-10, "atol": 1e-12}})
+"""
+
+
+def test_ctrl_c_stops_a_gradient_batch_of_the_ask_tell_interface():
+    # The GA phase told made-up values (no simulation), then the first gradient batch: local_parallel = 2
+    # sensitivity runs, run with evaluate() as swarmc's own evaluator.
+    stop, code, out, err = interrupted(python(HYBRID.format(t_final=5000.0) + """
+    o = swarmc.Optimizer(sc, "hybrid", seed=1, population=4, max_evaluations=40, ga_fraction=0.1)
+    while not o.wants_gradients:
+        X = o.ask()
+        o.tell(X.sum(axis=1), [0.0] * len(X))
+    X = o.ask()
+    print("ready", len(X), flush=True)
+    try:
+        o.evaluate(X, threads=2)
+        print("finished")
+    except KeyboardInterrupt:
+        print("stopped", time.monotonic())
+    """))
+    assert code == 0 and "finished" not in out, err
+    assert stop < STOPPED_WITHIN
+
+
+def test_ctrl_c_in_hybrid_s_local_phase_keeps_the_ga_s_best():
+    seconds, code, out, err = interrupted(python(HYBRID.format(t_final=5000.0) + """
+    import json
+    r = swarmc.optimize(sc, "hybrid", seed=1, population=4, max_evaluations=40, ga_fraction=0.1, threads=2,
+                        progress=False, callback=lambda rec: print("generation", rec["generation"], flush=True))
+    print("stopped", time.monotonic())
+    print(json.dumps({"message": r.message, "ngen": r.ngen, "nfev": r.nfev, "fun": r.fun,
+                      "ga_best": r.history[0]["best"]}))
+    """), wait_for="generation 0", delay=1.0)
+    assert code == 0, err
+    r = json.loads(out.splitlines()[-1])
+    # Generation 0 is the GA's four candidates (its share of 40); the signal lands in the first gradient batch.
+    assert r["message"] == "interrupted (Ctrl-C) after generation 0" and r["ngen"] == 1 and r["nfev"] == 4
+    assert r["fun"] == r["ga_best"]
+    # The result re-simulates the initial set and the incumbent (two plain runs of the long horizon).
+    assert seconds < STOPPED_WITHIN + 2.0

@@ -1,11 +1,10 @@
 #include "swarmc/analysis/gradient_evaluation.hpp"
 
-#include <omp.h>
-
 #include <cmath>
 #include <limits>
 
 #include "swarmc/analysis/sensitivity.hpp"
+#include "swarmc/simulate/batch.hpp"
 
 namespace swarmc {
 namespace {
@@ -52,12 +51,9 @@ std::vector<GradientEvaluation> evaluate_gradients(const Problem& problem,
   if (problem.robust())
     throw ScenarioError("optimizer.robust = {...}: gradients of a robust candidate (a chance constraint over "
                         "samples) are not defined");
-  if (threads != 0) checked_threads(threads);
   std::vector<GradientEvaluation> out(candidates.size());
-  const long count = static_cast<long>(candidates.size());
-  const int team = threads > 0 ? threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
-  for (long k = 0; k < count; ++k) out[static_cast<std::size_t>(k)] = gradient_evaluation(problem, candidates[k]);
+  // The batch of every other evaluation: its stop (Ctrl-C) reaches the sensitivity runs.
+  parallel_for(candidates.size(), threads, [&](std::size_t k) { out[k] = gradient_evaluation(problem, candidates[k]); });
   return out;
 }
 
