@@ -59,6 +59,8 @@ void bind_command_text(py::module_& m) {
   m.def("optimize_end", [](const py::object& record, const SimulationResult* optimum) {
     return optimize_end(to_json(record), optimum);
   }, py::arg("record"), py::arg("optimum") = nullptr);
+  // How an optimisation's message ends when its validation was interrupted (the runner's exit code reads it).
+  m.attr("VALIDATION_INTERRUPTED") = kValidationInterrupted;
   // `swarmc_cli ... --json`'s writer: checked, whole or not at all.
   m.def("write_json", [](const std::string& path, const py::object& record) {
     check_output_path("path", path);

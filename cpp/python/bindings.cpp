@@ -236,13 +236,19 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("history", &history_list);
 
   // The run's one serialisation (report.hpp's optimize_json), the initial set
-  // and the incumbent evaluated with the GIL released.
+  // and the incumbent evaluated with the GIL released. Ctrl-C in a robust
+  // incumbent's validation leaves the record without it (the message says
+  // so): the KeyboardInterrupt the handler left is taken as that stop.
   def_checked(m, "optimize_record", [](const Optimizer& opt, const Problem& problem, const std::string& failure,
                                         Real seconds, Threads threads) {
     OptimizeReport report;
     {
       py::gil_scoped_release release;
       report = evaluate_report(opt, problem, failure, seconds.value, threads.value);
+    }
+    if (report.validation_interrupted && PyErr_Occurred()) {
+      if (!PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) throw py::error_already_set();
+      PyErr_Clear();
     }
     return to_python(optimize_json(opt, problem, report));
   }, py::arg("optimizer"), py::arg("problem"), py::arg("failure"), py::arg("seconds"),

@@ -69,6 +69,8 @@ def _optimize(job: dict, client) -> int:
         res, code = lost.result, FAILED
         error(lost)
     interrupted = res.message.startswith("interrupted")
+    # Ctrl-C in the robust optimum's validation, after the run: the optimum stands (as the local command's).
+    validation_interrupted = res.message.endswith(_core.VALIDATION_INTERRUPTED)
     record = res.to_dict()
     optimum = None
     if code == 0 and not interrupted and math.isfinite(res.violation):
@@ -78,7 +80,7 @@ def _optimize(job: dict, client) -> int:
         outputs.write("--csv", optimum.write_csv)
         outputs.write("--save-scenario", res.scenario.save)
     outputs.write("--json", lambda path: _core.write_json(path, record))
-    return outputs.status(INTERRUPTED if interrupted else code)
+    return outputs.status(INTERRUPTED if interrupted or validation_interrupted else code)
 
 
 def _ensemble(job: dict, client) -> int:

@@ -95,7 +95,8 @@ class Optimizer:
         """The run so far as an :class:`OptimizeResult` (what :func:`optimize` returns
         for the same seed once ``done``), usable by every plot. The initial set and
         the incumbent are simulated once more, for the record's margins (and a robust
-        incumbent validated, over ``threads`` OpenMP threads).
+        incumbent validated, over ``threads`` OpenMP threads: Ctrl-C in it leaves the
+        record without it, ``validation`` None and the message saying so).
         failure: the first failed simulation's message, if any; seconds: the run's wall time."""
         record = _core.optimize_record(self._core, self._problem, failure or "", seconds, threads)
         return OptimizeResult(record, initial=initial)
@@ -180,7 +181,8 @@ def optimize(
     OMP_NUM_THREADS). Ctrl-C stops the run within a fraction of a second,
     in the middle of a generation too (its batch is dropped, as a checkpoint
     would), and returns the best so far (``message`` says so); Ctrl-C in a
-    robust run's final validation raises KeyboardInterrupt.
+    robust run's final validation returns the result without it
+    (``validation`` None, ``message`` ending "; validation interrupted (Ctrl-C)").
 
     executor: a ``concurrent.futures.Executor`` or a ``dask.distributed.Client``
     that evaluates each generation in chunks of ``chunk_size`` candidates

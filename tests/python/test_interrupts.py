@@ -1,7 +1,8 @@
 """Ctrl-C reaches every long phase on the paper scenario (its stochastic
 version, 17 ms a simulation): an ensemble, a validation ensemble, a robust
 optimisation's generation (keeping the best so far), hybrid's gradient batches,
-the robust job and the CLI's ensemble. Each test sends a real SIGINT to a subprocess in the middle
+a robust run's final validation (returning the run without it), the robust job
+and the CLI's ensemble. Each test sends a real SIGINT to a subprocess in the middle
 of work that would run for minutes and times how long it takes to stop: to
 the KeyboardInterrupt (or the result) in the subprocess where it can print
 the time, else to the end of the process.
@@ -194,3 +195,31 @@ def test_ctrl_c_in_hybrid_s_local_phase_keeps_the_ga_s_best():
     assert r["fun"] == r["ga_best"]
     # The result re-simulates the initial set and the incumbent (two plain runs of the long horizon).
     assert seconds < STOPPED_WITHIN + 2.0
+
+
+# --- a robust run's final validation -------------------------------------------------------------
+
+# One generation of four candidates on four training samples (the whole budget), then a validation
+# ensemble of 100,000 samples (half an hour on two threads).
+ROBUST_RUN = dict(population=4, max_evaluations=16, samples=4, validation_samples=100000)
+
+
+def test_ctrl_c_in_optimize_s_final_validation_returns_the_result_without_it():
+    seconds, code, out, err = interrupted(python("""
+        import json, time, swarmc
+        from swarmc.robust import stochastic_paper
+        r = swarmc.optimize(stochastic_paper(), "ga", seed=1, population={population},
+                            max_evaluations={max_evaluations}, threads=2, progress=False,
+                            robust={{"samples": {samples}, "validation_samples": {validation_samples}}},
+                            callback=lambda rec: print("generation", rec["generation"], flush=True))
+        print("stopped", time.monotonic())
+        print(json.dumps({{"message": r.message, "validation": r.validation, "ngen": r.ngen, "fun": r.fun,
+                          "best": r.history[-1]["best"], "saved": r.to_dict()["validation"]}}))
+        """.format(**ROBUST_RUN)), wait_for="generation 0", delay=1.0)
+    assert code == 0, err
+    r = json.loads(out.splitlines()[-1])
+    assert r["message"].startswith("simulation budget used (16 of max_evaluations = 16")
+    assert r["message"].endswith("; validation interrupted (Ctrl-C)")
+    assert r["validation"] is None and r["saved"] is None
+    assert r["ngen"] == 1 and r["fun"] == r["best"]  # the run itself is whole
+    assert seconds < STOPPED_WITHIN

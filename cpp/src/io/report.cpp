@@ -230,12 +230,19 @@ OptimizeReport evaluate_report(const Optimizer& opt, const Problem& problem, std
   report.initial = problem.evaluate(problem.space().initial);
   const Candidate& best = opt.best();
   if (std::isfinite(best.violation)) report.optimum = problem.evaluate(best.x);
-  if (!best.x.empty()) {
-    const auto start = std::chrono::steady_clock::now();
-    report.validation = validate_optimum(problem, best.x, threads);
-    report.validation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
+  if (!best.x.empty()) validate_into(report, problem, best.x, threads);
   return report;
+}
+
+void validate_into(OptimizeReport& report, const Problem& problem, const std::vector<double>& x, int threads) {
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    report.validation = validate_optimum(problem, x, threads);
+  } catch (const SimulationInterrupted&) {
+    report.validation.reset();
+    report.validation_interrupted = true;
+  }
+  report.validation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s) {
@@ -293,7 +300,7 @@ nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& proble
           {"nfail", opt.failures()},
           {"failure", string_or_null(report.first_failure)},
           {"converged", opt.converged()},
-          {"message", opt.message()},
+          {"message", opt.message() + (report.validation_interrupted ? kValidationInterrupted : "")},
           {"seconds", report.seconds},
           {"robust", robust_json(scenario.optimizer.robust, report.optimum)},
           {"validation", validation_json(report, scenario)},

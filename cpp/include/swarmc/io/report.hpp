@@ -71,11 +71,22 @@ struct OptimizeReport {
   // and the wall time of those simulations (not in the run's budget or seconds).
   std::optional<SampleStatistics> validation;
   double validation_seconds = 0;
+  // The validation was stopped (Ctrl-C: SimulationInterrupted): no validation,
+  // and the record's message ends with kValidationInterrupted.
+  bool validation_interrupted = false;
 };
+
+// What an optimisation's message gains when its validation was interrupted.
+inline constexpr const char* kValidationInterrupted = "; validation interrupted (Ctrl-C)";
+
+// A robust incumbent validated into `report` (validate_optimum, over
+// `threads` OpenMP threads; its wall time apart): an interrupted validation
+// (SimulationInterrupted) leaves none and marks the report.
+void validate_into(OptimizeReport& report, const Problem& problem, const std::vector<double>& x, int threads = 0);
 
 // The report for a finished run: the initial set and the incumbent evaluated
 // (the incumbent only when it has a finite violation), and a robust
-// incumbent validated (validate_optimum, over `threads` OpenMP threads).
+// incumbent validated (validate_into, over `threads` OpenMP threads).
 OptimizeReport evaluate_report(const Optimizer& optimizer, const Problem& problem, std::string first_failure,
                                double seconds, int threads = 0);
 
@@ -92,7 +103,8 @@ nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s);
 // margins (the incumbent's), initial_fuel, initial_violation, initial_margins
 // and initial_failure (the initial set's; null when it failed or succeeded),
 // nfev, ngen, nfail, failure (the first failed simulation's message, or
-// null), converged, message, seconds, robust (null for a nominal run; else
+// null), converged, message (the optimiser's, kValidationInterrupted
+// appended when the validation was interrupted), seconds, robust (null for a nominal run; else
 // the [optimizer.robust] settings and the optimum's training statistics),
 // validation (null, or the optimum's sample_statistics_json on the
 // validation ensemble with its seed and seconds), provenance
