@@ -127,3 +127,33 @@ TEST_CASE("a gradient batch under a check that never stops: the bits of one with
   }
   CHECK(asked > 0);
 }
+
+TEST_CASE("the installed check stops a batch whose own thread has no job left (its last jobs elsewhere)", "[batch]") {
+  // Two jobs on two threads: the batch's thread takes one and ends it at once (once the other
+  // thread has started the second: a long simulation), then only waits for it. The check, asked on
+  // the batch's thread only, must still be asked while it waits.
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<bool> long_started{false}, interrupted{false};
+  std::atomic<int> long_jobs{0};
+  Scenario s = Scenario::paper();
+  s.simulation.t_final = 3e5;  // a minute or more of integration
+  const auto t0 = std::chrono::steady_clock::now();
+  const Installed installed([&] { return seconds_since(t0) > 0.3; });
+  CHECK_THROWS_AS(parallel_for(2, 2, [&](std::size_t) {
+    if (std::this_thread::get_id() == caller) {
+      const auto wait = std::chrono::steady_clock::now();
+      while (!long_started && seconds_since(wait) < 5.0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      return;
+    }
+    long_started = true;
+    ++long_jobs;
+    try {
+      simulate(s, {});
+    } catch (const SimulationInterrupted&) {
+      interrupted = true;
+    }
+  }), SimulationInterrupted);
+  REQUIRE(long_jobs == 1);  // the case it is about: the long job ran on the other thread
+  CHECK(interrupted);
+  CHECK(seconds_since(t0) < 0.3 + 1.0);
+}

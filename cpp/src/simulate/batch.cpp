@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <atomic>
+#include <chrono>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -122,14 +123,26 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
     for (long k = 0; k < count; ++k) body(static_cast<std::size_t>(k));
     return;
   }
-#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
-  for (long k = 0; k < count; ++k) {
-    if (stop.stopped()) continue;
-    const BatchStop* outer = t_batch;
-    t_batch = &stop;
-    body(static_cast<std::size_t>(k));
-    t_batch = outer;
-    stop.job_done();
+  const std::thread::id owner = std::this_thread::get_id();
+  std::atomic<long> ended{0};  // jobs run or skipped
+#pragma omp parallel num_threads(team)
+  {
+#pragma omp for schedule(dynamic, 1) nowait
+    for (long k = 0; k < count; ++k) {
+      if (!stop.stopped()) {
+        const BatchStop* outer = t_batch;
+        t_batch = &stop;
+        body(static_cast<std::size_t>(k));
+        t_batch = outer;
+        stop.job_done();
+      }
+      ended.fetch_add(1);
+    }
+    // Only this thread asks the check: once no job is left for it, it keeps asking while the
+    // others' last jobs run (else a batch's tail, or a batch of as many jobs as threads, could
+    // not be stopped). A tenth of a millisecond between looks: the batch ends at most that late.
+    if (std::this_thread::get_id() == owner)
+      while (ended.load() < count && !stop.stopped()) std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
   stop.rethrow();
 }

@@ -28,7 +28,8 @@ int checked_threads(long long threads, const std::string& key = "threads", const
 // need (the Python module: PyErr_CheckSignals, which sees Ctrl-C only on
 // Python's main thread); `progress` of a batch may throw to stop it too. Both
 // are asked on the batch's own thread (the one that called parallel_for),
-// between its jobs and inside its simulations, at most every
+// between its jobs and inside its simulations, and while it waits for the
+// other threads' last jobs, at most every
 // kInterruptCheckSeconds (progress: kBatchProgressSeconds); the other
 // threads' simulations stop at their next check (SimulationInterrupted),
 // no job starts after, and parallel_for throws SimulationInterrupted (or what
