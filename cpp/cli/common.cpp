@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "swarmc/scenario/scenario_toml.hpp"
+#include "swarmc/simulate/batch.hpp"
 
 namespace swarmc_cli {
 namespace {
@@ -78,6 +79,9 @@ void install_signal_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // Every batch asks the flag too (simulate/batch.hpp: between and inside its simulations), so a long
+  // one (a robust generation, a validation ensemble) stops within its check, not at its end.
+  swarmc::set_batch_interrupt(interrupted);
 }
 
 bool interrupted() { return g_interrupted != 0; }

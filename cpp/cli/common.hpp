@@ -24,7 +24,9 @@ constexpr int kFailedExit = 1;
 constexpr int kInterruptedExit = 130;
 
 // Ctrl-C and SIGTERM only raise a flag: a command stops at its next check and
-// writes what it has; no output file is left half-written.
+// writes what it has; no output file is left half-written. Every batch of
+// simulations asks the flag (set_batch_interrupt) and stops with
+// SimulationInterrupted.
 void install_signal_handlers();
 bool interrupted();
 

@@ -69,15 +69,6 @@ void add_output_flags(OutputFiles& outputs, CLI::App& cmd) {
               "write the optimiser's state here after every generation; resume from it when it exists");
 }
 
-// A robust run's optimum on its validation ensemble (those simulations are
-// not in the run's budget: they are reported apart).
-void validate_robust_optimum(const swarmc::Problem& problem, const std::vector<double>& x, int threads,
-                             swarmc::OptimizeReport& report) {
-  const auto start = std::chrono::steady_clock::now();
-  report.validation = swarmc::validate_optimum(problem, x, threads);
-  report.validation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 struct OptimizeFlags {
   std::string file;
   ScenarioEdits edits;
@@ -138,7 +129,15 @@ int optimize(OptimizeFlags& f) {
       return true;
     };
     swarmc::OptimizeReport report;
-    report.first_failure = swarmc::run(*opt, *problem, line, threads, checkpoint.get());
+    try {
+      report.first_failure = swarmc::run(*opt, *problem, line, threads, checkpoint.get());
+    } catch (const swarmc::SimulationInterrupted&) {
+      // Ctrl-C inside a generation's batch (install_signal_handlers): the batch is dropped, as Python's
+      // optimize() drops it, and the generations before it stand.
+      const long done = opt->generations();
+      opt->stop(done > 0 ? "interrupted after generation " + std::to_string(done - 1)
+                         : std::string("interrupted before generation 0 ended"));
+    }
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report.initial = initial;
     const swarmc::Candidate& best = opt->best();
@@ -151,7 +150,9 @@ int optimize(OptimizeFlags& f) {
       report.optimum = problem->robust() ? problem->evaluate(best.x)
                                          : swarmc::Evaluation{nominal->total_fuel, nominal->violation, false, "",
                                                               *nominal, {}};
-      validate_robust_optimum(*problem, best.x, threads, report);
+      // A robust run's optimum on its validation ensemble (not in the run's budget: reported apart);
+      // Ctrl-C in it leaves none, the message saying so.
+      swarmc::validate_into(report, *problem, best.x, threads);
     }
     const nlohmann::ordered_json record = swarmc::optimize_json(*opt, *problem, report);
     std::fputs(swarmc::optimize_end(record, nominal ? &*nominal : nullptr).c_str(), stdout);

@@ -1,8 +1,8 @@
 """Ctrl-C reaches every long phase on the paper scenario (its stochastic
 version, 17 ms a simulation): an ensemble, a validation ensemble, a robust
 optimisation's generation (keeping the best so far), hybrid's gradient batches,
-a robust run's final validation (returning the run without it), the robust job
-and the CLI's ensemble. Each test sends a real SIGINT to a subprocess in the middle
+a robust run's final validation (returning the run without it), the robust job,
+and the CLI's ensemble, robust generation and validation. Each test sends a real SIGINT to a subprocess in the middle
 of work that would run for minutes and times how long it takes to stop: to
 the KeyboardInterrupt (or the result) in the subprocess where it can print
 the time, else to the end of the process.
@@ -14,6 +14,7 @@ check once every tenth of the samples (the earlier ensembles) took 4 s to
 react to 3,000 samples and never to 100,000 within the bound."""
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -24,6 +25,10 @@ import pytest
 
 import swarmc
 from swarmc import robust
+
+# The venv's swarmc_cli (its hand-over runs the interpreter running the tests), else the one on PATH.
+_HERE = os.path.join(os.path.dirname(sys.executable), "swarmc_cli")
+CLI = _HERE if os.path.exists(_HERE) else "swarmc_cli"
 
 STOPPED_WITHIN = 2.5  # seconds from SIGINT to the stop (a loaded 2-core machine took up to 1 s)
 
@@ -197,7 +202,7 @@ def test_ctrl_c_in_hybrid_s_local_phase_keeps_the_ga_s_best():
     assert seconds < STOPPED_WITHIN + 2.0
 
 
-# --- a robust run's final validation -------------------------------------------------------------
+# --- a robust run's final validation, and the CLI's robust runs ----------------------------------
 
 # One generation of four candidates on four training samples (the whole budget), then a validation
 # ensemble of 100,000 samples (half an hour on two threads).
@@ -222,4 +227,42 @@ def test_ctrl_c_in_optimize_s_final_validation_returns_the_result_without_it():
     assert r["message"].endswith("; validation interrupted (Ctrl-C)")
     assert r["validation"] is None and r["saved"] is None
     assert r["ngen"] == 1 and r["fun"] == r["best"]  # the run itself is whole
+    assert seconds < STOPPED_WITHIN
+
+
+def robust_cli(tmp_path, **robust_keys):
+    """The CLI's robust optimisation of the stochastic paper scenario (its [optimizer.robust] by --set)."""
+    path = tmp_path / "dispersed.toml"
+    robust.stochastic_paper().save(path)
+    keys = [f"--set=optimizer.robust.{k}={v}" for k, v in robust_keys.items()]
+    return [CLI, "optimize", str(path), "--method", "ga", "--seed", "1", "--threads", "2", *keys,
+            "--json", str(tmp_path / "out.json")]
+
+
+def test_ctrl_c_stops_the_clis_robust_generation_with_the_best_so_far(tmp_path):
+    # Eight candidates on 96 training samples: several seconds a generation; the signal lands in generation 1.
+    args = robust_cli(tmp_path, samples=96, validation_samples=0) + ["--population", "8", "--max-evaluations",
+                                                                     str(8 * 96 * 100)]
+    seconds, code, out, err = interrupted(args, wait_for="gen    0", delay=0.3)
+    assert code == 130 and err == "", err
+    with open(tmp_path / "out.json") as f:
+        r = json.load(f)
+    assert r["message"] == "interrupted after generation 0" and r["ngen"] == 1 and r["nfev"] == 8 * 96
+    assert out.startswith("ga: interrupted after generation 0\n") and r["fun"] == r["history"][0]["best"]
+    assert seconds < STOPPED_WITHIN
+
+
+def test_ctrl_c_stops_the_clis_robust_validation_and_keeps_the_run(tmp_path):
+    args = robust_cli(tmp_path, samples=ROBUST_RUN["samples"], validation_samples=ROBUST_RUN["validation_samples"])
+    args += ["--population", str(ROBUST_RUN["population"]), "--max-evaluations", str(ROBUST_RUN["max_evaluations"])]
+    seconds, code, out, err = interrupted(args, wait_for="gen    0", delay=1.0)
+    assert code == 130 and err == "", err
+    with open(tmp_path / "out.json") as f:
+        r = json.load(f)
+    # What Python's optimize() returns for the same interruption: the run whole, no validation.
+    assert r["message"].startswith("simulation budget used (16 of max_evaluations = 16")
+    assert r["message"].endswith("; validation interrupted (Ctrl-C)")
+    assert r["validation"] is None and r["ngen"] == 1
+    assert out.startswith(f"ga: {r['message']}\n") and "validation (" not in out
+    assert "\nfuel " in out and r["fun"] == r["history"][0]["best"]  # the optimum's lines, as after a whole run
     assert seconds < STOPPED_WITHIN
