@@ -10,8 +10,10 @@ A job (JSON, written by swarmc_cli): ``command`` ("optimize" or "ensemble"),
 ``file`` (the scenario file as given, for the messages), ``scenario`` (its
 TOML with the command line's edits and overrides), ``solver`` (the solver
 flags given, as Python's keywords), ``threads`` (null: OpenMP's default),
-``quiet`` (optimize), ``outputs`` (flag -> path, checked by swarmc_cli) and
-``python`` (the hand-over flag and its value).
+``quiet`` (optimize), ``outputs`` (flag -> path, checked by swarmc_cli),
+``python`` (the hand-over flag and its value) and ``keywords`` (the flags that
+tune the hand-over, cpp/cli/handover.cpp's handover_options(), as the Python
+keywords of the same run: ``timeout``), passed to ``optimize``/``ensemble``.
 """
 
 from __future__ import annotations
@@ -64,7 +66,7 @@ def _optimize(job: dict, client) -> int:
     code = 0
     try:
         res = optimize(sc, executor=client, callback=line, progress=False, threads=threads, max_steps=max_steps,
-                       checkpoint=checkpoint)
+                       checkpoint=checkpoint, **job["keywords"])
     except SchedulerLost as lost:
         res, code = lost.result, FAILED
         error(lost)
@@ -87,7 +89,7 @@ def _ensemble(job: dict, client) -> int:
     sc = Scenario.from_toml(job["scenario"], job["file"])
     outputs = Outputs(job["outputs"])
     _, summary, text = ensemble_on(client, sc, samples=None, seed=None, params=None, threads=job["threads"],
-                                   chunk_size=None, options=job["solver"])
+                                   chunk_size=None, options=job["solver"], **job["keywords"])
     outputs.write("--json", lambda path: _core.write_file(path, text.encode()))
     print(summary, end="", flush=True)
     return outputs.status(0)

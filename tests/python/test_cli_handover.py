@@ -4,15 +4,18 @@ processes) prints the same lines and writes the same files, and fails the
 same way. What legitimately differs: wall times (the lines' "N.NN s", the
 JSON's seconds and validation seconds, the history's seconds)."""
 
+import concurrent.futures
 import json
 import os
 import re
 import subprocess
 import sys
+import time
 
 import pytest
 
 import swarmc
+from swarmc import executors
 
 pytest.importorskip("distributed")
 
@@ -116,3 +119,86 @@ def test_a_checkpoint_resumes_across_the_hand_over(client, tmp_path):
     first = without_seconds(read_json(tmp_path / "a.json"))
     for name in ("b.json", "a2.json", "b2.json"):
         assert without_seconds(read_json(tmp_path / name)) == first, name
+
+
+# --- --timeout SECONDS: Python's timeout= of the hand-over's run ----------------------------------
+
+def install(hook, *args):
+    """Run on the workers: executors.fault_hook set to hook(chunk, *args), or cleared."""
+    from swarmc import executors
+    executors.fault_hook = None if hook is None else (lambda chunk: hook(chunk, *args))
+
+
+def stall_from(chunk, counter, flag, first):
+    """Chunks from the `first`-th on (counted in the file `counter`, across workers) wait while
+    `flag` exists, at most 30 s."""
+    fd = os.open(counter, os.O_WRONLY | os.O_APPEND | os.O_CREAT)
+    os.write(fd, b"x\n")
+    os.close(fd)
+    with open(counter) as f:
+        index = len(f.readlines()) - 1
+    deadline = time.monotonic() + 30
+    while index >= first and os.path.exists(flag) and time.monotonic() < deadline:
+        time.sleep(0.02)
+
+
+def test_timeout_stops_a_stalled_run_as_python_s_timeout_does(client, tmp_path):
+    """Generation 2's chunks (the 5th and later of eight candidates each) stall: Python's
+    optimize(..., timeout=5) raises ChunkTimeout with the best so far, and swarmc_cli --scheduler
+    --timeout 5 reports the same line (exit 1) and writes the same record."""
+    flag = tmp_path / "stall"
+    sc = swarmc.Scenario.load(PAPER)
+    # 5 s: far above a chunk's time on a loaded 2-core machine, far below the stall's 30 s.
+    try:
+        client.run(install, stall_from, str(tmp_path / "python.count"), str(flag), 4)
+        flag.touch()
+        with pytest.raises(executors.ChunkTimeout) as lost:
+            swarmc.optimize(sc, "ga", seed=3, max_evaluations=64, threads=1, executor=client, timeout=5.0,
+                            progress=False)
+        flag.unlink()
+        swarmc._core.write_json(str(tmp_path / "python.json"), lost.value.result.to_dict())
+        client.run(install, stall_from, str(tmp_path / "cli.count"), str(flag), 4)
+        flag.touch()
+        run = cli([CLI, "optimize", PAPER, "--method", "ga", "--seed", "3", "--max-evaluations", "64",
+                   "--threads", "1", "--scheduler", client.scheduler.address, "--timeout", "5",
+                   "--json", tmp_path / "cli.json"])
+    finally:
+        flag.unlink(missing_ok=True)
+        client.run(install, None)
+    assert "took longer than timeout = 5 s" in str(lost.value)
+    assert run.returncode == 1 and run.stderr == f"swarmc_cli: error: {lost.value}\n", run.stderr
+    python, there = read_json(tmp_path / "python.json"), read_json(tmp_path / "cli.json")
+    assert python["ngen"] == 2 and python["message"].endswith("stopped after generation 1, generation 2 cut short")
+    assert without_seconds(there) == without_seconds(python)
+
+
+def test_timeout_within_its_limit_leaves_the_run_as_it_is(client, tmp_path):
+    src = tmp_path / "dispersed.toml"
+    swarmc.Scenario.paper().replace(uncertainty={"samples": 4, "seed": 4, "launch_position": 0.02}).save(src)
+    common = [CLI, "ensemble", src, "--threads", "1", "--scheduler", client.scheduler.address]
+    plain = cli(common + ["--json", tmp_path / "plain.json"])
+    timed = cli(common + ["--json", tmp_path / "timed.json", "--timeout", "120"])
+    assert plain.returncode == timed.returncode == 0 and timed.stderr == "", timed.stderr
+    assert lines(timed.stdout) == lines(plain.stdout)
+    assert without_seconds(read_json(tmp_path / "timed.json")) == without_seconds(read_json(tmp_path / "plain.json"))
+
+
+@pytest.mark.parametrize("value, keyword", [("0", 0), ("-1", -1.0), ("nan", float("nan")), ("inf", float("inf")),
+                                            ("5s", "5s"), ("", "")])
+def test_a_bad_timeout_is_refused_before_any_work_as_python_refuses_it(value, keyword):
+    run = cli(OPTIMIZE + NOWHERE + ["--timeout", value])
+    assert run.returncode == 2 and run.stdout == ""
+    assert run.stderr == f"swarmc_cli: error: --timeout = {value}: expected a positive number of seconds\n"
+    with concurrent.futures.ThreadPoolExecutor(1) as pool, \
+            pytest.raises(ValueError, match=r"timeout = .*: expected a positive number of seconds"):
+        swarmc.optimize(swarmc.Scenario.paper(), executor=pool, timeout=keyword)
+
+
+@pytest.mark.parametrize("command", [OPTIMIZE, [CLI, "ensemble", PAPER]])
+def test_timeout_without_scheduler_is_refused_as_python_refuses_timeout_without_executor(command):
+    run = cli(command + ["--timeout", "5"])
+    assert run.returncode == 2 and run.stdout == ""
+    assert run.stderr == ("swarmc_cli: error: --timeout = 5: only with --scheduler (a local run has no chunks "
+                          "to wait for)\n")
+    with pytest.raises(ValueError, match=r"timeout = 5: only with an executor"):
+        swarmc.optimize(swarmc.Scenario.paper(), timeout=5)
