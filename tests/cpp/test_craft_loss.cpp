@@ -113,7 +113,7 @@ TEST_CASE("craft aimed at each other are lost together at the contact time", "[s
   CHECK(r.survivors == 0);
   CHECK(r.formation_error == 0.0);
   // The contact is at the bound 2 rho exactly; the two losses are the violation.
-  CHECK(r.min_separation.value == Approx(1.0).margin(1e-12));
+  CHECK(r.min_separation.value == Approx(1.0).epsilon(0).margin(1e-12));
   CHECK(r.min_separation.value >= 1.0);
   CHECK(r.violation == 2.0);
   // After the loss: positions where they were lost, fuel frozen, velocity 0.

@@ -41,8 +41,8 @@ TEST_CASE("a fast obstacle late in the run is not stepped over", "[simulate][enc
   // The clearance tracking sees the same encounter: the new obstacle (index 3) hits a craft.
   CHECK(r.min_clearance.j == 3);
   CHECK(reference.min_clearance.j == 3);
-  CHECK(r.min_clearance.value == Approx(reference.min_clearance.value).margin(1e-3));
-  CHECK(r.min_clearance.time == Approx(50.0).margin(0.1));
+  CHECK(r.min_clearance.value == Approx(reference.min_clearance.value).epsilon(0).margin(1e-3));
+  CHECK(r.min_clearance.time == Approx(50.0).epsilon(0).margin(0.1));
 }
 
 TEST_CASE("through the obstacle index the guard still sees the fast obstacle", "[simulate][encounters]") {
@@ -55,7 +55,7 @@ TEST_CASE("through the obstacle index the guard still sees the fast obstacle", "
   CHECK(r.stats.obstacle_search == "cells");
   CHECK(r.total_fuel == Approx(reference.total_fuel).epsilon(1e-3));
   CHECK(r.min_clearance.j == 3);
-  CHECK(r.min_clearance.time == Approx(50.0).margin(0.1));
+  CHECK(r.min_clearance.time == Approx(50.0).epsilon(0).margin(0.1));
   // One far and rising: never listed, it bounds no step (the bits of the run without it).
   Scenario far = Scenario::paper();
   Obstacle o;
@@ -86,7 +86,7 @@ TEST_CASE("craft far apart: the closest pair is found, and no geometry hangs", "
   std::string positions = "[[1e9, 0, 0]";
   for (int i = 0; i < 59; ++i) positions += ", [" + std::to_string(2 * i) + ", 0, 0]";
   const SimulationResult row = simulate(parse_scenario("[swarm]\npositions = " + positions + "]\n" + tail));
-  CHECK(row.min_separation.value == Approx(2.0).margin(0.01));
+  CHECK(row.min_separation.value == Approx(2.0).epsilon(0).margin(0.01));
   // Squared distances overflow: refused or failed, but it returns.
   CHECK_THROWS(simulate(parse_scenario("[swarm]\npositions = [[1e200, 0, 0], [0, 0, 0]]\n" + tail)));
 }

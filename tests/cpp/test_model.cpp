@@ -278,9 +278,9 @@ TEST_CASE("an isolated craft on its ring moves with the leader", "[model]") {
   std::vector<double> x = {c.x(), c.y() + 10.0, c.z()}, v(3);
   FieldKernel kernel(f, 1);
   kernel.velocity(t, x.data(), v.data());
-  CHECK(v[0] == Approx(1.0).margin(1e-15));
-  CHECK(v[1] == Approx(0.0).margin(1e-15));
-  CHECK(v[2] == Approx(0.0).margin(1e-15));
+  CHECK(v[0] == Approx(1.0).epsilon(0).margin(1e-15));
+  CHECK(v[1] == Approx(0.0).epsilon(0).margin(1e-15));
+  CHECK(v[2] == Approx(0.0).epsilon(0).margin(1e-15));
 }
 
 TEST_CASE("the cell list finds exactly the pairs within the radius", "[model][neighbors]") {
@@ -353,6 +353,6 @@ TEST_CASE("the neighbour list gives the pairs a fresh search gives, as the craft
     fresh.velocity(0.3, x.data(), v_fresh.data());
     INFO("move " << size);
     CHECK(moving.pairs() == fresh.pairs());
-    for (std::size_t k = 0; k < 3 * n; ++k) CHECK(v[k] == Approx(v_fresh[k]).margin(1e-13));
+    for (std::size_t k = 0; k < 3 * n; ++k) CHECK(v[k] == Approx(v_fresh[k]).epsilon(0).margin(1e-13));
   }
 }

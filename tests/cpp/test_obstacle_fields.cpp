@@ -206,7 +206,7 @@ TEST_CASE("indexed obstacle terms: within the tolerance of all of them; exact de
   for (std::size_t c = 0; c < dim; ++c)
     for (std::size_t r = 0; r < dim; ++r) jw[r] += J[c * dim + r] * w[c];
   indexed.derivative(w.data(), 0.0, dw.data());
-  for (std::size_t k = 0; k < dim; ++k) CHECK(jw[k] == Approx(dw[k]).margin(1e-12));
+  for (std::size_t k = 0; k < dim; ++k) CHECK(jw[k] == Approx(dw[k]).epsilon(0).margin(1e-12));
   // Several directions at once: each the derivative along it.
   std::vector<double> ws(5 * dim), outs(5 * dim);  // five directions, one after another
   std::vector<const double*> w_rows;
@@ -218,7 +218,7 @@ TEST_CASE("indexed obstacle terms: within the tolerance of all of them; exact de
   indexed.derivatives(w_rows.data(), 5, out_rows.data());
   for (std::size_t d = 0; d < 5; ++d) {
     indexed.derivative(w_rows[d], 0.0, dw.data());
-    for (std::size_t k = 0; k < dim; ++k) CHECK(out_rows[d][k] == Approx(dw[k]).margin(1e-12));
+    for (std::size_t k = 0; k < dim; ++k) CHECK(out_rows[d][k] == Approx(dw[k]).epsilon(0).margin(1e-12));
   }
   indexed.derivative(w.data(), 0.0, dw.data());
   // The acceleration along the flow against central differences of the same field.
@@ -229,5 +229,5 @@ TEST_CASE("indexed obstacle terms: within the tolerance of all of them; exact de
   FieldKernel probe(field, n, INFINITY, cutoffs);
   probe.velocity(t + h, xp.data(), vp.data());
   probe.velocity(t - h, xm.data(), vm.data());
-  for (std::size_t k = 0; k < dim; ++k) CHECK(a[k] == Approx((vp[k] - vm[k]) / (2 * h)).margin(1e-6));
+  for (std::size_t k = 0; k < dim; ++k) CHECK(a[k] == Approx((vp[k] - vm[k]) / (2 * h)).epsilon(0).margin(1e-6));
 }

@@ -143,7 +143,7 @@ TEST_CASE("SBX keeps the parents' mean and the unit box; polynomial mutation kee
     const std::vector<double> p1(4, 0.5 - d), p2(4, 0.5 + d);
     sbx_crossover(p1, p2, 15.0, rng, c1, c2);
     for (std::size_t i = 0; i < 4; ++i) {
-      CHECK(c1[i] + c2[i] == Approx(1.0).margin(1e-14));
+      CHECK(c1[i] + c2[i] == Approx(1.0).epsilon(0).margin(1e-14));
       CHECK(c1[i] >= 0.0);
       CHECK(c2[i] <= 1.0);
     }
@@ -170,7 +170,7 @@ TEST_CASE("ask/tell refuses out-of-order and mis-sized calls", "[optimize]") {
   CHECK(opt->failures() == 1);
   CHECK(opt->best().fitness == 3.0);  // 1.0 is infeasible
   // Generation 0 starts from the initial set (to the bit resolution).
-  for (std::size_t j = 0; j < 7; ++j) CHECK(xs[0][j] == Approx(seven().initial[j]).margin(1e-4));
+  for (std::size_t j = 0; j < 7; ++j) CHECK(xs[0][j] == Approx(seven().initial[j]).epsilon(0).margin(1e-4));
 }
 
 TEST_CASE("both GAs minimise an analytic constrained function through ask/tell", "[optimize]") {

@@ -164,7 +164,7 @@ TEST_CASE("closest approaches between output samples are found", "[simulate]") {
   CHECK(coarse.min_separation.value == Approx(sampled).epsilon(1e-6));
   CHECK(coarse.min_separation.value == Approx(dense.min_separation.value).epsilon(1e-8));
   CHECK(coarse.min_clearance.value <= sampled_clear + 1e-9);
-  CHECK(coarse.min_clearance.value == Approx(sampled_clear).margin(1e-6));
+  CHECK(coarse.min_clearance.value == Approx(sampled_clear).epsilon(0).margin(1e-6));
   CHECK(coarse.min_separation.time > 0.0);
   CHECK(coarse.min_separation.time < 30.0);
 }
