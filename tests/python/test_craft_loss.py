@@ -96,6 +96,13 @@ def reference_losses(sc, rtol=1e-12, atol=1e-12):
     return losses, work
 
 
+# Loss times against the reference, both integrated at rtol 1e-12 (losses at 3 to 10 s): measured
+# agreement 2.9e-13 to 6.8e-13 s (the obstacle case, with and without the index), 2.7e-14 s head-on.
+# The bounds are about 3x and 7x that; the engine at rtol 1e-8 is 5e-9 s off, which 1e-6 let pass.
+LOSS_TIME_TOL = 2e-12
+HEAD_ON_TIME_TOL = 2e-13
+
+
 def test_loss_times_match_an_event_driven_reference():
     sc = obstacle_case()
     r = swarmc.simulate(sc, rtol=1e-12, atol=1e-13)
@@ -103,7 +110,7 @@ def test_loss_times_match_an_event_driven_reference():
     assert len(ref) == 2 and len(r.lost) == len(ref)
     for loss, (craft, time, cause, other) in zip(r.lost, ref):
         assert (loss.craft, loss.cause, loss.other) == (craft, cause, other)
-        assert loss.time == pytest.approx(time, abs=1e-6)
+        assert loss.time == pytest.approx(time, rel=0, abs=LOSS_TIME_TOL)
     # The fuel of every craft, the lost one's frozen at its loss.
     assert r.fuel_per_craft == pytest.approx(ref_work, rel=1e-8)
     assert r.survivors == 3 - len(ref)
@@ -125,7 +132,7 @@ def test_losses_through_the_obstacle_index_match_the_reference():
     assert len(r.lost) == len(ref) == 2
     for loss, (craft, time, cause, other) in zip(r.lost, ref):
         assert (loss.craft, loss.cause, loss.other) == (craft, cause, other)
-        assert loss.time == pytest.approx(time, abs=1e-6)
+        assert loss.time == pytest.approx(time, rel=0, abs=LOSS_TIME_TOL)
     assert r.fuel_per_craft == pytest.approx(ref_work, rel=1e-8)
 
 
@@ -134,7 +141,7 @@ def test_head_on_craft_are_lost_together_against_the_reference():
     r = swarmc.simulate(sc, rtol=1e-12, atol=1e-13)
     ref, _ = reference_losses(sc)
     assert [(l.craft, l.cause, l.other) for l in r.lost] == [(0, "craft", 1), (1, "craft", 0)]
-    assert r.lost[0].time == r.lost[1].time == pytest.approx(ref[0][1], abs=1e-6)
+    assert r.lost[0].time == r.lost[1].time == pytest.approx(ref[0][1], rel=0, abs=HEAD_ON_TIME_TOL)
     assert r.survivors == 0 and r.formation_error == 0.0
     np.testing.assert_allclose(np.abs(r.lost[0].position), [0.5, 0.0, 0.0], atol=1e-9)
 
