@@ -146,24 +146,27 @@ def test_timeout_stops_a_stalled_run_as_python_s_timeout_does(client, tmp_path):
     """Generation 2's chunks (the 5th and later of eight candidates each) stall: Python's
     optimize(..., timeout=5) raises ChunkTimeout with the best so far, and swarmc_cli --scheduler
     --timeout 5 reports the same line (exit 1) and writes the same record."""
-    flag = tmp_path / "stall"
+    # A flag file for each run: the first run's stalled chunks, left running on the workers when it
+    # stops, end as soon as its flag is gone (one flag touched again would keep them stalled).
+    flags = {run: tmp_path / f"{run}.stall" for run in ("python", "cli")}
     sc = swarmc.Scenario.load(PAPER)
     # 5 s: far above a chunk's time on a loaded 2-core machine, far below the stall's 30 s.
     try:
-        client.run(install, stall_from, str(tmp_path / "python.count"), str(flag), 4)
-        flag.touch()
+        client.run(install, stall_from, str(tmp_path / "python.count"), str(flags["python"]), 4)
+        flags["python"].touch()
         with pytest.raises(executors.ChunkTimeout) as lost:
             swarmc.optimize(sc, "ga", seed=3, max_evaluations=64, threads=1, executor=client, timeout=5.0,
                             progress=False)
-        flag.unlink()
+        flags["python"].unlink()
         swarmc._core.write_json(str(tmp_path / "python.json"), lost.value.result.to_dict())
-        client.run(install, stall_from, str(tmp_path / "cli.count"), str(flag), 4)
-        flag.touch()
+        client.run(install, stall_from, str(tmp_path / "cli.count"), str(flags["cli"]), 4)
+        flags["cli"].touch()
         run = cli([CLI, "optimize", PAPER, "--method", "ga", "--seed", "3", "--max-evaluations", "64",
                    "--threads", "1", "--scheduler", client.scheduler.address, "--timeout", "5",
                    "--json", tmp_path / "cli.json"])
     finally:
-        flag.unlink(missing_ok=True)
+        for flag in flags.values():
+            flag.unlink(missing_ok=True)
         client.run(install, None)
     assert "took longer than timeout = 5 s" in str(lost.value)
     assert run.returncode == 1 and run.stderr == f"swarmc_cli: error: {lost.value}\n", run.stderr
