@@ -236,3 +236,16 @@ def test_snippet_runs(code, tmp_path, monkeypatch):
         exec(compile(code, "<snippet>", "exec"), namespace)
     finally:
         plt.close("all")
+
+
+def test_the_readme_is_short_and_starts_with_the_two_commands():
+    """The README is the front page (at most 200 lines); the rest lives in docs/. Its first lines are the two
+    commands that .ci/run and users rely on, and its figure is committed."""
+    with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
+        text = f.read()
+    lines = text.splitlines()
+    assert len(lines) <= 200, f"README.md has {len(lines)} lines"
+    assert lines[2] == "```bash" and lines[3].startswith("bash scripts/main.sh") \
+        and lines[4].startswith("bash scripts/test.sh"), lines[:5]
+    for image in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text):
+        assert os.path.exists(os.path.join(ROOT, image)), image
