@@ -18,6 +18,10 @@ and run many at once, in parallel::
     results = swarmc.simulate_many(sc, params=[{"C_h": 0.4}, {"C_h": 0.6}])
     table = swarmc.sweep(sc, {"C_h": [0.3, 0.5, 0.7], "swarm.count": [10, 20]})  # a pandas.DataFrame
 
+and look at a flight in an interactive 3-D viewer (plotly; one offline HTML page)::
+
+    swarmc.view(res).show(); swarmc.write_view(res, "flight.html")
+
 and sample a scenario's dispersions (its [uncertainty] table)::
 
     e = swarmc.ensemble(sc.replace(uncertainty={"launch_position": 0.02, "obstacle_position": 0.5}))
@@ -33,6 +37,7 @@ from . import executors
 from .executors import ChunkTimeout, SchedulerLost
 from .ensemble import EnsembleResult, ensemble
 from .sensitivity import SensitivityResult, sensitivity
+from .view import view, write_view
 
 from . import _core
 
@@ -40,4 +45,4 @@ __version__ = _core.version
 __all__ = ["Scenario", "SimulationResult", "FailedSimulation", "Loss", "simulate", "simulate_many", "sweep",
            "parameter_names", "optimize", "executors", "SchedulerLost", "ChunkTimeout", "OptimizeResult", "Optimizer",
            "METHODS", "ensemble", "EnsembleResult", "sensitivity", "SensitivityResult", "CheckpointError",
-           "__version__"]
+           "view", "write_view",            "__version__"]
