@@ -316,9 +316,15 @@ def move_slider(p: Page, fraction: float) -> float:
     rail = p.page.query_selector(".slider-rail-rect")
     assert rail is not None, "no slider on the page"
     b = rail.bounding_box()
+    p.page.evaluate("() => { window.__animated = false; const gd = document.querySelector('.js-plotly-plot');"
+                    " if (!gd.__watched) { gd.on('plotly_animated', () => { window.__animated = true; });"
+                    " gd.__watched = true; } }")
     start = time.perf_counter()
     p.page.mouse.click(b["x"] + fraction * b["width"], b["y"] + b["height"] / 2)
-    p.page.wait_for_function("() => !document.querySelector('.js-plotly-plot')._transitioning", timeout=5000)
+    try:  # plotly's event once the frame is drawn, then two animation frames for the screen
+        p.page.wait_for_function("() => window.__animated", timeout=5_000)
+    except Exception:  # playwright's TimeoutError: no frame drawn; the screenshots tell
+        pass
     p.page.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
     return time.perf_counter() - start
 
@@ -335,7 +341,7 @@ def assert_slider_changes_frame(p: Page) -> float:
     return seconds
 
 
-def hover_text(p: Page, attempts=40) -> str:
+def hover_text(p: Page, attempts=20) -> str:
     """Move the mouse over drawn pixels of the scene (trajectories) until a hover label shows;
     its text, or '' when none did."""
     box = p.scene_box()
@@ -353,7 +359,7 @@ def hover_text(p: Page, attempts=40) -> str:
         p.page.mouse.move(x0 + int(xs[i]), y0 + int(ys[i]))
         try:
             # 3-D scenes draw their hover label in an svg of their own, not the .hoverlayer
-            p.page.wait_for_selector(".hovertext", timeout=600)
+            p.page.wait_for_selector(".hovertext", timeout=500)
         except Exception:
             continue
         # its lines as the label shows them (svg tspans)
