@@ -40,7 +40,7 @@ __all__ = ["view", "write_view", "MAX_TRACE_POINTS", "MAX_FRAMES", "MAX_FRAME_VA
 
 MAX_TRACE_POINTS = 100_000  # points a trajectory trace at most (the samples decimated in time)
 MAX_FRAMES = 101  # slider steps at most
-MAX_FRAME_VALUES = 1_500_000  # coordinates in all the frames together at most (fewer frames when much moves)
+MAX_FRAME_VALUES = 1_200_000  # coordinates in all the frames together at most (fewer frames when much moves)
 MAX_OBSTACLE_SPHERES = 60  # explicit obstacles drawn as spheres to scale up to this many, as markers beyond
 MAX_PARTICLE_MARKERS = 200_000  # particles drawn at most (a uniform subsample of bigger fields, said in the legend)
 PARTICLE_COLOR = "rgba(140, 86, 75, 0.45)"  # matplotlib's tab:brown, as the static figures
@@ -223,7 +223,7 @@ class _Group:
             ticks = np.unique(np.linspace(0, n - 1, min(n, 11)).round().astype(int))
             line["colorbar"] = dict(title=dict(text="craft<br>(from 0)"), tickvals=ticks.tolist(), len=0.6,
                                     thickness=14, x=1.0)
-        stride = "" if tk == len(r.t) else f", every {len(r.t) / tk:.2g}th sample"
+        stride = "" if tk == len(r.t) else f", {tk} of {len(r.t)} samples"
         self.traces.append(go.Scatter3d(
             x=_f32(pts[:, 0]), y=_f32(pts[:, 1]), z=_f32(pts[:, 2]), mode="lines", line=line,
             customdata=_f32(data), hovertemplate=hover,

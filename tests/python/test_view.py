@@ -170,7 +170,7 @@ def test_large_swarms_are_decimated():
     sc = swarmc.Scenario.scaled(100).replace(simulation={"t_final": 20.0, "outputs": 2001})
     r = swarmc.simulate(sc)
     fig = swarmc.view(r)
-    traj = trace(fig, "trajectories (100 craft, every")
+    traj = trace(fig, "trajectories (100 craft, 999 of 2001 samples)")
     assert len(traj.x) <= MAX_TRACE_POINTS
     rows = arr(traj.customdata)[:, 0] == 99
     assert arr(traj.customdata)[rows, 1][-1] == pytest.approx(20.0)  # the last sample kept
@@ -405,6 +405,21 @@ def test_browser_slider_changes_the_rendered_frame(paper_page):
 def test_browser_hover_shows_a_craft(paper_page):
     text = assert_hover_shows_craft(paper_page[0])
     print(f"\nhover: {text!r}")
+
+
+def test_browser_losses_and_moving_particles_load_clean(browser, tmp_path):
+    """The other traces' kinds in the browser: loss markers, lost craft leaving (NaN), a moving
+    field's particles in the frames, the explicit obstacles' mesh."""
+    sc = losing().replace(obstacle_fields=field(50, "[-0.5, 0.0, 0.0]").obstacle_fields)
+    r = swarmc.simulate(sc)
+    assert r.lost
+    path = swarmc.write_view(r, tmp_path / "losses.html")
+    p = Page(browser, path)
+    assert_no_console_errors(p)
+    assert_canvas_drawn(p)
+    move_slider(p, 0.9)
+    assert p.errors == []
+    p.close()
 
 
 def test_browser_checks_fail_on_broken_pages(browser, paper, tmp_path):
