@@ -224,10 +224,15 @@ class _Group:
             line["colorbar"] = dict(title=dict(text="craft<br>(from 0)"), tickvals=ticks.tolist(), len=0.6,
                                     thickness=14, x=1.0)
         stride = "" if tk == len(r.t) else f", {tk} of {len(r.t)} samples"
+        name = self._name(f"trajectories ({n} craft{stride})")
+        common = self._common(name=name)
+        common["showlegend"] = False  # plotly.js cannot draw a legend line of a colour array: an entry of its own
         self.traces.append(go.Scatter3d(
             x=_f32(pts[:, 0]), y=_f32(pts[:, 1]), z=_f32(pts[:, 2]), mode="lines", line=line,
-            customdata=_f32(data), hovertemplate=hover,
-            **self._common(name=self._name(f"trajectories ({n} craft{stride})"))))
+            customdata=_f32(data), hovertemplate=hover, **common))
+        legend_entry = go.Scatter3d(x=[None], y=[None], z=[None], mode="lines", hoverinfo="skip",
+                                    line=dict(color=_css(_craft_colors(n)[n // 2]), width=4), meta="legend entry",
+                                    **self._common(name=name))
         # The craft at the selected time.
         colours = [_css(c) for c in _craft_colors(n)]
         self._add_moving(go.Scatter3d(
@@ -263,6 +268,7 @@ class _Group:
                 hovertemplate="craft %{customdata[0]} lost at t = %{customdata[1]:.4g} s<br>touched %{text}"
                               "<extra></extra>",
                 **self._common(name=self._name(f"lost ({len(r.lost)}): where a craft touched"))))
+        self.traces.append(legend_entry)  # last: the moving traces' indices stay the same with or without
         return self.traces
 
     def _add_moving(self, trace, at, k0):

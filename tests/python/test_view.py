@@ -16,7 +16,6 @@ import pytest
 import swarmc
 from swarmc.view import MAX_FRAMES, MAX_TRACE_POINTS
 
-plotly = pytest.importorskip("plotly", reason="the viewer needs plotly (pip install 'swarmc[view]')")
 
 FIELD = """
 [simulation]
@@ -53,7 +52,7 @@ def losing():
 
 
 def trace(fig, prefix):
-    found = [d for d in fig.data if d.name.startswith(prefix)]
+    found = [d for d in fig.data if d.name.startswith(prefix) and d.meta != "legend entry"]
     assert len(found) == 1, [d.name for d in fig.data]
     return found[0]
 
@@ -74,8 +73,10 @@ def test_paper_figure_traces_frames_and_slider(paper):
     fig = swarmc.view(paper)
     names = [d.name for d in fig.data]
     assert names == ["trajectories (20 craft)", "craft at the slider's time", "formation target (ring, r = 10 m)",
-                     "obstacles (3)"]
-    assert [d.type for d in fig.data] == ["scatter3d", "scatter3d", "scatter3d", "mesh3d"]
+                     "obstacles (3)", "trajectories (20 craft)"]
+    assert [d.type for d in fig.data] == ["scatter3d", "scatter3d", "scatter3d", "mesh3d", "scatter3d"]
+    assert [d.showlegend for d in fig.data] == [False, True, True, True, True]
+    assert fig.data[-1].meta == "legend entry" and len(fig.data[-1].x) == 1  # the trajectories' legend line
     # 601 samples: MAX_FRAMES frames, one slider step each, first and last sample included
     assert len(fig.frames) == MAX_FRAMES == len(fig.layout.sliders[0].steps)
     assert [s.args[0][0] for s in fig.layout.sliders[0].steps] == [f.name for f in fig.frames]
@@ -183,10 +184,10 @@ def test_optimize_result_before_and_after_side_by_side():
     fig = swarmc.view(opt)
     before = [d for d in fig.data if d.name.startswith("before: ")]
     after = [d for d in fig.data if d.name.startswith("after: ")]
-    assert len(before) == len(after) == 3  # trajectories, craft, target
+    assert len(before) == len(after) == 4  # trajectories, craft, target, the trajectories' legend entry
     assert {d.scene for d in before} == {"scene"} and {d.scene for d in after} == {"scene2"}
-    # each side's craft and moving ring: traces 1, 2 (before) and 4, 5 (after)
-    assert len(fig.frames) == 21 and all(list(f.traces) == [1, 2, 4, 5] for f in fig.frames)
+    # each side's craft and moving ring: traces 1, 2 (before) and 5, 6 (after)
+    assert len(fig.frames) == 21 and all(list(f.traces) == [1, 2, 5, 6] for f in fig.frames)
     np.testing.assert_allclose(arr(fig.frames[-1].data[2].x), opt.result.positions[-1, :, 0], rtol=1e-6,
                                atol=1e-5)
     assert "less fuel" in fig.layout.title.text
@@ -215,6 +216,11 @@ def test_bad_input_names_the_argument(paper, tmp_path):
     with pytest.raises(ValueError, match="path = .*file name"):
         swarmc.write_view(paper, tmp_path)
     assert os.listdir(tmp_path) == []  # nothing written, not even half
+    kept = tmp_path / "kept.html"
+    kept.write_text("the earlier page")
+    with pytest.raises(TypeError, match="result = "):
+        swarmc.write_view(None, kept)
+    assert kept.read_text() == "the earlier page" and os.listdir(tmp_path) == ["kept.html"]
 
 
 def test_write_view_is_whole_or_absent(paper, tmp_path):
@@ -247,8 +253,10 @@ DRAWN = ("() => { const g = document.querySelector('.js-plotly-plot');"
 def browser():
     if CHROMIUM is None:
         pytest.skip("no chromium on PATH (scripts/setup.sh installs Debian's chromium)")
-    sync_api = pytest.importorskip("playwright.sync_api", reason="playwright not installed (the test extra)")
-    with sync_api.sync_playwright() as p:
+    # with a chromium there, playwright (the test extra) must be too: no skip
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
         b = p.chromium.launch(executable_path=CHROMIUM, args=SWIFTSHADER)
         yield b
         b.close()
@@ -260,7 +268,9 @@ class Page:
     def __init__(self, browser, path, timeout=30_000):
         self.page = browser.new_page(viewport=VIEWPORT)
         self.errors = []
-        self.page.on("console", lambda m: m.type == "error" and self.errors.append(m.text))
+        # errors, and plotly.js's own warnings ("WARN: ..." through console.trace/warn)
+        self.page.on("console", lambda m: (m.type == "error" or m.text.startswith("WARN:"))
+                     and self.errors.append(m.text))
         self.page.on("pageerror", lambda e: self.errors.append(str(e)))
         start = time.perf_counter()
         self.page.goto(f"file://{os.path.abspath(path)}", wait_until="load")
