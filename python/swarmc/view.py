@@ -26,6 +26,7 @@ flights (re-simulated) overlaid on the nominal one.
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 
@@ -43,7 +44,9 @@ MAX_FRAMES = 101  # slider steps at most
 MAX_FRAME_VALUES = 1_200_000  # coordinates in all the frames together at most (fewer frames when much moves)
 MAX_OBSTACLE_SPHERES = 60  # explicit obstacles drawn as spheres to scale up to this many, as markers beyond
 MAX_PARTICLE_MARKERS = 200_000  # particles drawn at most (a uniform subsample of bigger fields, said in the legend)
-PARTICLE_COLOR = "rgba(140, 86, 75, 0.45)"  # matplotlib's tab:brown, as the static figures
+PARTICLE_COLOR = "rgb(140, 86, 75)"  # matplotlib's tab:brown, as the static figures
+PARTICLE_OPACITY = 0.5  # up to 500 particles; fainter beyond (as 1 / sqrt(count), at least 0.12), so a cloud
+                        # of thousands leaves the craft inside it visible
 OBSTACLE_COLOR = "rgb(150, 150, 150)"
 LOSS_COLOR = "crimson"
 TARGET_COLOR = "rgb(40, 40, 40)"
@@ -230,7 +233,7 @@ class _Group:
         self.traces.append(go.Scatter3d(
             x=_f32(pts[:, 0]), y=_f32(pts[:, 1]), z=_f32(pts[:, 2]), mode="lines", line=line,
             customdata=_f32(data), hovertemplate=hover, **common))
-        legend_entry = go.Scatter3d(x=[None], y=[None], z=[None], mode="lines", hoverinfo="skip",
+        legend_entry = go.Scatter3d(x=[None], y=[None], z=[None], mode="lines", hoverinfo="skip", legendrank=1,
                                     line=dict(color=_css(_craft_colors(n)[n // 2]), width=4), meta="legend entry",
                                     **self._common(name=name))
         # The craft at the selected time.
@@ -334,7 +337,9 @@ class _Group:
         fields = f"{self.fields} field" + ("s" if self.fields > 1 else "")
         shown = "" if len(keep) == self.pa_count else f", {len(keep)} drawn"
         name = self._name(f"particles ({self.pa_count} of {fields}{shown}{', moving' if self.pa_moving else ''})")
-        trace = go.Scatter3d(mode="markers", marker=dict(size=_f32(size), color=PARTICLE_COLOR, line=dict(width=0)),
+        opacity = max(0.12, PARTICLE_OPACITY * min(1.0, math.sqrt(500 / len(keep))))
+        trace = go.Scatter3d(mode="markers", marker=dict(size=_f32(size), color=PARTICLE_COLOR, opacity=opacity,
+                                                         line=dict(width=0)),
                              customdata=_f32(np.column_stack([keep, radii])),
                              hovertemplate="particle %{customdata[0]}, R = %{customdata[1]:.3g} m<extra></extra>",
                              **self._common(name=name))
