@@ -134,6 +134,26 @@ def test_a_50_particle_field_gives_50_markers_and_moving_ones_move():
     np.testing.assert_allclose(at[-1] - at[0], -0.5 * (times[-1] - times[0]), atol=1e-4)
 
 
+def test_moving_obstacles_move_along_their_paths_and_many_become_markers():
+    sc = swarmc.Scenario.paper().replace(
+        obstacles=[{"position": [20.0, 0.0, 12.0], "velocity": [0.0, 0.0, -0.4], "C": 10.0, "L": 2.0,
+                    "radius": 1.5}],
+        simulation={"t_final": 20.0, "outputs": 21})
+    r = swarmc.simulate(sc)
+    fig = swarmc.view(r)
+    ob = trace(fig, "obstacles (1, moving)")
+    assert ob.type == "mesh3d"
+    path = trace(fig, "obstacle paths, t = 0 to 20 s")
+    np.testing.assert_allclose(arr(path.z)[:2], [12.0, 4.0])
+    index = [d.name for d in fig.data].index(ob.name)
+    first, last = (f.data[list(f.traces).index(index)] for f in (fig.frames[0], fig.frames[-1]))
+    np.testing.assert_allclose(arr(last.z) - arr(first.z), -0.4 * 20.0, atol=1e-4)  # the sphere moved down
+    np.testing.assert_allclose(arr(last.x), arr(first.x), atol=1e-5)
+    many = swarmc.simulate(field(70).expand())  # 70 explicit obstacles: markers, not spheres
+    ob = trace(swarmc.view(many), "obstacles (70)")
+    assert ob.type == "scatter3d" and ob.mode == "markers" and len(ob.x) == 70
+
+
 def test_losses_are_marked_and_lost_craft_leave():
     r = swarmc.simulate(losing())
     assert len(r.lost) == 2
