@@ -452,6 +452,19 @@ def test_browser_losses_and_moving_particles_load_clean(browser, tmp_path):
     p.close()
 
 
+def test_browser_before_and_after_page_loads_clean(browser, tmp_path):
+    """An optimisation's page: two WebGL scenes, one slider moving both."""
+    sc = swarmc.Scenario(swarm={"count": 5}, simulation={"t_final": 10.0, "outputs": 21})
+    opt = swarmc.optimize(sc, "ga", seed=1, max_evaluations=24, progress=False)
+    p = Page(browser, swarmc.write_view(opt, tmp_path / "opt.html"))
+    assert_no_console_errors(p)
+    assert p.page.evaluate("document.querySelector('.js-plotly-plot')._fullLayout._subplots.gl3d") == ["scene", "scene2"]
+    assert_canvas_drawn(p)
+    assert_slider_changes_frame(p)
+    assert p.errors == []
+    p.close()
+
+
 def test_browser_checks_fail_on_broken_pages(browser, paper, tmp_path):
     """Each browser check, on a page broken in the way it looks for, must fail."""
     good = tmp_path / "good.html"
