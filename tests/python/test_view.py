@@ -229,6 +229,10 @@ def test_bad_input_names_the_argument(paper, tmp_path):
         swarmc.view(42)
     with pytest.raises(TypeError, match="result = "):
         swarmc.write_view({"t": [0]}, tmp_path / "x.html")
+    failed = swarmc.simulate_many(swarmc.Scenario.paper(), params=[{}], max_steps=3)[0]
+    assert failed.failed
+    with pytest.raises(ValueError, match="result = FailedSimulation.*no flight to show"):
+        swarmc.view(failed)
     with pytest.raises(TypeError, match="path = 3"):
         swarmc.write_view(paper, 3)
     with pytest.raises(ValueError, match="path = .*does not exist"):
@@ -458,7 +462,8 @@ def test_browser_before_and_after_page_loads_clean(browser, tmp_path):
     opt = swarmc.optimize(sc, "ga", seed=1, max_evaluations=24, progress=False)
     p = Page(browser, swarmc.write_view(opt, tmp_path / "opt.html"))
     assert_no_console_errors(p)
-    assert p.page.evaluate("document.querySelector('.js-plotly-plot')._fullLayout._subplots.gl3d") == ["scene", "scene2"]
+    scenes = p.page.evaluate("document.querySelector('.js-plotly-plot')._fullLayout._subplots.gl3d")
+    assert scenes == ["scene", "scene2"]
     assert_canvas_drawn(p)
     assert_slider_changes_frame(p)
     assert p.errors == []
