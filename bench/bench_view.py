@@ -1,4 +1,4 @@
-"""The interactive viewer's page (issue 26): its size, the time to build and write it,
+"""The interactive viewer's page: its size, the time to build and write it,
 the time headless Chromium takes to load and draw it, and to redraw one slider step.
 
     python3 bench/bench_view.py [--big-craft 1000] [--particles 10000] [--outputs 21] [--t-final 4]

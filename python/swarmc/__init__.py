@@ -37,7 +37,7 @@ from . import executors
 from .executors import ChunkTimeout, SchedulerLost
 from .ensemble import EnsembleResult, ensemble
 from .sensitivity import SensitivityResult, sensitivity
-from .view import view, write_view
+from .viewer import view, write_view
 
 from . import _core
 

@@ -1,4 +1,4 @@
-"""The interactive viewer (issue 26, parts 3 and 4): swarmc.view's figure content, and its
+"""The interactive viewer (swarmc.viewer): swarmc.view's figure content, and its
 written page in a real headless Chromium (Debian's `chromium`, driven by playwright; software
 WebGL through SwiftShader): it loads without console errors, its WebGL canvas has drawn,
 moving the slider changes the rendered frame, hovering shows a craft's data. Each browser
@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import swarmc
-from swarmc.view import MAX_FRAMES, MAX_TRACE_POINTS
+from swarmc.viewer import MAX_FRAMES, MAX_TRACE_POINTS
 
 
 FIELD = """

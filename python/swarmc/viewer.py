@@ -5,7 +5,7 @@ self-contained HTML page (plotly.js inside, works offline) for it.
     fig.show()                          # in a notebook
     swarmc.write_view(res, "flight.html")        # what `swarmc_cli simulate --html` will call
 
-What it draws (issue 26): every craft's trajectory (WebGL ``Scatter3d``,
+What it draws: every craft's trajectory (WebGL ``Scatter3d``,
 decimated to at most ``MAX_TRACE_POINTS`` points a trace), a time slider and a
 play button whose frames put each craft at the selected time (at most
 ``MAX_FRAMES`` frames, fewer when many things move), the explicit obstacles
