@@ -8,27 +8,10 @@ import scipy.stats
 
 import swarmc
 
-FIELD = """
-[simulation]
-t_final = 20.0
-outputs = 5
-[[obstacle_fields]]
-count = {count}
-box_min = [4.0, -12.0, -12.0]
-box_max = [24.0, 12.0, 12.0]
-radius_min = 0.05
-radius_max = 1.0
-q = 3.0
-C = 2.0
-L = 1.0
-velocity = {velocity}
-velocity_sigma = {sigma}
-seed = 2
-"""
-
+import field_scenarios
 
 def field(count=400, velocity="[0.0, 0.0, 0.0]", sigma=0.0):
-    return swarmc.Scenario.from_toml(FIELD.format(count=count, velocity=velocity, sigma=sigma))
+    return field_scenarios.field(count, velocity, sigma)
 
 
 def cli(*args):
@@ -67,7 +50,7 @@ def sc_positions():
 
 def test_cli_expand_writes_a_scenario_that_simulates_to_the_same_bits(tmp_path):
     src = tmp_path / "field.toml"
-    src.write_text(FIELD.format(count=50, velocity="[-0.1, 0.0, 0.0]", sigma=0.05))
+    src.write_text(field_scenarios.field_toml(50, "[-0.1, 0.0, 0.0]", 0.05))
     out = tmp_path / "expanded.toml"
     p = cli("expand", src, "--out", out)
     assert p.returncode == 0, p.stderr

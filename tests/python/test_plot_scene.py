@@ -10,27 +10,11 @@ from matplotlib.colors import to_rgba
 import swarmc
 from swarmc import plot
 
-# A field of 50 particles across the swarm's path (the box of tests/python/test_obstacle_fields.py).
-FIELD = """
-[simulation]
-t_final = 20.0
-outputs = 41
-[[obstacle_fields]]
-count = {count}
-box_min = {box_min}
-box_max = {box_max}
-radius_min = 0.05
-radius_max = 1.0
-q = 3.0
-C = 2.0
-L = 1.0
-velocity = {velocity}
-seed = 2
-"""
-
+import field_scenarios
 
 def field(count=50, box_min="[4.0, -12.0, -12.0]", box_max="[24.0, 12.0, 12.0]", velocity="[0.0, 0.0, 0.0]"):
-    return swarmc.Scenario.from_toml(FIELD.format(count=count, box_min=box_min, box_max=box_max, velocity=velocity))
+    """50 particles across the swarm's path (field_scenarios.py), 41 output samples."""
+    return field_scenarios.field(count, velocity, outputs=41, box_min=box_min, box_max=box_max)
 
 
 @pytest.fixture(scope="module")

@@ -16,28 +16,11 @@ import pytest
 import swarmc
 from swarmc.viewer import MAX_FRAMES, MAX_TRACE_POINTS
 
-
-FIELD = """
-[simulation]
-t_final = 20.0
-outputs = 41
-[[obstacle_fields]]
-count = {count}
-box_min = [4.0, -12.0, -12.0]
-box_max = [24.0, 12.0, 12.0]
-radius_min = 0.05
-radius_max = 1.0
-q = 3.0
-C = 2.0
-L = 1.0
-velocity = {velocity}
-velocity_sigma = 0.0
-seed = 2
-"""
+import field_scenarios
 
 
 def field(count=50, velocity="[0.0, 0.0, 0.0]"):
-    return swarmc.Scenario.from_toml(FIELD.format(count=count, velocity=velocity))
+    return field_scenarios.field(count, velocity, outputs=41)
 
 
 def losing():

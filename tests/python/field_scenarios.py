@@ -1,0 +1,32 @@
+"""The obstacle field the tests fly the swarm through (MODEL.md section 8): a
+power-law field of particles across the path of the default 20-craft swarm,
+as a scenario file's text and as a Scenario."""
+
+import swarmc
+
+FIELD = """
+[simulation]
+t_final = 20.0
+outputs = {outputs}
+[[obstacle_fields]]
+count = {count}
+box_min = {box_min}
+box_max = {box_max}
+radius_min = 0.05
+radius_max = 1.0
+q = 3.0
+C = 2.0
+L = 1.0
+velocity = {velocity}
+velocity_sigma = {sigma}
+seed = 2
+"""
+
+
+def field_toml(count=400, velocity="[0.0, 0.0, 0.0]", sigma=0.0, outputs=5, box_min="[4.0, -12.0, -12.0]",
+               box_max="[24.0, 12.0, 12.0]") -> str:
+    return FIELD.format(count=count, velocity=velocity, sigma=sigma, outputs=outputs, box_min=box_min, box_max=box_max)
+
+
+def field(count=400, velocity="[0.0, 0.0, 0.0]", sigma=0.0, outputs=5, **box) -> swarmc.Scenario:
+    return swarmc.Scenario.from_toml(field_toml(count, velocity, sigma, outputs, **box))
