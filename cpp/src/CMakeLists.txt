@@ -83,7 +83,7 @@ swarmc_layer(scenario model
   scenario/optimizer_methods.cpp scenario/scenario_keys.cpp scenario/obstacle_field.cpp
   scenario/shaped_keys.cpp scenario/uncertainty_keys.cpp scenario/robust_keys.cpp scenario/launch_positions.cpp
   scenario/output_times.cpp scenario/scenario.cpp scenario/scenario_file.cpp scenario/run_budget.cpp
-  scenario/solver_options.cpp scenario/uncertainty.cpp)
+  scenario/search_cutoffs.cpp scenario/solver_options.cpp scenario/uncertainty.cpp)
 target_link_libraries(swarmc_scenario PUBLIC tomlplusplus::tomlplusplus)
 
 # simulate: one run (CVODES, the observables, contacts) and batches of runs.

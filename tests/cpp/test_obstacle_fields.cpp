@@ -10,6 +10,7 @@
 #include "swarmc/scenario/obstacle_field.hpp"
 #include "swarmc/scenario/scenario.hpp"
 #include "swarmc/scenario/scenario_keys.hpp"
+#include "swarmc/scenario/search_cutoffs.hpp"
 #include "swarmc/simulate/simulate.hpp"
 #include "swarmc/scenario/solver_options.hpp"
 #include "test_scenario_error_of.hpp"

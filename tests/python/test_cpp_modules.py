@@ -15,7 +15,6 @@ KNOWN_CIRCLES = [
     {"scenario/key_builders", "scenario/obstacle_field", "scenario/optimizer_methods", "scenario/parameters",
      "scenario/scenario", "scenario/scenario_keys", "scenario/scenario_toml", "scenario/shaped_keys",
      "scenario/toml_reader"},
-    {"scenario/run_budget", "scenario/solver_options"},
     # batch: simulate() asks the batch's stop (with_batch_stop), and the batch runs simulate().
     {"simulate/approach_tracker", "simulate/batch", "simulate/contact_watch", "simulate/cvodes_system",
      "simulate/flight", "simulate/integration_hooks", "simulate/simulate", "simulate/step_polynomial"},
@@ -78,6 +77,13 @@ def circles(graph):
 def test_no_new_module_circle_in_the_engine():
     for circle in circles(module_graph()):
         assert any(circle <= known for known in KNOWN_CIRCLES), f"a new circle of C++ modules: {sorted(circle)}"
+
+
+def test_every_known_circle_is_still_there():
+    """An entry that no longer closes is removed from the list, so that it cannot come back unnoticed."""
+    found = circles(module_graph())
+    for known in KNOWN_CIRCLES:
+        assert any(circle <= known for circle in found), f"untied, to remove from KNOWN_CIRCLES: {sorted(known)}"
 
 
 def test_the_circle_finder_finds_one():

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "swarmc/model/neighbors.hpp"
+#include "swarmc/scenario/search_cutoffs.hpp"
 
 namespace swarmc {
 namespace {

@@ -98,17 +98,6 @@ ObstacleSearch parse_obstacle_search(const std::string& name) {
   return parse_choice<ObstacleSearch>(obstacle_search_names(), "obstacle_search", name);
 }
 
-std::vector<double> obstacle_cutoffs(const std::vector<Obstacle>& obstacles, double velocity_bound) {
-  std::vector<double> cutoffs;
-  const double per_term = velocity_bound / static_cast<double>(std::max<std::size_t>(obstacles.size(), 1));
-  for (const Obstacle& o : obstacles) cutoffs.push_back(exponential_reach(o.C, o.L, per_term));
-  return cutoffs;
-}
-
-double pair_cutoff(const Potential& p, std::size_t n, double velocity_bound) {
-  return n < 2 ? 0.0 : repulsion_cutoff(p, velocity_bound / static_cast<double>(n - 1));
-}
-
 namespace {
 // The run's settings, built once and checked (validate and resolve both ask).
 RunSettings checked(const SolverOptions& options, const Scenario& scenario) {

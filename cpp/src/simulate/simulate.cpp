@@ -13,6 +13,7 @@
 #include "swarmc/simulate/integration_hooks.hpp"
 #include "swarmc/simulate/step_polynomial.hpp"
 #include "swarmc/base/stopwatch.hpp"
+#include "swarmc/scenario/search_cutoffs.hpp"
 
 namespace swarmc {
 namespace {

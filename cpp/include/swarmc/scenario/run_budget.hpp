@@ -6,8 +6,8 @@
 #include <cstddef>
 #include <string>
 
+#include "swarmc/scenario/run_settings.hpp"
 #include "swarmc/scenario/scenario.hpp"
-#include "swarmc/scenario/solver_options.hpp"
 
 namespace swarmc {
 
