@@ -80,9 +80,10 @@ target_link_libraries(swarmc_model PRIVATE swarmc_field_kernel)
 # scenario: the scenario, its file and keys, validated into the model's types.
 swarmc_layer(scenario model
   scenario/toml_reader.cpp scenario/parameters.cpp scenario/fuel_metric.cpp scenario/collision_model.cpp
-  scenario/optimizer_methods.cpp scenario/scenario_keys.cpp scenario/obstacle_field.cpp
+  scenario/optimizer_methods.cpp scenario/scenario_keys.cpp scenario/obstacle_keys.cpp scenario/obstacle_field.cpp
   scenario/shaped_keys.cpp scenario/uncertainty_keys.cpp scenario/robust_keys.cpp scenario/launch_positions.cpp
-  scenario/output_times.cpp scenario/scenario.cpp scenario/scenario_file.cpp scenario/run_budget.cpp
+  scenario/output_times.cpp scenario/scenario.cpp scenario/scenario_toml.cpp scenario/scenario_validation.cpp
+  scenario/scenario_file.cpp scenario/run_budget.cpp
   scenario/search_cutoffs.cpp scenario/solver_options.cpp scenario/uncertainty.cpp)
 target_link_libraries(swarmc_scenario PUBLIC tomlplusplus::tomlplusplus)
 

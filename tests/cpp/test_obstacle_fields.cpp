@@ -9,6 +9,7 @@
 
 #include "swarmc/scenario/obstacle_field.hpp"
 #include "swarmc/scenario/scenario.hpp"
+#include "swarmc/scenario/obstacle_keys.hpp"
 #include "swarmc/scenario/scenario_keys.hpp"
 #include "swarmc/scenario/search_cutoffs.hpp"
 #include "swarmc/simulate/simulate.hpp"

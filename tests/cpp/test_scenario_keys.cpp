@@ -8,6 +8,7 @@
 
 #include "swarmc/scenario/scenario.hpp"
 #include "test_scenario_error_of.hpp"
+#include "swarmc/scenario/obstacle_keys.hpp"
 #include "swarmc/scenario/scenario_keys.hpp"
 
 using namespace swarmc;

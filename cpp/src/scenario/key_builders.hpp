@@ -13,18 +13,11 @@
 #include <utility>
 #include <vector>
 
-#include "swarmc/scenario/scenario_keys.hpp"
+#include "number_domains.hpp"
+#include "swarmc/scenario/key_entry.hpp"
 #include "toml_reader.hpp"
 
 namespace swarmc::tomlio {
-
-// The domains of the float keys, by what the number is (the limits: scenario.hpp).
-using Sign = NumberDomain::Sign;
-inline NumberDomain unbounded(Sign sign = Sign::Any) { return {sign}; }
-inline NumberDomain coordinate(Sign sign = Sign::Any) { return {sign, kMaxCoordinate}; }
-inline NumberDomain speed() { return {Sign::Any, kMaxSpeed}; }
-inline NumberDomain field_parameter() { return {Sign::Any, kMaxFieldParameter}; }
-inline NumberDomain length_scale() { return {Sign::Positive, kMaxFieldParameter, kMinLengthScale}; }
 
 // The rejected examples of a domain, for the docs and the completeness test.
 inline std::vector<std::string> domain_counterexamples(const NumberDomain& domain) {

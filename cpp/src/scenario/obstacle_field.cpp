@@ -4,7 +4,8 @@
 #include <cmath>
 
 #include "swarmc/base/random.hpp"
-#include "swarmc/scenario/scenario.hpp"
+#include "swarmc/scenario/input_limits.hpp"
+#include "swarmc/scenario/scenario_error.hpp"
 
 namespace swarmc {
 namespace {
@@ -69,21 +70,6 @@ std::vector<Obstacle> draw_obstacle_field(const ObstacleFieldSpec& spec, const s
     }
   }
   return out;
-}
-
-}  // namespace swarmc
-
-namespace swarmc {
-
-Scenario Scenario::expanded() const {
-  Scenario s = *this;
-  s.obstacle_fields.clear();
-  for (std::size_t f = 0; f < obstacle_fields.size(); ++f) {
-    const std::vector<Obstacle> drawn = draw_obstacle_field(obstacle_fields[f], positions, craft_radius,
-                                                            "obstacle_fields[" + std::to_string(f) + "]");
-    s.field.obstacles.insert(s.field.obstacles.end(), drawn.begin(), drawn.end());
-  }
-  return s;
 }
 
 }  // namespace swarmc

@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#include "key_builders.hpp"
+#include "number_domains.hpp"
+#include "toml_reader.hpp"
 
 namespace swarmc {
 

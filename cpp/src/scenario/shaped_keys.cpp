@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "key_builders.hpp"
+#include "swarmc/scenario/obstacle_keys.hpp"
 #include "swarmc/scenario/parameters.hpp"
 
 namespace swarmc::tomlio {

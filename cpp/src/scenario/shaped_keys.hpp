@@ -3,7 +3,9 @@
 // table of bounds). Internal: scenario_keys() lists them with the rest.
 #pragma once
 
-#include "swarmc/scenario/scenario_keys.hpp"
+#include <vector>
+
+#include "swarmc/scenario/key_entry.hpp"
 
 namespace swarmc::tomlio {
 

@@ -12,20 +12,11 @@
 #include <vector>
 
 #include "swarmc/model/model.hpp"
+#include "swarmc/scenario/input_limits.hpp"
 #include "swarmc/scenario/obstacle_field.hpp"
+#include "swarmc/scenario/scenario_error.hpp"
 
 namespace swarmc {
-
-// An invalid scenario value; the message names the key and the value.
-class ScenarioError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
-// A value of the wrong type (a string where a number belongs, ...).
-class ScenarioTypeError : public ScenarioError {
- public:
-  using ScenarioError::ScenarioError;
-};
 
 enum class FuelMetric { Work, DeltaV };
 // Its name in scenarios and reports (one table of names, in fuel_metric.cpp).
@@ -47,24 +38,6 @@ struct Launch {
   double radius = 4.0;
   Vec3 normal = Vec3(1.0, 0.0, 0.0);
 };
-
-// The input limits, each named once (README "Limits"). The magnitudes keep
-// every product the field and its derivatives form finite with a wide margin:
-// coordinates up to 1e9 m, plus a centre travelling at 1e6 m/s for 1e9 s,
-// times an axis of 1e6, squared, stay far below the largest double (1.8e308).
-constexpr std::int64_t kMaxCraft = 1'000'000;        // swarm.count and the swarm.positions list
-constexpr std::int64_t kMaxObstacles = 1'000'000;    // obstacles in all: [[obstacles]] plus every field's count
-constexpr std::int64_t kMaxOutputSamples = 100'000'000;  // a scenario's or a run's output samples
-constexpr std::int64_t kMaxSamples = 10'000'000;     // uncertainty.samples: an ensemble's size
-constexpr double kMaxCoordinate = 1e9;              // [m] positions, centres, radii, distances (each component)
-constexpr double kMaxSpeed = 1e6;                   // [m/s] the travel velocity, obstacle velocities (each component)
-constexpr double kMaxFieldParameter = 1e6;          // potential parameters, obstacle strengths and length scales
-constexpr double kMinLengthScale = 1e-6;            // [m] L_e, L_r, an obstacle's L: 1/L stays below 1e6
-constexpr double kMaxMass = 1e9;                    // [kg]
-constexpr double kMinFinalTime = 1e-6, kMaxFinalTime = 1e9;  // [s] simulation.t_final
-constexpr double kMinRelativeTolerance = 1e-15;     // CVODES refuses rtol below its unit roundoff
-constexpr double kMinAbsoluteTolerance = 1e-300;
-constexpr std::uintmax_t kMaxScenarioFileBytes = std::uintmax_t{256} << 20;  // 256 MiB
 
 // The values a number may take: finite, of a sign, and of a bounded magnitude.
 struct NumberDomain {
@@ -167,7 +140,8 @@ struct Scenario {
   }
   // The output times: the explicit list, or output_count even samples.
   std::vector<double> output_times() const;
-  // Throws ScenarioError naming the first invalid key and its value.
+  // Throws ScenarioError naming the first invalid key and its value (every
+  // key's check, in the key table's order: scenario_validation.cpp).
   void validate() const;
   // This scenario with every field's particles drawn and appended to
   // field.obstacles (its own obstacles first, then each field's in draw
@@ -188,6 +162,7 @@ std::vector<Vec3> launch_positions(const Launch& launch, std::size_t n);
 // [0, t_final]; `key` names them in the message (key[i] = value: why).
 void validate_output_times(const std::vector<double>& times, double t_final, const std::string& key);
 
+// Reading and writing a scenario walk the key table (scenario_toml.cpp).
 // Parses scenario TOML text; `source` names it in error messages.
 Scenario parse_scenario(std::string_view text, std::string_view source = "<string>");
 // The text of a scenario file; throws ScenarioError naming the path for
