@@ -99,7 +99,7 @@ target_link_libraries(swarmc_sundials_kernels PUBLIC SUNDIALS::nvecserial_shared
 swarmc_layer(simulate scenario
   simulate/observables.cpp simulate/cvodes_system.cpp simulate/step_polynomial.cpp simulate/approach_tracker.cpp
   simulate/encounter_guard.cpp simulate/contact_watch.cpp simulate/craft_loss.cpp simulate/simulate.cpp
-  simulate/batch.cpp)
+  simulate/parallel_jobs.cpp simulate/batch.cpp)
 target_link_libraries(swarmc_simulate
   PRIVATE swarmc_sundials_kernels
   PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared

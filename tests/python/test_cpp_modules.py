@@ -12,9 +12,6 @@ INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
 # Each a set of modules that reach each other by their includes (docs/architecture.md: left to untie).
 KNOWN_CIRCLES = [
-    # batch: simulate() asks the batch's stop (with_batch_stop), and the batch runs simulate().
-    {"simulate/approach_tracker", "simulate/batch", "simulate/contact_watch", "simulate/cvodes_system",
-     "simulate/flight", "simulate/integration_hooks", "simulate/simulate", "simulate/step_polynomial"},
     {"analysis/evaluate", "analysis/robust"},
     {"optimize/checkpoint", "optimize/optimizer"},
 ]

@@ -1,5 +1,7 @@
 #include "contact_watch.hpp"
 
+#include <cvodes/cvodes.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +12,18 @@
 #include "swarmc/simulate/step_polynomial.hpp"
 
 namespace swarmc {
+
+namespace {
+int root_fn(sunrealtype t, N_Vector y, sunrealtype* g, void* data) {
+  static_cast<OdeSystem*>(data)->watch->gaps(t, N_VGetArrayPointer(y), g);
+  return 0;
+}
+}  // namespace
+
+void watch_contacts(Sundials& sun, OdeSystem& system, ContactWatch& watch) {
+  system.watch = &watch;
+  check(CVodeRootInit(sun.cvode, ContactWatch::kRootFunctions, root_fn), "CVodeRootInit", system);
+}
 
 ContactWatch::ContactWatch(const Field& field, double craft_radius, std::size_t n, bool index_obstacles)
     : obstacles_(field.obstacles),

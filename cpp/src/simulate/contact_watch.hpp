@@ -9,7 +9,8 @@
 
 #include "swarmc/model/neighbors.hpp"
 #include "swarmc/model/obstacle_index.hpp"
-#include "swarmc/simulate/simulate.hpp"
+#include "swarmc/simulate/cvodes_system.hpp"
+#include "swarmc/simulate/simulation_result.hpp"
 
 namespace swarmc {
 
@@ -94,6 +95,10 @@ class ContactWatch {
   std::optional<ObstacleIndex> obstacle_index_;
   double obstacle_speed_ = 0.0;  // the fastest obstacle's speed
 };
+
+// CVODES (set up by set_up_cvodes) watching the watch's root functions:
+// system.watch set to it, a contact stops the step at its root.
+void watch_contacts(Sundials& sun, OdeSystem& system, ContactWatch& watch);
 
 // The slack within which a gap counts as a contact at a root: relative to
 // the contact distance (at least 1 m), far below any position tolerance.

@@ -5,7 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "swarmc/simulate/simulate.hpp"
+#include "swarmc/model/model.hpp"
+#include "swarmc/simulate/simulation_result.hpp"
 
 namespace swarmc {
 

@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "contact_watch.hpp"
 #include "swarmc/base/stopwatch.hpp"
 #include "swarmc/simulate/sundials_kernels.hpp"
 
@@ -81,11 +80,6 @@ int jtimes_fn(N_Vector w, N_Vector Jw, sunrealtype, N_Vector, N_Vector, void* da
   const auto t0 = Clock::now();
   p->jac.derivative(N_VGetArrayPointer(w), 0.0, N_VGetArrayPointer(Jw));
   p->stats->jac_seconds += seconds_since(t0);
-  return 0;
-}
-
-int root_fn(sunrealtype t, N_Vector y, sunrealtype* g, void* data) {
-  static_cast<OdeSystem*>(data)->watch->gaps(t, N_VGetArrayPointer(y), g);
   return 0;
 }
 
@@ -176,9 +170,6 @@ void set_up_cvodes(Sundials& sun, OdeSystem& system, const RunSettings& settings
   check(CVodeQuadInit(sun.cvode, quad_fn, sun.q), "CVodeQuadInit", system);
   check(CVodeQuadSStolerances(sun.cvode, settings.rtol, settings.atol), "CVodeQuadSStolerances", system);
   check(CVodeSetQuadErrCon(sun.cvode, SUNTRUE), "CVodeSetQuadErrCon", system);
-  if (system.watch) {
-    check(CVodeRootInit(sun.cvode, ContactWatch::kRootFunctions, root_fn), "CVodeRootInit", system);
-  }
   if (bdf)
     attach_newton(sun, system, settings.linear_solver);
   else

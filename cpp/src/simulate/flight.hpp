@@ -24,11 +24,12 @@ struct Flight {
         tracker(scenario, n, settings.obstacle_search == ObstacleSearch::Cells),
         x_end(3 * n),
         stop_time(scenario.simulation.t_final) {
+    set_up_cvodes(sun, system, settings, scenario.simulation.t_final, start);
+    // The contacts as CVODES's roots, set after the rest of CVODES: root finding is independent of the solvers.
     if (scenario.collision_model == CollisionModel::Lose) {
       watch.emplace(scenario.field, scenario.craft_radius, n, settings.obstacle_search == ObstacleSearch::Cells);
-      system.watch = &*watch;
+      watch_contacts(sun, system, *watch);
     }
-    set_up_cvodes(sun, system, settings, scenario.simulation.t_final, start);
     poly.emplace(sun.cvode, sun.dky, 3 * n, system);
   }
 

@@ -8,9 +8,9 @@
 #include <optional>
 
 #include "encounter_guard.hpp"
-#include "swarmc/simulate/batch.hpp"
 #include "flight.hpp"
 #include "swarmc/simulate/integration_hooks.hpp"
+#include "swarmc/simulate/parallel_jobs.hpp"
 #include "swarmc/simulate/step_polynomial.hpp"
 #include "swarmc/base/stopwatch.hpp"
 #include "swarmc/scenario/search_cutoffs.hpp"

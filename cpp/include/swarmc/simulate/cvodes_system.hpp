@@ -12,10 +12,15 @@
 #include <sundials/sundials_nonlinearsolver.h>
 
 #include "swarmc/model/kernel_point.hpp"
-#include "swarmc/simulate/simulate.hpp"
+#include "swarmc/model/model.hpp"
+#include "swarmc/scenario/run_settings.hpp"
+#include "swarmc/simulate/simulation_errors.hpp"
+#include "swarmc/simulate/simulation_result.hpp"
 
 namespace swarmc {
 
+// Only pointed to: the contact watch sits above this system and plugs its
+// roots in (watch_contacts, contact_watch.hpp).
 class ContactWatch;
 
 // Everything the CVODES callbacks need. The rhs kernel serves the right-hand
@@ -76,7 +81,8 @@ struct StartState {
 };
 
 // CVODES ready to integrate the system from `start` to t_final, the fuel
-// integrals as quadratures, and the contacts as roots when system.watch is set.
+// integrals as quadratures (the contacts as its roots: watch_contacts,
+// contact_watch.hpp).
 void set_up_cvodes(Sundials& sun, OdeSystem& system, const RunSettings& settings, double t_final,
                    const StartState& start);
 

@@ -3,9 +3,11 @@
 // simulation has none and integrates exactly as it would without them.
 #pragma once
 
+#include "swarmc/scenario/scenario.hpp"
+#include "swarmc/scenario/solver_options.hpp"
 #include "swarmc/simulate/approach_tracker.hpp"
 #include "swarmc/simulate/cvodes_system.hpp"
-#include "swarmc/simulate/simulate.hpp"
+#include "swarmc/simulate/simulation_result.hpp"
 
 namespace swarmc {
 
@@ -24,7 +26,7 @@ class IntegrationHooks {
   virtual void release() = 0;
 };
 
-// simulate() with the hooks called along the way.
+// simulate() with the hooks called along the way (simulate.cpp: one driver for both).
 SimulationResult simulate_with_hooks(const Scenario& scenario, const SolverOptions& options, IntegrationHooks& hooks);
 
 }  // namespace swarmc
