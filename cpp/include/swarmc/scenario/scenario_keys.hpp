@@ -3,12 +3,15 @@
 // means one entry here plus its struct field. Keys of special shapes
 // (swarm.positions, [[obstacles]], simulation.outputs, optimizer.bounds, ...)
 // are entries too, with their own hooks. An entry's type: key_entry.hpp; the
-// keys inside one [[obstacles]] or [[obstacle_fields]] table: obstacle_keys.hpp.
+// keys inside one [[obstacles]] or [[obstacle_fields]] table, which every
+// walker of this table walks too (the reader, the docs' reference):
+// obstacle_keys.hpp, included here.
 #pragma once
 
 #include <vector>
 
 #include "swarmc/scenario/key_entry.hpp"
+#include "swarmc/scenario/obstacle_keys.hpp"
 
 namespace swarmc {
 
