@@ -15,12 +15,12 @@ from __future__ import annotations
 import json
 import math
 import os
-import sys
 from typing import Any, Mapping
 
 import numpy as np
 
 from . import _core, executor_pool
+from .progress import Progress, checked_progress
 from .scenario import Scenario
 from .simulation import OBSERVABLES, SOLVER_OPTIONS
 
@@ -39,7 +39,7 @@ def ensemble(
     seed: int | None = None,
     params: Mapping[str, float] | None = None,
     threads: int | None = None,
-    progress: bool = True,
+    progress: bool | None = None,
     executor: Any = None,
     chunk_size: int | None = None,
     timeout: float | None = None,
@@ -54,7 +54,8 @@ def ensemble(
     pair_tolerance (no output samples are kept: each row's fuel and margins
     are those ``simulate(e.scenario(s))`` reports). threads: OpenMP threads
     (default OMP_NUM_THREADS); the rows are the same bits at any count.
-    progress: a tqdm bar. A failed sample never stops the others (its
+    progress: a tqdm bar (default: on a terminal; else log lines,
+    :mod:`swarmc.progress`). A failed sample never stops the others (its
     ``errors`` entry says why). Ctrl-C stops the ensemble (KeyboardInterrupt).
     executor: a ``concurrent.futures.Executor`` or a
     ``dask.distributed.Client`` (:mod:`swarmc.executors`): the samples travel
@@ -71,21 +72,13 @@ def ensemble(
     unknown = set(options) - set(_OPTIONS)
     if unknown:
         raise TypeError(f"unknown option(s) {', '.join(sorted(unknown))}: expected {', '.join(_OPTIONS)}")
-    if not isinstance(progress, bool):
-        raise TypeError(f"progress = {progress!r}: expected True or False")
+    checked_progress(progress)
     _core.check_threads(threads)
     executor_pool.check_timeout_with(executor, timeout)
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=samples or (scenario.uncertainty or {}).get("samples", 0), unit="sim",
-                   desc="ensemble", file=sys.stderr)
+    bar = Progress(samples or (scenario.uncertainty or {}).get("samples", 0), "ensemble", "samples", progress)
 
     def report(done: int, total: int) -> None:
-        if bar is not None:
-            bar.total = total
-            bar.update(done - bar.n)
+        bar.update(done, total)
 
     try:
         if executor is not None:
@@ -96,8 +89,7 @@ def ensemble(
             d = _core.ensemble(scenario._core, samples=samples, seed=seed, params=params, threads=threads,
                                progress=report, **options)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     return EnsembleResult(d)
 
 
@@ -113,7 +105,7 @@ class EnsembleResult:
     why a sample failed), ``samples``, ``seed``, ``params``, ``mean``,
     ``std``, ``p_violation`` with ``p_violation_interval`` (95 % Wilson),
     ``violations`` (constraint -> count), ``failed``, ``seconds``; methods
-    :meth:`quantile`, :meth:`cvar`, :meth:`scenario`.
+    :meth:`quantile`, :meth:`cvar`, :meth:`scenario`, :meth:`to_dataframe`.
     """
 
     def __init__(self, d: Mapping[str, Any]):
@@ -173,6 +165,18 @@ class EnsembleResult:
         if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or not 0 <= s < self.samples:
             raise ValueError(f"s = {s!r}: expected a sample index in [0, {self.samples})")
         return Scenario._wrap(_core.sample_scenario(self.nominal._core, int(s)))
+
+    def to_dataframe(self):
+        """A pandas.DataFrame, one row a sample (index ``sample``): fuel, delta_v, violation,
+        feasible, one column per observable (the observable table's names), each constraint's
+        margin (``<constraint>_margin``) and the error (None where the sample ran)."""
+        import pandas as pd
+
+        columns = {key: self._d[key] for key in _PER_SAMPLE}
+        columns["feasible"] = self._d["feasible"]
+        columns.update({f"{k}_margin": v for k, v in self._d["margins"].items()})
+        columns["error"] = list(self._d["error"])
+        return pd.DataFrame(columns, index=pd.RangeIndex(self.samples, name="sample"))
 
     # --- persistence ----------------------------------------------------------
     def to_dict(self) -> dict:

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 import time
 from typing import Any, Callable, Mapping, Sequence
 
@@ -21,9 +20,10 @@ import numpy as np
 from . import _core, executor_pool, executors
 from .scenario import Scenario
 from .optimize_result import OptimizeResult
+from .progress import Progress, checked_progress
 from .simulation import SimulationResult, simulate
 
-__all__ = ["optimize", "OptimizeResult", "Optimizer", "METHODS", "CheckpointError"]
+__all__ = ["optimize", "optimize_many", "OptimizeResult", "Optimizer", "METHODS", "CheckpointError"]
 
 METHODS = tuple(_core.optimizer_method_names())
 
@@ -80,8 +80,13 @@ class Optimizer:
         """The next batch, shape (k, n); empty (0, n) once done."""
         return self._core.ask()
 
-    def tell(self, fitness: Sequence[float], violation: Sequence[float]) -> None:
-        """The batch's fitness and violation, in ask()'s order."""
+    def tell(self, fitness: Sequence[float], violation: Sequence[float], errors: Sequence[str] | None = None) -> None:
+        """The batch's fitness and violation, in ask()'s order; ``errors`` (what
+        :meth:`evaluate` returns third, so that ``opt.tell(*opt.evaluate(X))`` works)
+        is checked for its length and otherwise not needed: a failed candidate's
+        NaN or infinite values already mark it."""
+        if errors is not None and len(errors) != len(np.atleast_1d(fitness)):
+            raise ValueError(f"errors: {len(errors)} messages for a batch of {len(np.atleast_1d(fitness))}")
         f = np.asarray(fitness, dtype=float).ravel()
         v = np.asarray(violation, dtype=float).ravel()
         self._core.tell(f.tolist(), v.tolist())
@@ -95,7 +100,8 @@ class Optimizer:
         """The run so far as an :class:`OptimizeResult` (what :func:`optimize` returns
         for the same seed once ``done``), usable by every plot. The initial set and
         the incumbent are simulated once more, for the record's margins (and a robust
-        incumbent validated, over ``threads`` OpenMP threads).
+        incumbent validated, over ``threads`` OpenMP threads: Ctrl-C in it leaves the
+        record without it, ``validation`` None and the message saying so).
         failure: the first failed simulation's message, if any; seconds: the run's wall time."""
         record = _core.optimize_record(self._core, self._problem, failure or "", seconds, threads)
         return OptimizeResult(record, initial=initial)
@@ -176,11 +182,12 @@ def optimize(
     ``ga_fraction``, ``local_runs``, ``local_parallel``, ``max_evaluations``), overriding the scenario's ``[optimizer]`` table.
     callback(record) is called after every generation with its history
     record; returning False stops the run. progress: a tqdm bar (default:
-    when stderr is a terminal). threads: OpenMP threads (default:
+    when stderr is a terminal; else log lines, :mod:`swarmc.progress`). threads: OpenMP threads (default:
     OMP_NUM_THREADS). Ctrl-C stops the run within a fraction of a second,
     in the middle of a generation too (its batch is dropped, as a checkpoint
     would), and returns the best so far (``message`` says so); Ctrl-C in a
-    robust run's final validation raises KeyboardInterrupt.
+    robust run's final validation returns the result without it
+    (``validation`` None, ``message`` ending "; validation interrupted (Ctrl-C)").
 
     executor: a ``concurrent.futures.Executor`` or a ``dask.distributed.Client``
     that evaluates each generation in chunks of ``chunk_size`` candidates
@@ -211,8 +218,7 @@ def optimize(
     opt = Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, robust=robust, **options)
     if callback is not None and not callable(callback):
         raise TypeError(f"callback = {callback!r}: expected a callable or None")
-    if progress is not None and not isinstance(progress, bool):
-        raise TypeError(f"progress = {progress!r}: expected True, False or None")
+    checked_progress(progress)
     _core.check_threads(threads)  # now, not at the first batch
     executor_pool.check_timeout_with(executor, timeout)
     saved = None if checkpoint is None else _checkpoint_file(checkpoint, opt)
@@ -220,35 +226,32 @@ def optimize(
         saved.resume(opt._core)
     sc = opt.scenario
     budget = sc.optimizer["max_evaluations"]
-    show = sys.stderr.isatty() if progress is None else progress
-    bar = initial = None
-    if show:
+    bar = Progress(budget, f"optimize {opt.method}", "simulations", progress, initial=opt.evaluations)
+    initial = None
+    if bar.bar is not None:
         try:
             initial = simulate(sc, max_steps=max_steps)  # the bar shows the cut
         except _core.SimulationError:
             initial = None  # the run goes on; the record says why the initial set failed
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=budget, initial=opt.evaluations, unit="sim", desc=opt.method, file=sys.stderr, leave=True)
 
     def on_generation(record: dict):
-        if bar is not None:
-            bar.update(record["evaluations"] - bar.n)
-            best = record["best"]
-            bar.set_postfix(gen=record["generation"], best=f"{best:.5g}",
-                            cut=("infeasible" if record["best_violation"] != 0 else
-                                 "?" if initial is None else f"{1 - best / initial.total_fuel:.1%}"))
+        best = record["best"]
+        fields = {"gen": record["generation"], "best": f"{best:.5g}"}
+        if record["best_violation"] != 0:
+            fields["cut"] = "infeasible"
+        elif initial is not None:  # the bar's; log lines go without (the initial set is not simulated for them)
+            fields["cut"] = f"{1 - best / initial.total_fuel:.1%}"
+        bar.update(record["evaluations"], **fields)
         if callback is not None:
             return callback(record)
         return True
 
     t0 = time.perf_counter()
     try:
-        if executor is None:
-            failure = _core.run(opt._core, opt._problem, on_generation, threads, saved)
-        else:
-            failure = executor_pool.drive(opt, executor, on_generation, threads=threads, chunk_size=chunk_size,
-                                          max_steps=max_steps, checkpoint=saved, timeout=timeout)
+        evaluator = _core.Evaluator(opt._problem, threads) if executor is None else \
+            executor_pool.ExecutorEvaluator(opt, executor, threads=threads, chunk_size=chunk_size,
+                                            max_steps=max_steps, timeout=timeout)
+        failure = _core.run(opt._core, evaluator, on_generation, saved)
     except executors.SchedulerLost as lost:
         lost.result = opt.result(seconds=time.perf_counter() - t0, initial=initial)
         raise
@@ -259,11 +262,55 @@ def optimize(
                  "interrupted (Ctrl-C) before generation 0 ended")
         failure = ""
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     seconds = time.perf_counter() - t0
 
     return opt.result(failure=failure, seconds=seconds, initial=initial, threads=threads)
+
+
+def optimize_many(
+    scenario: Scenario,
+    method: str | None = None,
+    *,
+    seeds: Sequence[int],
+    bounds: Mapping[str, Sequence[float]] | None = None,
+    progress: bool | None = None,
+    threads: int | None = None,
+    max_steps: int | None = None,
+    **options: Any,
+) -> list[OptimizeResult]:
+    """One run a seed, side by side: every round the runs' generations are
+    simulated as one parallel batch, so that small generations (paper-ga's
+    population of 20) keep every thread busy. Each result is, bit for bit,
+    what ``optimize(scenario, method, seed=s, ...)`` returns (but ``seconds``,
+    the batch's wall time, which the runs share). method, bounds, max_steps
+    and options as :func:`optimize`'s. progress: one bar (or log lines) over
+    every run's simulations. Ctrl-C stops every run and returns their best
+    so far."""
+    if isinstance(seeds, (str, bytes)) or not isinstance(seeds, Sequence) or not seeds:
+        raise ValueError(f"seeds = {seeds!r}: expected a non-empty list of seeds")
+    checked_progress(progress)
+    _core.check_threads(threads)
+    opts = [Optimizer(scenario, method, seed=seed, bounds=bounds, max_steps=max_steps, **options) for seed in seeds]
+    budget = sum(o.scenario.optimizer["max_evaluations"] for o in opts)
+    bar = Progress(budget, f"optimize {opts[0].method} x {len(opts)}", "simulations", progress)
+
+    def on_generation(index: int, record: dict):
+        bar.update(sum(o.evaluations for o in opts))
+        return True
+
+    t0 = time.perf_counter()
+    failures = [""] * len(opts)
+    try:
+        failures = _core.run_many([o._core for o in opts], _core.Evaluator(opts[0]._problem, threads), on_generation)
+    except KeyboardInterrupt:
+        for o in opts:
+            o.stop(f"interrupted (Ctrl-C) after generation {o.generations - 1}" if o.generations else
+                   "interrupted (Ctrl-C) before generation 0 ended")
+    finally:
+        bar.close()
+    seconds = time.perf_counter() - t0
+    return [o.result(failure=f, seconds=seconds, threads=threads) for o, f in zip(opts, failures)]
 
 
 def _configured(scenario, method, seed, bounds, options, robust=None) -> Scenario:

@@ -37,7 +37,12 @@ class OptimizeResult:
     (simulations), ``ngen`` (generations, the initial one included),
     ``nfail`` (simulations that failed: infeasible, never fatal) and
     ``failure`` (the first one's message), ``converged`` and ``message``
-    (why it stopped), ``seconds`` (wall time; NaN after ask/tell),
+    (why it stopped), and SciPy's ``success`` (feasible) and ``nit``
+    (generations after the initial one); ``active_bounds`` (the free
+    parameters within 1e-6 of a bound's width of it: name, side, value) and
+    ``active_constraints`` (the constraints whose margin is within 1e-3
+    times their bound, 1e-6 where it is 0: name, margin; none for a robust
+    run, whose chance constraint is what binds), what holds the optimum, ``seconds`` (wall time; NaN after ask/tell),
     ``provenance`` (``swarmc_version``, the ``scenario`` as TOML, the
     ``tolerances``) and ``history``: a list with one record a generation,
     holding the ``best`` fitness of the incumbent so far, its
@@ -67,6 +72,9 @@ class OptimizeResult:
     def __init__(self, record: Mapping[str, Any], *, initial: SimulationResult | None = None,
                  result: SimulationResult | None = None):
         self._record = dict(record)
+        # A record written before these keys: read as holding nothing (it did not look).
+        for key in ("active_bounds", "active_constraints"):
+            self._record.setdefault(key, [])
         # Statistics records read their keys of before the rename too (renamed.py).
         if self._record.get("validation"):
             self._record["validation"] = Statistics(self._record["validation"])
@@ -97,15 +105,65 @@ class OptimizeResult:
         return simulate(self.scenario, max_steps=self._max_steps)
 
     @property
+    def success(self) -> bool:
+        """SciPy's name: True when the optimum meets every constraint (``feasible``).
+        Whether the method's own stopping test ended the run is ``converged``; why, ``message``."""
+        return bool(self.feasible)
+
+    @property
+    def nit(self) -> int:
+        """SciPy's name: the generations after the initial one (``ngen - 1``), as
+        ``scipy.optimize.differential_evolution`` counts its iterations."""
+        return max(0, int(self.ngen) - 1)
+
+    @property
     def cut(self) -> float:
-        """Fraction of the initial set's fuel saved: 1 - fun / initial fuel (NaN if the initial set failed)."""
+        """Fraction of the initial set's fuel saved: 1 - fun / initial_fuel (NaN if the initial set
+        failed). In a robust run both are the training objective (``cut_against`` says which): the
+        initial set's over the same training samples, not its nominal fuel."""
         if self.initial_fuel is None:
             return math.nan
         return 1.0 - self.fun / self.initial_fuel
 
+    @property
+    def cut_against(self) -> str:
+        """What ``cut`` compares: the initial set's fuel, or in a robust run its training objective."""
+        robust = self.get("robust")
+        if robust:
+            return f"the initial set's training {robust['objective']} over {robust['samples']} samples"
+        return "the initial set's fuel"
+
     def history_array(self, key: str) -> np.ndarray:
         """One history field over the generations, e.g. ``history_array("best")``."""
         return np.array([h[key] for h in self.history])
+
+    def to_dataframe(self):
+        """The history as a pandas.DataFrame, one row a generation (index ``generation``):
+        its record's fields, the incumbent's parameters as ``best_<name>`` columns."""
+        import pandas as pd
+
+        rows = []
+        for h in self.history:
+            row = {k: v for k, v in h.items() if k != "best_x"}
+            best_x = h.get("best_x") or {}
+            row.update({f"best_{name}": value for name, value in best_x.items()})
+            rows.append(row)
+        if not rows:  # no generation yet (stopped before the first ended)
+            return pd.DataFrame(columns=["candidates", "evaluations", "best", "best_violation", "mean", "worst",
+                                         "feasible", "failed", "seconds"],
+                                index=pd.Index([], name="generation"))
+        return pd.DataFrame(rows).set_index("generation")
+
+    def validation_dataframe(self):
+        """A robust run's validation samples (None for a nominal run), one row a sample: fuel and violation."""
+        if not self.get("validation"):
+            return None
+        import pandas as pd
+
+        v = self.validation
+        frame = pd.DataFrame({"fuel": np.asarray(v["fuel"], float), "violation": np.asarray(v["violation"], float)})
+        frame.index.name = "sample"
+        return frame
 
     def to_dict(self) -> dict:
         """The record (the keys of ``swarmc_cli optimize --json``), JSON-ready: inf and NaN become None."""
@@ -134,6 +192,7 @@ class OptimizeResult:
     def _headline(self) -> list[tuple[str, str]]:
         cut = "initial set failed" if self.initial_fuel is None else f"{self.cut:.1%}"
         unit = fuel_unit(self._initial_scenario.simulation["fuel_metric"])
+        cut = cut if self.initial_fuel is None else f"{cut} (against {self.cut_against})"
         rows = [("method", f"{self.method} (seed {self.seed})"), ("fuel", f"{self.fun:.8g} {unit}"), ("cut", cut),
                 ("feasible", f"{self.feasible} (violation {self.violation:.3g})"),
                 ("simulations", f"{self.nfev} in {self.ngen} generations, {self.nfail} failed"),
@@ -146,6 +205,11 @@ class OptimizeResult:
             lo, hi = v["p_violation_interval"]
             rows.append(("validation", f"{v['samples']} samples: mean {v['mean']:.6g} {unit}, "
                                        f"P(violation) {v['p_violation']:.3g} [{lo:.3g}, {hi:.3g}]"))
+        if self.active_bounds:
+            rows.append(("at a bound", ", ".join(f"{b['name']} ({b['side']})" for b in self.active_bounds)))
+        if self.active_constraints:
+            rows.append(("on a constraint", ", ".join(f"{a['name']} (margin {a['margin']:.3g})"
+                                                       for a in self.active_constraints)))
         return rows + [(k, f"{v:.6g}") for k, v in self.x.items()]
 
     def get(self, key: str, default: Any = None) -> Any:

@@ -21,7 +21,8 @@ import sys
 import time
 
 from . import _core, plot
-from .optimize import optimize
+from .optimize import optimize, optimize_many
+from .progress import log_unless_terminal
 from .scenario import Scenario
 from .simulation import simulate
 
@@ -37,7 +38,8 @@ def _paper_ga_over_seeds(sc: Scenario, k: int, threads) -> list[dict]:
     if k < 1:
         return []
     t0 = time.perf_counter()
-    runs = [optimize(sc, "paper-ga", seed=seed, threads=threads, progress=False) for seed in range(1, k + 1)]
+    # Side by side: each run is its own, bit for bit, and the small generations fill the threads.
+    runs = optimize_many(sc, "paper-ga", seeds=list(range(1, k + 1)), threads=threads, progress=False)
     rows = [{"seed": seed, "ngen": r.ngen, "nfev": r.nfev, "cut": r.cut, "feasible": r.feasible,
              "converged": r.converged} for seed, r in zip(range(1, k + 1), runs)]
     print(f"\npaper-ga over seeds 1-{k} ({time.perf_counter() - t0:.1f} s): median "
@@ -57,6 +59,7 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=None, help="OpenMP threads (default: OMP_NUM_THREADS)")
     ap.add_argument("--seeds", type=int, default=10, help="paper-ga over seeds 1..K against the paper (0: skip)")
     args = ap.parse_args(argv)
+    log_unless_terminal()  # progress lines where no bar can show
 
     sc = Scenario.paper()
     print(sc)
@@ -113,7 +116,7 @@ def main(argv=None) -> int:
         "before_after_ga.png": plot.comparison(ga),
     }
     for name, fig in figures.items():
-        fig.savefig(os.path.join(args.out, name), dpi=120)
+        plot.save(fig, os.path.join(args.out, name))  # 300-dpi PNG and a vector PDF beside it
     results = {m: r.to_dict() for m, r in runs.items()} | {"paper_ga_over_seeds": seeds}
     _core.write_file(os.path.join(args.out, "results.json"), json.dumps(results, indent=1).encode())
     print(f"figures and results.json written to {args.out}/")

@@ -43,6 +43,7 @@ from . import _core, plot
 from .ensemble import ensemble
 from .optimize import Optimizer, optimize
 from .optimize_result import _json_safe
+from .progress import log_unless_terminal
 from .renamed import Statistics
 from .scenario import Scenario
 from .simulation import simulate
@@ -212,7 +213,7 @@ def _budgets(args, variant: str) -> tuple[int, int, int, int]:
 def _save(out: str, results: dict, name: str, figures: Mapping[str, Any]) -> None:
     os.makedirs(out, exist_ok=True)
     for file, fig in figures.items():
-        fig.savefig(os.path.join(out, file), dpi=120)
+        plot.save(fig, os.path.join(out, file))  # 300-dpi PNG and a vector PDF beside it
     _core.write_file(os.path.join(out, name), json.dumps(_json_safe(results), indent=1).encode())
     print(f"{', '.join(figures)} and {name} written to {out}/")
 
@@ -336,6 +337,7 @@ def main(argv=None) -> int:
     except _BadInput as e:
         print(f"python -m swarmc.robust: error: {e}", file=sys.stderr)
         return BAD_INPUT
+    log_unless_terminal()  # progress lines where no bar can show
     t0 = time.perf_counter()
     try:
         if args.variant in ("paper", "both"):

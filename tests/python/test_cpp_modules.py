@@ -12,8 +12,6 @@ INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
 # Each a set of modules that reach each other by their includes (docs/architecture.md: left to untie).
 KNOWN_CIRCLES = [
-    {"analysis/evaluate", "analysis/robust"},
-    {"optimize/checkpoint", "optimize/optimizer"},
 ]
 
 

@@ -3,6 +3,7 @@
 #include "swarmc/scenario/optimizer_methods.hpp"
 #include "swarmc/base/output_file.hpp"
 #include "swarmc/analysis/robust.hpp"
+#include "swarmc/optimize/active_set.hpp"
 #include "swarmc/scenario/uncertainty.hpp"
 
 #include <algorithm>
@@ -230,12 +231,19 @@ OptimizeReport evaluate_report(const Optimizer& opt, const Problem& problem, std
   report.initial = problem.evaluate(problem.space().initial);
   const Candidate& best = opt.best();
   if (std::isfinite(best.violation)) report.optimum = problem.evaluate(best.x);
-  if (!best.x.empty()) {
-    const auto start = std::chrono::steady_clock::now();
-    report.validation = validate_optimum(problem, best.x, threads);
-    report.validation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
+  if (!best.x.empty()) validate_into(report, problem, best.x, threads);
   return report;
+}
+
+void validate_into(OptimizeReport& report, const Problem& problem, const std::vector<double>& x, int threads) {
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    report.validation = validate_optimum(problem, x, threads);
+  } catch (const SimulationInterrupted&) {
+    report.validation.reset();
+    report.validation_interrupted = true;
+  }
+  report.validation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s) {
@@ -257,6 +265,23 @@ nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s) {
           {"fuel", s.fuel},
           {"violation", s.violation}};
 }
+
+namespace {
+
+nlohmann::ordered_json active_bounds_json(const SearchSpace& space, const std::vector<double>& x) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const ActiveBound& b : active_bounds(space, x))
+    out.push_back({{"name", b.name}, {"side", b.upper ? "upper" : "lower"}, {"value", b.value}});
+  return out;
+}
+
+nlohmann::ordered_json active_constraints_json(const Observables& o, const Scenario& s) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const ActiveConstraint& a : active_constraints(o, s)) out.push_back({{"name", a.name}, {"margin", a.margin}});
+  return out;
+}
+
+}  // namespace
 
 nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& problem, const OptimizeReport& report) {
   const Scenario& scenario = problem.scenario();
@@ -284,6 +309,12 @@ nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& proble
           {"feasible", best.feasible()},
           {"violation", best.violation},
           {"margins", margins(report.optimum)},
+          {"active_bounds", active_bounds_json(space, best.x)},
+          // A robust optimum's observables are the worst sample's, which the chance constraint lets
+          // violate: what binds it is the chance constraint (robust.training), so none are listed.
+          {"active_constraints", report.optimum.failed || problem.robust()
+                                     ? nlohmann::ordered_json::array()
+                                     : active_constraints_json(report.optimum.observables, scenario)},
           {"initial_fuel", number_or_null(initial.fitness, !initial.failed)},
           {"initial_violation", number_or_null(initial.violation, !initial.failed)},
           {"initial_margins", margins(initial)},
@@ -293,7 +324,7 @@ nlohmann::ordered_json optimize_json(const Optimizer& opt, const Problem& proble
           {"nfail", opt.failures()},
           {"failure", string_or_null(report.first_failure)},
           {"converged", opt.converged()},
-          {"message", opt.message()},
+          {"message", opt.message() + (report.validation_interrupted ? kValidationInterrupted : "")},
           {"seconds", report.seconds},
           {"robust", robust_json(scenario.optimizer.robust, report.optimum)},
           {"validation", validation_json(report, scenario)},
