@@ -80,10 +80,11 @@ target_link_libraries(swarmc_model PRIVATE swarmc_field_kernel)
 # scenario: the scenario, its file and keys, validated into the model's types.
 swarmc_layer(scenario model
   scenario/toml_reader.cpp scenario/parameters.cpp scenario/fuel_metric.cpp scenario/collision_model.cpp
-  scenario/optimizer_methods.cpp scenario/scenario_keys.cpp scenario/obstacle_field.cpp
+  scenario/optimizer_methods.cpp scenario/scenario_keys.cpp scenario/obstacle_keys.cpp scenario/obstacle_field.cpp
   scenario/shaped_keys.cpp scenario/uncertainty_keys.cpp scenario/robust_keys.cpp scenario/launch_positions.cpp
-  scenario/output_times.cpp scenario/scenario.cpp scenario/scenario_file.cpp scenario/run_budget.cpp
-  scenario/solver_options.cpp scenario/uncertainty.cpp)
+  scenario/output_times.cpp scenario/scenario.cpp scenario/scenario_toml.cpp scenario/scenario_validation.cpp
+  scenario/scenario_file.cpp scenario/run_budget.cpp
+  scenario/search_cutoffs.cpp scenario/solver_options.cpp scenario/uncertainty.cpp)
 target_link_libraries(swarmc_scenario PUBLIC tomlplusplus::tomlplusplus)
 
 # simulate: one run (CVODES, the observables, contacts) and batches of runs.
@@ -98,7 +99,7 @@ target_link_libraries(swarmc_sundials_kernels PUBLIC SUNDIALS::nvecserial_shared
 swarmc_layer(simulate scenario
   simulate/observables.cpp simulate/cvodes_system.cpp simulate/step_polynomial.cpp simulate/approach_tracker.cpp
   simulate/encounter_guard.cpp simulate/contact_watch.cpp simulate/craft_loss.cpp simulate/simulate.cpp
-  simulate/batch.cpp)
+  simulate/parallel_jobs.cpp simulate/batch.cpp)
 target_link_libraries(swarmc_simulate
   PRIVATE swarmc_sundials_kernels
   PUBLIC SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
