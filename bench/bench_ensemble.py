@@ -4,7 +4,7 @@ split over 2 independent processes, in the same run.
 
     python3 bench/bench_ensemble.py [--samples 256] [--rounds 3]
 
-The paper scenario with issue 13's dispersions (launch 0.02 m, obstacle
+The paper scenario with the stochastic paper's dispersions (launch 0.02 m, obstacle
 positions 0.5 m, obstacle velocities 0.02 m/s). The sequential baseline
 simulates the pre-built sample scenarios with two output samples (the
 least simulate() takes; output samples do not change the steps), so both do

@@ -1,4 +1,4 @@
-"""The paper's swarm through a drawn field of ring particles (issue 14): box
+"""The paper's swarm through a drawn field of ring particles: box
 [8, 80] x [-30, 30]^2, radii 0.05-1.0 m with n(R) ~ R^-3, C = 2, L = 1, static.
 
     python3 bench/bench_fields.py [--counts 1000 2000 10000 100000] [--fly-through 100000]

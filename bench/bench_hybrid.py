@@ -26,7 +26,7 @@ import numpy as np
 import swarmc
 
 PENALTY = 1e3
-# The DE setting kept (BENCHMARKS.md 7f): few members (28 for 7 parameters), many
+# The DE setting kept (BENCHMARKS.md#bench-hybrid): few members (28 for 7 parameters), many
 # generations (70 in 2,000 simulations), greedy mutation about the best.
 DE_POPSIZE, DE_STRATEGY, DE_INIT, DE_RECOMBINATION = 4, "best1bin", "sobol", 0.7
 

@@ -1,4 +1,4 @@
-"""A plain numpy + scipy.integrate.solve_ivp implementation of MODEL.md
+"""A plain numpy + scipy.integrate.solve_ivp implementation of docs/model.md
 (sections 1-3), written the way a user would: vectorised over craft pairs,
 with the exact acceleration from the analytic derivative of each radial term.
 

@@ -5,7 +5,7 @@
 # (the long numerical checks tagged [slow] are left to the plain build). It is
 # opt-in: on two idle cores that build costs about 8.7 minutes and its run 1,
 # beside the 7.5 of the rest, and the command must stay well under 15
-# (BENCHMARKS.md 8b has the cheaper variants measured; none fits).
+# (BENCHMARKS.md#bench-sanitizer has the cheaper variants measured; none fits).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh

@@ -1,5 +1,5 @@
 // swarmc_cli ensemble: samples of a scenario's [uncertainty] simulated and
-// summarised (MODEL.md section 7), or one sample exported as a scenario file.
+// summarised (docs/model.md#model-uncertainty), or one sample exported as a scenario file.
 #include <cstdio>
 #include <iostream>
 #include <memory>

@@ -1,4 +1,4 @@
-"""Ensembles: a scenario's dispersions sampled and simulated (MODEL.md section 7).
+"""Ensembles: a scenario's dispersions sampled and simulated (docs/model.md#model-uncertainty).
 
     sc = swarmc.Scenario.paper().replace(uncertainty={"samples": 256, "launch_position": 0.02,
                                                       "obstacle_position": 0.5, "obstacle_velocity": 0.02})

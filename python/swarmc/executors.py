@@ -39,7 +39,7 @@ __all__ = ["Chunk", "run_chunk", "SchedulerLost", "ChunkTimeout", "DEFAULT_CHUNK
 
 # Candidates a chunk by default: with 64-candidate generations on two
 # single-threaded workers, 8 a chunk balanced uneven simulation times and kept
-# the per-task overhead small (bench/bench_dask.py, BENCHMARKS.md).
+# the per-task overhead small (bench/bench_dask.py, BENCHMARKS.md#bench-dask).
 DEFAULT_CHUNK_SIZE = 8
 
 # Test hook: when set (in the process that runs the chunk: for Dask, through

@@ -5,7 +5,7 @@
     pop = pg.population(prob, size=20, seed=1, b=pg.bfe(pg.member_bfe()))
     pop = pg.algorithm(pg.sga(gen=50)).evolve(pop)
 
-The problem is the scenario's (MODEL.md section 5): the decision vector is
+The problem is the scenario's (docs/model.md#model-optimisation): the decision vector is
 the free parameters of ``[optimizer.bounds]`` in their canonical order, the
 objective the total fuel, and one inequality constraint ``violation <= 0``.
 A failed simulation has infinite fuel and violation.
@@ -81,7 +81,7 @@ class SwarmFuelProblem:
 
     def gradient(self, x):
         """The exact gradient of [fuel, violation] (pygmo's dense layout: d fuel / dx, then
-        d violation / dx), by one sensitivity run (MODEL.md section 10). The violation's is the
+        d violation / dx), by one sensitivity run (docs/model.md#model-sensitivities). The violation's is the
         sum over the violated constraints of their excess's gradient (0 where all hold)."""
         at = _SensitivityPoint(self.scenario, self.names, x, self.max_steps)
         dv = np.zeros(len(self.names))
@@ -108,7 +108,7 @@ class SwarmFuelProblem:
 
     def get_extra_info(self):
         """What the objective and the constraint are."""
-        return "objective: total fuel (the scenario's metric); constraint: MODEL.md section 5 violation <= 0"
+        return "objective: total fuel (the scenario's metric); constraint: docs/model.md#model-optimisation violation <= 0"
 
     # pickling: the C++ problem is rebuilt from the scenario's TOML
     def __getstate__(self):

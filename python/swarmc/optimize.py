@@ -1,4 +1,4 @@
-"""Optimisation of the guidance parameters for fuel (MODEL.md section 5).
+"""Optimisation of the guidance parameters for fuel (docs/model.md#model-optimisation).
 
     res = swarmc.optimize(swarmc.Scenario.paper(), "paper-ga", seed=3)
     res.x, res.fun, res.feasible, res.history
@@ -166,7 +166,7 @@ def optimize(
 
     method: ``"ga"`` (real-coded GA, the default), ``"paper-ga"`` (the
     paper's binary GA) or ``"hybrid"`` (the ga for ``ga_fraction`` of the
-    budget, then NLopt's SLSQP with exact gradients, MODEL.md section 10,
+    budget, then NLopt's SLSQP with exact gradients, docs/model.md#model-sensitivities,
     from its best distinct points, ``local_runs`` at most, ``local_parallel``
     of them side by side; each gradient point is one sensitivity run and one
     simulation of the budget, each local generation the searches' points;
@@ -207,7 +207,7 @@ def optimize(
     uninterrupted run gives (the wall times apart); made for another run, it
     is refused with a ``CheckpointError`` (a ValueError) naming what differs.
     robust: robust optimisation under the scenario's ``[uncertainty]``
-    (MODEL.md section 7): a dict of ``[optimizer.robust]`` keys
+    (docs/model.md#model-uncertainty): a dict of ``[optimizer.robust]`` keys
     (``objective`` "mean", "quantile" or "cvar", ``alpha``, ``samples``,
     ``chance``, ``validation_samples``) merged over the scenario's table
     (``{}`` or True: the defaults), or False for a nominal run of a scenario

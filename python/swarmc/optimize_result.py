@@ -27,7 +27,7 @@ class OptimizeResult:
     Every key of its record (:meth:`to_dict`, the same keys as ``swarmc_cli
     optimize --json``: one serialisation, in the engine) is an attribute:
     ``x`` (dict name -> value) and ``fun`` (its total fuel, by the
-    scenario's metric), ``feasible`` and ``violation`` (MODEL.md section 5),
+    scenario's metric), ``feasible`` and ``violation`` (docs/model.md#model-optimisation),
     ``margins`` (the optimum's margin a constraint, >= 0 holds),
     ``initial_fuel``, ``initial_violation``, ``initial_margins`` and
     ``initial_failure`` (the scenario's own parameters; the fuel is None and
@@ -52,7 +52,7 @@ class OptimizeResult:
     (simulations so far: a repeated candidate is looked up, not simulated
     again) and wall ``seconds``.
 
-    A robust run (``robust=`` or ``[optimizer.robust]``, MODEL.md section 7)
+    A robust run (``robust=`` or ``[optimizer.robust]``, docs/model.md#model-uncertainty)
     judges each candidate by its training samples: ``fun``, ``initial_fuel``
     and the history's fitnesses are the objective over them, ``margins`` the
     worst sample's, ``nfev`` counts every training simulation. ``robust``

@@ -7,7 +7,7 @@ GA (``paper-ga``) and with swarmc's real-coded GA (``ga``), re-simulates
 both optima, prints a table (fuel before and after, the cut, generations,
 simulations, constraint margins, wall time) and writes the figures. Then the
 paper's GA over seeds 1..K (default 10): the median run against the paper's
-(71 generations, about half the fuel; MODEL.md section 5).
+(71 generations, about half the fuel; docs/model.md#model-optimisation).
 """
 
 from __future__ import annotations

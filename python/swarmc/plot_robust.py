@@ -1,4 +1,4 @@
-"""Figures of robust optimisation (MODEL.md section 7), exported by :mod:`swarmc.plot`:
+"""Figures of robust optimisation (docs/model.md#model-uncertainty), exported by :mod:`swarmc.plot`:
 the out-of-sample fuel and violations of optima under the same dispersions,
 and the nominal against the robust optimum's flight."""
 

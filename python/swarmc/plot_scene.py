@@ -1,6 +1,6 @@
 """What a scenario holds, as every figure of flights draws it: the craft's
 colours and the obstacles, explicit ones and the particles of its obstacle
-fields (MODEL.md section 8), each at its radius.
+fields (docs/model.md#model-obstacle-fields), each at its radius.
 
 Colours: up to ``MAX_CYCLE_COLORS`` craft take the default colour cycle, one
 colour each; more take ``CRAFT_COLORMAP`` by craft number (from 0, as in the
@@ -117,7 +117,7 @@ def particles(result) -> Particles:
 
 
 def formation_target(result, points: int = 181) -> list[np.ndarray]:
-    """The formation's target set where the flight ends (MODEL.md section 3), as polylines (P, 3):
+    """The formation's target set where the flight ends (docs/model.md#model-observables), as polylines (P, 3):
     the ring of radius r about the axis k = (a, b, c) through the leader c(t_end) = c_0 + u_c t_end;
     for k = 0 the sphere of radius r, as its three great circles in the coordinate planes (each
     view's outline of it)."""

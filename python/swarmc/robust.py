@@ -4,8 +4,8 @@
                             [--ring-samples S] [--ring-budget N] [--chance P] [--seed N] [--threads N] [--quick]
 
 The paper scenario with launch positions dispersed by 0.02 m per axis,
-obstacle positions by 0.5 m and obstacle velocities by 0.02 m/s (MODEL.md
-section 7). It optimises the nominal problem with ``ga`` (2,000
+obstacle positions by 0.5 m and obstacle velocities by 0.02 m/s (docs/model.md
+#model-uncertainty). It optimises the nominal problem with ``ga`` (2,000
 simulations, as ``python -m swarmc.paper``) and the robust one (``ga``, the
 mean fuel over S training samples, chance 0.05, within N simulations),
 validates the initial set and both optima on the same 500 independent
@@ -13,7 +13,7 @@ samples, prints the table (nominal fuel, out-of-sample mean and 90 %
 quantile, P(violation) with its 95 % Wilson interval, simulations, wall
 time), and writes results.json and the figures.
 
-The ring variant (issue 13's last job, MODEL.md sections 8 and 9) adds a
+The ring variant (the robust job's last variant, docs/model.md#model-obstacle-fields and #model-collisions) adds a
 slab of ring particles across the path (:data:`RING_FIELD`, drawn afresh in
 every sample), collisions model "lose" and max_lost = 0, so that a lost
 craft is a violation; its robust run trains on --ring-samples samples
@@ -67,7 +67,7 @@ BAD_INPUT, FAILED, INTERRUPTED = 2, 1, 130
 # (r <= 15), so no parameter set flies around it. Particles of C = 1.5,
 # L = 0.75 with q = 3 radii: at C = 1, L = 0.5 they barely deflect a craft, so
 # no parameter set keeps losses rare; at C = 2 the soft formations the fuel
-# favours lose none, so there is no risk to design against (BENCHMARKS.md 7e).
+# favours lose none, so there is no risk to design against (BENCHMARKS.md#bench-robust).
 # Sparse enough that a simulation costs a few paper simulations.
 RING_FIELD = {"count": 50, "box_min": [30.0, -20.0, -20.0], "box_max": [38.0, 20.0, 20.0],
               "radius_min": 0.05, "radius_max": 1.0, "q": 3.0, "C": 1.5, "L": 0.75, "seed": 1}
@@ -81,7 +81,7 @@ def stochastic_paper(seed: int = 1) -> Scenario:
 def ring_paper(seed: int = 1) -> Scenario:
     """:func:`stochastic_paper` flying through :data:`RING_FIELD` under collisions model
     "lose" with ``max_lost = 0``: its nominal flight is the field's own draw, every
-    ensemble sample draws the field afresh (MODEL.md section 7)."""
+    ensemble sample draws the field afresh (docs/model.md#model-uncertainty)."""
     return stochastic_paper(seed).replace(obstacle_fields=[RING_FIELD], collisions={"model": "lose"},
                                           constraints={"max_lost": 0})
 

@@ -36,7 +36,7 @@ def _merge(base: dict, update: Mapping) -> dict:
 
 
 class Scenario:
-    """A validated scenario (MODEL.md sections 4 and 6).
+    """A validated scenario (docs/model.md#model-paper-scenario and #model-scenario-file).
 
     Build one with :meth:`paper`, :meth:`load`, :meth:`from_toml`,
     :meth:`from_dict` or keywords (``Scenario(swarm={"count": 5})``; every
@@ -62,7 +62,7 @@ class Scenario:
     # --- construction -------------------------------------------------------
     @classmethod
     def paper(cls) -> "Scenario":
-        """The paper scenario (MODEL.md section 4); ``scenarios/paper.toml`` is the same as a file."""
+        """The paper scenario (docs/model.md#model-paper-scenario); ``scenarios/paper.toml`` is the same as a file."""
         return cls._wrap(_core.Scenario.paper())
 
     @classmethod

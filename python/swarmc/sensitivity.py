@@ -1,4 +1,4 @@
-"""Exact fuel and constraint gradients by CVODES forward sensitivities (MODEL.md section 10)."""
+"""Exact fuel and constraint gradients by CVODES forward sensitivities (docs/model.md#model-sensitivities)."""
 
 from __future__ import annotations
 

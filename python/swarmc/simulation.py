@@ -1,4 +1,4 @@
-"""Simulation: the CVODES integration and its observables (MODEL.md sections 2-3)."""
+"""Simulation: the CVODES integration and its observables (docs/model.md#model-fuel and #model-observables)."""
 
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ def fuel_unit(fuel_metric: str) -> str:
 
 
 class Loss(NamedTuple):
-    """A craft lost under collisions model ``"lose"`` (MODEL.md section 9):
+    """A craft lost under collisions model ``"lose"`` (docs/model.md#model-collisions):
     ``craft`` touched obstacle ``other`` (``cause == "obstacle"``) or craft
     ``other`` (``cause == "craft"``) at ``time`` [s], at ``position`` (3,)."""
 

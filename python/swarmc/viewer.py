@@ -15,7 +15,7 @@ particles (:func:`swarmc.plot_scene.particles`; one marker trace, its size
 growing with the radius; moving fields move with the frames), the losses
 (where and when each craft touched), and the formation target (the ring of
 radius r normal to the axis (a, b, c) around the moving centre, or the
-sphere when a = b = c = 0; MODEL.md section 1). Hovering a trajectory or a
+sphere when a = b = c = 0; docs/model.md#model-dynamics). Hovering a trajectory or a
 craft shows its index (from 0, as in the results), the time and its fuel so
 far (``result.fuel[:, k]``).
 
@@ -112,7 +112,7 @@ def _css(rgba) -> str:
 
 
 def _target_points(scenario, t: float) -> np.ndarray:
-    """The formation target at time t (MODEL.md section 1): the ring of radius r normal to
+    """The formation target at time t (docs/model.md#model-dynamics): the ring of radius r normal to
     k = (a, b, c) around c(t) = c_0 + u_c t, or (k = 0) the sphere as three great circles;
     rows of NaN between pieces."""
     p, m = scenario.potential, scenario.motion

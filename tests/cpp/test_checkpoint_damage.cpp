@@ -205,7 +205,7 @@ TEST_CASE("every damage to a checkpoint file is a CheckpointError naming what, n
 TEST_CASE("loading is linear: a 10,000-generation checkpoint resumes in seconds", "[checkpoint][slow]") {
   // ga with 16 candidates a generation, told analytic values: 10,000
   // generations hold about 145,000 simulated candidates, a 34 MB file. It
-  // loads in under a second on a 2-core machine (BENCHMARKS.md 7g); at the
+  // loads in under a second on a 2-core machine (BENCHMARKS.md#bench-checkpoint-load); at the
   // 0.8 ms a generation once measured for such files it would take 8 s.
   OptimizerSettings settings = small_settings("ga");
   settings.population = 16;

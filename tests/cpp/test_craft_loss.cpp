@@ -1,4 +1,4 @@
-// Collisions model "lose" (MODEL.md section 9): the keys, the constraint,
+// Collisions model "lose" (docs/model.md#model-collisions): the keys, the constraint,
 // losses against a 1-D quadrature, and no effect where nothing touches.
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -1,4 +1,4 @@
-// An ensemble's per-sample `lost` column (MODEL.md sections 7 and 9): each
+// An ensemble's per-sample `lost` column (docs/model.md#model-uncertainty and #model-collisions): each
 // row is its sample's own count of losses, the max_lost margin agrees, and
 // failed samples and runs without the "lose" model read as documented.
 #include <catch2/catch.hpp>

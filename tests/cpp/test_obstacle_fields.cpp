@@ -1,4 +1,4 @@
-// Drawn obstacle fields (MODEL.md section 8): the key table, the draw against
+// Drawn obstacle fields (docs/model.md#model-obstacle-fields): the key table, the draw against
 // its distributions, the launch exclusion, determinism, and the expanded
 // scenario simulating to the same bits.
 #include <catch2/catch.hpp>

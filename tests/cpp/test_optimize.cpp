@@ -345,7 +345,7 @@ TEST_CASE("the optimisers' defaults are the method table's", "[optimize]") {
       CHECK(got == expected);
     }
   CHECK(describe_default(find_optimizer_method("ga")->options[1]) == "1/n");
-  // paper-ga as MODEL.md section 5 (v2) states it.
+  // paper-ga as docs/model.md#model-optimisation (v2) states it.
   OptimizerSettings s;
   s.method = "paper-ga";
   const PaperGA pga(space, s);

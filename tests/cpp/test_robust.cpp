@@ -1,4 +1,4 @@
-// Robust optimisation (MODEL.md section 7): the candidate's statistics and
+// Robust optimisation (docs/model.md#model-uncertainty): the candidate's statistics and
 // violation rule on synthetic samples, the budget in simulations, determinism
 // at any thread count, and the validation against sample_scenario + simulate.
 #include <algorithm>

@@ -8,7 +8,7 @@
 
 using namespace swarmc;
 
-TEST_CASE("the packaged paper scenario is MODEL.md section 4", "[scenario]") {
+TEST_CASE("the packaged paper scenario is docs/model.md#model-paper-scenario", "[scenario]") {
   const Scenario s = load_scenario(SWARMC_PAPER_TOML);
   CHECK(to_toml(s) == to_toml(Scenario::paper()));
   REQUIRE(s.count() == 20);

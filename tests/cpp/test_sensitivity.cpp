@@ -1,5 +1,5 @@
 // The sensitivities against central differences of the fuel and the
-// observables (a check only, never the method: MODEL.md section 10).
+// observables (a check only, never the method: docs/model.md#model-sensitivities).
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <array>

@@ -26,7 +26,7 @@ SolverOptions tolerances(double rtol, double atol, Integrator m = Integrator::Au
   return o;
 }
 
-// MODEL.md section 3's formation error, written out apart from the engine:
+// docs/model.md#model-observables's formation error, written out apart from the engine:
 // with y = x - c(t_f), the distance to the ring sqrt((k.y)^2 + (|yn| - r)^2)
 // (k the unit axis, yn = y - (k.y) k), or to the sphere | |y| - r | when
 // k = 0; the largest over the craft.
@@ -49,7 +49,7 @@ double formation_error_at(const Scenario& s, const double* x, double t) {
 
 }  // namespace
 
-TEST_CASE("the formation error is MODEL.md's, recomputed from the final positions", "[simulate]") {
+TEST_CASE("the formation error is the model's, recomputed from the final positions", "[simulate]") {
   // The paper's axis, a tilted one and the sphere, each short of formed (an error of centimetres to metres).
   for (const Vec3& k : {Vec3(1, 0, 0), Vec3(0.8, 0.3, -0.2), Vec3(0, 0, 0)}) {
     INFO("k = " << k.transpose());

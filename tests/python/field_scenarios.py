@@ -1,4 +1,4 @@
-"""The obstacle field the tests fly the swarm through (MODEL.md section 8): a
+"""The obstacle field the tests fly the swarm through (docs/model.md#model-obstacle-fields): a
 power-law field of particles across the path of the default 20-craft swarm,
 as a scenario file's text and as a Scenario."""
 

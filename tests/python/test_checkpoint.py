@@ -1,4 +1,4 @@
-"""Checkpoints (issue 15, item 3): a run stopped or killed at any moment
+"""Checkpoints: a run stopped or killed at any moment
 resumes from its last generation and ends with the uninterrupted run's result
 and history, bit for bit (the wall times apart); a checkpoint made for another
 run, or damaged, is refused with a message that says why."""

@@ -1,5 +1,5 @@
 """Every integer flag of the command line is read by one checked parser
-(issue 24, item 2): a value out of range, or no integer at all, ends the
+a value out of range, or no integer at all, ends the
 command with exit 2 and one line naming the flag and the value as typed,
 where CLI11's own conversion clamped it to 2^63 - 1 and ran. The flags are
 read from each command's --help (the parser shows its values as INT)."""

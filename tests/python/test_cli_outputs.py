@@ -1,4 +1,4 @@
-"""Every output of a command is independent (issue 24, item 4): all of them
+"""Every output of a command is independent: all of them
 are checked before any work (given empty, a directory, not writable, or the
 same file as another -> exit 2 and one line), and after the work one that
 cannot be written is reported (exit 1) while the others are still written.

@@ -1,5 +1,5 @@
 """The command line refuses bad output paths and thread counts before any
-work, writes files whole, and stops cleanly on Ctrl-C (issue 11)."""
+work, writes files whole, and stops cleanly on Ctrl-C."""
 
 import json
 import os

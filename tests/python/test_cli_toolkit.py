@@ -1,4 +1,4 @@
-"""swarmc_cli's toolkit flags (issue 12): --set, --outputs, --max-steps, --bounds,
+"""swarmc_cli's toolkit flags: --set, --outputs, --max-steps, --bounds,
 --save-scenario, --csv, and the provenance of its JSON."""
 
 import json

@@ -1,4 +1,4 @@
-"""Collisions model "lose" (MODEL.md section 9): loss times against an
+"""Collisions model "lose" (docs/model.md#model-collisions): loss times against an
 independent event-driven reference (numpy field + scipy solve_ivp events),
 the work identity and fuel convergence with losses, thread independence,
 the optimisers, and what the results and the CLI show."""

@@ -1,6 +1,5 @@
 """Encounters the integration must not step over, geometry that must not hang,
-attraction between craft, and Ctrl-C during a simulation (issue 11, items 1,
-6, 7 and 10)."""
+attraction between craft, and Ctrl-C during a simulation."""
 import signal
 import subprocess
 import sys
@@ -46,7 +45,7 @@ def test_moving_obstacle_at_default_tolerances_matches_the_tight_reference(speed
 
 
 @pytest.mark.parametrize("position, velocity", [
-    ([30.0, 13.0, 9000.0], [0.0, 0.0, -300.0]),   # issue 11's reproducer
+    ([30.0, 13.0, 9000.0], [0.0, 0.0, -300.0]),   # the reported reproducer
     ([50.0, 13.0, 15000.0], [0.0, 0.0, -300.0]),  # the same, late: was stepped over at default tolerances
     ([50.0, 13.0, 50000.0], [0.0, 0.0, -1000.0]),  # was stepped over even at rtol 1e-12
 ])

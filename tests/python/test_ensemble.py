@@ -1,4 +1,4 @@
-"""Ensembles (MODEL.md section 7): samples are pure functions of (seed, s),
+"""Ensembles (docs/model.md#model-uncertainty): samples are pure functions of (seed, s),
 exports reproduce their rows, and every statistic agrees with numpy/scipy."""
 
 import json

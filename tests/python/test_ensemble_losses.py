@@ -1,4 +1,4 @@
-"""An ensemble's per-sample ``lost`` column (MODEL.md sections 7 and 9): each
+"""An ensemble's per-sample ``lost`` column (docs/model.md#model-uncertainty and #model-collisions): each
 row is len(simulate(that sample).lost), it agrees with the max_lost margin,
 is 0 without the "lose" model and NaN for a failed sample, and it travels
 through JSON, pickles, the CLI and executors unchanged."""
@@ -41,7 +41,7 @@ def test_each_row_is_its_sample_s_own_losses(losing):
     assert losing.lost.dtype == float and losing.lost.shape == (10,)
     for s in range(losing.samples):
         assert losing.lost[s] == len(swarmc.simulate(losing.scenario(s)).lost), s
-    # The max_lost margin is max_lost - lost (MODEL.md section 9).
+    # The max_lost margin is max_lost - lost (docs/model.md#model-collisions).
     np.testing.assert_array_equal(losing.lost, 1 - losing.margins["max_lost"])
     assert (losing.lost == 0).any() and (losing.lost >= 1).any()  # the column varies
     two = swarmc.ensemble(grazing_obstacles(), threads=2, progress=False)

@@ -1,4 +1,4 @@
-"""The executor itself failing under optimize (issue 24 item 7), on a real Dask
+"""The executor itself failing under optimize, on a real Dask
 LocalCluster of worker processes: a cluster closed mid-generation, a chunk
 whose result is malformed, a chunk that never returns (timeout=, and Ctrl-C
 without one). The hooks below run on the workers (this module is importable

@@ -1,4 +1,4 @@
-"""method = "hybrid": the GA, then SLSQP with exact gradients (issue 16, item 2)."""
+"""method = "hybrid": the GA, then SLSQP with exact gradients."""
 
 import json
 import subprocess

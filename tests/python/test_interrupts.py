@@ -9,7 +9,7 @@ the time, else to the end of the process.
 
 The engine asks for Ctrl-C every 20 ms of a simulation and hands the stop to
 every thread (simulate/batch.hpp): stopping takes a few tens of ms on an idle
-machine (BENCHMARKS.md 7h). The bound leaves room for a loaded CI machine; a
+machine (BENCHMARKS.md#bench-interrupt). The bound leaves room for a loaded CI machine; a
 check once every tenth of the samples (the earlier ensembles) took 4 s to
 react to 3,000 samples and never to 100,000 within the bound."""
 

@@ -1,4 +1,4 @@
-"""The Python package's layers (issue 22): import-linter's layers contract in
+"""The Python package's layers: import-linter's layers contract in
 pyproject.toml holds over this tree's python/swarmc (no module imports upward
 or across a layer, so there is no import cycle), and the check fails on an
 upward import, so that it can catch one."""

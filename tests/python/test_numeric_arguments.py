@@ -1,5 +1,5 @@
 """Every numeric argument of the bindings goes through one conversion, before
-the GIL is released (issue 24, item 1): Python ints and numpy integers alike
+the GIL is released: Python ints and numpy integers alike
 (and floats, for a real argument); bools, strings, floats for an integer and
 values beyond 64 bits refused with TypeError/ValueError naming the argument.
 

@@ -1,4 +1,4 @@
-"""Drawn obstacle fields and the obstacle index (MODEL.md section 8, issue 14)."""
+"""Drawn obstacle fields and the obstacle index (docs/model.md#model-obstacle-fields)."""
 import json
 import subprocess
 
@@ -92,7 +92,7 @@ def test_obstacle_search_options_are_checked():
     assert swarmc.simulate(swarmc.Scenario.paper(), outputs=2).stats["obstacle_search"] == "all"
 
 
-# --- fields in ensembles (MODEL.md section 7: drawn afresh in every sample) ---
+# --- fields in ensembles (docs/model.md#model-uncertainty: drawn afresh in every sample) ---
 
 MASK = (1 << 64) - 1
 

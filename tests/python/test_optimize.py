@@ -38,7 +38,7 @@ def test_reported_fuel_is_the_fuel_of_x(paper_ga):
     assert fresh.total_fuel == res.fun == res.result.total_fuel
     assert fresh.feasible and res.result.feasible
     assert res.cut == pytest.approx(1 - res.fun / fresh.total_fuel * fresh.total_fuel / res.initial.total_fuel)
-    assert res.cut > 0.3  # the paper-ga cut measured on seed 1 is 37.5% (BENCHMARKS.md)
+    assert res.cut > 0.3  # the paper-ga cut measured on seed 1 is 37.5% (BENCHMARKS.md#bench-optimisers)
     # Bounds hold.
     for name, (lo, hi) in swarmc.Scenario.paper().optimizer["bounds"].items():
         assert lo <= res.x[name] <= hi
@@ -141,7 +141,7 @@ def test_an_infinite_fitness_is_a_failed_candidate():
 
 
 def test_paper_ga_tolerance_follows_model_v2():
-    """MODEL.md v2: tolerance 1e-6, so the population is not called equally fit
+    """docs/model.md#model-paper-ga: tolerance 1e-6, so the population is not called equally fit
     while low-order bit flips still change the fuel (seed 2 stops after 7
     generations with v1's 1e-3; over seeds 1-10 no 1e-3 run went past 24)."""
     res = swarmc.optimize(swarmc.Scenario.paper(), "paper-ga", seed=2, progress=False)

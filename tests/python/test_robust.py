@@ -1,4 +1,4 @@
-"""Robust optimisation (MODEL.md section 7) from Python: optimize(robust=...),
+"""Robust optimisation (docs/model.md#model-uncertainty) from Python: optimize(robust=...),
 its budget in simulations, determinism at any thread count, the validation
 statistics against numpy over its own samples, and the job's --quick run
 (both variants), the ring variant's scenario, its samples and its losses."""
@@ -139,7 +139,7 @@ def test_the_ring_scenario_validates_and_its_field_clears_the_launch():
     centres = np.array([o["position"] for o in particles])
     radii = np.array([o["radius"] for o in particles])
     gaps = np.linalg.norm(centres[:, None, :] - sc.positions[None, :, :], axis=2) - radii[:, None]
-    assert gaps.min() > sc.to_dict()["swarm"]["radius"]  # MODEL.md section 8: no sphere R + rho holds a launch
+    assert gaps.min() > sc.to_dict()["swarm"]["radius"]  # docs/model.md#model-obstacle-fields: no sphere R + rho holds a launch
     # Wider than any formation within the bounds: no parameter set flies around the slab.
     assert swarmc.robust.RING_FIELD["box_max"][1] > sc.to_dict()["optimizer"]["bounds"]["r"][1] + 1
 

@@ -60,7 +60,7 @@ def n200():
     # 200 craft settled on a dense ring (6 m outside the launch circle, the
     # obstacles 0.5 m to 1 m inside it, as scaled(200) was before it kept the
     # ring's spacing): a stiff test of the pair search. 20 s: the swarm's fuel
-    # is well conditioned there (after ~30 s small perturbations grow; BENCHMARKS.md).
+    # is well conditioned there (after ~30 s small perturbations grow; BENCHMARKS.md#bench-scale).
     sc = swarmc.Scenario.scaled(200)
     launch_r = sc.to_dict()["swarm"]["launch"]["radius"]
     obstacles = []

@@ -1,4 +1,4 @@
-"""swarmc.sensitivity and swarmc_cli gradient (issue 16): the exact gradients
+"""swarmc.sensitivity and swarmc_cli gradient: the exact gradients
 against central differences of swarmc.simulate, and the API around them."""
 
 import json

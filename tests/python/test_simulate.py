@@ -85,7 +85,7 @@ def test_numpy_baseline_acceleration_by_complex_step():
     x, t = rng.normal(size=(6, 3)) * 5, 2.3
     v, a = m.velocity_and_acceleration(t, x)
 
-    def field(xc, tc):  # the field on complex inputs, written from MODEL.md directly
+    def field(xc, tc):  # the field on complex inputs, written from docs/model.md directly
         p, k = m.p, m.k
         y = xc - (m.c0 + m.u_c * tc)
         norm = lambda w: np.sqrt(np.sum(w * w, axis=-1))

@@ -1,4 +1,4 @@
-"""The researcher's toolkit (issue 12): batches, sweeps, saved results, pickling, provenance."""
+"""The researcher's toolkit: batches, sweeps, saved results, pickling, provenance."""
 
 import copy
 import json

@@ -1,5 +1,5 @@
 // The field's exact derivatives with respect to its section-5 parameters
-// (MODEL.md section 10), on dual numbers over the templated field.
+// (docs/model.md#model-sensitivities), on dual numbers over the templated field.
 #pragma once
 
 #include <cstddef>
@@ -47,8 +47,8 @@ class FieldSensitivity {
   // dv = dv/dp_k: a second derivative of the field, by nested dual numbers.
   void acceleration_derivative(std::size_t k, double t, const double* x, const double* v, const double* s,
                                const double* dv, double* out);
-  // The derivative by p_k of craft i's formation distance at t (MODEL.md
-  // section 3), its position x_i moving by s_i.
+  // The derivative by p_k of craft i's formation distance at t (docs/model.md
+  // #model-observables), its position x_i moving by s_i.
   double formation_distance_derivative(std::size_t k, double t, const double* x_i, const double* s_i) const;
 
  private:

@@ -319,7 +319,7 @@ std::vector<std::size_t> parameter_indices(const std::vector<std::string>& wrt) 
 // sensitivities, whose new column is then whatever the memory held (runs
 // differ from one call to the next) and which an order decrease leaves
 // unadjusted. Elsewhere Adams repeats bit for bit, takes fewer steps than BDF
-// and solves no linear systems (BENCHMARKS.md 7c).
+// and solves no linear systems (BENCHMARKS.md#bench-sensitivity).
 SolverOptions sensitivity_options(const SolverOptions& options, const Scenario& scenario) {
   if (options.integrator == Integrator::Adams && delta_v_wanted(scenario))
     throw std::invalid_argument(

@@ -1,4 +1,4 @@
-// The work's exact gradient without integrating a jump (MODEL.md section 10),
+// The work's exact gradient without integrating a jump (docs/model.md#model-sensitivities),
 // from the identity W_i = m * (total variation of E_i = |v_i|^2 / 2 over [0, t_f]).
 //
 // Why it holds: g_i = a_i . v_i = dE_i/dt, so between consecutive zeros

@@ -19,7 +19,7 @@
 namespace swarmc {
 namespace {
 
-// The level of an ensemble's fuel quantile and CVaR in its reports (MODEL.md section 7).
+// The level of an ensemble's fuel quantile and CVaR in its reports (docs/model.md#model-uncertainty).
 constexpr double kEnsembleAlpha = 0.9;
 
 // A closest approach's two indices, or null when there was nothing to measure.

@@ -54,7 +54,7 @@ inline void from_axes(const double* axes, std::size_t stride, std::size_t lo, st
 // a[k] = scale * exp(a[k]) for k in [0, len), a aligned for the widest packet
 // and with room for len rounded up to 8 (the rest is overwritten). With glibc's
 // vector math library every element takes the same vector path, whatever the
-// block's length and alignment (BENCHMARKS.md compares it with Eigen's exp);
+// block's length and alignment (BENCHMARKS.md#bench-build compares it with Eigen's exp);
 // otherwise Eigen's exp.
 inline void scaled_exp(double* a, std::size_t len, double scale) {
 #if defined(SWARMC_USE_LIBMVEC_EXP)

@@ -127,7 +127,7 @@ const std::vector<OptimizerMethod>& optimizer_methods() {
           {"mutation_rate", DefaultKind::value, 0.01},
           {"elitism", DefaultKind::value, 1},
           {"max_generations", DefaultKind::value, 200},
-          // MODEL.md v2: with 1e-3 a low-order bit flip barely changes the fuel, so the
+          // docs/model.md#model-paper-ga: with 1e-3 a low-order bit flip barely changes the fuel, so the
           // population looks equally fit long before the paper's 71 generations.
           {"tolerance", DefaultKind::value, 1e-6},
           seed,
@@ -139,7 +139,7 @@ const std::vector<OptimizerMethod>& optimizer_methods() {
           {"elitism", DefaultKind::value, 1},
           {"tolerance", DefaultKind::value, 1e-3},
           // The GA is within 2 % of its final fuel after about 200 of 2,000 simulations;
-          // two searches side by side fill two cores (BENCHMARKS.md 7f).
+          // two searches side by side fill two cores (BENCHMARKS.md#bench-hybrid).
           {"ga_fraction", DefaultKind::value, 0.1},
           {"local_runs", DefaultKind::value, 2},
           {"local_parallel", DefaultKind::value, 2},

@@ -1,4 +1,4 @@
-// The [optimizer.robust] keys (MODEL.md section 7) and the robust objectives'
+// The [optimizer.robust] keys (docs/model.md#model-uncertainty) and the robust objectives'
 // names. Like [uncertainty], the table is optional as a whole (absent:
 // nominal optimisation); its keys are built for the RobustSettings struct and
 // lifted onto the scenario's optimizer.robust.

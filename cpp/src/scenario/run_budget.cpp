@@ -61,7 +61,7 @@ double pairs_within(const std::vector<double>& x, std::size_t n, double radius, 
   return count;
 }
 
-// Pairs among n craft spread evenly over the formation (MODEL.md section 2:
+// Pairs among n craft spread evenly over the formation (docs/model.md#model-fuel:
 // |y| -> r, and sigma -> 0 when k != 0), within `reach`.
 double formation_pairs(const Potential& p, double n, double reach) {
   const double all = n * std::max(n - 1, 0.0) / 2;

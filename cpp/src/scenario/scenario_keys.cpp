@@ -28,7 +28,7 @@ void add_potential_keys(std::vector<ScenarioKey>& keys) {
   const Scenario defaults;
   for (const ParameterInfo& p : parameter_table()) {
     if (p.key.rfind("potential.", 0) != 0) continue;
-    const std::string help = "potential parameter " + p.name + ": " + p.meaning + " (MODEL.md section 1)";
+    const std::string help = "potential parameter " + p.name + ": " + p.meaning + " (docs/model.md#model-dynamics)";
     ScenarioKey k = key_entry<Scenario>(p.key, "float", help, show(p.get(defaults) + 0.5));
     k.invalid_examples = domain_counterexamples(p.domain);
     const auto field = p.field;
@@ -139,7 +139,7 @@ std::vector<ScenarioKey> make_scenario_keys() {
 
   add_uncertainty_keys(keys);
 
-  ScenarioKey method = string_key<Scenario>("optimizer.method", "the optimiser (MODEL.md section 5)",
+  ScenarioKey method = string_key<Scenario>("optimizer.method", "the optimiser (docs/model.md#model-optimisation)",
                                             "\"paper-ga\"", [](auto& s) -> auto& { return s.optimizer.method; });
   method.invalid_examples = {"\"annealing\"", "1"};
   // The checks of every [optimizer] key depend on the method, so they live with the methods.

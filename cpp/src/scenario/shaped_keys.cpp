@@ -138,7 +138,7 @@ ScenarioKey obstacles_key() {
   // The paper's craft 0 starts at (0, 4, 0).
   k.invalid_examples = {"[{ position = [0.0, 4.0, 0.0] }]", "[{ L = 1.0 }]", "3"};
   // A craft that starts inside an obstacle (a negative clearance at t = 0,
-  // MODEL.md section 3's |x_im| - R_m - rho) is refused rather than flown: no
+  // docs/model.md#model-observables's |x_im| - R_m - rho) is refused rather than flown: no
   // flight starts inside a body, no parameter set can move it out (the launch
   // is not optimised), and under collisions model "lose" it would be lost at
   // t = 0, so that max_lost, not min_clearance, would judge it. Ensemble
@@ -165,7 +165,7 @@ ScenarioKey obstacles_key() {
 
 ScenarioKey obstacle_fields_key() {
   ScenarioKey k = array_of_tables_key<ObstacleFieldSpec>(
-      "obstacle_fields", "an obstacle field", "drawn fields of particles, one [[obstacle_fields]] table each (MODEL.md section 8)",
+      "obstacle_fields", "an obstacle field", "drawn fields of particles, one [[obstacle_fields]] table each (docs/model.md#model-obstacle-fields)",
       "[{ count = 4, seed = 2 }]", &obstacle_field_keys, [](auto& s) -> auto& { return s.obstacle_fields; });
   k.invalid_examples = {"[{ seed = 1 }]", "[{ count = 2, box_max = [8.0, 30.0, 30.0] }]", "3"};
   k.check = [check = std::move(k.check)](const Scenario& s, const std::string& key) {
@@ -234,7 +234,7 @@ ScenarioKey fuel_metric_key() {
 
 ScenarioKey collision_model_key() {
   ScenarioKey k = choice_key<Scenario>(
-      "collisions.model", "what a contact does (MODEL.md section 9)", collision_model_names(),
+      "collisions.model", "what a contact does (docs/model.md#model-collisions)", collision_model_names(),
       show_quoted(to_string(CollisionModel::Lose)), [](auto& s) -> auto& { return s.collision_model; },
       parse_collision_model, [](CollisionModel m) { return std::string(to_string(m)); });
   k.invalid_examples = {"\"bounce\"", "1"};

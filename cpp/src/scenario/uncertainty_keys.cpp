@@ -1,4 +1,4 @@
-// The [uncertainty] keys (MODEL.md section 7). The table is optional as a
+// The [uncertainty] keys (docs/model.md#model-uncertainty). The table is optional as a
 // whole: any of its keys (or an empty [uncertainty]) makes the scenario carry
 // one, with the remaining keys at their defaults; without it, none is written
 // or checked. Each key is built for the Uncertainty struct by the common

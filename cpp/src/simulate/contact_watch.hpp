@@ -1,4 +1,4 @@
-// Contacts under collisions model "lose" (MODEL.md section 9): the root
+// Contacts under collisions model "lose" (docs/model.md#model-collisions): the root
 // functions CVODES watches, the contacts at a root, and the dips inside a
 // step that its ends do not show.
 #pragma once

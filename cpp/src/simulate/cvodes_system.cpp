@@ -124,7 +124,7 @@ void attach_fixed_point(Sundials& sun, OdeSystem& system) {
   // The local error estimate is the corrector's correction, so iteration
   // error left by the default test (0.1 of the tolerance, made for Newton)
   // is taken for truncation error and forces more, shorter steps for no
-  // better fuel (BENCHMARKS.md).
+  // better fuel (BENCHMARKS.md#bench-integrators).
   check(CVodeSetNonlinConvCoef(sun.cvode, kFixedPointConvergence), "CVodeSetNonlinConvCoef", system);
 }
 

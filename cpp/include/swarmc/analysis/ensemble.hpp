@@ -1,4 +1,4 @@
-// An ensemble (MODEL.md section 7): samples 0..S-1 of a scenario's
+// An ensemble (docs/model.md#model-uncertainty): samples 0..S-1 of a scenario's
 // [uncertainty], simulated as one parallel batch, and their statistics.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Candidate evaluation for the optimisers (MODEL.md section 5): a parameter
+// Candidate evaluation for the optimisers (docs/model.md#model-optimisation): a parameter
 // vector becomes the scenario's total fuel and constraint violation; a batch
 // is evaluated in parallel with OpenMP, one CVODES instance per simulation.
 #pragma once

@@ -1,4 +1,4 @@
-// What evaluating a candidate gives (MODEL.md sections 5 and 7): the search
+// What evaluating a candidate gives (docs/model.md#model-optimisation and #model-uncertainty): the search
 // space of the free parameters, one candidate's outcome, and the statistics
 // of one parameter set over samples. evaluate.hpp evaluates; robust.hpp
 // reduces samples.
@@ -22,7 +22,7 @@ struct SearchSpace {
   std::size_t dimension() const { return names.size(); }
 };
 
-// One parameter set over an ensemble of samples (MODEL.md section 7; the
+// One parameter set over an ensemble of samples (docs/model.md#model-uncertainty; the
 // aggregation: robust.hpp). A failed sample counts as violating; its fuel
 // and violation are unknown, so the fuel statistics and mean_violation are
 // over the samples that ran.
@@ -41,7 +41,7 @@ struct SampleStatistics {
 
 // One candidate's outcome. A failed simulation is infeasible with infinite
 // violation (and infinite fitness); `error` says why it failed. A robust
-// candidate (MODEL.md section 7) fails when every one of its samples fails.
+// candidate (docs/model.md#model-uncertainty) fails when every one of its samples fails.
 struct Evaluation {
   double fitness = std::numeric_limits<double>::infinity();
   double violation = std::numeric_limits<double>::infinity();

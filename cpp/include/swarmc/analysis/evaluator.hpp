@@ -1,4 +1,4 @@
-// What evaluates an optimiser's batches (MODEL.md section 5): the engine's
+// What evaluates an optimiser's batches (docs/model.md#model-optimisation): the engine's
 // own OpenMP evaluator, or one that hands the batch elsewhere (a Python
 // executor through the bindings' trampoline) and may leave the gradients to
 // the local one. The driver (optimize/driver.hpp) asks nothing else of it.

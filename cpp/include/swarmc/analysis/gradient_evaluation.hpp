@@ -1,4 +1,4 @@
-// A candidate evaluated with its derivatives (MODEL.md section 10): one
+// A candidate evaluated with its derivatives (docs/model.md#model-sensitivities): one
 // sensitivity run gives the fuel, the observables and their gradients by the
 // problem's free parameters. What a gradient-based optimiser is told.
 #pragma once

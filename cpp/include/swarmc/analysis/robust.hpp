@@ -1,4 +1,4 @@
-// Robust candidates (MODEL.md section 7): a parameter set's samples reduced
+// Robust candidates (docs/model.md#model-uncertainty): a parameter set's samples reduced
 // to the statistics the feasibility rules compare (the optimum's
 // out-of-sample validation, evaluate.hpp's validate_optimum, reduces its
 // ensemble the same way).

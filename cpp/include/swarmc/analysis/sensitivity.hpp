@@ -1,5 +1,5 @@
 // Exact derivatives of the fuel and of the constraints' observables by the
-// section-5 parameters (MODEL.md section 10): CVODES forward sensitivities of
+// section-5 parameters (docs/model.md#model-sensitivities): CVODES forward sensitivities of
 // the state and of the fuel quadratures, with error control on both.
 #pragma once
 

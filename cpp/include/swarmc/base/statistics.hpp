@@ -1,4 +1,4 @@
-// Statistics over an ensemble's samples (MODEL.md section 7): the one home of
+// Statistics over an ensemble's samples (docs/model.md#model-uncertainty): the one home of
 // every ensemble statistic, for the ensembles and the robust optimiser.
 //
 // Non-finite values (a failed sample's fuel is NaN or infinite) are left

@@ -1,4 +1,4 @@
-// The velocity field of the swarm (MODEL.md section 1) and its exact derivatives.
+// The velocity field of the swarm (docs/model.md#model-dynamics) and its exact derivatives.
 //
 // velocity_field<S>() is the model written once, templated on the scalar: on
 // double it is the field, on Dual<double> it gives exact directional

@@ -1,4 +1,4 @@
-// The potential's parameters (MODEL.md sections 1 and 5), listed once: each
+// The potential's parameters (docs/model.md#model-dynamics and #model-optimisation), listed once: each
 // one's name, where the field keeps it, the field terms it enters, its domain
 // and its default bound. Everything else reads this list: the slots of
 // FieldParameters (model.hpp) and of the sensitivities, which terms are
@@ -52,7 +52,7 @@ struct ParameterEntry {
   int velocity_axis;          // which one (Field::velocity, u_c); -1 for a member of Potential
   unsigned terms;             // the FieldTerm bits of the terms that depend on it
   ParameterDomain domain;
-  std::optional<ParameterRange> default_bound;  // the paper's seven free parameters (MODEL.md section 5)
+  std::optional<ParameterRange> default_bound;  // the paper's seven free parameters (docs/model.md#model-optimisation)
   std::string_view meaning;                     // one line, for its key's help
 };
 

@@ -1,4 +1,4 @@
-// Where an optimum stands against its limits (MODEL.md section 5): the free
+// Where an optimum stands against its limits (docs/model.md#model-optimisation): the free
 // parameters at a bound of the search box, and the constraints it meets with
 // no room. An optimum at a bound may be held there by the box, not the
 // physics (widen the bound); one on a constraint has no margin for what was

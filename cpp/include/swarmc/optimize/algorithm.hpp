@@ -1,4 +1,4 @@
-// An optimisation method as the run sees it (MODEL.md section 5): it proposes
+// An optimisation method as the run sees it (docs/model.md#model-optimisation): it proposes
 // generations and learns from their outcomes; the Optimizer that owns it
 // (optimizer.hpp) keeps everything methods share: the budget, the
 // candidates simulated, the incumbent, the history and the random engine.

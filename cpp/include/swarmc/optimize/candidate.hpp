@@ -1,4 +1,4 @@
-// What an optimisation run is made of (MODEL.md section 5): a
+// What an optimisation run is made of (docs/model.md#model-optimisation): a
 // candidate and its outcome, the feasibility rules that order candidates,
 // and the record of one generation.
 #pragma once

@@ -1,4 +1,4 @@
-// The one optimisation driver (MODEL.md section 5): an optimiser asked and
+// The one optimisation driver (docs/model.md#model-optimisation): an optimiser asked and
 // told until it is done, its batches evaluated by an evaluator
 // (analysis/evaluator.hpp: here with OpenMP, or on a Python executor), the
 // checkpoint written after every generation and the caller told.

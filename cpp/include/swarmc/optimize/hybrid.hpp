@@ -2,7 +2,7 @@
 // theirs: a global method (the real-coded GA of ga.hpp, with hybrid's
 // options) for a share of the budget (ga_fraction of max_evaluations), then
 // SLSQP (NLopt, local_search.hpp) with the exact gradients of the fuel and of
-// the constraints (g <= 0, MODEL.md section 10) from the global phase's best
+// the constraints (g <= 0, docs/model.md#model-sensitivities) from the global phase's best
 // point and the next-best distinct members of its final population
 // (Algorithm::population()), up to local_runs searches while the budget
 // lasts; a search ends when SLSQP stops or its best feasible fuel has stalled.

@@ -1,4 +1,4 @@
-// An optimisation run and its ask/tell interface (MODEL.md section 5).
+// An optimisation run and its ask/tell interface (docs/model.md#model-optimisation).
 //
 //   while (!opt.done()) { auto xs = opt.ask(); ...evaluate xs...; opt.tell(fitness, violation); }
 //

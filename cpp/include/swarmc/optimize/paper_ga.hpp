@@ -1,4 +1,4 @@
-// The paper's genetic algorithm (MODEL.md section 5, method "paper-ga"):
+// The paper's genetic algorithm (docs/model.md#model-optimisation, method "paper-ga"):
 // B-bit binary genes, the two fittest as parents, single-point crossover on
 // the whole chromosome, bit-flip mutation, elitism k, stop when the
 // population is equally fit.

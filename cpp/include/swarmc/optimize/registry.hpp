@@ -13,7 +13,7 @@ namespace swarmc {
 
 using MethodFactory = std::function<std::unique_ptr<Algorithm>(const SearchSpace&, const OptimizerSettings&)>;
 
-// A run of the scenario's [optimizer] method with its options (MODEL.md section 5).
+// A run of the scenario's [optimizer] method with its options (docs/model.md#model-optimisation).
 // Throws ScenarioError for a method not in optimizer_methods().
 std::unique_ptr<Optimizer> make_optimizer(const SearchSpace& space, const OptimizerSettings& settings);
 

@@ -1,4 +1,4 @@
-// One entry of a key table (MODEL.md section 6): a key's path, type, help and
+// One entry of a key table (docs/model.md#model-scenario-file): a key's path, type, help and
 // examples, and how it is read, written and checked. Apart from the tables
 // themselves (scenario_keys.hpp, obstacle_keys.hpp), so that the builders of
 // entries and the tables built from them need not know each other.
@@ -16,7 +16,7 @@ namespace swarmc {
 
 // What a missing key means.
 enum class Presence {
-  Defaulted,  // the paper scenario's value (MODEL.md sections 4 and 6)
+  Defaulted,  // the paper scenario's value (docs/model.md#model-paper-scenario and #model-scenario-file)
   Optional,   // unset: the optimiser method's own default
   Required,   // must be given
 };

@@ -1,4 +1,4 @@
-// Drawn obstacle fields (MODEL.md section 8): a [[obstacle_fields]] table is
+// Drawn obstacle fields (docs/model.md#model-obstacle-fields): a [[obstacle_fields]] table is
 // a recipe for `count` particles, drawn deterministically from its seed.
 #pragma once
 
@@ -33,7 +33,7 @@ double power_law_radius(double lo, double hi, double q, double u);
 // craft radius) only. A particle whose sphere (R + craft_radius) contains a
 // launch position, or whose velocity exceeds kMaxSpeed on an axis, is redrawn;
 // after kMaxFieldRedraws redraws of one particle it throws ScenarioError naming `key`.
-// Particles may overlap one another (MODEL.md does not forbid it).
+// Particles may overlap one another (the model does not forbid it: docs/model.md#model-obstacle-fields).
 std::vector<Obstacle> draw_obstacle_field(const ObstacleFieldSpec& spec, const std::vector<Vec3>& launch,
                                           double craft_radius, const std::string& key = "obstacle_fields[0]");
 

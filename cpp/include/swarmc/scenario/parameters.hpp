@@ -1,5 +1,5 @@
-// The parameters that can be overridden by name and optimised (MODEL.md
-// section 5): the model's list (swarmc/model/parameter_list.hpp) with each
+// The parameters that can be overridden by name and optimised (docs/model.md
+// #model-optimisation): the model's list (swarmc/model/parameter_list.hpp) with each
 // one's scenario key, accessor and domain, from which parameter_names(),
 // get_parameter, set_parameter, default_bounds(), the [potential] keys and
 // the bounds checks are all derived.

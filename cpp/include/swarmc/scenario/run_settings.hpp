@@ -21,11 +21,11 @@ enum class ObstacleSearch { Auto, All, Cells };
 constexpr long kDefaultMaxSteps = 1'000'000;
 
 // Below this many craft, PairSearch::Auto computes all pairs: exact, and no
-// slower there (bench/bench_scale.py; the figures are in BENCHMARKS.md).
+// slower there (bench/bench_scale.py; BENCHMARKS.md#bench-scale).
 constexpr std::size_t kCellListCraft = 96;
 
 // From this many obstacles on, ObstacleSearch::Auto uses the index
-// (bench/bench_fields.py; the figures are in BENCHMARKS.md).
+// (bench/bench_fields.py; BENCHMARKS.md#bench-fields).
 constexpr std::size_t kObstacleIndexCount = 200;
 
 // What a run uses: each option where given, else the scenario's value, and

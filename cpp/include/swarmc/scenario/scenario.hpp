@@ -1,4 +1,4 @@
-// A scenario (MODEL.md sections 4 and 6): the swarm, the field, the horizon,
+// A scenario (docs/model.md#model-paper-scenario and #model-scenario-file): the swarm, the field, the horizon,
 // the constraints and the optimiser's settings. Defaults are the paper's.
 #pragma once
 
@@ -26,7 +26,7 @@ std::optional<FuelMetric> parse_fuel_metric(std::string_view name);
 // Every metric's name, in declaration order.
 std::vector<std::string> fuel_metric_names();
 
-// What a contact does (MODEL.md section 9): nothing (the paper's), or the craft
+// What a contact does (docs/model.md#model-collisions): nothing (the paper's), or the craft
 // touching an obstacle or another craft is lost. Names: collision_model.cpp.
 enum class CollisionModel { None, Lose };
 const char* to_string(CollisionModel model);
@@ -75,7 +75,7 @@ struct Bound {
   double lower, upper;
 };
 
-// What a robust candidate's fitness is over its training samples (MODEL.md section 7).
+// What a robust candidate's fitness is over its training samples (docs/model.md#model-uncertainty).
 enum class RobustObjective { Mean, Quantile, Cvar };
 // Its name in scenarios and reports (one table of names, in robust_keys.cpp).
 const char* to_string(RobustObjective objective);
@@ -84,7 +84,7 @@ std::optional<RobustObjective> parse_robust_objective(std::string_view name);
 // Every objective's name, in declaration order.
 std::vector<std::string> robust_objective_names();
 
-// The [optimizer.robust] table (MODEL.md section 7): each candidate is
+// The [optimizer.robust] table (docs/model.md#model-uncertainty): each candidate is
 // simulated on the training samples 0..samples-1 of the scenario's
 // [uncertainty] and judged by their statistics.
 struct RobustSettings {
@@ -109,7 +109,7 @@ struct OptimizerSettings {
   std::optional<RobustSettings> robust;  // none: nominal optimisation (no [optimizer.robust] table)
 };
 
-// The [uncertainty] table (MODEL.md section 7): an ensemble's size and seed,
+// The [uncertainty] table (docs/model.md#model-uncertainty): an ensemble's size and seed,
 // and the standard deviations of the dispersions (per axis, N(0, sigma^2)).
 struct Uncertainty {
   std::int64_t samples = 64;
@@ -155,7 +155,7 @@ struct Scenario {
 // count samples evenly spaced on [0, t_final], the last one t_final exactly.
 std::vector<double> even_output_times(double t_final, std::int64_t count);
 
-// Craft i of n on the launch circle (MODEL.md section 4).
+// Craft i of n on the launch circle (docs/model.md#model-paper-scenario).
 std::vector<Vec3> launch_positions(const Launch& launch, std::size_t n);
 
 // Throws ScenarioError unless the times are finite, strictly increasing and in
@@ -184,7 +184,7 @@ double get_parameter(const Scenario& s, const std::string& name);
 // Throws ScenarioError for an unknown name or an invalid value.
 // `key` names the value in messages (default "parameter NAME"; Python says "params.NAME").
 void set_parameter(Scenario& s, const std::string& name, double value, const std::string& key = "");
-// The paper's seven free parameters with their bounds (MODEL.md section 5).
+// The paper's seven free parameters with their bounds (docs/model.md#model-optimisation).
 std::vector<Bound> default_bounds();
 
 }  // namespace swarmc

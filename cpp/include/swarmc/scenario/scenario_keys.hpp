@@ -1,4 +1,4 @@
-// The scenario keys (MODEL.md section 6), one entry each: the reader,
+// The scenario keys (docs/model.md#model-scenario-file), one entry each: the reader,
 // to_toml and Scenario::validate all walk this table, so that adding a key
 // means one entry here plus its struct field. Keys of special shapes
 // (swarm.positions, [[obstacles]], simulation.outputs, optimizer.bounds, ...)

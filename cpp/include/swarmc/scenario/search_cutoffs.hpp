@@ -22,7 +22,7 @@ namespace swarmc {
 // arrangement of the obstacles. One from a uniform density n, the tail
 // 4 pi n C (r^2 + 2 r L + 2 L^2) exp(-r / L), would shorten r only by
 // L ln(M / (4 pi n L (r^2 + 2 r L + 2 L^2))), 14-19 % at the fields of
-// BENCHMARKS.md 8a, and would not hold for a clustered field.)
+// BENCHMARKS.md#bench-fields, and would not hold for a clustered field.)
 std::vector<double> obstacle_cutoffs(const std::vector<Obstacle>& obstacles, double velocity_bound);
 
 // The repulsion cutoff for n craft: the pairs it drops change any craft's

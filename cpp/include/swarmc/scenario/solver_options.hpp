@@ -37,7 +37,7 @@ struct SolverOptions {
   std::optional<double> rtol, atol;            // default: the scenario's
   std::optional<std::vector<double>> outputs;  // default: the scenario's output times ...
   std::optional<std::int64_t> output_count;    // ... or this many even samples on [0, t_final]
-  Integrator integrator = Integrator::Auto;    // Auto: Adams (see BENCHMARKS.md)
+  Integrator integrator = Integrator::Auto;    // Auto: Adams (BENCHMARKS.md#bench-integrators)
   LinearSolver linear_solver = LinearSolver::Auto;  // BDF only; Auto: dense up to 100 craft
   long max_steps = kDefaultMaxSteps;           // then "too much work"
   PairSearch pair_search = PairSearch::Auto;   // Auto: cells from kCellListCraft craft on

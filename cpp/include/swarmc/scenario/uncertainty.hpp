@@ -1,4 +1,4 @@
-// Samples of a scenario's [uncertainty] table (MODEL.md section 7): each one
+// Samples of a scenario's [uncertainty] table (docs/model.md#model-uncertainty): each one
 // an ordinary deterministic scenario, a pure function of (seed, index).
 #pragma once
 
@@ -17,7 +17,7 @@ constexpr int kMaxSampleAttempts = 1000;
 // Sample `index` of s's [uncertainty] (seed: the table's unless given): s
 // with explicit positions and explicit obstacles, each offset by the table's
 // dispersions, and no [uncertainty] (nor [optimizer.robust]) table. Its
-// [[obstacle_fields]] are drawn afresh (MODEL.md section 7): field f with the
+// [[obstacle_fields]] are drawn afresh (docs/model.md#model-uncertainty): field f with the
 // seed sample_field_seed(seed, index, f), after the dispersions (its particles
 // avoid the dispersed launch positions), and expanded, so the sample has every
 // particle explicit, after its own obstacles. The dispersions move the

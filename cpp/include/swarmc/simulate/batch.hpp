@@ -1,4 +1,4 @@
-// Simulations in parallel (MODEL.md section 5's batches): OpenMP over
+// Simulations in parallel (docs/model.md#model-optimisation's batches): OpenMP over
 // independent runs, one CVODES instance each, results in the callers' order
 // whatever the thread count. The optimisers' evaluations and the ensembles
 // are built on it (analysis/evaluate.hpp). The parallel loop and its stop,

@@ -1,5 +1,5 @@
-// The observables of a run (MODEL.md section 3) and the constraints on them
-// (MODEL.md section 5).
+// The observables of a run (docs/model.md#model-observables) and the constraints on them
+// (docs/model.md#model-optimisation).
 #pragma once
 
 #include <cstddef>
@@ -50,7 +50,7 @@ double formation_distance(const Potential& p, const Vec3& y);
 // The largest formation distance of n craft at positions x (N x 3) from the field's centre at t.
 double formation_error(const Field& field, double t, const double* x, std::size_t n);
 
-// One observable (MODEL.md section 3) and the constraint on it (section 5):
+// One observable (docs/model.md#model-observables) and the constraint on it (section 5):
 // the one description of it that results, ensembles, robust margins,
 // reports, gradients, the bindings and the plots loop over. Adding an
 // observable is its computation, an entry here and, if it has one, its
@@ -106,7 +106,7 @@ struct ConstraintRule {
 // Every constraint: the table's observables that have one, in its order.
 const std::vector<ConstraintRule>& constraint_rules();
 
-// The constraint violation of MODEL.md section 5: the sum over the rules, in
+// The constraint violation of docs/model.md#model-optimisation: the sum over the rules, in
 // their order; 0 when feasible.
 double constraint_violation(const Constraints& c, const Observables& o);
 

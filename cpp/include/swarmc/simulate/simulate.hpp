@@ -1,5 +1,5 @@
 // The CVODES driver: integrates the swarm with the fuel integrals as
-// quadratures and measures the observables of MODEL.md section 3. What it
+// quadratures and measures the observables of docs/model.md#model-observables. What it
 // gives (simulation_result.hpp) and throws (simulation_errors.hpp) are
 // headers of their own, which the integration's parts use without the driver.
 #pragma once

@@ -25,7 +25,7 @@ struct SolverStats {
   double rhs_seconds = 0, quad_seconds = 0, jac_seconds = 0, observe_seconds = 0, total_seconds = 0;
 };
 
-// Why a craft was lost (collisions model "lose", MODEL.md section 9).
+// Why a craft was lost (collisions model "lose", docs/model.md#model-collisions).
 enum class LossCause { Obstacle, Craft };
 const char* to_string(LossCause cause);  // "obstacle", "craft"
 
@@ -55,7 +55,7 @@ struct SimulationResult : Observables {
   double fuel(double work_i, double delta_v_i) const {
     return fuel_metric == FuelMetric::Work ? work_i : mass * delta_v_i;
   }
-  double violation = 0;  // MODEL.md section 5; 0 when feasible
+  double violation = 0;  // docs/model.md#model-optimisation; 0 when feasible
   bool feasible = false;
   SolverStats stats;
   Field field;  // the field that was integrated

@@ -4,7 +4,7 @@
 //
 // Debian's libsundials-dev 6.4.1 is built without optimisation (its object
 // code keeps every local on the stack), and its vector kernels and dense LU
-// were a large share of a simulation (BENCHMARKS.md). CVODES reaches every
+// were a large share of a simulation (BENCHMARKS.md#bench-sundials). CVODES reaches every
 // vector and matrix operation through the object's ops table, so we keep
 // SUNDIALS's objects (their content, clone and destroy) and point the
 // arithmetic at our loops: cpp/src/sundials_serial_vector.cpp,
