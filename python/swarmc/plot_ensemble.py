@@ -11,10 +11,9 @@ import numbers
 import numpy as np
 from matplotlib.figure import Figure
 
-from . import _core
 from .batch import simulate_many
 from .plot_flight import _extent, _obstacle_tracks, _sphere
-from .plot_scene import TARGET_COLOR, formation_target, particles
+from .plot_scene import TARGET_COLOR, formation_target, particles, probability_limit, violation_intervals
 from .simulation import fuel_unit, simulate
 
 __all__ = ["ensemble", "ensemble_trajectories"]
@@ -41,17 +40,12 @@ def ensemble(e, alpha: float = 0.9) -> Figure:
     hist.set_title(f"Fuel over {e.samples} samples ({e.failed} failed)")
     hist.legend(fontsize="small")
 
-    names = list(e.violations) + ["any"]
-    counts = list(e.violations.values()) + [round(e.p_violation * e.samples)]
-    intervals = [_core.wilson_interval(int(k), e.samples) for k in counts]
-    p = np.array([i[0] for i in intervals])
-    err = np.array([[i[0] - i[1] for i in intervals], [i[2] - i[0] for i in intervals]])
+    names, props = violation_intervals(e.violations, round(e.p_violation * e.samples), e.samples)
     y = np.arange(len(names))
-    bars.barh(y, p, xerr=err, color=["tab:gray"] * (len(names) - 1) + ["tab:red"], capsize=3)
+    bars.barh(y, props[:, 0], xerr=[props[:, 0] - props[:, 1], props[:, 2] - props[:, 0]],
+              color=["tab:gray"] * (len(names) - 1) + ["tab:red"], capsize=3)
     bars.set_yticks(y, names)
-    # Its own scale: probabilities of a few per cent would be invisible on [0, 1].
-    top = (p + err[1]).max()
-    bars.set_xlim(0, min(1.0, 1.15 * top) if top > 0 else 1.0)
+    bars.set_xlim(0, probability_limit(props[:, 2].max()))
     bars.set_xlabel("P(violation), 95 % Wilson interval")
     lo, hi = e.p_violation_interval
     bars.set_title(f"P(violation) {e.p_violation:.3g} [{lo:.3g}, {hi:.3g}]")

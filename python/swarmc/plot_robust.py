@@ -9,9 +9,9 @@ from typing import Mapping
 import numpy as np
 from matplotlib.figure import Figure
 
-from . import _core
 from .ensemble import EnsembleResult
 from .plot_flight import _PLANES, _extent, _figure_legend, _legend_handles, _plane, _total
+from .plot_scene import probability_limit, violation_intervals
 
 __all__ = ["robust_comparison", "robust_before_after"]
 
@@ -58,9 +58,7 @@ def robust_comparison(validations: Mapping[str, object], unit: str = "J", alpha:
                   label=f"{label}: mean {v['mean']:.4g} {unit}, quantile {v['alpha']:g} {v['quantile']:.4g} {unit}")
         hist.axvline(v["mean"], color=color, lw=1.5)
         hist.axvline(v["quantile"], color=color, lw=1.2, ls="--")
-        n = v["samples"]
-        counts = [v["violations"][c] for c in names[:-1]] + [v["violating"]]
-        props = np.array([_core.wilson_interval(int(c), n) for c in counts])
+        _, props = violation_intervals({c: v["violations"][c] for c in names[:-1]}, v["violating"], v["samples"])
         top = max(top, props[:, 2].max())
         x = np.arange(len(names)) + (k - (len(stats) - 1) / 2) * width
         bars.bar(x, props[:, 0], width, color=color, label=label,
@@ -71,8 +69,7 @@ def robust_comparison(validations: Mapping[str, object], unit: str = "J", alpha:
                    "(solid: mean, dashed: quantile)")
     hist.legend(fontsize="small")
     bars.set_xticks(np.arange(len(names)), names, rotation=20)
-    # Its own scale: probabilities of a few per cent would be invisible on [0, 1].
-    bars.set_ylim(0, min(1.0, 1.15 * top) if top > 0 else 1.0)
+    bars.set_ylim(0, probability_limit(top))
     bars.set_ylabel("P(violation)")
     bars.set_title("P(violation) by constraint (95 % Wilson intervals)")
     bars.legend(fontsize="small")

@@ -14,14 +14,16 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib import colormaps
+
+from . import _core
 from matplotlib.cm import ScalarMappable
 from matplotlib.collections import PatchCollection
 from matplotlib.colors import BoundaryNorm, to_rgba_array
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
-__all__ = ["craft_colors", "craft_colorbar", "particles", "formation_target", "target_handle", "PARTICLE_COLOR",
-           "TARGET_COLOR", "MAX_CYCLE_COLORS"]
+__all__ = ["craft_colors", "craft_colorbar", "particles", "formation_target", "target_handle", "violation_intervals",
+           "probability_limit", "PARTICLE_COLOR", "TARGET_COLOR", "MAX_CYCLE_COLORS"]
 
 MAX_CYCLE_COLORS = 10  # the default cycle's distinct colours
 CRAFT_COLORMAP = "viridis"
@@ -149,3 +151,16 @@ def target_handle(result):
     shape = "sphere" if not any(result.scenario.potential[x] for x in "abc") else "ring"
     return Line2D([], [], color=TARGET_COLOR, ls="-.", lw=1.2,
                   label=f"formation target ({shape}, r = {result.scenario.potential['r']:g} m, t = {result.t[-1]:g} s)")
+
+
+def violation_intervals(violations, violating: int, samples: int):
+    """The bars of P(violation): the names (each constraint, then "any") and each one's 95 % Wilson
+    interval as rows (centre, lower, upper), from the samples violating it (``violating``: any)."""
+    counts = list(violations.values()) + [violating]
+    return list(violations) + ["any"], np.array([_core.wilson_interval(int(k), samples) for k in counts])
+
+
+def probability_limit(top: float) -> float:
+    """The upper limit of a probability axis whose largest interval ends at ``top``: its own scale,
+    since probabilities of a few per cent would be invisible on [0, 1]."""
+    return min(1.0, 1.15 * top) if top > 0 else 1.0
