@@ -30,3 +30,15 @@ def field_toml(count=400, velocity="[0.0, 0.0, 0.0]", sigma=0.0, outputs=5, box_
 
 def field(count=400, velocity="[0.0, 0.0, 0.0]", sigma=0.0, outputs=5, **box) -> swarmc.Scenario:
     return swarmc.Scenario.from_toml(field_toml(count, velocity, sigma, outputs, **box))
+
+
+def obstacle_case(**constraints) -> swarmc.Scenario:
+    """Three craft on the paper's field, weak obstacles on the paths of craft 0 and 1 (two losses)."""
+    return swarmc.Scenario(
+        swarm={"positions": [[0.0, 4.0, 0.0], [0.0, -2.0, 3.5], [0.0, -2.0, -3.5]], "radius": 0.5},
+        obstacles=[{"position": [8.0, 8.5, 0.0], "C": 0.2, "L": 1.0, "radius": 1.0},
+                   {"position": [12.0, -5.0, 8.66], "C": 0.2, "L": 1.0, "radius": 1.0}],
+        simulation={"t_final": 20.0, "outputs": 41},
+        collisions={"model": "lose"},
+        constraints=constraints,
+    )

@@ -11,19 +11,12 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import swarmc
+
+import shared_scenarios
 from numpy_baseline import NumpySwarm
 
 
-def obstacle_case(**constraints):
-    """Three craft on the paper's field, weak obstacles on the paths of craft 0 and 1."""
-    return swarmc.Scenario(
-        swarm={"positions": [[0.0, 4.0, 0.0], [0.0, -2.0, 3.5], [0.0, -2.0, -3.5]], "radius": 0.5},
-        obstacles=[{"position": [8.0, 8.5, 0.0], "C": 0.2, "L": 1.0, "radius": 1.0},
-                   {"position": [12.0, -5.0, 8.66], "C": 0.2, "L": 1.0, "radius": 1.0}],
-        simulation={"t_final": 20.0, "outputs": 41},
-        collisions={"model": "lose"},
-        constraints=constraints,
-    )
+obstacle_case = shared_scenarios.obstacle_case
 
 
 def head_on():

@@ -8,10 +8,10 @@ import scipy.stats
 
 import swarmc
 
-import field_scenarios
+import shared_scenarios
 
 def field(count=400, velocity="[0.0, 0.0, 0.0]", sigma=0.0):
-    return field_scenarios.field(count, velocity, sigma)
+    return shared_scenarios.field(count, velocity, sigma)
 
 
 def cli(*args):
@@ -50,7 +50,7 @@ def sc_positions():
 
 def test_cli_expand_writes_a_scenario_that_simulates_to_the_same_bits(tmp_path):
     src = tmp_path / "field.toml"
-    src.write_text(field_scenarios.field_toml(50, "[-0.1, 0.0, 0.0]", 0.05))
+    src.write_text(shared_scenarios.field_toml(50, "[-0.1, 0.0, 0.0]", 0.05))
     out = tmp_path / "expanded.toml"
     p = cli("expand", src, "--out", out)
     assert p.returncode == 0, p.stderr

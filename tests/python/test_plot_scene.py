@@ -10,11 +10,11 @@ from matplotlib.colors import to_rgba
 import swarmc
 from swarmc import plot
 
-import field_scenarios
+import shared_scenarios
 
 def field(count=50, box_min="[4.0, -12.0, -12.0]", box_max="[24.0, 12.0, 12.0]", velocity="[0.0, 0.0, 0.0]"):
-    """50 particles across the swarm's path (field_scenarios.py), 41 output samples."""
-    return field_scenarios.field(count, velocity, outputs=41, box_min=box_min, box_max=box_max)
+    """50 particles across the swarm's path (shared_scenarios.py), 41 output samples."""
+    return shared_scenarios.field(count, velocity, outputs=41, box_min=box_min, box_max=box_max)
 
 
 @pytest.fixture(scope="module")

@@ -16,22 +16,15 @@ import pytest
 import swarmc
 from swarmc.viewer import MAX_FRAMES, MAX_TRACE_POINTS
 
-import field_scenarios
+import shared_scenarios
 
 
 def field(count=50, velocity="[0.0, 0.0, 0.0]"):
-    return field_scenarios.field(count, velocity, outputs=41)
+    return shared_scenarios.field(count, velocity, outputs=41)
 
 
 def losing():
-    """Three craft on the paper's field, weak obstacles on the paths of craft 0 and 1 (two losses)."""
-    return swarmc.Scenario(
-        swarm={"positions": [[0.0, 4.0, 0.0], [0.0, -2.0, 3.5], [0.0, -2.0, -3.5]], "radius": 0.5},
-        obstacles=[{"position": [8.0, 8.5, 0.0], "C": 0.2, "L": 1.0, "radius": 1.0},
-                   {"position": [12.0, -5.0, 8.66], "C": 0.2, "L": 1.0, "radius": 1.0}],
-        simulation={"t_final": 20.0, "outputs": 41},
-        collisions={"model": "lose"},
-    )
+    return shared_scenarios.obstacle_case()
 
 
 def trace(fig, prefix):
